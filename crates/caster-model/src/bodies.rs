@@ -73,7 +73,8 @@ fn wheel_axes(phi_rad: f64) -> (Vector3<f64>, Vector3<f64>) {
 fn mass_block(inertia: Matrix3<f64>, mass: f64) -> Matrix6<f64> {
     let mut m = Matrix6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0).copy_from(&inertia);
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * mass));
+    m.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(Matrix3::identity() * mass));
     m
 }
 
@@ -89,7 +90,8 @@ pub fn mass_blocks(params: &RobotParams, phi_rad: &[f64; CHAINS]) -> [Matrix6<f6
     for (i, &phi) in phi_rad.iter().enumerate() {
         let (e, a) = wheel_axes(phi);
         let [w_roll, w_spin, w_vert] = params.wheel_inertia_kg_m2;
-        let iw = e * e.transpose() * w_roll + a * a.transpose() * w_spin + k * k.transpose() * w_vert;
+        let iw =
+            e * e.transpose() * w_roll + a * a.transpose() * w_spin + k * k.transpose() * w_vert;
         blocks[wheel(i)] = mass_block(iw, params.wheel_mass_kg);
         let [l_along, l_across, l_vert] = params.link_inertia_kg_m2;
         let il =
@@ -108,7 +110,14 @@ pub fn body_twists(
     twist_in_body: &Vector3<f64>,
 ) -> [Vector6<f64>; BODIES] {
     let mut t = [Vector6::zeros(); BODIES];
-    t[PLATFORM] = Vector6::new(0.0, 0.0, twist_in_body.z, twist_in_body.x, twist_in_body.y, 0.0);
+    t[PLATFORM] = Vector6::new(
+        0.0,
+        0.0,
+        twist_in_body.z,
+        twist_in_body.x,
+        twist_in_body.y,
+        0.0,
+    );
     for (i, &phi) in phi_rad.iter().enumerate() {
         let rates = chain_jacobian_inverse(params, i, phi) * twist_in_body;
         t[wheel(i)] = wheel_twist_map(params, Trig::value(phi)) * rates;

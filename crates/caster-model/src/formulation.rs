@@ -58,12 +58,21 @@ impl std::str::FromStr for Formulation {
         Self::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown formulation `{s}`: expected paper, paper-as-printed or lagrangian"))
+            .ok_or_else(|| {
+                format!("unknown formulation `{s}`: expected paper, paper-as-printed or lagrangian")
+            })
     }
 }
 
-fn lagrangian(params: &RobotParams, phi_rad: &[f64; CHAINS], wheels: WheelDynamics) -> (LagrangianModel, crate::lagrangian::Coords) {
-    (LagrangianModel::new(params, wheels), LagrangianModel::coordinates(phi_rad, [0.0; 3]))
+fn lagrangian(
+    params: &RobotParams,
+    phi_rad: &[f64; CHAINS],
+    wheels: WheelDynamics,
+) -> (LagrangianModel, crate::lagrangian::Coords) {
+    (
+        LagrangianModel::new(params, wheels),
+        LagrangianModel::coordinates(phi_rad, [0.0; 3]),
+    )
 }
 
 /// Operational-space inertia at `C`, body frame (kg, kg·m).
@@ -77,9 +86,9 @@ pub fn inertia(
     wheels: WheelDynamics,
 ) -> Result<Matrix3<f64>, ModelError> {
     match formulation {
-        Formulation::Paper | Formulation::PaperAsPrinted => {
-            Ok(crate::operational::operational_inertia(params, phi_rad, wheels))
-        }
+        Formulation::Paper | Formulation::PaperAsPrinted => Ok(
+            crate::operational::operational_inertia(params, phi_rad, wheels),
+        ),
         Formulation::Lagrangian => {
             let (model, q) = lagrangian(params, phi_rad, wheels);
             model.operational_inertia(&q)
@@ -98,9 +107,9 @@ pub fn chain_rates(
     twist_in_body: &Vector3<f64>,
 ) -> Result<[Vector3<f64>; CHAINS], ModelError> {
     match formulation {
-        Formulation::Paper => {
-            Ok(std::array::from_fn(|i| chain_jacobian_inverse(params, i, phi_rad[i]) * twist_in_body))
-        }
+        Formulation::Paper => Ok(std::array::from_fn(|i| {
+            chain_jacobian_inverse(params, i, phi_rad[i]) * twist_in_body
+        })),
         Formulation::PaperAsPrinted => Ok(std::array::from_fn(|i| {
             chain_jacobian_inverse_as_printed(params, i, phi_rad[i]) * twist_in_body
         })),
@@ -148,14 +157,16 @@ pub fn operational_force(
     wheels: WheelDynamics,
 ) -> Result<Vector3<f64>, ModelError> {
     match formulation {
-        Formulation::Paper | Formulation::PaperAsPrinted => Ok(crate::operational::operational_force(
-            params,
-            phi_rad,
-            twist_in_body,
-            twist_rate_in_body,
-            wheels,
-            formulation.chain_power(),
-        )),
+        Formulation::Paper | Formulation::PaperAsPrinted => {
+            Ok(crate::operational::operational_force(
+                params,
+                phi_rad,
+                twist_in_body,
+                twist_rate_in_body,
+                wheels,
+                formulation.chain_power(),
+            ))
+        }
         Formulation::Lagrangian => {
             let (model, q) = lagrangian(params, phi_rad, wheels);
             model.operational_force(&q, twist_in_body, twist_rate_in_body)

@@ -46,7 +46,9 @@ impl WallContact {
         if !norm.is_finite() || (norm - 1.0).abs() > UNIT_NORMAL_TOLERANCE {
             return Err(ModelError::InvalidInput {
                 name: "normal",
-                expected: format!("a unit vector (|n| = 1 ± {UNIT_NORMAL_TOLERANCE:e}), got |n| = {norm}"),
+                expected: format!(
+                    "a unit vector (|n| = 1 ± {UNIT_NORMAL_TOLERANCE:e}), got |n| = {norm}"
+                ),
             });
         }
         if !self.contact_in_body.iter().all(|x| x.is_finite()) {
@@ -105,7 +107,9 @@ pub fn impulse_for_inertia(
     let w = contact.wrench_direction();
     let v_n = w.dot(twist_in_body);
     if v_n.is_nan() || v_n >= 0.0 {
-        return Err(ModelError::NotApproaching { normal_velocity_m_per_s: v_n });
+        return Err(ModelError::NotApproaching {
+            normal_velocity_m_per_s: v_n,
+        });
     }
     let cholesky = inertia.cholesky().ok_or(ModelError::Singular {
         what: "the operational inertia [I_uu] of Eq. (59)",
@@ -139,5 +143,9 @@ pub fn impulse(
     contact: &WallContact,
     wheels: WheelDynamics,
 ) -> Result<ImpulseResult, ModelError> {
-    impulse_for_inertia(&operational_inertia(params, phi_rad, wheels), twist_in_body, contact)
+    impulse_for_inertia(
+        &operational_inertia(params, phi_rad, wheels),
+        twist_in_body,
+        contact,
+    )
 }

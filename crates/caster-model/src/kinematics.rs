@@ -39,7 +39,9 @@ impl Tensor3 {
     /// All zeros.
     #[must_use]
     pub fn zeros() -> Self {
-        Self { planes: [Matrix3::zeros(); 3] }
+        Self {
+            planes: [Matrix3::zeros(); 3],
+        }
     }
 
     /// `(xᵀ P_m x)_m`.
@@ -51,7 +53,9 @@ impl Tensor3 {
     /// Element-wise sum.
     #[must_use]
     pub fn add(&self, other: &Self) -> Self {
-        Self { planes: std::array::from_fn(|m| self.planes[m] + other.planes[m]) }
+        Self {
+            planes: std::array::from_fn(|m| self.planes[m] + other.planes[m]),
+        }
     }
 
     /// Largest absolute entry (for comparisons in tests).
@@ -82,7 +86,11 @@ impl Trig {
     #[must_use]
     pub fn derivative(phi_rad: f64) -> Self {
         let (s, c) = phi_rad.sin_cos();
-        Self { s: c, c: -s, k: 0.0 }
+        Self {
+            s: c,
+            c: -s,
+            k: 0.0,
+        }
     }
 
     /// `sin φ` (or its derivative).
@@ -117,9 +125,15 @@ pub fn chain_jacobian_trig(params: &RobotParams, chain: usize, t: Trig) -> Matri
     let (d, r) = (params.d_m, params.r_m);
     let (s, c, k) = (t.s, t.c, t.k);
     Matrix3::new(
-        -d * s - cy * k, r * c, -cy * k, //
-        -d * c + cx * k, -r * s, cx * k, //
-        k, 0.0, k,
+        -d * s - cy * k,
+        r * c,
+        -cy * k, //
+        -d * c + cx * k,
+        -r * s,
+        cx * k, //
+        k,
+        0.0,
+        k,
     )
 }
 
@@ -140,9 +154,15 @@ pub fn chain_jacobian_inverse_trig(params: &RobotParams, chain: usize, t: Trig) 
     let inv_dr = 1.0 / (d * r);
     inv_dr
         * Matrix3::new(
-            -r * s, -r * c, r * (c * cx - s * cy), //
-            d * c, -d * s, d * (c * cy + s * cx), //
-            r * s, r * c, d * r * k + r * (s * cy - c * cx),
+            -r * s,
+            -r * c,
+            r * (c * cx - s * cy), //
+            d * c,
+            -d * s,
+            d * (c * cy + s * cx), //
+            r * s,
+            r * c,
+            d * r * k + r * (s * cy - c * cx),
         )
 }
 
@@ -344,15 +364,31 @@ pub fn actuator_singular_phi3(params: &RobotParams, phi1_rad: f64, phi2_rad: f64
         m.determinant()
     };
     // Determinant is affine in (k, s, c): read its coefficients off three evaluations.
-    let k0 = det_with(Trig { s: 0.0, c: 0.0, k: 1.0 });
-    let ks = det_with(Trig { s: 1.0, c: 0.0, k: 0.0 });
-    let kc = det_with(Trig { s: 0.0, c: 1.0, k: 0.0 });
+    let k0 = det_with(Trig {
+        s: 0.0,
+        c: 0.0,
+        k: 1.0,
+    });
+    let ks = det_with(Trig {
+        s: 1.0,
+        c: 0.0,
+        k: 0.0,
+    });
+    let kc = det_with(Trig {
+        s: 0.0,
+        c: 1.0,
+        k: 0.0,
+    });
     let row3_scale = (1.0 + params.b_m / params.d_m) / params.d_m;
     let scale = g1.row(1).norm() * g2.row(1).norm() * row3_scale;
     // ks sin + kc cos = rho cos(φ − δ), rho = hypot(ks, kc), δ = atan2(ks, kc).
     let rho = ks.hypot(kc);
     if rho <= DET_ZERO_REL * scale {
-        return if k0.abs() <= DET_ZERO_REL * scale { SingularPhi3::Always } else { SingularPhi3::Never };
+        return if k0.abs() <= DET_ZERO_REL * scale {
+            SingularPhi3::Always
+        } else {
+            SingularPhi3::Never
+        };
     }
     if k0.abs() > rho {
         return SingularPhi3::Never;
@@ -361,7 +397,11 @@ pub fn actuator_singular_phi3(params: &RobotParams, phi1_rad: f64, phi2_rad: f64
     let alpha = (-k0 / rho).clamp(-1.0, 1.0).acos();
     let wrap = |x: f64| {
         let y = x.rem_euclid(std::f64::consts::TAU);
-        if y > std::f64::consts::PI { y - std::f64::consts::TAU } else { y }
+        if y > std::f64::consts::PI {
+            y - std::f64::consts::TAU
+        } else {
+            y
+        }
     };
     let mut roots = vec![wrap(delta + alpha), wrap(delta - alpha)];
     roots.dedup_by(|a, b| (*a - *b).abs() < 1e-15);

@@ -118,7 +118,11 @@ impl LagrangianModel {
     /// constraints remain.
     #[must_use]
     pub fn new(params: &RobotParams, wheels: WheelDynamics) -> Self {
-        let chain_scale = if wheels == WheelDynamics::Included { 1.0 } else { 0.0 };
+        let chain_scale = if wheels == WheelDynamics::Included {
+            1.0
+        } else {
+            0.0
+        };
         let beta = unit(BETA);
         let mut masses = vec![(params.platform_mass_kg, Point { terms: Vec::new() })];
         let mut rotors = vec![(params.platform_inertia_vertical_kg_m2(), beta)];
@@ -126,17 +130,31 @@ impl LagrangianModel {
             let [ax, ay] = params.steering_axis_in_body(i);
             let heading = beta - unit(phi(i)); // η_i = β − φ_i
             let at = |dist: f64| Point {
-                terms: vec![(beta, Vector2::new(ax, ay)), (heading, Vector2::new(dist, 0.0))],
+                terms: vec![
+                    (beta, Vector2::new(ax, ay)),
+                    (heading, Vector2::new(dist, 0.0)),
+                ],
             };
             let centre = at(params.d_m);
             masses.push((chain_scale * params.wheel_mass_kg, centre.clone()));
-            masses.push((chain_scale * params.link_mass_kg, at(params.d_m - params.p_m)));
+            masses.push((
+                chain_scale * params.link_mass_kg,
+                at(params.d_m - params.p_m),
+            ));
             rotors.push((chain_scale * params.wheel_inertia_vertical_kg_m2(), heading));
             rotors.push((chain_scale * params.link_inertia_vertical_kg_m2(), heading));
-            rotors.push((chain_scale * params.wheel_inertia_spin_kg_m2(), unit(theta(i))));
+            rotors.push((
+                chain_scale * params.wheel_inertia_spin_kg_m2(),
+                unit(theta(i)),
+            ));
             centre
         });
-        Self { params: *params, masses, rotors, wheel_centres }
+        Self {
+            params: *params,
+            masses,
+            rotors,
+            wheel_centres,
+        }
     }
 
     /// Coordinates for a pose `(x, y, β)` and steering angles (wheel spins 0).
@@ -243,8 +261,16 @@ impl LagrangianModel {
     ///
     /// # Errors
     /// [`ModelError::Singular`] if the constraints cannot be solved (never for `d, r > 0`).
-    pub fn rates_for_twist(&self, q: &Coords, twist_in_body: &Vector3<f64>) -> Result<Coords, ModelError> {
-        self.solve_dependent(q, &Self::independent_rates(q, twist_in_body), &SVector::zeros())
+    pub fn rates_for_twist(
+        &self,
+        q: &Coords,
+        twist_in_body: &Vector3<f64>,
+    ) -> Result<Coords, ModelError> {
+        self.solve_dependent(
+            q,
+            &Self::independent_rates(q, twist_in_body),
+            &SVector::zeros(),
+        )
     }
 
     /// Each chain's `(η̇, θ̇, φ̇)` for a body-frame twist (compare Eqs. 13–15).
@@ -371,7 +397,9 @@ impl LagrangianModel {
         // φ̈_a = Bᵀ q̈, q̈ = S u̇ + q̈₀ (q̈₀: accelerations at u̇ = 0)
         let qddot0 = self.accelerations(q, &qdot, &twist, &Vector3::zeros())?;
         let base = Vector3::new(qddot0[theta(0)], qddot0[theta(1)], qddot0[phi(2)]);
-        let twist_rate = lu.solve(&(actuator_accelerations - base)).ok_or_else(singular)?;
+        let twist_rate = lu
+            .solve(&(actuator_accelerations - base))
+            .ok_or_else(singular)?;
         let t_u = self.operational_force(q, &twist, &twist_rate)?;
         b.transpose().lu().solve(&t_u).ok_or_else(singular)
     }
@@ -389,12 +417,16 @@ impl LagrangianModel {
     ) -> Result<ImpulseResult, ModelError> {
         contact.validate()?;
         let qdot = self.rates_for_twist(q, twist_in_body)?;
-        let point = Point { terms: vec![(unit(BETA), contact.contact_in_body)] };
+        let point = Point {
+            terms: vec![(unit(BETA), contact.contact_in_body)],
+        };
         let jc = point.jacobian(q);
         let n_world = rot(q[BETA]) * contact.normal_in_body;
         let v_n = n_world.dot(&(jc * qdot));
         if v_n.is_nan() || v_n >= 0.0 {
-            return Err(ModelError::NotApproaching { normal_velocity_m_per_s: v_n });
+            return Err(ModelError::NotApproaching {
+                normal_velocity_m_per_s: v_n,
+            });
         }
         let m = self.mass_matrix(q);
         let a = self.constraint_matrix(q);
@@ -403,7 +435,8 @@ impl LagrangianModel {
         kkt.fixed_view_mut::<NQ, 6>(0, NQ).copy_from(&a.transpose());
         kkt.fixed_view_mut::<6, NQ>(NQ, 0).copy_from(&a);
         let mut rhs = SVector::<f64, 15>::zeros();
-        rhs.fixed_rows_mut::<NQ>(0).copy_from(&(jc.transpose() * n_world));
+        rhs.fixed_rows_mut::<NQ>(0)
+            .copy_from(&(jc.transpose() * n_world));
         let sol = kkt.lu().solve(&rhs).ok_or(ModelError::Singular {
             what: "the constrained impulse (KKT) system",
             condition: f64::INFINITY,

@@ -53,8 +53,12 @@ pub use operational::{ChainPower, WheelDynamics};
 pub use params::{ParamsError, RobotParams};
 
 /// The configurations of Figs. 8–11, degrees `(φ1, φ2, φ3)`.
-pub const PAPER_CONFIGURATIONS_DEG: [[f64; 3]; 4] =
-    [[0.0, 0.0, 0.0], [45.0, 45.0, 45.0], [240.0, 120.0, 0.0], [60.0, 135.0, 315.0]];
+pub const PAPER_CONFIGURATIONS_DEG: [[f64; 3]; 4] = [
+    [0.0, 0.0, 0.0],
+    [45.0, 45.0, 45.0],
+    [240.0, 120.0, 0.0],
+    [60.0, 135.0, 315.0],
+];
 
 /// Degrees to radians for a configuration.
 #[must_use]

@@ -73,14 +73,16 @@ fn closure(params: &RobotParams, phi_rad: &[f64; CHAINS], deriv: Option<usize>) 
 /// platform twist is read through chain 1 (`u = J1 φ̇1`).
 fn twist_map(params: &RobotParams, phi_rad: &[f64; CHAINS], deriv: Option<usize>) -> Generalized {
     let mut t = Generalized::zeros();
-    for i in 0..CHAINS {
+    for (i, &phi) in phi_rad.iter().enumerate() {
         let trig = match deriv {
-            None => Trig::value(phi_rad[i]),
-            Some(k) if k == i => Trig::derivative(phi_rad[i]),
+            None => Trig::value(phi),
+            Some(k) if k == i => Trig::derivative(phi),
             Some(_) => continue,
         };
-        t.fixed_view_mut::<6, 3>(6 * wheel(i), 3 * i).copy_from(&wheel_twist_map(params, trig));
-        t.fixed_view_mut::<6, 3>(6 * link(i), 3 * i).copy_from(&link_twist_map(params, trig));
+        t.fixed_view_mut::<6, 3>(6 * wheel(i), 3 * i)
+            .copy_from(&wheel_twist_map(params, trig));
+        t.fixed_view_mut::<6, 3>(6 * link(i), 3 * i)
+            .copy_from(&link_twist_map(params, trig));
         if i == 0 {
             let j1 = chain_jacobian_trig(params, 0, trig);
             // platform [ω; v] = [0, 0, u_ω; u_x, u_y, 0]
@@ -93,9 +95,7 @@ fn twist_map(params: &RobotParams, phi_rad: &[f64; CHAINS], deriv: Option<usize>
     t
 }
 
-fn split<const R: usize>(
-    m: &SMatrix<f64, R, JOINTS>,
-) -> (SMatrix<f64, R, 6>, SMatrix<f64, R, 3>) {
+fn split<const R: usize>(m: &SMatrix<f64, R, JOINTS>) -> (SMatrix<f64, R, 6>, SMatrix<f64, R, 3>) {
     let mut p = SMatrix::<f64, R, 6>::zeros();
     let mut a = SMatrix::<f64, R, 3>::zeros();
     for (c, &j) in DEPENDENT.iter().enumerate() {
@@ -197,7 +197,8 @@ impl NocModel {
             let v = tb.fixed_rows::<3>(3).into_owned();
             // world-frame rate of the twist: platform-frame rate + ω k × (·)
             let spin = |x: &Vector3<f64>| Vector3::new(-omega * x.y, omega * x.x, 0.0);
-            let mut tdot = Vector6::from_iterator(gdot_rates.fixed_rows::<6>(6 * b).iter().copied());
+            let mut tdot =
+                Vector6::from_iterator(gdot_rates.fixed_rows::<6>(6 * b).iter().copied());
             let (dw, dv) = (spin(&w), spin(&v));
             for r in 0..3 {
                 tdot[r] += dw[r];
@@ -218,7 +219,11 @@ impl NocModel {
 
     /// Joint torques `τ = I φ̈_a + C φ̇_a` (Eq. 27).
     #[must_use]
-    pub fn torque(&self, actuator_rates: &Vector3<f64>, actuator_accelerations: &Vector3<f64>) -> Vector3<f64> {
+    pub fn torque(
+        &self,
+        actuator_rates: &Vector3<f64>,
+        actuator_accelerations: &Vector3<f64>,
+    ) -> Vector3<f64> {
         self.inertia() * actuator_accelerations + self.velocity_term(actuator_rates)
     }
 }

@@ -53,7 +53,12 @@ pub enum ChainPower {
 /// the two agree at the defaults. The code uses the parameter.
 #[must_use]
 pub fn chain_inertia(params: &RobotParams) -> Matrix3<f64> {
-    let (m1, m2, r, p) = (params.wheel_mass_kg, params.link_mass_kg, params.r_m, params.p_m);
+    let (m1, m2, r, p) = (
+        params.wheel_mass_kg,
+        params.link_mass_kg,
+        params.r_m,
+        params.p_m,
+    );
     Matrix3::from_diagonal(&Vector3::new(
         m2 * p * p + params.wheel_inertia_vertical_kg_m2() + params.link_inertia_vertical_kg_m2(),
         m1 * r * r + params.wheel_inertia_spin_kg_m2() + m2 * r * r,
@@ -80,7 +85,11 @@ pub fn chain_power_array(params: &RobotParams, which: ChainPower) -> Tensor3 {
 #[must_use]
 pub fn platform_inertia(params: &RobotParams) -> Matrix3<f64> {
     let m = params.platform_mass_kg;
-    Matrix3::from_diagonal(&Vector3::new(m, m, params.platform_inertia_vertical_kg_m2()))
+    Matrix3::from_diagonal(&Vector3::new(
+        m,
+        m,
+        params.platform_inertia_vertical_kg_m2(),
+    ))
 }
 
 /// Platform inertia power array `[_pl P_uuu]`: the body-frame Newton–Euler

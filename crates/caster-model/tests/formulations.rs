@@ -3,6 +3,7 @@
 //! kinetic energy, the same inertia at C and the same forces — once the
 //! rolling terms the paper drops (errata E3) are restored. As printed, the
 //! paper's force misses exactly those terms, which vanish when p = 0.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 
@@ -17,8 +18,15 @@ use common::{CLOSED_FORM_REL_TOL, angles, params, rel_diff, twists};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 
-fn lagrangian(p: &RobotParams, phi: &[f64; 3], wheels: WheelDynamics) -> (LagrangianModel, caster_model::lagrangian::Coords) {
-    (LagrangianModel::new(p, wheels), LagrangianModel::coordinates(phi, [0.0; 3]))
+fn lagrangian(
+    p: &RobotParams,
+    phi: &[f64; 3],
+    wheels: WheelDynamics,
+) -> (LagrangianModel, caster_model::lagrangian::Coords) {
+    (
+        LagrangianModel::new(p, wheels),
+        LagrangianModel::coordinates(phi, [0.0; 3]),
+    )
 }
 
 proptest! {

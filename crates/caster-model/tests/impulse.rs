@@ -2,10 +2,11 @@
 //! −e times its approach speed, the impulse equals the change of generalized
 //! momentum, the energy lost is ½(1−e²)m_n v_n², and the constrained impulse
 //! equations of the Lagrangian model (never forming [I_uu]) agree.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 
-use caster_model::impulse::{impulse_for_inertia, UNIT_NORMAL_TOLERANCE};
+use caster_model::impulse::{UNIT_NORMAL_TOLERANCE, impulse_for_inertia};
 use caster_model::operational::operational_inertia;
 use caster_model::{Formulation, ModelError, RobotParams, WallContact, WheelDynamics, formulation};
 use common::{CLOSED_FORM_REL_TOL, angles, params, rel_diff, twists};
@@ -18,7 +19,11 @@ fn contacts() -> impl Strategy<Value = WallContact> {
     (-3.2..3.2f64, 0.1..0.2f64, -1.2..1.2f64, 0.0..=1.0f64).prop_map(|(angle, radius, tilt, e)| {
         let rho = Vector2::new(angle.cos(), angle.sin()) * radius;
         let n = -Vector2::new((angle + tilt).cos(), (angle + tilt).sin());
-        WallContact { contact_in_body: rho, normal_in_body: n, restitution: e }
+        WallContact {
+            contact_in_body: rho,
+            normal_in_body: n,
+            restitution: e,
+        }
     })
 }
 
@@ -28,7 +33,11 @@ fn approaching(c: &WallContact, u: Vector3<f64>) -> Vector3<f64> {
     let w = c.wrench_direction();
     let u = if w.dot(&u) > 0.0 { -u } else { u };
     let v_n = w.dot(&u);
-    if v_n < -1e-2 { u } else { u - w * ((1e-2 + v_n) / w.norm_squared()) }
+    if v_n < -1e-2 {
+        u
+    } else {
+        u - w * ((1e-2 + v_n) / w.norm_squared())
+    }
 }
 
 proptest! {
@@ -94,7 +103,11 @@ fn elastic_and_plastic_limits() {
     let inertia = operational_inertia(&p, &phi, WheelDynamics::Included);
     let ke = |x: &Vector3<f64>| 0.5 * x.dot(&(inertia * x));
     for (e, check) in [(1.0, "elastic"), (0.0, "plastic")] {
-        let c = WallContact { contact_in_body: Vector2::new(0.03, -0.15), normal_in_body: Vector2::new(0.0, 1.0), restitution: e };
+        let c = WallContact {
+            contact_in_body: Vector2::new(0.03, -0.15),
+            normal_in_body: Vector2::new(0.0, 1.0),
+            restitution: e,
+        };
         let r = impulse_for_inertia(&inertia, &u, &c).unwrap();
         let after = Vector3::from(r.twist_after);
         if e == 1.0 {
@@ -112,20 +125,38 @@ fn bad_contacts_are_refused() {
     let p = RobotParams::default();
     let inertia = operational_inertia(&p, &[0.0; 3], WheelDynamics::Included);
     let u = Vector3::new(1.0, 0.0, 0.0);
-    let good = WallContact { contact_in_body: Vector2::new(0.15, 0.0), normal_in_body: Vector2::new(-1.0, 0.0), restitution: 0.8 };
+    let good = WallContact {
+        contact_in_body: Vector2::new(0.15, 0.0),
+        normal_in_body: Vector2::new(-1.0, 0.0),
+        restitution: 0.8,
+    };
     assert!(impulse_for_inertia(&inertia, &u, &good).is_ok());
 
     let receding = impulse_for_inertia(&inertia, &(-u), &good).unwrap_err();
-    assert!(matches!(receding, ModelError::NotApproaching { normal_velocity_m_per_s } if normal_velocity_m_per_s == 1.0));
+    assert!(
+        matches!(receding, ModelError::NotApproaching { normal_velocity_m_per_s } if normal_velocity_m_per_s == 1.0)
+    );
 
-    let not_unit = WallContact { normal_in_body: Vector2::new(-1.0, 1.0), ..good };
+    let not_unit = WallContact {
+        normal_in_body: Vector2::new(-1.0, 1.0),
+        ..good
+    };
     let err = impulse_for_inertia(&inertia, &u, &not_unit).unwrap_err();
-    assert!(err.to_string().contains("normal") && err.to_string().contains("unit"), "{err}");
-    let almost_unit = WallContact { normal_in_body: Vector2::new(-(1.0 + 0.5 * UNIT_NORMAL_TOLERANCE), 0.0), ..good };
+    assert!(
+        err.to_string().contains("normal") && err.to_string().contains("unit"),
+        "{err}"
+    );
+    let almost_unit = WallContact {
+        normal_in_body: Vector2::new(-(1.0 + 0.5 * UNIT_NORMAL_TOLERANCE), 0.0),
+        ..good
+    };
     assert!(impulse_for_inertia(&inertia, &u, &almost_unit).is_ok());
 
     for e in [-0.1, 1.5, f64::NAN] {
-        let bad_e = WallContact { restitution: e, ..good };
+        let bad_e = WallContact {
+            restitution: e,
+            ..good
+        };
         let err = impulse_for_inertia(&inertia, &u, &bad_e).unwrap_err();
         assert!(err.to_string().contains("restitution"), "{err}");
     }

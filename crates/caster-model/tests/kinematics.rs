@@ -1,14 +1,16 @@
 //! Chain kinematics (Eqs. 10–21): the inverse Jacobians invert the Jacobians,
 //! the wheel heading and steering rates add up to the platform's yaw rate, and
 //! the Hessians are the derivatives they claim to be.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 
 use caster_model::RobotParams;
 use caster_model::kinematics::{
-    self, CHAINS, actuator_condition, actuator_hessian, actuator_jacobian, actuator_kinematics,
-    actuator_singular_phi3, SingularPhi3, chain_hessian, chain_inverse_hessian, chain_jacobian,
-    chain_jacobian_inverse, chain_jacobian_inverse_as_printed, chain_jacobian_inverse_dphi,
+    self, CHAINS, SingularPhi3, actuator_condition, actuator_hessian, actuator_jacobian,
+    actuator_kinematics, actuator_singular_phi3, chain_hessian, chain_inverse_hessian,
+    chain_jacobian, chain_jacobian_inverse, chain_jacobian_inverse_as_printed,
+    chain_jacobian_inverse_dphi,
 };
 use common::{CLOSED_FORM_REL_TOL, FD_REL_TOL, FD_STEP, angles, params, rel_diff, twists};
 use nalgebra::{Matrix3, Vector3};
@@ -117,7 +119,10 @@ fn printed_eq14_is_not_an_inverse_but_eqs13_and_15_are() {
         if i == 1 {
             // The defect is l·cos φ2 / d in the (η̇, ω) entry: order 1, not rounding.
             let expected = p.l_m * phi.cos() / p.d_m;
-            assert!((err - expected).abs() < 1e-12 * expected, "error {err}, expected {expected}");
+            assert!(
+                (err - expected).abs() < 1e-12 * expected,
+                "error {err}, expected {expected}"
+            );
         } else {
             assert!(err < 1e-14, "chain {i}: {err}");
         }
@@ -135,7 +140,11 @@ fn all_zero_steering_is_an_actuator_singularity() {
     assert!(actuator_condition(&p, &[0.0; 3]).is_infinite());
     let err = actuator_kinematics(&p, &[0.0; 3]).expect_err("must be singular");
     assert!(err.to_string().contains("actuator Jacobian"), "{err}");
-    assert_eq!(actuator_singular_phi3(&p, 0.0, 0.0), SingularPhi3::Always, "φ1 = φ2 = 0 is singular for every φ3");
+    assert_eq!(
+        actuator_singular_phi3(&p, 0.0, 0.0),
+        SingularPhi3::Always,
+        "φ1 = φ2 = 0 is singular for every φ3"
+    );
 }
 
 /// Approaching a singular φ3, the condition number grows like 1/distance.

@@ -1,4 +1,5 @@
 //! Shared strategies and tolerances for the model's property tests.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 #![allow(dead_code)]
 
 use caster_model::RobotParams;
@@ -26,7 +27,11 @@ pub const FD_STEP: f64 = 1e-5;
 pub fn rel_diff(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = a.iter().chain(b).fold(floor, |m, x| m.max(x.abs()));
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
 }
 
 /// Any steering configuration.
@@ -83,7 +88,9 @@ pub fn params() -> impl Strategy<Value = RobotParams> {
 pub fn config(file: &'static str) -> ProptestConfig {
     let path: &'static str = Box::leak(format!("proptest-regressions/{file}.txt").into_boxed_str());
     ProptestConfig {
-        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(path))),
+        failure_persistence: Some(Box::new(
+            proptest::test_runner::FileFailurePersistence::Direct(path),
+        )),
         ..ProptestConfig::default()
     }
 }

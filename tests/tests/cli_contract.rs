@@ -1,0 +1,349 @@
+//! The `caster model` and `caster validate` commands print what the model
+//! library computes, in the documented JSON shapes, accept negative values in
+//! both `--flag v` and `--flag=v` forms, and refuse bad input with exit code 2
+//! and a message naming what was wrong.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+
+use caster_model::{Formulation, RobotParams, WallContact, WheelDynamics, formulation};
+use nalgebra::{Vector2, Vector3};
+use serde_json::Value;
+
+struct Output {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn caster(args: &[&str]) -> Output {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = caster_cli::run(
+        std::iter::once("caster").chain(args.iter().copied()),
+        &mut out,
+        &mut err,
+    );
+    Output {
+        code,
+        stdout: String::from_utf8(out).unwrap(),
+        stderr: String::from_utf8(err).unwrap(),
+    }
+}
+
+fn json(args: &[&str]) -> Value {
+    let o = caster(args);
+    assert_eq!(o.code, 0, "caster {args:?} failed: {}", o.stderr);
+    serde_json::from_str(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", o.stdout))
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// JSON floats are printed shortest-round-trip, so the CLI's numbers are the
+/// library's bit for bit.
+#[test]
+fn inertia_json_is_the_library_value_for_both_formulations_and_models() {
+    let params = RobotParams::default();
+    let phi = caster_model::deg_to_rad(&[60.0, 135.0, 315.0]);
+    for (f, flag) in [
+        (Formulation::Paper, "paper"),
+        (Formulation::Lagrangian, "lagrangian"),
+    ] {
+        for (w, extra) in [
+            (WheelDynamics::Included, None),
+            (WheelDynamics::Ignored, Some("--no-wheels")),
+        ] {
+            let mut args = vec![
+                "model",
+                "inertia",
+                "--phi-deg",
+                "60,135,315",
+                "--json",
+                "--formulation",
+                flag,
+            ];
+            args.extend(extra);
+            let v = json(&args);
+            let expected = formulation::inertia(f, &params, &phi, w).unwrap();
+            for r in 0..3 {
+                for c in 0..3 {
+                    assert_eq!(
+                        num(&v["inertia"][r][c]),
+                        expected[(r, c)],
+                        "{flag} {w:?} ({r},{c})"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn rates_accept_negative_values_in_both_flag_forms() {
+    let a = json(&[
+        "model",
+        "rates",
+        "--phi-deg",
+        "-30,45,10",
+        "--twist",
+        "-1,0,0.5",
+        "--json",
+    ]);
+    let b = json(&[
+        "model",
+        "rates",
+        "--phi-deg=-30,45,10",
+        "--twist=-1,0,0.5",
+        "--json",
+    ]);
+    assert_eq!(a["chains"], b["chains"]);
+    let expected = formulation::chain_rates(
+        Formulation::Paper,
+        &RobotParams::default(),
+        &caster_model::deg_to_rad(&[-30.0, 45.0, 10.0]),
+        &Vector3::new(-1.0, 0.0, 0.5),
+    )
+    .unwrap();
+    let chains = a["chains"].as_array().unwrap();
+    assert_eq!(chains.len(), 3);
+    for (i, c) in chains.iter().enumerate() {
+        assert_eq!(num(&c["eta_dot"]), expected[i][0]);
+        assert_eq!(num(&c["theta_dot"]), expected[i][1]);
+        assert_eq!(num(&c["phi_dot"]), expected[i][2]);
+    }
+}
+
+#[test]
+fn impulse_json_has_the_documented_fields() {
+    let v = json(&[
+        "model",
+        "impulse",
+        "--phi-deg",
+        "45,45,45",
+        "--twist",
+        "0,-1,0",
+        "--normal",
+        "0,1",
+        "--contact",
+        "0.02,-0.15",
+        "--restitution",
+        "0.5",
+        "--json",
+    ]);
+    let contact = WallContact {
+        contact_in_body: Vector2::new(0.02, -0.15),
+        normal_in_body: Vector2::new(0.0, 1.0),
+        restitution: 0.5,
+    };
+    let r = formulation::impulse(
+        Formulation::Paper,
+        &RobotParams::default(),
+        &caster_model::deg_to_rad(&[45.0; 3]),
+        &Vector3::new(0.0, -1.0, 0.0),
+        &contact,
+        WheelDynamics::Included,
+    )
+    .unwrap();
+    assert_eq!(num(&v["impulse_n_s"]), r.impulse_n_s);
+    assert_eq!(num(&v["effective_mass_kg"]), r.effective_mass_kg);
+    let after: Vec<f64> = v["twist_after"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(num)
+        .collect();
+    assert_eq!(after, r.twist_after.to_vec());
+}
+
+#[test]
+fn default_restitution_is_0_8() {
+    let with_default = json(&[
+        "model",
+        "impulse",
+        "--phi-deg",
+        "0,0,0",
+        "--twist",
+        "-1,0,0",
+        "--normal",
+        "1,0",
+        "--contact",
+        "-0.15,0",
+        "--json",
+    ]);
+    assert_eq!(num(&with_default["restitution"]), 0.8);
+    // Head-on at (0°,0°,0°): all wheels roll along x, m = 5 + 3(1.5 m₁ + m₂) = 7.4 kg
+    assert!((num(&with_default["impulse_n_s"]) - 1.8 * 7.4).abs() < 1e-12);
+}
+
+#[test]
+fn tables_are_printed_without_json() {
+    let o = caster(&["model", "inertia", "--phi-deg", "0,0,0"]);
+    assert_eq!(o.code, 0);
+    assert!(
+        o.stdout.contains("[I_uu]") && o.stdout.contains("7.40000000"),
+        "{}",
+        o.stdout
+    );
+}
+
+#[test]
+fn bad_input_exits_2_and_says_what_was_wrong() {
+    for (args, needle) in [
+        (
+            &["model", "inertia", "--phi-deg", "0,0"][..],
+            "expected 3 comma-separated numbers",
+        ),
+        (
+            &["model", "inertia", "--phi-deg", "0,x,0"][..],
+            "`x` is not a number",
+        ),
+        (
+            &[
+                "model",
+                "inertia",
+                "--phi-deg",
+                "0,0,0",
+                "--formulation",
+                "euler",
+            ][..],
+            "unknown formulation",
+        ),
+        (&["model", "inertia", "--bogus"][..], "--bogus"),
+        (
+            &[
+                "model",
+                "impulse",
+                "--phi-deg",
+                "0,0,0",
+                "--twist",
+                "-1,0,0",
+                "--normal",
+                "1,1",
+                "--contact",
+                "0,0",
+            ][..],
+            "unit",
+        ),
+        (
+            &[
+                "model",
+                "impulse",
+                "--phi-deg",
+                "0,0,0",
+                "--twist",
+                "-1,0,0",
+                "--normal",
+                "1,0",
+                "--contact",
+                "0,0",
+                "--restitution",
+                "1.5",
+            ][..],
+            "restitution",
+        ),
+        (
+            &[
+                "model",
+                "inertia",
+                "--phi-deg",
+                "0,0,0",
+                "--params",
+                "/nonexistent/robot.toml",
+            ][..],
+            "/nonexistent/robot.toml",
+        ),
+    ] {
+        let o = caster(args);
+        assert_eq!(o.code, 2, "{args:?}: {}{}", o.stdout, o.stderr);
+        assert!(
+            o.stderr.contains(needle),
+            "{args:?}: stderr does not mention {needle:?}: {}",
+            o.stderr
+        );
+    }
+}
+
+#[test]
+fn refused_computations_exit_1() {
+    // receding from the wall: no impact
+    let o = caster(&[
+        "model",
+        "impulse",
+        "--phi-deg",
+        "0,0,0",
+        "--twist",
+        "1,0,0",
+        "--normal",
+        "1,0",
+        "--contact",
+        "-0.15,0",
+    ]);
+    assert_eq!(o.code, 1);
+    assert!(o.stderr.contains("not approaching"), "{}", o.stderr);
+    // the orthogonal complement at its singularity
+    let o = caster(&[
+        "model",
+        "torque",
+        "--phi-deg",
+        "0,0,0",
+        "--rates",
+        "1,1,0",
+        "--accelerations",
+        "0,0,0",
+        "--formulation",
+        "noc",
+    ]);
+    assert_eq!(o.code, 1);
+    assert!(o.stderr.contains("singular"), "{}", o.stderr);
+}
+
+#[test]
+fn params_file_errors_name_file_key_and_line() {
+    let dir = std::env::temp_dir().join(format!("caster-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("robot.toml");
+    std::fs::write(&bad, "d_m = 0.02\nwheel_raduis_m = 0.03\n").unwrap();
+    let o = caster(&[
+        "model",
+        "inertia",
+        "--phi-deg",
+        "0,0,0",
+        "--params",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 2);
+    assert!(
+        o.stderr.contains("robot.toml")
+            && o.stderr.contains("wheel_raduis_m")
+            && o.stderr.contains("line 2"),
+        "{}",
+        o.stderr
+    );
+    let good = dir.join("good.toml");
+    std::fs::write(&good, "platform_mass_kg = 6.0\n").unwrap();
+    let v = json(&[
+        "model",
+        "inertia",
+        "--phi-deg",
+        "0,0,0",
+        "--no-wheels",
+        "--json",
+        "--params",
+        good.to_str().unwrap(),
+    ]);
+    assert_eq!(num(&v["inertia"][0][0]), 6.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The README's main job runs the model cross-checks and they all pass.
+#[test]
+fn validate_passes_and_writes_json() {
+    let path = std::env::temp_dir().join(format!("caster-validate-{}.json", std::process::id()));
+    let o = caster(&["validate", "--json", path.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    assert!(o.stdout.contains("All 7 checks passed"), "{}", o.stdout);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(v["passed"], Value::Bool(true));
+    let checks = v["model_checks"].as_array().unwrap();
+    assert!(checks.iter().all(|c| c["cases"].as_u64().unwrap() > 1000), "{checks:?}");
+    std::fs::remove_file(&path).unwrap();
+}
