@@ -344,6 +344,9 @@ fn validate_passes_and_writes_json() {
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(v["passed"], Value::Bool(true));
     let checks = v["model_checks"].as_array().unwrap();
-    assert!(checks.iter().all(|c| c["cases"].as_u64().unwrap() > 1000), "{checks:?}");
+    assert!(
+        checks.iter().all(|c| c["cases"].as_u64().unwrap() > 1000),
+        "{checks:?}"
+    );
     std::fs::remove_file(&path).unwrap();
 }
