@@ -76,7 +76,7 @@ impl Default for RobotParams {
 }
 
 /// What went wrong reading or checking a [`RobotParams`].
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum ParamsError {
     /// A field holds a value outside its allowed range.
     #[error("robot parameter `{field}` = {value}: expected {expected}")]

@@ -1,0 +1,14 @@
+//! # caster-sim
+//!
+//! The three-caster robot of `caster-model` as a Rapier (`rapier3d-f64`)
+//! multibody of seven bodies — platform, three steering links, three wheels —
+//! rolling on a ground plane, built from the same [`caster_model::RobotParams`]
+//! and keeping no robot constants of its own. Engine settings that change the
+//! physics are explicit in [`EngineSettings`]. See `docs/simulation.md`.
+#![warn(missing_docs)]
+
+pub mod robot;
+pub mod settings;
+
+pub use robot::{ChainState, PairImpulse, Placement, SimError, SimRobot, SimState, WallMaterial};
+pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};

@@ -1,0 +1,160 @@
+//! Engine settings that change the simulated physics. Every one is explicit,
+//! has a default chosen by measurement (see `docs/simulation.md`), and is
+//! recorded next to any result it produced.
+
+use serde::{Deserialize, Serialize};
+
+/// How the platform is attached to the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RootMode {
+    /// A collider-less fixed anchor is the multibody root and the platform
+    /// hangs on a joint that locks roll and pitch (x, y, z and yaw free): the
+    /// planar motion the analytic model assumes.
+    HeldLevel,
+    /// The platform is a free 6-DoF root: it may pitch and lift a wheel.
+    Free,
+}
+
+/// The wheels' collision shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WheelShape {
+    /// A ball of radius `r`: one contact point exactly below the wheel centre.
+    Ball,
+    /// A cylinder of radius `r` about the axle (the real shape).
+    Cylinder,
+}
+
+/// How two colliders' coefficients combine (Rapier's `CoefficientCombineRule`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CombineRule {
+    /// Mean of the two.
+    Average,
+    /// The smaller.
+    Min,
+    /// The product.
+    Multiply,
+    /// The larger.
+    Max,
+}
+
+impl CombineRule {
+    pub(crate) fn to_rapier(self) -> rapier3d_f64::prelude::CoefficientCombineRule {
+        use rapier3d_f64::prelude::CoefficientCombineRule as C;
+        match self {
+            Self::Average => C::Average,
+            Self::Min => C::Min,
+            Self::Multiply => C::Multiply,
+            Self::Max => C::Max,
+        }
+    }
+}
+
+/// Everything about the engine and the simulated robot that is not in
+/// [`caster_model::RobotParams`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineSettings {
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Solver substeps per step (Rapier's `num_solver_iterations`).
+    pub substeps: usize,
+    /// Stabilization iterations per substep (friction is solved there).
+    pub stabilization_iterations: usize,
+    /// Gauss–Seidel iterations per substep.
+    pub pgs_iterations: usize,
+    /// Gravity along −z (m/s²).
+    pub gravity_m_per_s2: f64,
+    /// Friction coefficient of wheels and ground.
+    pub wheel_friction: f64,
+    /// How wheel and ground friction combine.
+    pub friction_combine: CombineRule,
+    /// Root held level or free.
+    pub root: RootMode,
+    /// Wheel collision shape.
+    pub wheel_shape: WheelShape,
+    /// Damping of every multibody DoF (Rapier's default is 0.1 on angular DoFs).
+    pub joint_damping: f64,
+    /// Rapier's contact recycling (may freeze contact points for small motions).
+    pub contact_recycling: bool,
+    /// Clearance added to the bumper beyond the farthest wheel reach (m).
+    pub bumper_clearance_m: f64,
+    /// Platform roll and pitch inertia (kg·m²), used only with a free root.
+    /// `None`: a thin disc of radius `R`, `¼ m_pl R²`.
+    pub platform_roll_pitch_inertia_kg_m2: Option<f64>,
+}
+
+impl Default for EngineSettings {
+    /// Defaults chosen by measurement: see `docs/simulation.md`.
+    fn default() -> Self {
+        Self {
+            dt_s: 1.0 / 1000.0,
+            substeps: 4,
+            stabilization_iterations: 4,
+            pgs_iterations: 1,
+            gravity_m_per_s2: 9.81,
+            wheel_friction: 100.0,
+            friction_combine: CombineRule::Max,
+            root: RootMode::HeldLevel,
+            wheel_shape: WheelShape::Ball,
+            joint_damping: 0.0,
+            contact_recycling: true,
+            bumper_clearance_m: 0.01,
+            platform_roll_pitch_inertia_kg_m2: None,
+        }
+    }
+}
+
+/// A setting out of range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("engine setting `{field}` = {value}: expected {expected}")]
+pub struct SettingsError {
+    /// The field.
+    pub field: &'static str,
+    /// The value given.
+    pub value: String,
+    /// The allowed range.
+    pub expected: &'static str,
+}
+
+impl EngineSettings {
+    /// Check every field.
+    ///
+    /// # Errors
+    /// The first field out of range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let err = |field, value: String, expected| Err(SettingsError { field, value, expected });
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.05) {
+            return err("dt_s", self.dt_s.to_string(), "a time step in (0, 0.05] s");
+        }
+        if !(1..=256).contains(&self.substeps) {
+            return err("substeps", self.substeps.to_string(), "an integer in 1..=256");
+        }
+        if !(1..=64).contains(&self.stabilization_iterations) {
+            return err("stabilization_iterations", self.stabilization_iterations.to_string(), "an integer in 1..=64");
+        }
+        if !(1..=64).contains(&self.pgs_iterations) {
+            return err("pgs_iterations", self.pgs_iterations.to_string(), "an integer in 1..=64");
+        }
+        if !(self.gravity_m_per_s2.is_finite() && self.gravity_m_per_s2 > 0.0) {
+            return err("gravity_m_per_s2", self.gravity_m_per_s2.to_string(), "a number > 0 (the wheels need a normal force to roll)");
+        }
+        if !(self.wheel_friction.is_finite() && self.wheel_friction >= 0.0) {
+            return err("wheel_friction", self.wheel_friction.to_string(), "a number >= 0");
+        }
+        if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
+            return err("joint_damping", self.joint_damping.to_string(), "a number >= 0");
+        }
+        if !(self.bumper_clearance_m.is_finite() && self.bumper_clearance_m > 0.0) {
+            return err("bumper_clearance_m", self.bumper_clearance_m.to_string(), "a number > 0 (m)");
+        }
+        if let Some(i) = self.platform_roll_pitch_inertia_kg_m2 {
+            if !(i.is_finite() && i > 0.0) {
+                return err("platform_roll_pitch_inertia_kg_m2", i.to_string(), "a number > 0");
+            }
+        }
+        Ok(())
+    }
+}
