@@ -407,3 +407,85 @@ pub fn actuator_singular_phi3(params: &RobotParams, phi1_rad: f64, phi2_rad: f64
     roots.dedup_by(|a, b| (*a - *b).abs() < 1e-15);
     SingularPhi3::At(roots)
 }
+
+/// Which of the two wheel placements that roll correctly about a given
+/// centre of rotation to choose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CasterSense {
+    /// The wheel centre trails its steering axis (`e · v_A < 0`): the
+    /// passively stable caster.
+    Trailing,
+    /// The wheel centre leads its steering axis.
+    Leading,
+}
+
+/// Steering angles that make a rotation at yaw rate `ω` (sign only matters)
+/// about the point `icr_in_body` (body frame, m) a motion with `φ̇ = 0` on
+/// every chain: each wheel's rolling direction `e_i` is perpendicular to
+/// `O_i − P`, i.e. `e_i · (A_i − P) = −d`.
+///
+/// # Errors
+/// [`ModelError::InvalidInput`] if `ω = 0` or the centre lies within `d` of a
+/// steering axis (no wheel placement rolls about it).
+pub fn steering_for_rotation_about(
+    params: &RobotParams,
+    icr_in_body: [f64; 2],
+    yaw_rate_rad_per_s: f64,
+    sense: CasterSense,
+) -> Result<[f64; CHAINS], ModelError> {
+    if !(yaw_rate_rad_per_s.is_finite()
+        && yaw_rate_rad_per_s != 0.0
+        && icr_in_body.iter().all(|x| x.is_finite()))
+    {
+        return Err(ModelError::InvalidInput {
+            name: "yaw_rate_rad_per_s",
+            expected: format!(
+                "a finite non-zero yaw rate and a finite centre, got ω = {yaw_rate_rad_per_s}, P = {icr_in_body:?}"
+            ),
+        });
+    }
+    let mut phi = [0.0; CHAINS];
+    for (i, slot) in phi.iter_mut().enumerate() {
+        let [ax, ay] = params.steering_axis_in_body(i);
+        let (dx, dy) = (ax - icr_in_body[0], ay - icr_in_body[1]);
+        let dist = dx.hypot(dy);
+        if dist < params.d_m {
+            return Err(ModelError::InvalidInput {
+                name: "icr_in_body",
+                expected: format!(
+                    "a centre of rotation at least d = {} m from every steering axis; it is {dist} m from A{}",
+                    params.d_m,
+                    i + 1
+                ),
+            });
+        }
+        let delta = dy.atan2(dx);
+        let alpha = (-params.d_m / dist).acos();
+        // velocity of A_i for the rotation: ω k × (A_i − P)
+        let (vax, vay) = (-yaw_rate_rad_per_s * dy, yaw_rate_rad_per_s * dx);
+        let trailing = |psi: f64| psi.cos() * vax + psi.sin() * vay < 0.0;
+        let candidates = [delta + alpha, delta - alpha];
+        let psi = match sense {
+            CasterSense::Trailing => candidates.into_iter().find(|&p| trailing(p)),
+            CasterSense::Leading => candidates.into_iter().find(|&p| !trailing(p)),
+        }
+        .unwrap_or(candidates[0]);
+        // the link points along (cos φ, −sin φ): its angle is −φ
+        *slot = (-psi).rem_euclid(std::f64::consts::TAU);
+    }
+    Ok(phi)
+}
+
+/// Steering angles for a straight translation along `direction_rad` (body
+/// frame, angle of `(v_x, v_y)`) with `φ̇ = 0`: every wheel rolls along the
+/// motion, its centre trailing or leading its steering axis.
+#[must_use]
+pub fn steering_for_translation(direction_rad: f64, sense: CasterSense) -> [f64; CHAINS] {
+    // trailing: the link (A → O) points against the motion
+    let psi = match sense {
+        CasterSense::Trailing => direction_rad + std::f64::consts::PI,
+        CasterSense::Leading => direction_rad,
+    };
+    [(-psi).rem_euclid(std::f64::consts::TAU); CHAINS]
+}

@@ -18,13 +18,13 @@ fn lagrangian_model_imports_no_paper_formula() {
     let src =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/lagrangian.rs")).unwrap();
     for line in src.lines().map(str::trim) {
-        if let Some(path) = line.strip_prefix("use ").and_then(|l| l.strip_suffix(';')) {
-            if path.starts_with("crate::") {
-                assert!(
-                    ALLOWED_IN_LAGRANGIAN.contains(&path),
-                    "lagrangian.rs imports `{path}`"
-                );
-            }
+        if let Some(path) = line.strip_prefix("use ").and_then(|l| l.strip_suffix(';'))
+            && path.starts_with("crate::")
+        {
+            assert!(
+                ALLOWED_IN_LAGRANGIAN.contains(&path),
+                "lagrangian.rs imports `{path}`"
+            );
         }
         for forbidden in [
             "chain_jacobian",

@@ -160,3 +160,45 @@ fn condition_number_grows_near_the_singularity() {
     // condition ∝ 1/eps: two decades closer, two decades worse (within 5 %)
     assert!((c2 / c1 / 100.0 - 1.0).abs() < 0.05, "{c1} -> {c2}");
 }
+
+proptest! {
+    #![proptest_config(common::config("kinematics_steady"))]
+
+    /// The steady-turn steering angles give φ̇ = 0 on every chain for the
+    /// rotation about the chosen centre, and the chosen sense.
+    #[test]
+    fn steady_turn_steering_keeps_phi_constant(p in params(), px in -2.0..2.0f64, py in -2.0..2.0f64, w in -3.0..3.0f64, trailing in proptest::bool::ANY) {
+        prop_assume!(w.abs() > 1e-3);
+        let sense = if trailing { kinematics::CasterSense::Trailing } else { kinematics::CasterSense::Leading };
+        let Ok(phi) = kinematics::steering_for_rotation_about(&p, [px, py], w, sense) else {
+            // only refused when the centre is within d of an axis
+            let near_an_axis = (0..CHAINS).any(|i| {
+                let [ax, ay] = p.steering_axis_in_body(i);
+                (ax - px).hypot(ay - py) < p.d_m
+            });
+            prop_assert!(near_an_axis);
+            return Ok(());
+        };
+        let u = Vector3::new(w * py, -w * px, w); // ω k × (C − P)
+        for (i, r) in kinematics::chain_rates(&p, &phi, &u).iter().enumerate() {
+            prop_assert!(r[2].abs() < CLOSED_FORM_REL_TOL * (1.0 + r.amax()), "chain {i}: φ̇ = {}", r[2]);
+            // sense: e · v_A < 0 for trailing
+            let [ax, ay] = p.steering_axis_in_body(i);
+            let (s, c) = phi[i].sin_cos();
+            let e_dot_va = c * (-w * (ay - py)) - s * (w * (ax - px));
+            prop_assert_eq!(e_dot_va < 0.0, trailing, "chain {} sense", i);
+        }
+    }
+
+    /// Straight-line steering rolls every wheel along the motion with φ̇ = 0.
+    #[test]
+    fn straight_line_steering_keeps_phi_constant(dir in -3.2..3.2f64, speed in 0.1..2.0f64) {
+        let p = RobotParams::default();
+        let phi = kinematics::steering_for_translation(dir, kinematics::CasterSense::Trailing);
+        let u = Vector3::new(speed * dir.cos(), speed * dir.sin(), 0.0);
+        for r in kinematics::chain_rates(&p, &phi, &u) {
+            prop_assert!(r[2].abs() < 1e-12 && r[0].abs() < 1e-12);
+            prop_assert!((r[1] + speed / p.r_m).abs() < 1e-9, "trailing wheels roll backwards along e: θ̇ = {}", r[1]);
+        }
+    }
+}

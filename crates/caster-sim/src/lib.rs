@@ -10,5 +10,8 @@
 pub mod robot;
 pub mod settings;
 
-pub use robot::{ChainState, PairImpulse, Placement, SimError, SimRobot, SimState, WallMaterial};
+pub use robot::{
+    ChainState, EngineRecord, PairImpulse, Placement, RAPIER_VERSION, SimError, SimRobot, SimState,
+    WallMaterial,
+};
 pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};

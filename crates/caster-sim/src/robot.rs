@@ -167,7 +167,11 @@ impl SimRobot {
     /// The bumper radius: the farthest any wheel or link can reach from the
     /// bumper centre, at any steering angle, plus the clearance (m).
     #[must_use]
-    pub fn bumper_radius(params: &RobotParams, settings: &EngineSettings, bumper_centre_in_body_m: [f64; 2]) -> f64 {
+    pub fn bumper_radius(
+        params: &RobotParams,
+        settings: &EngineSettings,
+        bumper_centre_in_body_m: [f64; 2],
+    ) -> f64 {
         let wheel_extent = match settings.wheel_shape {
             WheelShape::Ball => params.r_m,
             WheelShape::Cylinder => params.r_m.hypot(0.5 * Self::wheel_width_m(params)),
@@ -175,7 +179,9 @@ impl SimRobot {
         (0..CHAINS)
             .map(|i| {
                 let [ax, ay] = params.steering_axis_in_body(i);
-                (ax - bumper_centre_in_body_m[0]).hypot(ay - bumper_centre_in_body_m[1]) + params.d_m + wheel_extent
+                (ax - bumper_centre_in_body_m[0]).hypot(ay - bumper_centre_in_body_m[1])
+                    + params.d_m
+                    + wheel_extent
             })
             .fold(0.0, f64::max)
             + settings.bumper_clearance_m
@@ -192,7 +198,11 @@ impl SimRobot {
     ///
     /// # Errors
     /// Invalid parameters or settings, or a joint Rapier refuses.
-    pub fn new(params: &RobotParams, settings: &EngineSettings, placement: &Placement) -> Result<Self, SimError> {
+    pub fn new(
+        params: &RobotParams,
+        settings: &EngineSettings,
+        placement: &Placement,
+    ) -> Result<Self, SimError> {
         Self::with_bumper(params, settings, placement, [0.0, 0.0])
     }
 
@@ -229,7 +239,11 @@ impl SimRobot {
                 .friction_combine_rule(combine)
                 .restitution(0.0)
                 .restitution_combine_rule(CoefficientCombineRule::Min)
-                .collision_groups(InteractionGroups::new(GROUND_GROUP, WHEEL_GROUP, InteractionTestMode::And)),
+                .collision_groups(InteractionGroups::new(
+                    GROUND_GROUP,
+                    WHEEL_GROUP,
+                    InteractionTestMode::And,
+                )),
             None,
         );
 
@@ -242,20 +256,33 @@ impl SimRobot {
             .platform_roll_pitch_inertia_kg_m2
             .unwrap_or(0.25 * m_pl * params.platform_radius_m * params.platform_radius_m);
         let platform = world.insert_body(
-            RigidBodyBuilder::dynamic().pose(world_from_platform).can_sleep(false).additional_mass_properties(
-                MassProperties::new(Vector::ZERO, m_pl, v3(i_rp, i_rp, params.platform_inertia_vertical_kg_m2())),
-            ),
+            RigidBodyBuilder::dynamic()
+                .pose(world_from_platform)
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    m_pl,
+                    v3(i_rp, i_rp, params.platform_inertia_vertical_kg_m2()),
+                )),
         );
         let bumper_radius_m = Self::bumper_radius(params, settings, bumper_centre_in_body_m);
         let bumper = world.insert_collider(
             ColliderBuilder::ball(bumper_radius_m)
-                .translation(v3(bumper_centre_in_body_m[0], bumper_centre_in_body_m[1], 0.0))
+                .translation(v3(
+                    bumper_centre_in_body_m[0],
+                    bumper_centre_in_body_m[1],
+                    0.0,
+                ))
                 .density(0.0)
                 .friction(0.0)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .restitution(0.0)
                 .restitution_combine_rule(CoefficientCombineRule::Max)
-                .collision_groups(InteractionGroups::new(BUMPER_GROUP, WALL_GROUP, InteractionTestMode::And)),
+                .collision_groups(InteractionGroups::new(
+                    BUMPER_GROUP,
+                    WALL_GROUP,
+                    InteractionTestMode::And,
+                )),
             Some(platform),
         );
 
@@ -267,7 +294,9 @@ impl SimRobot {
                 .local_frame1(Pose::from_translation(v3(x0, y0, z_p)))
                 .local_frame2(Pose::from_rotation(rot_z(-beta0)))
                 .contacts_enabled(false);
-            world.insert_multibody_joint(anchor, platform, joint).ok_or(SimError::Joint("anchor → platform"))?;
+            world
+                .insert_multibody_joint(anchor, platform, joint)
+                .ok_or(SimError::Joint("anchor → platform"))?;
         }
 
         let (d, p, h, r) = (params.d_m, params.p_m, params.h_m, params.r_m);
@@ -281,7 +310,8 @@ impl SimRobot {
         for i in 0..CHAINS {
             let [ax, ay] = params.steering_axis_in_body(i);
             let phi = placement.phi_rad[i];
-            let platform_from_link = Pose::from_parts(v3(ax, ay, 0.0), rot_z(-phi)) * Pose::from_translation(v3(d - p, 0.0, -h / 2.0));
+            let platform_from_link = Pose::from_parts(v3(ax, ay, 0.0), rot_z(-phi))
+                * Pose::from_translation(v3(d - p, 0.0, -h / 2.0));
             let [l_along, l_across, l_vert] = params.link_inertia_kg_m2;
             let link = world.insert_body(
                 RigidBodyBuilder::dynamic()
@@ -294,10 +324,15 @@ impl SimRobot {
                     )),
             );
             let steer = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
-                .local_frame1(Pose::from_parts(v3(ax, ay, 0.0), rot_z(-phi) * x_to_minus_z))
+                .local_frame1(Pose::from_parts(
+                    v3(ax, ay, 0.0),
+                    rot_z(-phi) * x_to_minus_z,
+                ))
                 .local_frame2(Pose::from_parts(v3(-(d - p), 0.0, h / 2.0), x_to_minus_z))
                 .contacts_enabled(false);
-            world.insert_multibody_joint(platform, link, steer).ok_or(SimError::Joint("platform → link"))?;
+            world
+                .insert_multibody_joint(platform, link, steer)
+                .ok_or(SimError::Joint("platform → link"))?;
 
             let link_from_wheel = Pose::from_translation(v3(p, 0.0, -h / 2.0));
             let wheel = world.insert_body(
@@ -313,7 +348,9 @@ impl SimRobot {
             let shape = match settings.wheel_shape {
                 WheelShape::Ball => ColliderBuilder::ball(r),
                 // parry's cylinder axis is local y: the axle.
-                WheelShape::Cylinder => ColliderBuilder::cylinder(0.5 * Self::wheel_width_m(params), r),
+                WheelShape::Cylinder => {
+                    ColliderBuilder::cylinder(0.5 * Self::wheel_width_m(params), r)
+                }
             };
             wheel_colliders[i] = world.insert_collider(
                 shape
@@ -322,14 +359,20 @@ impl SimRobot {
                     .friction_combine_rule(combine)
                     .restitution(0.0)
                     .restitution_combine_rule(CoefficientCombineRule::Min)
-                    .collision_groups(InteractionGroups::new(WHEEL_GROUP, GROUND_GROUP, InteractionTestMode::And)),
+                    .collision_groups(InteractionGroups::new(
+                        WHEEL_GROUP,
+                        GROUND_GROUP,
+                        InteractionTestMode::And,
+                    )),
                 Some(wheel),
             );
             let spin = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                 .local_frame1(Pose::from_parts(v3(p, 0.0, -h / 2.0), x_to_y))
                 .local_frame2(Pose::from_rotation(x_to_y))
                 .contacts_enabled(false);
-            world.insert_multibody_joint(link, wheel, spin).ok_or(SimError::Joint("link → wheel"))?;
+            world
+                .insert_multibody_joint(link, wheel, spin)
+                .ok_or(SimError::Joint("link → wheel"))?;
             links[i] = link;
             wheels[i] = wheel;
         }
@@ -347,7 +390,11 @@ impl SimRobot {
             bumper_radius_m,
             bumper_centre_in_body_m,
             phi0_rad: placement.phi_rad,
-            dofs: DofLayout { platform: 0, steer: [0; CHAINS], spin: [0; CHAINS] },
+            dofs: DofLayout {
+                platform: 0,
+                steer: [0; CHAINS],
+                spin: [0; CHAINS],
+            },
             time_s: 0.0,
         };
         robot.finish_build()?;
@@ -356,7 +403,11 @@ impl SimRobot {
 
     fn finish_build(&mut self) -> Result<(), SimError> {
         // Mass properties are zero until the first step unless recomputed.
-        for h in [self.platform].into_iter().chain(self.links).chain(self.wheels) {
+        for h in [self.platform]
+            .into_iter()
+            .chain(self.links)
+            .chain(self.wheels)
+        {
             let colliders = &self.world.colliders;
             if let Some(rb) = self.world.bodies.get_mut(h) {
                 rb.recompute_mass_properties_from_colliders(colliders);
@@ -377,7 +428,10 @@ impl SimRobot {
         mb.forward_kinematics(bodies, true);
         mb.update_rigid_bodies(bodies, true);
         let assembly = |id: usize| -> Result<usize, SimError> {
-            Ok(mb.link(id).ok_or(SimError::Joint("link lookup"))?.assembly_id())
+            Ok(mb
+                .link(id)
+                .ok_or(SimError::Joint("link lookup"))?
+                .assembly_id())
         };
         let platform = assembly(platform_id)?;
         let mut steer = [0; CHAINS];
@@ -386,17 +440,30 @@ impl SimRobot {
             steer[i] = assembly(link_ids[i])?;
             spin[i] = assembly(wheel_ids[i])?;
         }
-        self.dofs = DofLayout { platform, steer, spin };
+        self.dofs = DofLayout {
+            platform,
+            steer,
+            spin,
+        };
         Ok(())
     }
 
     fn link_id(set: &MultibodyJointSet, body: RigidBodyHandle) -> Result<usize, SimError> {
-        set.rigid_body_link(body).map(|l| l.id).ok_or(SimError::Joint("body is not in the multibody"))
+        set.rigid_body_link(body)
+            .map(|l| l.id)
+            .ok_or(SimError::Joint("body is not in the multibody"))
     }
 
-    fn multibody_mut_of(set: &mut MultibodyJointSet, body: RigidBodyHandle) -> Result<(&mut Multibody, usize), SimError> {
-        let link = *set.rigid_body_link(body).ok_or(SimError::Joint("body is not in the multibody"))?;
-        let mb = set.get_multibody_mut(link.multibody).ok_or(SimError::Joint("multibody lookup"))?;
+    fn multibody_mut_of(
+        set: &mut MultibodyJointSet,
+        body: RigidBodyHandle,
+    ) -> Result<(&mut Multibody, usize), SimError> {
+        let link = *set
+            .rigid_body_link(body)
+            .ok_or(SimError::Joint("body is not in the multibody"))?;
+        let mb = set
+            .get_multibody_mut(link.multibody)
+            .ok_or(SimError::Joint("multibody lookup"))?;
         Ok((mb, link.id))
     }
 
@@ -407,7 +474,11 @@ impl SimRobot {
             .rigid_body_link(self.platform)
             .copied()
             .expect("the platform is always in the multibody (checked at build)");
-        let mb = self.world.multibody_joints.get_multibody(link.multibody).expect("multibody exists (checked at build)");
+        let mb = self
+            .world
+            .multibody_joints
+            .get_multibody(link.multibody)
+            .expect("multibody exists (checked at build)");
         (mb, link.id)
     }
 
@@ -450,7 +521,8 @@ impl SimRobot {
     /// World pose of a body of the robot, from the multibody's forward kinematics.
     fn body_pose(&self, body: RigidBodyHandle) -> Pose {
         let (mb, _) = self.multibody();
-        let id = Self::link_id(&self.world.multibody_joints, body).expect("robot body is in the multibody");
+        let id = Self::link_id(&self.world.multibody_joints, body)
+            .expect("robot body is in the multibody");
         *mb.link(id).expect("link exists").local_to_world()
     }
 
@@ -476,7 +548,8 @@ impl SimRobot {
     pub fn phi_rad(&self) -> [f64; CHAINS] {
         let (mb, _) = self.multibody();
         std::array::from_fn(|i| {
-            let id = Self::link_id(&self.world.multibody_joints, self.links[i]).expect("link in multibody");
+            let id = Self::link_id(&self.world.multibody_joints, self.links[i])
+                .expect("link in multibody");
             self.phi0_rad[i] + mb.link(id).expect("link exists").joint().coords()[3]
         })
     }
@@ -493,7 +566,8 @@ impl SimRobot {
         let v_world = [c * u.x - s * u.y, s * u.x + c * u.y];
         let held = self.settings.root == RootMode::HeldLevel;
         let dofs = self.dofs;
-        let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform).expect("checked at build");
+        let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)
+            .expect("checked at build");
         let mut gv = mb.generalized_velocity_mut();
         gv.fill(0.0);
         let p = dofs.platform;
@@ -513,7 +587,8 @@ impl SimRobot {
 
     /// Zero every velocity.
     pub fn stop(&mut self) {
-        let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform).expect("checked at build");
+        let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)
+            .expect("checked at build");
         mb.generalized_velocity_mut().fill(0.0);
     }
 
@@ -526,7 +601,10 @@ impl SimRobot {
         self.time_s += self.settings.dt_s;
         let (mb, _) = self.multibody();
         if mb.generalized_velocity().iter().any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { time_s: self.time_s, what: "a generalized velocity" });
+            return Err(SimError::Diverged {
+                time_s: self.time_s,
+                what: "a generalized velocity",
+            });
         }
         Ok(())
     }
@@ -567,15 +645,27 @@ impl SimRobot {
         let (v_world, w_world) = if self.settings.root == RootMode::HeldLevel {
             (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
         } else {
-            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(gv[p + 3], gv[p + 4], gv[p + 5]))
+            (
+                v3(gv[p], gv[p + 1], gv[p + 2]),
+                v3(gv[p + 3], gv[p + 4], gv[p + 5]),
+            )
         };
         let beta = self.heading_rad();
         let (s, c) = beta.sin_cos();
-        let twist = [c * v_world.x + s * v_world.y, -s * v_world.x + c * v_world.y, w_world.z];
+        let twist = [
+            c * v_world.x + s * v_world.y,
+            -s * v_world.x + c * v_world.y,
+            w_world.z,
+        ];
         let phi = self.phi_rad();
         let chains = std::array::from_fn(|i| {
             let phi_dot = gv[self.dofs.steer[i]];
-            ChainState { phi_rad: phi[i], eta_dot: twist[2] - phi_dot, theta_dot: gv[self.dofs.spin[i]], phi_dot }
+            ChainState {
+                phi_rad: phi[i],
+                eta_dot: twist[2] - phi_dot,
+                theta_dot: gv[self.dofs.spin[i]],
+                phi_dot,
+            }
         });
         SimState {
             time_s: self.time_s,
@@ -592,7 +682,8 @@ impl SimRobot {
     /// velocities (never from the possibly stale `RigidBody` velocities).
     fn body_velocity(&self, body: RigidBodyHandle) -> (Vector, Vector) {
         let (mb, _) = self.multibody();
-        let id = Self::link_id(&self.world.multibody_joints, body).expect("robot body is in the multibody");
+        let id = Self::link_id(&self.world.multibody_joints, body)
+            .expect("robot body is in the multibody");
         let v = mb.body_jacobian(id) * mb.generalized_velocity();
         (v3(v[0], v[1], v[2]), v3(v[3], v[4], v[5]))
     }
@@ -613,7 +704,10 @@ impl SimRobot {
                 let w_local = rot.inverse() * w;
                 let i = mp.principal_inertia();
                 0.5 * rb.mass() * v.length_squared()
-                    + 0.5 * (i.x * w_local.x * w_local.x + i.y * w_local.y * w_local.y + i.z * w_local.z * w_local.z)
+                    + 0.5
+                        * (i.x * w_local.x * w_local.x
+                            + i.y * w_local.y * w_local.y
+                            + i.z * w_local.z * w_local.z)
             })
             .sum()
     }
@@ -661,7 +755,12 @@ impl SimRobot {
     /// unit normal `normal_in_world` (horizontal, pointing at the robot's side),
     /// with a restitution and a friction coefficient and their combine rules.
     /// Returns its collider.
-    pub fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], wall: &WallMaterial) -> ColliderHandle {
+    pub fn add_wall(
+        &mut self,
+        point_m: [f64; 2],
+        normal_in_world: [f64; 2],
+        wall: &WallMaterial,
+    ) -> ColliderHandle {
         let n = v3(normal_in_world[0], normal_in_world[1], 0.0).normalize();
         let half_thickness = 0.5;
         let centre = v3(point_m[0], point_m[1], 1.0) - n * half_thickness;
@@ -673,13 +772,21 @@ impl SimRobot {
                 .friction_combine_rule(wall.friction_combine.to_rapier())
                 .restitution(wall.restitution)
                 .restitution_combine_rule(wall.restitution_combine.to_rapier())
-                .collision_groups(InteractionGroups::new(WALL_GROUP, BUMPER_GROUP, InteractionTestMode::And)),
+                .collision_groups(InteractionGroups::new(
+                    WALL_GROUP,
+                    BUMPER_GROUP,
+                    InteractionTestMode::And,
+                )),
             None,
         )
     }
 
     /// Set the bumper's restitution and combine rule (the wall's are set in [`SimRobot::add_wall`]).
-    pub fn set_bumper_restitution(&mut self, restitution: f64, combine: crate::settings::CombineRule) {
+    pub fn set_bumper_restitution(
+        &mut self,
+        restitution: f64,
+        combine: crate::settings::CombineRule,
+    ) {
         if let Some(c) = self.world.colliders.get_mut(self.bumper) {
             c.set_restitution(restitution);
             c.set_restitution_combine_rule(combine.to_rapier());
@@ -698,4 +805,90 @@ pub struct WallMaterial {
     pub friction: f64,
     /// How the wall's and the bumper's friction combine.
     pub friction_combine: crate::settings::CombineRule,
+}
+
+/// The rapier version this crate is pinned to (Cargo.toml: `=0.36.1`).
+pub const RAPIER_VERSION: &str = "0.36.1";
+
+/// Every engine parameter that can change the simulated physics, as the
+/// engine holds them: recorded next to every result.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EngineRecord {
+    /// `rapier3d-f64` version.
+    pub rapier: &'static str,
+    /// Always "f64" (the `rapier3d-f64` build) with `enhanced-determinism`.
+    pub float: &'static str,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// `num_solver_iterations` (substeps).
+    pub num_solver_iterations: usize,
+    /// `num_internal_stabilization_iterations`.
+    pub num_internal_stabilization_iterations: usize,
+    /// `num_internal_pgs_iterations`.
+    pub num_internal_pgs_iterations: usize,
+    /// `contact_softness` (natural frequency Hz, damping ratio).
+    pub contact_softness: [f64; 2],
+    /// `static_contact_softness` (natural frequency Hz, damping ratio).
+    pub static_contact_softness: [f64; 2],
+    /// `warmstart_coefficient`.
+    pub warmstart_coefficient: f64,
+    /// `normalized_allowed_linear_error` (m).
+    pub normalized_allowed_linear_error: f64,
+    /// `normalized_prediction_distance` (m).
+    pub normalized_prediction_distance: f64,
+    /// `normalized_max_corrective_velocity` (m/s).
+    pub normalized_max_corrective_velocity: f64,
+    /// `contact_recycling`.
+    pub contact_recycling: bool,
+    /// `contact_clustering`.
+    pub contact_clustering: bool,
+    /// `friction_in_bias_pass`.
+    pub friction_in_bias_pass: bool,
+    /// `max_ccd_substeps`.
+    pub max_ccd_substeps: usize,
+    /// `friction_model` (its Debug form).
+    pub friction_model: String,
+    /// Gravity (m/s²), world frame.
+    pub gravity_m_per_s2: [f64; 3],
+    /// Multibody DoF damping actually in force (max over DoFs).
+    pub max_joint_damping: f64,
+    /// The project's own settings.
+    pub settings: EngineSettings,
+}
+
+impl SimRobot {
+    /// What the engine is running with.
+    #[must_use]
+    pub fn engine_record(&self) -> EngineRecord {
+        let ip = &self.world.integration_parameters;
+        let (mb, _) = self.multibody();
+        EngineRecord {
+            rapier: RAPIER_VERSION,
+            float: "f64, enhanced-determinism",
+            dt_s: ip.dt,
+            num_solver_iterations: ip.num_solver_iterations,
+            num_internal_stabilization_iterations: ip.num_internal_stabilization_iterations,
+            num_internal_pgs_iterations: ip.num_internal_pgs_iterations,
+            contact_softness: [
+                ip.contact_softness.natural_frequency,
+                ip.contact_softness.damping_ratio,
+            ],
+            static_contact_softness: [
+                ip.static_contact_softness.natural_frequency,
+                ip.static_contact_softness.damping_ratio,
+            ],
+            warmstart_coefficient: ip.warmstart_coefficient,
+            normalized_allowed_linear_error: ip.normalized_allowed_linear_error,
+            normalized_prediction_distance: ip.normalized_prediction_distance,
+            normalized_max_corrective_velocity: ip.normalized_max_corrective_velocity,
+            contact_recycling: ip.contact_recycling,
+            contact_clustering: ip.contact_clustering,
+            friction_in_bias_pass: ip.friction_in_bias_pass,
+            max_ccd_substeps: ip.max_ccd_substeps,
+            friction_model: format!("{:?}", ip.friction_model),
+            gravity_m_per_s2: self.world.gravity.into(),
+            max_joint_damping: mb.damping().iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+            settings: self.settings,
+        }
+    }
 }

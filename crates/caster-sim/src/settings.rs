@@ -125,35 +125,73 @@ impl EngineSettings {
     /// # Errors
     /// The first field out of range.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        let err = |field, value: String, expected| Err(SettingsError { field, value, expected });
+        let err = |field, value: String, expected| {
+            Err(SettingsError {
+                field,
+                value,
+                expected,
+            })
+        };
         if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.05) {
             return err("dt_s", self.dt_s.to_string(), "a time step in (0, 0.05] s");
         }
         if !(1..=256).contains(&self.substeps) {
-            return err("substeps", self.substeps.to_string(), "an integer in 1..=256");
+            return err(
+                "substeps",
+                self.substeps.to_string(),
+                "an integer in 1..=256",
+            );
         }
         if !(1..=64).contains(&self.stabilization_iterations) {
-            return err("stabilization_iterations", self.stabilization_iterations.to_string(), "an integer in 1..=64");
+            return err(
+                "stabilization_iterations",
+                self.stabilization_iterations.to_string(),
+                "an integer in 1..=64",
+            );
         }
         if !(1..=64).contains(&self.pgs_iterations) {
-            return err("pgs_iterations", self.pgs_iterations.to_string(), "an integer in 1..=64");
+            return err(
+                "pgs_iterations",
+                self.pgs_iterations.to_string(),
+                "an integer in 1..=64",
+            );
         }
         if !(self.gravity_m_per_s2.is_finite() && self.gravity_m_per_s2 > 0.0) {
-            return err("gravity_m_per_s2", self.gravity_m_per_s2.to_string(), "a number > 0 (the wheels need a normal force to roll)");
+            return err(
+                "gravity_m_per_s2",
+                self.gravity_m_per_s2.to_string(),
+                "a number > 0 (the wheels need a normal force to roll)",
+            );
         }
         if !(self.wheel_friction.is_finite() && self.wheel_friction >= 0.0) {
-            return err("wheel_friction", self.wheel_friction.to_string(), "a number >= 0");
+            return err(
+                "wheel_friction",
+                self.wheel_friction.to_string(),
+                "a number >= 0",
+            );
         }
         if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
-            return err("joint_damping", self.joint_damping.to_string(), "a number >= 0");
+            return err(
+                "joint_damping",
+                self.joint_damping.to_string(),
+                "a number >= 0",
+            );
         }
         if !(self.bumper_clearance_m.is_finite() && self.bumper_clearance_m > 0.0) {
-            return err("bumper_clearance_m", self.bumper_clearance_m.to_string(), "a number > 0 (m)");
+            return err(
+                "bumper_clearance_m",
+                self.bumper_clearance_m.to_string(),
+                "a number > 0 (m)",
+            );
         }
-        if let Some(i) = self.platform_roll_pitch_inertia_kg_m2 {
-            if !(i.is_finite() && i > 0.0) {
-                return err("platform_roll_pitch_inertia_kg_m2", i.to_string(), "a number > 0");
-            }
+        if let Some(i) = self.platform_roll_pitch_inertia_kg_m2
+            && !(i.is_finite() && i > 0.0)
+        {
+            return err(
+                "platform_roll_pitch_inertia_kg_m2",
+                i.to_string(),
+                "a number > 0",
+            );
         }
         Ok(())
     }

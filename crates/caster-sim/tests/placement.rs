@@ -26,15 +26,34 @@ fn twists() -> impl Strategy<Value = [f64; 3]> {
     (-2.0..2.0, -2.0..2.0, -5.0..5.0).prop_map(|(x, y, w)| [x, y, w])
 }
 
-fn check(root: RootMode, shape: WheelShape, phi: [f64; 3], u: [f64; 3], heading: f64) -> Result<(), TestCaseError> {
+fn check(
+    root: RootMode,
+    shape: WheelShape,
+    phi: [f64; 3],
+    u: [f64; 3],
+    heading: f64,
+) -> Result<(), TestCaseError> {
     let params = RobotParams::default();
-    let settings = EngineSettings { root, wheel_shape: shape, ..EngineSettings::default() };
-    let placement = Placement { position_m: [0.3, -0.2], heading_rad: heading, phi_rad: phi };
+    let settings = EngineSettings {
+        root,
+        wheel_shape: shape,
+        ..EngineSettings::default()
+    };
+    let placement = Placement {
+        position_m: [0.3, -0.2],
+        heading_rad: heading,
+        phi_rad: phi,
+    };
     let mut robot = SimRobot::new(&params, &settings, &placement).unwrap();
     robot.set_twist(&u);
-    let expected = 0.5 * Vector3::from(u).dot(&(operational_inertia(&params, &phi, WheelDynamics::Included) * Vector3::from(u)));
+    let expected = 0.5
+        * Vector3::from(u)
+            .dot(&(operational_inertia(&params, &phi, WheelDynamics::Included) * Vector3::from(u)));
     let got = robot.kinetic_energy_j();
-    prop_assert!((got - expected).abs() <= KE_REL_TOL * expected.max(1e-12), "KE engine {got} vs model {expected}");
+    prop_assert!(
+        (got - expected).abs() <= KE_REL_TOL * expected.max(1e-12),
+        "KE engine {got} vs model {expected}"
+    );
     for s in robot.wheel_slip_m_per_s() {
         prop_assert!(s[0].hypot(s[1]) <= PLACEMENT_SLIP_TOL, "slip {s:?}");
     }
