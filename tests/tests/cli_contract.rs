@@ -334,19 +334,45 @@ fn params_file_errors_name_file_key_and_line() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// The README's main job runs the model cross-checks and they all pass.
+/// The model cross-checks of `caster validate` all pass (the scenes are
+/// exercised by the harness's own tests and by CI's `caster validate`).
 #[test]
-fn validate_passes_and_writes_json() {
-    let path = std::env::temp_dir().join(format!("caster-validate-{}.json", std::process::id()));
-    let o = caster(&["validate", "--json", path.to_str().unwrap()]);
+fn validate_model_checks_pass() {
+    let o = caster(&["validate", "--model-only"]);
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
-    assert!(o.stdout.contains("All 7 checks passed"), "{}", o.stdout);
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(o.stdout.contains("All checks passed"), "{}", o.stdout);
+    assert_eq!(o.stdout.matches(" pass\n").count(), 7, "{}", o.stdout);
+}
+
+/// `caster validate DIR` runs the scenes of a folder and writes both reports;
+/// a bad scene file stops the run with exit code 2 and names file, line and key.
+#[test]
+fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
+    let dir = std::env::temp_dir().join(format!("caster-validate-{}", std::process::id()));
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::write(
+        scenes.join("plastic.toml"),
+        "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\nrestitution = 0.0\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = caster(&["validate", scenes.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["passed"], Value::Bool(true));
-    let checks = v["model_checks"].as_array().unwrap();
-    assert!(
-        checks.iter().all(|c| c["cases"].as_u64().unwrap() > 1000),
-        "{checks:?}"
-    );
-    std::fs::remove_file(&path).unwrap();
+    let scene = &v["scenes"][0];
+    for key in ["scene", "passed", "restitution_mode", "impulse_rel_error"] {
+        assert!(!scene[key].is_null(), "report lacks {key}: {scene}");
+    }
+    for path in [["analytic", "impulse_n_s"], ["incomplete", "impulse_n_s"], ["sim", "impulse_n_s"], ["analytic", "twist_after"], ["sim", "twist_after"], ["sim", "effective_restitution"], ["engine", "dt_s"]] {
+        assert!(!scene[path[0]][path[1]].is_null(), "report lacks {path:?}");
+    }
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("| plastic |"));
+
+    std::fs::write(scenes.join("typo.toml"), "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\nsped = 2.0\n[wall]\nrestitution = 0.0\n").unwrap();
+    let o = caster(&["validate", scenes.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+    assert!(o.stderr.contains("typo.toml:5:") && o.stderr.contains("sped"), "{}", o.stderr);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -10,6 +10,8 @@
 
 mod args;
 mod model_cmd;
+mod run_cmd;
+mod sensitivity_cmd;
 mod validate_cmd;
 
 use std::ffi::OsString;
@@ -72,7 +74,11 @@ struct Cli {
 enum Command {
     /// Query the analytic model (angles in degrees, SI units, twist = (v_x, v_y, ω) at C in the body frame).
     Model(model_cmd::ModelArgs),
-    /// Run the validation checks and print a summary; exit 0 only if all pass.
+    /// Run one validation scene and print its report; exit 0 only if it passes.
+    Run(run_cmd::RunArgs),
+    /// Re-run every scene with one engine setting changed at a time; print the error statistics.
+    Sensitivity(sensitivity_cmd::SensitivityArgs),
+    /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
     Validate(validate_cmd::ValidateArgs),
 }
 
@@ -98,7 +104,9 @@ where
     };
     let result = match cli.command {
         Command::Model(m) => model_cmd::run(&m, out),
+        Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
+        Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
     };
     match result {
         Ok(()) => 0,

@@ -1,10 +1,10 @@
-//! `caster validate`: every validation check that exists, with a summary.
+//! `caster validate`: every validation check, with a summary.
 //!
-//! Today that is the analytic model checked against itself: the paper's
-//! formulation against the independent constrained Lagrangian model, and the
-//! natural orthogonal complement against Eq. (53), over a fixed grid of
-//! steering configurations. The Rapier wall-collision scenes join here when
-//! they exist (`scenes/`).
+//! First the analytic model checked against itself (the paper's formulation
+//! against the independent constrained Lagrangian model, the natural
+//! orthogonal complement against Eq. 53) over a fixed grid of steering
+//! configurations; then every wall-collision scene in the scene folder, the
+//! analytic model and Rapier side by side.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -37,12 +37,24 @@ const GRID_STEP_DEG: usize = 30;
 /// Arguments of `caster validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// Robot parameters (TOML; keys left out keep Table 1's values).
+    /// The folder of scene files.
+    #[arg(default_value = "scenes")]
+    dir: PathBuf,
+    /// Robot parameters for the model cross-checks (TOML; scenes carry their own).
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Also write the results as JSON to this file.
+    /// Where to write `report.json` and `report.md`.
+    #[arg(long, value_name = "DIR", default_value = "target/validation")]
+    out: PathBuf,
+    /// Also write the Markdown results table to this file.
     #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
+    markdown: Option<PathBuf>,
+    /// Worker threads for the scenes (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only the analytic model cross-checks, no scenes.
+    #[arg(long)]
+    model_only: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -262,20 +274,9 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         Some(p) => RobotParams::from_toml_file(p).map_err(|e| CliError::usage(e.to_string()))?,
     };
     let checks = model_checks(&params)?;
-    writeln!(
-        out,
-        "Analytic model: the paper's formulation against an independent derivation"
-    )?;
-    writeln!(
-        out,
-        "({} steering configurations: Figs. 8–11 and a {GRID_STEP_DEG}° grid)\n",
-        grid().len()
-    )?;
-    writeln!(
-        out,
-        "  {:<30} {:<42} {:>6} {:>11} {:>9}  result",
-        "check", "compared", "cases", "worst rel", "tol"
-    )?;
+    writeln!(out, "Analytic model: the paper's formulation against an independent derivation")?;
+    writeln!(out, "({} steering configurations: Figs. 8–11 and a {GRID_STEP_DEG}° grid)\n", grid().len())?;
+    writeln!(out, "  {:<30} {:<42} {:>6} {:>11} {:>9}  result", "check", "compared", "cases", "worst rel", "tol")?;
     for c in &checks {
         writeln!(
             out,
@@ -288,29 +289,60 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
             if c.passed { "pass" } else { "FAIL" }
         )?;
     }
-    writeln!(
-        out,
-        "\nRapier wall-collision scenes: not implemented yet (scenes/ is not read)."
-    )?;
-    let passed = checks.iter().all(|c| c.passed);
-    if let Some(path) = &args.json {
-        let value =
-            serde_json::json!({ "passed": passed, "model_checks": checks, "robot": params });
-        std::fs::write(
-            path,
-            serde_json::to_string_pretty(&value).map_err(|e| CliError::failed(e.to_string()))?
-                + "\n",
-        )
-        .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+    let model_passed = checks.iter().all(|c| c.passed);
+
+    let report = if args.model_only {
+        None
+    } else {
+        let scenes = caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
+        if scenes.is_empty() {
+            return Err(CliError::usage(format!("no scene files (*.toml) in {}", args.dir.display())));
+        }
+        let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+        let reports = caster_harness::run_scenes(&scenes, threads);
+        Some(caster_harness::ValidationReport::new(reports))
+    };
+    if let Some(r) = &report {
+        writeln!(out, "\nWall-collision scenes in {} (analytic model vs Rapier {}):\n", args.dir.display(), caster_sim_version())?;
+        write!(out, "{}", r.to_markdown())?;
+        std::fs::create_dir_all(&args.out).map_err(|e| CliError::failed(format!("cannot create {}: {e}", args.out.display())))?;
+        let value = serde_json::json!({
+            "passed": model_passed && r.passed(),
+            "model_checks": checks,
+            "summary": r.summary,
+            "scenes": r.scenes,
+        });
+        let json_path = args.out.join("report.json");
+        let md_path = args.out.join("report.md");
+        std::fs::write(&json_path, serde_json::to_string_pretty(&value).map_err(|e| CliError::failed(e.to_string()))? + "\n")
+            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", json_path.display())))?;
+        std::fs::write(&md_path, r.to_markdown()).map_err(|e| CliError::failed(format!("cannot write {}: {e}", md_path.display())))?;
+        if let Some(md) = &args.markdown {
+            std::fs::write(md, r.to_markdown()).map_err(|e| CliError::failed(format!("cannot write {}: {e}", md.display())))?;
+        }
+        writeln!(out, "\nReports: {} and {}", json_path.display(), md_path.display())?;
     }
-    if passed {
-        writeln!(out, "All {} checks passed.", checks.len())?;
+    let scenes_passed = report.as_ref().is_none_or(caster_harness::ValidationReport::passed);
+    if model_passed && scenes_passed {
+        writeln!(out, "All checks passed.")?;
         Ok(())
     } else {
-        Err(CliError::failed(format!(
-            "{} of {} checks failed",
-            checks.iter().filter(|c| !c.passed).count(),
-            checks.len()
-        )))
+        let mut why = Vec::new();
+        if !model_passed {
+            why.push(format!("{} of {} model checks failed", checks.iter().filter(|c| !c.passed).count(), checks.len()));
+        }
+        if let Some(r) = &report {
+            if r.summary.passed < r.summary.scenes {
+                why.push(format!("{} of {} scenes failed", r.summary.scenes - r.summary.passed, r.summary.scenes));
+            }
+            if !r.summary.exact_impulse_median_ok {
+                why.push("the median impulse error of the plastic and harness scenes exceeds 0.1 %".to_owned());
+            }
+        }
+        Err(CliError::failed(why.join("; ")))
     }
+}
+
+fn caster_sim_version() -> &'static str {
+    caster_sim::RAPIER_VERSION
 }

@@ -404,6 +404,25 @@ impl LagrangianModel {
         b.transpose().lu().solve(&t_u).ok_or_else(singular)
     }
 
+    /// Effective mass at a contact along its normal with the wheels free to
+    /// slide (no rolling constraints): `1/(nᵀ J_c M⁻¹ J_cᵀ n)` (kg). What an
+    /// impulse sees that is resolved without the ground's friction.
+    ///
+    /// # Errors
+    /// [`ModelError::Singular`] if `M` cannot be inverted (massless chains).
+    pub fn free_effective_mass(&self, q: &Coords, contact: &WallContact) -> Result<f64, ModelError> {
+        let point = Point { terms: vec![(unit(BETA), contact.contact_in_body)] };
+        let jc = point.jacobian(q);
+        let n_world = rot(q[BETA]) * contact.normal_in_body;
+        let g = jc.transpose() * n_world;
+        let x = self.mass_matrix(q).cholesky().ok_or(ModelError::Singular {
+            what: "the unconstrained mass matrix M(q)",
+            condition: f64::INFINITY,
+            limit: SINGULAR_CONDITION_LIMIT,
+        })?;
+        Ok(1.0 / g.dot(&x.solve(&g)))
+    }
+
     /// A wall impulse from the constrained impulse equations (KKT), with
     /// Newton's restitution at the contact.
     ///

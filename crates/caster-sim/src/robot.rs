@@ -136,6 +136,8 @@ pub struct SimRobot {
     phi0_rad: [f64; CHAINS],
     dofs: DofLayout,
     time_s: f64,
+    /// A force on the platform that must be removed after the next step.
+    push_pending: bool,
 }
 
 impl std::fmt::Debug for SimRobot {
@@ -396,6 +398,7 @@ impl SimRobot {
                 spin: [0; CHAINS],
             },
             time_s: 0.0,
+            push_pending: false,
         };
         robot.finish_build()?;
         Ok(robot)
@@ -585,6 +588,33 @@ impl SimRobot {
         self.world.wake_up(self.platform, true);
     }
 
+    /// Apply an impulse (N·s, world frame) at a world point of the platform,
+    /// spread over the next step as a constant force, so that the step's
+    /// contact solve (ground friction included) responds to it. The force is
+    /// removed after that step.
+    pub fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+        let dt = self.settings.dt_s;
+        if let Some(rb) = self.world.bodies.get_mut(self.platform) {
+            let [jx, jy, jz] = impulse_in_world;
+            let [px, py, pz] = point_in_world;
+            rb.add_force_at_point(v3(jx / dt, jy / dt, jz / dt), v3(px, py, pz), true);
+            self.push_pending = true;
+        }
+    }
+
+    /// Change the time step from the next step on (s). The engine settings
+    /// recorded by [`SimRobot::engine_record`] follow.
+    ///
+    /// # Errors
+    /// [`SimError::Settings`] if `dt_s` is out of range.
+    pub fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+        let settings = EngineSettings { dt_s, ..self.settings };
+        settings.validate()?;
+        self.settings = settings;
+        self.world.integration_parameters.dt = dt_s;
+        Ok(())
+    }
+
     /// Zero every velocity.
     pub fn stop(&mut self) {
         let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)
@@ -599,6 +629,12 @@ impl SimRobot {
     pub fn step(&mut self) -> Result<(), SimError> {
         self.world.step();
         self.time_s += self.settings.dt_s;
+        if self.push_pending {
+            if let Some(rb) = self.world.bodies.get_mut(self.platform) {
+                rb.reset_forces(true);
+            }
+            self.push_pending = false;
+        }
         let (mb, _) = self.multibody();
         if mb.generalized_velocity().iter().any(|v| !v.is_finite()) {
             return Err(SimError::Diverged {

@@ -1,0 +1,36 @@
+//! `caster sensitivity [DIR]`: every scene re-run with one engine setting
+//! changed at a time (the study in `docs/validation.md`).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::CliError;
+
+/// Arguments of `caster sensitivity`.
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// The folder of scene files.
+    #[arg(default_value = "scenes")]
+    dir: PathBuf,
+    /// Also write the Markdown table to this file.
+    #[arg(long, value_name = "FILE")]
+    markdown: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// Run `caster sensitivity`.
+pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let scenes = caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let rows = caster_harness::sensitivity::study(&scenes, &caster_harness::sensitivity::default_variations(), threads);
+    let md = caster_harness::sensitivity::to_markdown(&rows);
+    write!(out, "{md}")?;
+    if let Some(path) = &args.markdown {
+        std::fs::write(path, &md).map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+    }
+    Ok(())
+}

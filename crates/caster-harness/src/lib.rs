@@ -1,0 +1,15 @@
+//! # caster-harness
+//!
+//! Wall-collision validation scenes: the analytic model (`caster-model`) and
+//! the Rapier robot (`caster-sim`) side by side. The only crate that knows the
+//! scene file format. See `docs/scenes.md` and `docs/validation.md`.
+#![warn(missing_docs)]
+
+pub mod report;
+pub mod run;
+pub mod scene;
+pub mod sensitivity;
+
+pub use report::{ValidationReport, load_scenes, run_scenes, scene_id};
+pub use run::{SceneReport, run_scene};
+pub use scene::{RestitutionMode, Scene, SceneError, scene_files};

@@ -1,0 +1,119 @@
+//! Scene files are data with clear errors, and the harness measures the
+//! physics it claims: a plastic impact leaves the contact at rest with the
+//! exact model's impulse, the harness's bounce leaves it at −e times its
+//! approach speed, and the engine's own restitution bounces with the
+//! wheels-sliding mass (the two-mass explanation).
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+
+use caster_harness::{RestitutionMode, Scene, run_scene};
+
+const BASE: &str = "description = \"test\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\n";
+const ENGINE: &str = "[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+
+fn scene(wall: &str) -> Scene {
+    Scene::from_toml_str(&format!("{BASE}{wall}{ENGINE}"), "test.toml").unwrap()
+}
+
+fn err(text: &str) -> String {
+    Scene::from_toml_str(text, "bad.toml").unwrap_err().to_string()
+}
+
+#[test]
+fn bad_scene_files_name_file_line_column_and_key() {
+    // unknown key
+    let e = err(&format!("{BASE}restitution = 0.0\nrestitutoin_mode = \"engine\"\n"));
+    assert!(e.starts_with("bad.toml:7:1:") && e.contains("restitutoin_mode"), "{e}");
+    // wrong type
+    let e = err("description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = \"fast\"\n[wall]\n");
+    assert!(e.starts_with("bad.toml:4:") && e.contains("speed_m_per_s") || e.contains("string"), "{e}");
+    // out of range, checked while parsing
+    let e = err(&format!("{BASE}restitution = 1.5\nrestitution_mode = \"harness\"\n"));
+    assert!(e.starts_with("bad.toml:6:") && e.contains("[0, 1]") && e.contains("1.5"), "{e}");
+    let e = err(&format!("{BASE}incidence_deg = 85.0\n"));
+    assert!(e.contains("bad.toml:6:") && e.contains("incidence"), "{e}");
+    // robot and engine sections are checked by their own types, located by key
+    let e = err(&format!("{BASE}restitution = 0.0\n[robot]\nl_m = 0.2\nd_m = 0.0\n"));
+    assert!(e.starts_with("bad.toml:9:1:") && e.contains("robot.d_m") && e.contains("expected"), "{e}");
+    let e = err(&format!("{BASE}restitution = 0.0\n[engine]\nsubsteps = 0\n"));
+    assert!(e.starts_with("bad.toml:8:1:") && e.contains("engine.substeps"), "{e}");
+    // a bounce needs a mode, a plastic impact must not have one
+    let e = err(&format!("{BASE}restitution = 0.8\n"));
+    assert!(e.contains("restitution_mode") && e.contains("harness"), "{e}");
+    let e = err(&format!("{BASE}restitution = 0.0\nrestitution_mode = \"engine\"\n"));
+    assert!(e.contains("plastic"), "{e}");
+    // missing section
+    let e = err("description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n");
+    assert!(e.contains("wall"), "{e}");
+}
+
+#[test]
+fn every_shipped_scene_parses() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let scenes = caster_harness::load_scenes(&dir).unwrap();
+    assert!(scenes.len() >= 40, "{} scenes", scenes.len());
+    for (id, s) in &scenes {
+        // no scene holds expected numbers: only setup and tolerances
+        assert!(!s.description.is_empty(), "{id}");
+    }
+}
+
+/// Tolerance for the head-on Fig. 8 plastic impact: the casters roll along
+/// the impact, no wheel needs a lateral impulse, and the measured agreement
+/// is 1e-6 relative; 1e-4 flags any regression in the contact solve.
+const HEAD_ON_PLASTIC_REL: f64 = 1e-4;
+
+#[test]
+fn plastic_head_on_impact_matches_the_exact_model() {
+    let r = run_scene("plastic", &scene("restitution = 0.0\n"));
+    assert!(r.passed, "{:?}", r.failures);
+    let sim = r.sim.as_ref().unwrap();
+    let exact = r.analytic.as_ref().unwrap();
+    // (0°, 0°, 0°) head-on along x: m = m_pl + 3 (m₁ + I_spin/r² + m₂) = 7.4 kg
+    assert!((exact.effective_mass_kg - 7.4).abs() < 1e-12);
+    assert!((sim.impulse_n_s / exact.impulse_n_s - 1.0).abs() < HEAD_ON_PLASTIC_REL, "{} vs {}", sim.impulse_n_s, exact.impulse_n_s);
+    assert!(sim.effective_restitution.abs() < 1e-3);
+    assert_eq!(sim.harness_impulse_n_s, 0.0);
+    // the model without wheel dynamics sees the platform alone: 5 kg
+    assert!((r.incomplete.as_ref().unwrap().impulse_n_s - 5.0).abs() < 1e-12);
+}
+
+#[test]
+fn harness_bounce_leaves_minus_e_of_the_approach() {
+    let r = run_scene("harness", &scene("incidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n"));
+    assert!(r.passed, "{:?}", r.failures);
+    let sim = r.sim.unwrap();
+    assert!((sim.effective_restitution - 0.8).abs() < 5e-3, "{}", sim.effective_restitution);
+    assert!((sim.harness_impulse_n_s - 0.8 * sim.engine_impulse_n_s).abs() < 1e-12);
+    assert!(r.bounce_applied_by.contains("harness"));
+}
+
+#[test]
+fn engine_restitution_bounces_with_the_wheels_sliding_mass() {
+    let r = run_scene("engine", &scene("restitution = 0.8\nrestitution_mode = \"engine\"\n"));
+    assert_eq!(r.restitution_mode, RestitutionMode::Engine.name());
+    let two = r.two_mass.as_ref().unwrap();
+    // the sliding mass is smaller: the wheels' spin inertia is not dragged along
+    assert!(two.free_mass_kg < two.rolling_mass_kg);
+    let gap = r.impulse_rel_error.unwrap();
+    assert!(gap < -0.01, "the engine's bounce is short of the exact model: {gap}");
+    assert!(r.two_mass_rel_error.unwrap().abs() < 5e-3, "{:?}", r.two_mass_rel_error);
+    assert!(r.passed, "{:?}", r.failures);
+}
+
+#[test]
+fn a_scene_that_cannot_finish_fails_with_the_reason() {
+    let mut s = scene("restitution = 0.0\n");
+    s.wall.gap_steps = 1000.0; // the wall 0.25 m away at 1 m/s ...
+    s.run.time_limit_s = 0.05; // ... and only 5 cm of travel allowed
+    let r = run_scene("short", &s);
+    assert!(!r.passed);
+    assert!(r.failures[0].contains("no complete impact"), "{:?}", r.failures);
+}
+
+#[test]
+fn the_same_scene_gives_the_same_report_bit_for_bit() {
+    let s = scene("incidence_deg = -45.0\nrestitution = 0.5\nrestitution_mode = \"harness\"\n");
+    let a = serde_json::to_string(&run_scene("a", &s)).unwrap();
+    let b = serde_json::to_string(&run_scene("a", &s)).unwrap();
+    assert_eq!(a, b);
+}
