@@ -357,22 +357,85 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     )
     .unwrap();
     let out = dir.join("out");
-    let o = caster(&["validate", scenes.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = caster(&[
+        "validate",
+        scenes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["passed"], Value::Bool(true));
     let scene = &v["scenes"][0];
     for key in ["scene", "passed", "restitution_mode", "impulse_rel_error"] {
         assert!(!scene[key].is_null(), "report lacks {key}: {scene}");
     }
-    for path in [["analytic", "impulse_n_s"], ["incomplete", "impulse_n_s"], ["sim", "impulse_n_s"], ["analytic", "twist_after"], ["sim", "twist_after"], ["sim", "effective_restitution"], ["engine", "dt_s"]] {
+    for path in [
+        ["analytic", "impulse_n_s"],
+        ["incomplete", "impulse_n_s"],
+        ["sim", "impulse_n_s"],
+        ["analytic", "twist_after"],
+        ["sim", "twist_after"],
+        ["sim", "effective_restitution"],
+        ["engine", "dt_s"],
+    ] {
         assert!(!scene[path[0]][path[1]].is_null(), "report lacks {path:?}");
     }
-    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("| plastic |"));
+    assert!(
+        std::fs::read_to_string(out.join("report.md"))
+            .unwrap()
+            .contains("| plastic |")
+    );
 
     std::fs::write(scenes.join("typo.toml"), "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\nsped = 2.0\n[wall]\nrestitution = 0.0\n").unwrap();
-    let o = caster(&["validate", scenes.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = caster(&[
+        "validate",
+        scenes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
-    assert!(o.stderr.contains("typo.toml:5:") && o.stderr.contains("sped"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("typo.toml:5:") && o.stderr.contains("sped"),
+        "{}",
+        o.stderr
+    );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `caster run` prints one scene's table and exits 0 when it passes; a scene
+/// file with an out-of-range value exits 2 naming file, line and key.
+#[test]
+fn run_prints_a_scene_and_refuses_a_bad_one() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/fig08-headon-plastic.toml"
+    );
+    let json = std::env::temp_dir().join(format!("caster-run-{}.json", std::process::id()));
+    let o = caster(&["run", scene, "--json", json.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    assert!(
+        o.stdout.contains("impulse, exact model") && o.stdout.contains("result: pass"),
+        "{}",
+        o.stdout
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["scene"], "fig08-headon-plastic");
+    std::fs::remove_file(&json).unwrap();
+
+    let bad = std::env::temp_dir().join(format!("caster-bad-{}.toml", std::process::id()));
+    std::fs::write(
+        &bad,
+        "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = -1.0\n[wall]\n",
+    )
+    .unwrap();
+    let o = caster(&["run", bad.to_str().unwrap()]);
+    assert_eq!(o.code, 2);
+    assert!(
+        o.stderr.contains(":4:") && o.stderr.contains("speed_m_per_s") && o.stderr.contains("> 0"),
+        "{}",
+        o.stderr
+    );
+    std::fs::remove_file(&bad).unwrap();
 }

@@ -22,39 +22,115 @@ pub struct RunArgs {
 #[must_use]
 pub fn table(r: &SceneReport) -> String {
     let mut t = format!("Scene {} — {}\n", r.scene, r.description);
-    t += &format!("  restitution e = {}, mode {}: the bounce is applied by {}\n", r.restitution, r.restitution_mode, r.bounce_applied_by);
+    t += &format!(
+        "  restitution e = {}, mode {}: the bounce is applied by {}\n",
+        r.restitution, r.restitution_mode, r.bounce_applied_by
+    );
     let f = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.6}"));
     let p = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.4} %", v * 100.0));
-    let v3 = |x: Option<[f64; 3]>| x.map_or_else(|| "—".to_owned(), |v| format!("({:.5}, {:.5}, {:.5})", v[0], v[1], v[2]));
+    let v3 = |x: Option<[f64; 3]>| {
+        x.map_or_else(
+            || "—".to_owned(),
+            |v| format!("({:.5}, {:.5}, {:.5})", v[0], v[1], v[2]),
+        )
+    };
     let sim = r.sim.as_ref();
-    t += &format!("  {:<44} {:>14}\n", "impulse, exact model (N·s)", f(r.analytic.as_ref().map(|a| a.impulse_n_s)));
-    t += &format!("  {:<44} {:>14}  ({} from exact)\n", "impulse, without wheel dynamics (N·s)", f(r.incomplete.as_ref().map(|a| a.impulse_n_s)), p(r.incomplete_rel_error));
-    t += &format!("  {:<44} {:>14}\n", "impulse, two-mass explanation (N·s)", f(r.two_mass.as_ref().map(|a| a.impulse_n_s)));
-    t += &format!("  {:<44} {:>14}  ({} from exact, {} from two-mass)\n", "impulse, simulated (N·s)", f(sim.map(|s| s.impulse_n_s)), p(r.impulse_rel_error), p(r.two_mass_rel_error));
+    t += &format!(
+        "  {:<44} {:>14}\n",
+        "impulse, exact model (N·s)",
+        f(r.analytic.as_ref().map(|a| a.impulse_n_s))
+    );
+    t += &format!(
+        "  {:<44} {:>14}  ({} from exact)\n",
+        "impulse, without wheel dynamics (N·s)",
+        f(r.incomplete.as_ref().map(|a| a.impulse_n_s)),
+        p(r.incomplete_rel_error)
+    );
+    t += &format!(
+        "  {:<44} {:>14}\n",
+        "impulse, two-mass explanation (N·s)",
+        f(r.two_mass.as_ref().map(|a| a.impulse_n_s))
+    );
+    t += &format!(
+        "  {:<44} {:>14}  ({} from exact, {} from two-mass)\n",
+        "impulse, simulated (N·s)",
+        f(sim.map(|s| s.impulse_n_s)),
+        p(r.impulse_rel_error),
+        p(r.two_mass_rel_error)
+    );
     if let Some(s) = sim {
-        t += &format!("  {:<44} {:>14.6} + {:.6} by the harness\n", "  of which the engine's (N·s)", s.engine_impulse_n_s, s.harness_impulse_n_s);
-        t += &format!("  {:<44} {:>14.6}\n", "tangential impulse at the wall (N·s)", s.tangential_impulse_n_s);
-        t += &format!("  {:<44} {:>14.6}  ({} from contacts)\n", "impulse from the momentum change (N·s)", s.momentum_impulse_n_s, p(r.momentum_rel_error));
-        t += &format!("  {:<44} {}\n", "twist before (sim)", v3(Some(s.twist_before)));
+        t += &format!(
+            "  {:<44} {:>14.6} + {:.6} by the harness\n",
+            "  of which the engine's (N·s)", s.engine_impulse_n_s, s.harness_impulse_n_s
+        );
+        t += &format!(
+            "  {:<44} {:>14.6}\n",
+            "tangential impulse at the wall (N·s)", s.tangential_impulse_n_s
+        );
+        t += &format!(
+            "  {:<44} {:>14.6}  ({} from contacts)\n",
+            "impulse from the momentum change (N·s)",
+            s.momentum_impulse_n_s,
+            p(r.momentum_rel_error)
+        );
+        t += &format!(
+            "  {:<44} {}\n",
+            "twist before (sim)",
+            v3(Some(s.twist_before))
+        );
     }
-    t += &format!("  {:<44} {}\n", "twist after, exact model", v3(r.analytic.as_ref().map(|a| a.twist_after)));
-    t += &format!("  {:<44} {}  (error {})\n", "twist after, simulated", v3(sim.map(|s| s.twist_after)), r.twist_rel_error.map_or_else(|| "—".to_owned(), |v| format!("{:.4} %", v * 100.0)));
+    t += &format!(
+        "  {:<44} {}\n",
+        "twist after, exact model",
+        v3(r.analytic.as_ref().map(|a| a.twist_after))
+    );
+    t += &format!(
+        "  {:<44} {}  (error {})\n",
+        "twist after, simulated",
+        v3(sim.map(|s| s.twist_after)),
+        r.twist_rel_error
+            .map_or_else(|| "—".to_owned(), |v| format!("{:.4} %", v * 100.0))
+    );
     if let Some(s) = sim {
-        t += &format!("  {:<44} {:>14.6}\n", "effective restitution −v_n⁺/v_n⁻", s.effective_restitution);
-        t += &format!("  {:<44} {:>14.6}  (exact {})\n", "energy lost (J)", s.energy_lost_j, f(r.analytic.as_ref().map(|a| a.energy_lost_j)));
-        t += &format!("  {:<44} {:>14.3e}\n", "max wheel slip during impact (m/s)", s.max_slip_during_impact_m_per_s);
-        t += &format!("  {:<44} {:>14}\n", "steps with wall impulse", s.impact_steps);
+        t += &format!(
+            "  {:<44} {:>14.6}\n",
+            "effective restitution −v_n⁺/v_n⁻", s.effective_restitution
+        );
+        t += &format!(
+            "  {:<44} {:>14.6}  (exact {})\n",
+            "energy lost (J)",
+            s.energy_lost_j,
+            f(r.analytic.as_ref().map(|a| a.energy_lost_j))
+        );
+        t += &format!(
+            "  {:<44} {:>14.3e}\n",
+            "max wheel slip during impact (m/s)", s.max_slip_during_impact_m_per_s
+        );
+        t += &format!(
+            "  {:<44} {:>14}\n",
+            "steps with wall impulse", s.impact_steps
+        );
         for i in 0..3 {
             let [a, b, c] = s.chain_rates_after[i];
             let exact = r.analytic_chain_rates_after.map(|x| x[i]);
             t += &format!(
                 "  chain {} (η̇, θ̇, φ̇) after: sim ({a:.4}, {b:.4}, {c:.4}) exact {}\n",
                 i + 1,
-                exact.map_or_else(|| "—".to_owned(), |[x, y, z]| format!("({x:.4}, {y:.4}, {z:.4})"))
+                exact.map_or_else(
+                    || "—".to_owned(),
+                    |[x, y, z]| format!("({x:.4}, {y:.4}, {z:.4})")
+                )
             );
         }
     }
-    t += &format!("  result: {}\n", if r.passed { "pass".to_owned() } else { format!("FAIL — {}", r.failures.join("; ")) });
+    t += &format!(
+        "  result: {}\n",
+        if r.passed {
+            "pass".to_owned()
+        } else {
+            format!("FAIL — {}", r.failures.join("; "))
+        }
+    );
     t
 }
 
@@ -64,8 +140,15 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let report = run_scene(&scene_id(&args.scene), &scene);
     write!(out, "{}", table(&report))?;
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&report).map_err(|e| CliError::failed(e.to_string()))? + "\n";
-        std::fs::write(path, text).map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+        let text = serde_json::to_string_pretty(&report)
+            .map_err(|e| CliError::failed(e.to_string()))?
+            + "\n";
+        std::fs::write(path, text)
+            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
     }
-    if report.passed { Ok(()) } else { Err(CliError::failed(format!("scene {} failed", report.scene))) }
+    if report.passed {
+        Ok(())
+    } else {
+        Err(CliError::failed(format!("scene {} failed", report.scene)))
+    }
 }

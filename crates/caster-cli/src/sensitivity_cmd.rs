@@ -24,13 +24,21 @@ pub struct SensitivityArgs {
 
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let scenes = caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-    let rows = caster_harness::sensitivity::study(&scenes, &caster_harness::sensitivity::default_variations(), threads);
+    let scenes =
+        caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let rows = caster_harness::sensitivity::study(
+        &scenes,
+        &caster_harness::sensitivity::default_variations(),
+        threads,
+    );
     let md = caster_harness::sensitivity::to_markdown(&rows);
     write!(out, "{md}")?;
     if let Some(path) = &args.markdown {
-        std::fs::write(path, &md).map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+        std::fs::write(path, &md)
+            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
     }
     Ok(())
 }

@@ -274,9 +274,20 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         Some(p) => RobotParams::from_toml_file(p).map_err(|e| CliError::usage(e.to_string()))?,
     };
     let checks = model_checks(&params)?;
-    writeln!(out, "Analytic model: the paper's formulation against an independent derivation")?;
-    writeln!(out, "({} steering configurations: Figs. 8–11 and a {GRID_STEP_DEG}° grid)\n", grid().len())?;
-    writeln!(out, "  {:<30} {:<42} {:>6} {:>11} {:>9}  result", "check", "compared", "cases", "worst rel", "tol")?;
+    writeln!(
+        out,
+        "Analytic model: the paper's formulation against an independent derivation"
+    )?;
+    writeln!(
+        out,
+        "({} steering configurations: Figs. 8–11 and a {GRID_STEP_DEG}° grid)\n",
+        grid().len()
+    )?;
+    writeln!(
+        out,
+        "  {:<30} {:<42} {:>6} {:>11} {:>9}  result",
+        "check", "compared", "cases", "worst rel", "tol"
+    )?;
     for c in &checks {
         writeln!(
             out,
@@ -294,18 +305,30 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let report = if args.model_only {
         None
     } else {
-        let scenes = caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
+        let scenes =
+            caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
         if scenes.is_empty() {
-            return Err(CliError::usage(format!("no scene files (*.toml) in {}", args.dir.display())));
+            return Err(CliError::usage(format!(
+                "no scene files (*.toml) in {}",
+                args.dir.display()
+            )));
         }
-        let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+        let threads = args
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
         let reports = caster_harness::run_scenes(&scenes, threads);
         Some(caster_harness::ValidationReport::new(reports))
     };
     if let Some(r) = &report {
-        writeln!(out, "\nWall-collision scenes in {} (analytic model vs Rapier {}):\n", args.dir.display(), caster_sim_version())?;
+        writeln!(
+            out,
+            "\nWall-collision scenes in {} (analytic model vs Rapier {}):\n",
+            args.dir.display(),
+            caster_sim_version()
+        )?;
         write!(out, "{}", r.to_markdown())?;
-        std::fs::create_dir_all(&args.out).map_err(|e| CliError::failed(format!("cannot create {}: {e}", args.out.display())))?;
+        std::fs::create_dir_all(&args.out)
+            .map_err(|e| CliError::failed(format!("cannot create {}: {e}", args.out.display())))?;
         let value = serde_json::json!({
             "passed": model_passed && r.passed(),
             "model_checks": checks,
@@ -314,29 +337,53 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         });
         let json_path = args.out.join("report.json");
         let md_path = args.out.join("report.md");
-        std::fs::write(&json_path, serde_json::to_string_pretty(&value).map_err(|e| CliError::failed(e.to_string()))? + "\n")
-            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", json_path.display())))?;
-        std::fs::write(&md_path, r.to_markdown()).map_err(|e| CliError::failed(format!("cannot write {}: {e}", md_path.display())))?;
+        std::fs::write(
+            &json_path,
+            serde_json::to_string_pretty(&value).map_err(|e| CliError::failed(e.to_string()))?
+                + "\n",
+        )
+        .map_err(|e| CliError::failed(format!("cannot write {}: {e}", json_path.display())))?;
+        std::fs::write(&md_path, r.to_markdown())
+            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", md_path.display())))?;
         if let Some(md) = &args.markdown {
-            std::fs::write(md, r.to_markdown()).map_err(|e| CliError::failed(format!("cannot write {}: {e}", md.display())))?;
+            std::fs::write(md, r.to_markdown())
+                .map_err(|e| CliError::failed(format!("cannot write {}: {e}", md.display())))?;
         }
-        writeln!(out, "\nReports: {} and {}", json_path.display(), md_path.display())?;
+        writeln!(
+            out,
+            "\nReports: {} and {}",
+            json_path.display(),
+            md_path.display()
+        )?;
     }
-    let scenes_passed = report.as_ref().is_none_or(caster_harness::ValidationReport::passed);
+    let scenes_passed = report
+        .as_ref()
+        .is_none_or(caster_harness::ValidationReport::passed);
     if model_passed && scenes_passed {
         writeln!(out, "All checks passed.")?;
         Ok(())
     } else {
         let mut why = Vec::new();
         if !model_passed {
-            why.push(format!("{} of {} model checks failed", checks.iter().filter(|c| !c.passed).count(), checks.len()));
+            why.push(format!(
+                "{} of {} model checks failed",
+                checks.iter().filter(|c| !c.passed).count(),
+                checks.len()
+            ));
         }
         if let Some(r) = &report {
             if r.summary.passed < r.summary.scenes {
-                why.push(format!("{} of {} scenes failed", r.summary.scenes - r.summary.passed, r.summary.scenes));
+                why.push(format!(
+                    "{} of {} scenes failed",
+                    r.summary.scenes - r.summary.passed,
+                    r.summary.scenes
+                ));
             }
             if !r.summary.exact_impulse_median_ok {
-                why.push("the median impulse error of the plastic and harness scenes exceeds 0.1 %".to_owned());
+                why.push(
+                    "the median impulse error of the plastic and harness scenes exceeds 0.1 %"
+                        .to_owned(),
+                );
             }
         }
         Err(CliError::failed(why.join("; ")))

@@ -26,16 +26,25 @@ pub struct ErrorStats {
     pub worst_scene: String,
 }
 
-fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
+pub(crate) fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
     let mut v: Vec<(&str, f64)> = items.map(|(s, e)| (s, e.abs())).collect();
     if v.is_empty() {
         return None;
     }
     v.sort_by(|a, b| a.1.total_cmp(&b.1));
     let n = v.len();
-    let median = if n % 2 == 1 { v[n / 2].1 } else { 0.5 * (v[n / 2 - 1].1 + v[n / 2].1) };
+    let median = if n % 2 == 1 {
+        v[n / 2].1
+    } else {
+        0.5 * (v[n / 2 - 1].1 + v[n / 2].1)
+    };
     let (worst_scene, worst) = v[n - 1];
-    Some(ErrorStats { scenes: n, median_abs: median, worst_abs: worst, worst_scene: worst_scene.to_owned() })
+    Some(ErrorStats {
+        scenes: n,
+        median_abs: median,
+        worst_abs: worst,
+        worst_scene: worst_scene.to_owned(),
+    })
 }
 
 /// The summary over all scenes.
@@ -76,28 +85,59 @@ impl ValidationReport {
     /// Summarize scene reports.
     #[must_use]
     pub fn new(scenes: Vec<SceneReport>) -> Self {
-        let held = |r: &SceneReport| r.engine.as_ref().is_none_or(|e| e.settings.root == RootMode::HeldLevel);
-        let judged_exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && held(r);
-        let free_exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && !held(r);
-        let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine.name() && held(r);
-        let exact_impulse =
-            stats(scenes.iter().filter(judged_exact).filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))));
+        let held = |r: &SceneReport| {
+            r.engine
+                .as_ref()
+                .is_none_or(|e| e.settings.root == RootMode::HeldLevel)
+        };
+        let judged_exact =
+            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && held(r);
+        let free_exact =
+            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && !held(r);
+        let engine =
+            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine.name() && held(r);
+        let exact_impulse = stats(
+            scenes
+                .iter()
+                .filter(judged_exact)
+                .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+        );
         let summary = Summary {
             scenes: scenes.len(),
             passed: scenes.iter().filter(|r| r.passed).count(),
-            exact_impulse_median_ok: exact_impulse.as_ref().is_none_or(|s| s.median_abs <= MEDIAN_IMPULSE_REL_TARGET),
+            exact_impulse_median_ok: exact_impulse
+                .as_ref()
+                .is_none_or(|s| s.median_abs <= MEDIAN_IMPULSE_REL_TARGET),
             exact_impulse,
             free_root_exact_impulse: stats(
-                scenes.iter().filter(free_exact).filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+                scenes
+                    .iter()
+                    .filter(free_exact)
+                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             engine_gap_to_exact: stats(
-                scenes.iter().filter(engine).filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+                scenes
+                    .iter()
+                    .filter(engine)
+                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             engine_vs_two_mass: stats(
-                scenes.iter().filter(engine).filter_map(|r| r.two_mass_rel_error.map(|e| (r.scene.as_str(), e))),
+                scenes
+                    .iter()
+                    .filter(engine)
+                    .filter_map(|r| r.two_mass_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
-            incomplete_vs_exact: stats(scenes.iter().filter_map(|r| r.incomplete_rel_error.map(|e| (r.scene.as_str(), e)))),
-            twist: stats(scenes.iter().filter(judged_exact).filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e)))),
+            incomplete_vs_exact: stats(
+                scenes
+                    .iter()
+                    .filter_map(|r| r.incomplete_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            twist: stats(
+                scenes
+                    .iter()
+                    .filter(judged_exact)
+                    .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
         };
         Self { summary, scenes }
     }
@@ -111,7 +151,8 @@ impl ValidationReport {
     /// A Markdown table of every scene and the summary.
     #[must_use]
     pub fn to_markdown(&self) -> String {
-        let pct = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3}", v * 100.0));
+        let pct =
+            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3}", v * 100.0));
         let num = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.4}"));
         let mut md = String::new();
         md += "| scene | mode | e | J exact (N·s) | J sim (N·s) | sim vs exact (%) | J incomplete vs exact (%) | sim vs two-mass (%) | twist err (%) | e_eff | result |\n";
@@ -128,9 +169,14 @@ impl ValidationReport {
                 pct(r.impulse_rel_error),
                 pct(r.incomplete_rel_error),
                 pct(r.two_mass_rel_error),
-                r.twist_rel_error.map_or_else(|| "—".to_owned(), |v| format!("{:.3}", v * 100.0)),
+                r.twist_rel_error
+                    .map_or_else(|| "—".to_owned(), |v| format!("{:.3}", v * 100.0)),
                 num(sim.map(|s| s.effective_restitution)),
-                if r.passed { "pass".to_owned() } else { format!("**FAIL**: {}", r.failures.join("; ")) },
+                if r.passed {
+                    "pass".to_owned()
+                } else {
+                    format!("**FAIL**: {}", r.failures.join("; "))
+                },
             );
         }
         let s = &self.summary;
@@ -147,11 +193,23 @@ impl ValidationReport {
         };
         md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
         md += "| comparison | scenes | median abs (%) | worst abs (%) | worst scene |\n|---|---|---|---|---|\n";
-        md += &line("held level, plastic + harness: sim vs exact impulse", &s.exact_impulse);
+        md += &line(
+            "held level, plastic + harness: sim vs exact impulse",
+            &s.exact_impulse,
+        );
         md += &line("held level, plastic + harness: post-impact twist", &s.twist);
-        md += &line("held level, engine: sim vs exact impulse (the gap)", &s.engine_gap_to_exact);
-        md += &line("held level, engine: sim vs two-mass explanation", &s.engine_vs_two_mass);
-        md += &line("free root, plastic + harness: sim vs exact impulse", &s.free_root_exact_impulse);
+        md += &line(
+            "held level, engine: sim vs exact impulse (the gap)",
+            &s.engine_gap_to_exact,
+        );
+        md += &line(
+            "held level, engine: sim vs two-mass explanation",
+            &s.engine_vs_two_mass,
+        );
+        md += &line(
+            "free root, plastic + harness: sim vs exact impulse",
+            &s.free_root_exact_impulse,
+        );
         md += &line("incomplete model vs exact impulse", &s.incomplete_vs_exact);
         md
     }
@@ -172,7 +230,10 @@ pub fn load_scenes(dir: &Path) -> Result<Vec<(String, Scene)>, SceneError> {
 /// A scene's id: its file stem.
 #[must_use]
 pub fn scene_id(path: &Path) -> String {
-    path.file_stem().map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned())
+    path.file_stem().map_or_else(
+        || path.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
 }
 
 /// Run scenes on `threads` threads; results come back in input order, so the
@@ -188,7 +249,9 @@ pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport
             s.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((id, scene)) = scenes.get(i) else { break };
+                    let Some((id, scene)) = scenes.get(i) else {
+                        break;
+                    };
                     let r = run_scene(id, scene);
                     if let Ok(mut guard) = results.lock() {
                         guard[i] = Some(r);

@@ -163,7 +163,15 @@ struct Snapshot {
 }
 
 fn snapshot(robot: &SimRobot) -> Snapshot {
-    Snapshot { state: robot.state(), kinetic_energy_j: robot.kinetic_energy_j() }
+    Snapshot {
+        state: robot.state(),
+        kinetic_energy_j: robot.kinetic_energy_j(),
+    }
+}
+
+/// `|x| <= tol`, and false for NaN: a non-finite result must fail its check.
+fn within(x: f64, tol: f64) -> bool {
+    x.abs() <= tol
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -181,7 +189,10 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     let dir = scene.approach.direction_deg.to_radians();
     let travel_in_body = [dir.cos(), dir.sin()];
     // normal from the wall into the robot: against the travel, turned by the incidence
-    let normal_in_body = rot(scene.wall.incidence_deg.to_radians(), [-travel_in_body[0], -travel_in_body[1]]);
+    let normal_in_body = rot(
+        scene.wall.incidence_deg.to_radians(),
+        [-travel_in_body[0], -travel_in_body[1]],
+    );
     let offset = scene.wall.bumper_offset_m;
     let mut report = SceneReport {
         scene: id.to_owned(),
@@ -221,15 +232,25 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
         heading_rad: 0.0,
         phi_rad: caster_model::deg_to_rad(&scene.approach.phi_deg),
     };
-    let settle_settings = caster_sim::EngineSettings { dt_s: scene.run.settle_dt_s, ..scene.engine };
+    let settle_settings = caster_sim::EngineSettings {
+        dt_s: scene.run.settle_dt_s,
+        ..scene.engine
+    };
     let mut robot = match SimRobot::with_bumper(&params, &settle_settings, &placement, offset) {
         Ok(r) => r,
         Err(err) => return fail(report, format!("cannot build the robot: {err}")),
     };
     let bumper_radius = robot.bumper_radius_m();
-    let contact_in_body = [offset[0] - bumper_radius * normal_in_body[0], offset[1] - bumper_radius * normal_in_body[1]];
+    let contact_in_body = [
+        offset[0] - bumper_radius * normal_in_body[0],
+        offset[1] - bumper_radius * normal_in_body[1],
+    ];
     report.contact_in_body_m = contact_in_body;
-    let engine_e = if mode == RestitutionMode::Engine { e } else { 0.0 };
+    let engine_e = if mode == RestitutionMode::Engine {
+        e
+    } else {
+        0.0
+    };
     robot.set_bumper_restitution(engine_e, CombineRule::Max);
     if let Err(err) = robot.settle(scene.run.settle_s) {
         return fail(report, format!("while settling: {err}"));
@@ -246,7 +267,8 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     let n_world = rot(beta, normal_in_body);
     let b = rot(beta, offset);
     let bumper_world = [pos[0] + b[0], pos[1] + b[1]];
-    let v_n = speed * (travel_in_body[0] * normal_in_body[0] + travel_in_body[1] * normal_in_body[1]);
+    let v_n =
+        speed * (travel_in_body[0] * normal_in_body[0] + travel_in_body[1] * normal_in_body[1]);
     let gap = scene.wall.gap_steps * v_n.abs() * scene.engine.dt_s;
     let wall_point = [
         bumper_world[0] - n_world[0] * (bumper_radius + gap),
@@ -293,7 +315,10 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
         }
         let ke = robot.kinetic_energy_j();
         if !ke.is_finite() || ke > ke_start * ENERGY_GROWTH_LIMIT {
-            return fail(report, format!("the simulation diverged: kinetic energy grew from {ke_start} J to {ke} J"));
+            return fail(
+                report,
+                format!("the simulation diverged: kinetic energy grew from {ke_start} J to {ke} J"),
+            );
         }
         let j = robot.pair_impulse(robot.bumper, wall);
         let now = snapshot(&robot);
@@ -336,7 +361,11 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
                     let n_w = rot(s.heading_rad, n);
                     robot.push_platform(
                         [n_w[0] * harness_j, n_w[1] * harness_j, 0.0],
-                        [s.position_m[0] + c[0], s.position_m[1] + c[1], s.position_m[2]],
+                        [
+                            s.position_m[0] + c[0],
+                            s.position_m[1] + c[1],
+                            s.position_m[2],
+                        ],
                     );
                     pushed = true;
                 }
@@ -352,11 +381,14 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
         }
     }
     let (Some(pre), Some(post)) = (pre, post) else {
-        return fail(report, format!(
-            "no complete impact within the time limit of {} s (impact {}started)",
-            scene.run.time_limit_s,
-            if engine_j > 0.0 { "" } else { "never " }
-        ));
+        return fail(
+            report,
+            format!(
+                "no complete impact within the time limit of {} s (impact {}started)",
+                scene.run.time_limit_s,
+                if engine_j > 0.0 { "" } else { "never " }
+            ),
+        );
     };
 
     // The model at the configuration and twist just before contact.
@@ -367,19 +399,42 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
         normal_in_body: Vector2::from(s_normal(pre.state.heading_rad, n_world)),
         restitution: e,
     };
-    let exact = match impulse_for_inertia(&operational_inertia(&params, &phi_pre, WheelDynamics::Included), &u_pre, &contact) {
+    let exact = match impulse_for_inertia(
+        &operational_inertia(&params, &phi_pre, WheelDynamics::Included),
+        &u_pre,
+        &contact,
+    ) {
         Ok(r) => r,
-        Err(err) => return fail(report, format!("the exact model refused the pre-impact state: {err}")),
+        Err(err) => {
+            return fail(
+                report,
+                format!("the exact model refused the pre-impact state: {err}"),
+            );
+        }
     };
-    let incomplete = match impulse_for_inertia(&operational_inertia(&params, &phi_pre, WheelDynamics::Ignored), &u_pre, &contact) {
+    let incomplete = match impulse_for_inertia(
+        &operational_inertia(&params, &phi_pre, WheelDynamics::Ignored),
+        &u_pre,
+        &contact,
+    ) {
         Ok(r) => r,
-        Err(err) => return fail(report, format!("the incomplete model refused the pre-impact state: {err}")),
+        Err(err) => {
+            return fail(
+                report,
+                format!("the incomplete model refused the pre-impact state: {err}"),
+            );
+        }
     };
     let lagrangian = LagrangianModel::new(&params, WheelDynamics::Included);
     let q = LagrangianModel::coordinates(&phi_pre, [0.0; 3]);
     let free_mass = match lagrangian.free_effective_mass(&q, &contact) {
         Ok(m) => m,
-        Err(err) => return fail(report, format!("cannot compute the free effective mass: {err}")),
+        Err(err) => {
+            return fail(
+                report,
+                format!("cannot compute the free effective mass: {err}"),
+            );
+        }
     };
     let vn_abs = exact.normal_velocity_before_m_per_s.abs();
     let two_mass = TwoMass {
@@ -429,20 +484,29 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     };
     let impulse_err = rel(total, reference);
     if impulse_err.abs() > tol.impulse_rel || !impulse_err.is_finite() {
-        failures.push(format!("impulse {total:.6} N·s is {:+.4} % from {name} ({reference:.6} N·s); tolerance {} %", impulse_err * 100.0, tol.impulse_rel * 100.0));
+        failures.push(format!(
+            "impulse {total:.6} N·s is {:+.4} % from {name} ({reference:.6} N·s); tolerance {} %",
+            impulse_err * 100.0,
+            tol.impulse_rel * 100.0
+        ));
     }
     if mode != RestitutionMode::Engine {
         let twist_err = report.twist_rel_error.unwrap_or(f64::NAN);
-        if !(twist_err <= tol.twist_rel) {
+        if !within(twist_err, tol.twist_rel) {
             failures.push(format!("post-impact twist is {:.4} % of |v_C⁻| from the exact model's (ω scaled by the bumper radius); tolerance {} %", twist_err * 100.0, tol.twist_rel * 100.0));
         }
         let momentum_err = report.momentum_rel_error.unwrap_or(f64::NAN);
-        if !(momentum_err.abs() <= tol.momentum_rel) {
+        if !within(momentum_err, tol.momentum_rel) {
             failures.push(format!("the measured momentum change implies {:.6} N·s, {:+.4} % from the summed contact impulse; tolerance {} %", measured.momentum_impulse_n_s, momentum_err * 100.0, tol.momentum_rel * 100.0));
         }
     }
-    if mode == RestitutionMode::Harness && !((measured.effective_restitution - e).abs() <= tol.restitution_abs) {
-        failures.push(format!("effective restitution {:.5} vs e = {e}; tolerance {}", measured.effective_restitution, tol.restitution_abs));
+    if mode == RestitutionMode::Harness
+        && !within(measured.effective_restitution - e, tol.restitution_abs)
+    {
+        failures.push(format!(
+            "effective restitution {:.5} vs e = {e}; tolerance {}",
+            measured.effective_restitution, tol.restitution_abs
+        ));
     }
 
     report.analytic = Some(Prediction::from(&exact));

@@ -35,22 +35,46 @@ impl RestitutionMode {
 
 fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
-    if v.is_finite() { Ok(v) } else { Err(serde::de::Error::custom(format!("expected a finite number, got {v}"))) }
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected a finite number, got {v}"
+        )))
+    }
 }
 
 fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
-    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(serde::de::Error::custom(format!("expected a number > 0, got {v}"))) }
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected a number > 0, got {v}"
+        )))
+    }
 }
 
 fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
-    if (0.0..=1.0).contains(&v) { Ok(v) } else { Err(serde::de::Error::custom(format!("expected a number in [0, 1], got {v}"))) }
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected a number in [0, 1], got {v}"
+        )))
+    }
 }
 
 fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
-    if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(serde::de::Error::custom(format!("expected a number >= 0, got {v}"))) }
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected a number >= 0, got {v}"
+        )))
+    }
 }
 
 fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -66,12 +90,24 @@ fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
 
 fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     let v = <[f64; 3]>::deserialize(d)?;
-    if v.iter().all(|x| x.is_finite()) { Ok(v) } else { Err(serde::de::Error::custom(format!("expected three finite numbers, got {v:?}"))) }
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected three finite numbers, got {v:?}"
+        )))
+    }
 }
 
 fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
     let v = <[f64; 2]>::deserialize(d)?;
-    if v.iter().all(|x| x.is_finite()) { Ok(v) } else { Err(serde::de::Error::custom(format!("expected two finite numbers, got {v:?}"))) }
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected two finite numbers, got {v:?}"
+        )))
+    }
 }
 
 /// The robot's state as it approaches the wall.
@@ -157,7 +193,12 @@ impl Default for Tolerances {
     /// 1 % (it divides by the exact inertia at the pre-impact configuration,
     /// which the casters leave while the contact lasts).
     fn default() -> Self {
-        Self { impulse_rel: 5e-3, twist_rel: 1e-2, restitution_abs: 5e-3, momentum_rel: 1e-2 }
+        Self {
+            impulse_rel: 5e-3,
+            twist_rel: 1e-2,
+            restitution_abs: 5e-3,
+            momentum_rel: 1e-2,
+        }
     }
 }
 
@@ -181,7 +222,11 @@ impl Default for RunLimits {
     /// 0.3 s settles the soft ground contact (the prototype's value); 0.2 s
     /// is ample for an impact that starts within one step.
     fn default() -> Self {
-        Self { settle_s: 0.3, settle_dt_s: 1e-3, time_limit_s: 0.2 }
+        Self {
+            settle_s: 0.3,
+            settle_dt_s: 1e-3,
+            time_limit_s: 0.2,
+        }
     }
 }
 
@@ -227,8 +272,32 @@ pub struct SceneError {
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(before.len(), |nl| before.len() - nl - 1) + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |nl| before.len() - nl - 1)
+        + 1;
     (line, column)
+}
+
+/// The dotted key (`table.key`) assigned on a 1-based line, if the line is an assignment.
+fn key_at_line(text: &str, line: usize) -> Option<String> {
+    let mut table = String::new();
+    for (n, raw) in text.lines().enumerate() {
+        let l = raw.trim();
+        if let Some(name) = l.strip_prefix('[').and_then(|x| x.strip_suffix(']')) {
+            table = name.trim().to_owned();
+        }
+        if n + 1 == line {
+            let (key, _) = l.split_once('=')?;
+            let key = key.trim();
+            return Some(if table.is_empty() {
+                key.to_owned()
+            } else {
+                format!("{table}.{key}")
+            });
+        }
+    }
+    None
 }
 
 /// Where `key` is set inside `[table]` (or at top level for `table = ""`).
@@ -260,35 +329,75 @@ impl Scene {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SceneError> {
         let scene: Self = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-            SceneError { path: origin.to_owned(), line, column, message: e.message().trim().to_owned() }
+            let message = e.message().trim().to_owned();
+            let message = match key_at_line(text, line) {
+                Some(key) if !message.contains(&key) => format!("`{key}`: {message}"),
+                _ => message,
+            };
+            SceneError {
+                path: origin.to_owned(),
+                line,
+                column,
+                message,
+            }
         })?;
         let at = |table: &str, key: &str, message: String| {
             let (line, column) = locate_key(text, table, key);
-            SceneError { path: origin.to_owned(), line, column, message }
+            SceneError {
+                path: origin.to_owned(),
+                line,
+                column,
+                message,
+            }
         };
-        if let Err(caster_model::ParamsError::Invalid { field, value, expected }) = scene.robot.validate() {
-            return Err(at("robot", &field, format!("robot.{field} = {value}: expected {expected}")));
+        if let Err(caster_model::ParamsError::Invalid {
+            field,
+            value,
+            expected,
+        }) = scene.robot.validate()
+        {
+            return Err(at(
+                "robot",
+                &field,
+                format!("robot.{field} = {value}: expected {expected}"),
+            ));
         }
         if let Err(e) = scene.engine.validate() {
-            return Err(at("engine", e.field, format!("engine.{} = {}: expected {}", e.field, e.value, e.expected)));
+            return Err(at(
+                "engine",
+                e.field,
+                format!("engine.{} = {}: expected {}", e.field, e.value, e.expected),
+            ));
         }
         let e = scene.wall.restitution;
         match (e > 0.0, scene.wall.restitution_mode) {
             (true, None) => {
-                return Err(at("wall", "restitution", format!(
-                    "wall.restitution = {e} > 0 needs wall.restitution_mode = \"engine\" (Rapier's own bounce) or \"harness\" (the bounce applied by the harness)"
-                )));
+                return Err(at(
+                    "wall",
+                    "restitution",
+                    format!(
+                        "wall.restitution = {e} > 0 needs wall.restitution_mode = \"engine\" (Rapier's own bounce) or \"harness\" (the bounce applied by the harness)"
+                    ),
+                ));
             }
             (true, Some(RestitutionMode::Plastic)) => {
-                return Err(at("wall", "restitution_mode", format!(
-                    "wall.restitution_mode = \"plastic\" needs wall.restitution = 0, got {e}"
-                )));
+                return Err(at(
+                    "wall",
+                    "restitution_mode",
+                    format!(
+                        "wall.restitution_mode = \"plastic\" needs wall.restitution = 0, got {e}"
+                    ),
+                ));
             }
             (false, Some(m)) if m != RestitutionMode::Plastic => {
-                return Err(at("wall", "restitution_mode", format!(
-                    "wall.restitution = 0 is a plastic impact: leave wall.restitution_mode out (or \"plastic\"), got \"{}\"",
-                    m.name()
-                )));
+                return Err(at(
+                    "wall",
+                    "restitution_mode",
+                    format!(
+                        "wall.restitution = 0 is a plastic impact: leave wall.restitution_mode out (or \"plastic\"), got \"{}\"",
+                        m.name()
+                    ),
+                ));
             }
             _ => {}
         }
@@ -315,7 +424,9 @@ impl Scene {
         if self.wall.restitution == 0.0 {
             RestitutionMode::Plastic
         } else {
-            self.wall.restitution_mode.unwrap_or(RestitutionMode::Harness)
+            self.wall
+                .restitution_mode
+                .unwrap_or(RestitutionMode::Harness)
         }
     }
 }

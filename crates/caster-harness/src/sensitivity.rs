@@ -3,8 +3,9 @@
 
 use caster_sim::{EngineSettings, RootMode};
 
-use crate::report::{ErrorStats, ValidationReport, run_scenes};
-use crate::scene::Scene;
+use crate::report::{ErrorStats, run_scenes, stats};
+use crate::run::SceneReport;
+use crate::scene::{RestitutionMode, Scene};
 
 /// One variation of the engine settings.
 #[derive(Debug, Clone)]
@@ -22,17 +23,47 @@ pub struct Variation {
 #[must_use]
 pub fn default_variations() -> Vec<Variation> {
     let mut v = Vec::new();
+    v.push(Variation {
+        label: "as the scenes state".to_owned(),
+        apply: |_, _| {},
+        value: 0.0,
+    });
     let mut add = |label: &str, apply: fn(&mut EngineSettings, f64), values: &[f64]| {
         for &value in values {
-            v.push(Variation { label: format!("{label} = {value}"), apply, value });
+            v.push(Variation {
+                label: format!("{label} = {value}"),
+                apply,
+                value,
+            });
         }
     };
-    add("(scene settings)", |_, _| {}, &[0.0]);
     add("dt_s", |s, x| s.dt_s = x, &[1e-3, 2.5e-4, 6.25e-5]);
-    add("substeps", |s, x| s.substeps = x as usize, &[1.0, 4.0, 16.0]);
-    add("stabilization_iterations", |s, x| s.stabilization_iterations = x as usize, &[1.0, 4.0, 16.0, 32.0]);
-    add("wheel_friction", |s, x| s.wheel_friction = x, &[10.0, 100.0, 1000.0, 10000.0]);
-    add("root (1 = free)", |s, x| s.root = if x > 0.5 { RootMode::Free } else { RootMode::HeldLevel }, &[0.0, 1.0]);
+    add(
+        "substeps",
+        |s, x| s.substeps = x as usize,
+        &[1.0, 4.0, 16.0],
+    );
+    add(
+        "stabilization_iterations",
+        |s, x| s.stabilization_iterations = x as usize,
+        &[1.0, 4.0, 16.0, 32.0],
+    );
+    add(
+        "wheel_friction",
+        |s, x| s.wheel_friction = x,
+        &[10.0, 100.0, 1000.0, 10000.0],
+    );
+    add(
+        "root (1 = free)",
+        |s, x| {
+            s.root = if x > 0.5 {
+                RootMode::Free
+            } else {
+                RootMode::HeldLevel
+            }
+        },
+        &[0.0, 1.0],
+    );
     v
 }
 
@@ -57,7 +88,11 @@ pub struct SensitivityRow {
 
 /// Run every scene under every variation.
 #[must_use]
-pub fn study(scenes: &[(String, Scene)], variations: &[Variation], threads: usize) -> Vec<SensitivityRow> {
+pub fn study(
+    scenes: &[(String, Scene)],
+    variations: &[Variation],
+    threads: usize,
+) -> Vec<SensitivityRow> {
     variations
         .iter()
         .map(|v| {
@@ -69,15 +104,26 @@ pub fn study(scenes: &[(String, Scene)], variations: &[Variation], threads: usiz
                     (id.clone(), s)
                 })
                 .collect();
-            let r = ValidationReport::new(run_scenes(&varied, threads));
+            let reports = run_scenes(&varied, threads);
+            // Every scene counts here, whatever its root: the root is one of the variations.
+            let exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name();
+            let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine.name();
+            let of = |f: fn(&SceneReport) -> Option<f64>, keep: &dyn Fn(&&SceneReport) -> bool| {
+                stats(
+                    reports
+                        .iter()
+                        .filter(|r| keep(r))
+                        .filter_map(|r| f(r).map(|e| (r.scene.as_str(), e))),
+                )
+            };
             SensitivityRow {
                 label: v.label.clone(),
-                passed: r.summary.passed,
-                scenes: r.summary.scenes,
-                exact_impulse: r.summary.exact_impulse,
-                twist: r.summary.twist,
-                engine_vs_two_mass: r.summary.engine_vs_two_mass,
-                engine_gap: r.summary.engine_gap_to_exact,
+                passed: reports.iter().filter(|r| r.passed).count(),
+                scenes: reports.len(),
+                exact_impulse: of(|r| r.impulse_rel_error, &exact),
+                twist: of(|r| r.twist_rel_error, &exact),
+                engine_vs_two_mass: of(|r| r.two_mass_rel_error, &engine),
+                engine_gap: of(|r| r.impulse_rel_error, &engine),
             }
         })
         .collect()
@@ -86,7 +132,12 @@ pub fn study(scenes: &[(String, Scene)], variations: &[Variation], threads: usiz
 /// The study as a Markdown table (percentages).
 #[must_use]
 pub fn to_markdown(rows: &[SensitivityRow]) -> String {
-    let f = |s: &Option<ErrorStats>| s.as_ref().map_or_else(|| "— / —".to_owned(), |s| format!("{:.3} / {:.3}", s.median_abs * 100.0, s.worst_abs * 100.0));
+    let f = |s: &Option<ErrorStats>| {
+        s.as_ref().map_or_else(
+            || "— / —".to_owned(),
+            |s| format!("{:.3} / {:.3}", s.median_abs * 100.0, s.worst_abs * 100.0),
+        )
+    };
     let mut md = String::from(
         "| variation | passed | plastic+harness impulse vs exact, median / worst (%) | post-impact twist (%) | engine vs two-mass (%) | engine vs exact (%) |\n|---|---|---|---|---|---|\n",
     );

@@ -7,39 +7,73 @@
 
 use caster_harness::{RestitutionMode, Scene, run_scene};
 
-const BASE: &str = "description = \"test\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\n";
-const ENGINE: &str = "[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+const BASE: &str =
+    "description = \"test\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\n";
+const ENGINE: &str =
+    "[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 
 fn scene(wall: &str) -> Scene {
     Scene::from_toml_str(&format!("{BASE}{wall}{ENGINE}"), "test.toml").unwrap()
 }
 
 fn err(text: &str) -> String {
-    Scene::from_toml_str(text, "bad.toml").unwrap_err().to_string()
+    Scene::from_toml_str(text, "bad.toml")
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
 fn bad_scene_files_name_file_line_column_and_key() {
     // unknown key
-    let e = err(&format!("{BASE}restitution = 0.0\nrestitutoin_mode = \"engine\"\n"));
-    assert!(e.starts_with("bad.toml:7:1:") && e.contains("restitutoin_mode"), "{e}");
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\nrestitutoin_mode = \"engine\"\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:7:1:") && e.contains("restitutoin_mode"),
+        "{e}"
+    );
     // wrong type
-    let e = err("description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = \"fast\"\n[wall]\n");
-    assert!(e.starts_with("bad.toml:4:") && e.contains("speed_m_per_s") || e.contains("string"), "{e}");
+    let e = err(
+        "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = \"fast\"\n[wall]\n",
+    );
+    assert!(
+        e.starts_with("bad.toml:4:") && e.contains("speed_m_per_s") || e.contains("string"),
+        "{e}"
+    );
     // out of range, checked while parsing
-    let e = err(&format!("{BASE}restitution = 1.5\nrestitution_mode = \"harness\"\n"));
-    assert!(e.starts_with("bad.toml:6:") && e.contains("[0, 1]") && e.contains("1.5"), "{e}");
+    let e = err(&format!(
+        "{BASE}restitution = 1.5\nrestitution_mode = \"harness\"\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:6:") && e.contains("[0, 1]") && e.contains("1.5"),
+        "{e}"
+    );
     let e = err(&format!("{BASE}incidence_deg = 85.0\n"));
     assert!(e.contains("bad.toml:6:") && e.contains("incidence"), "{e}");
     // robot and engine sections are checked by their own types, located by key
-    let e = err(&format!("{BASE}restitution = 0.0\n[robot]\nl_m = 0.2\nd_m = 0.0\n"));
-    assert!(e.starts_with("bad.toml:9:1:") && e.contains("robot.d_m") && e.contains("expected"), "{e}");
-    let e = err(&format!("{BASE}restitution = 0.0\n[engine]\nsubsteps = 0\n"));
-    assert!(e.starts_with("bad.toml:8:1:") && e.contains("engine.substeps"), "{e}");
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n[robot]\nl_m = 0.2\nd_m = 0.0\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:9:1:") && e.contains("robot.d_m") && e.contains("expected"),
+        "{e}"
+    );
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n[engine]\nsubsteps = 0\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:8:1:") && e.contains("engine.substeps"),
+        "{e}"
+    );
     // a bounce needs a mode, a plastic impact must not have one
     let e = err(&format!("{BASE}restitution = 0.8\n"));
-    assert!(e.contains("restitution_mode") && e.contains("harness"), "{e}");
-    let e = err(&format!("{BASE}restitution = 0.0\nrestitution_mode = \"engine\"\n"));
+    assert!(
+        e.contains("restitution_mode") && e.contains("harness"),
+        "{e}"
+    );
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\nrestitution_mode = \"engine\"\n"
+    ));
     assert!(e.contains("plastic"), "{e}");
     // missing section
     let e = err("description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n");
@@ -70,7 +104,12 @@ fn plastic_head_on_impact_matches_the_exact_model() {
     let exact = r.analytic.as_ref().unwrap();
     // (0°, 0°, 0°) head-on along x: m = m_pl + 3 (m₁ + I_spin/r² + m₂) = 7.4 kg
     assert!((exact.effective_mass_kg - 7.4).abs() < 1e-12);
-    assert!((sim.impulse_n_s / exact.impulse_n_s - 1.0).abs() < HEAD_ON_PLASTIC_REL, "{} vs {}", sim.impulse_n_s, exact.impulse_n_s);
+    assert!(
+        (sim.impulse_n_s / exact.impulse_n_s - 1.0).abs() < HEAD_ON_PLASTIC_REL,
+        "{} vs {}",
+        sim.impulse_n_s,
+        exact.impulse_n_s
+    );
     assert!(sim.effective_restitution.abs() < 1e-3);
     assert_eq!(sim.harness_impulse_n_s, 0.0);
     // the model without wheel dynamics sees the platform alone: 5 kg
@@ -79,24 +118,41 @@ fn plastic_head_on_impact_matches_the_exact_model() {
 
 #[test]
 fn harness_bounce_leaves_minus_e_of_the_approach() {
-    let r = run_scene("harness", &scene("incidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n"));
+    let r = run_scene(
+        "harness",
+        &scene("incidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n"),
+    );
     assert!(r.passed, "{:?}", r.failures);
     let sim = r.sim.unwrap();
-    assert!((sim.effective_restitution - 0.8).abs() < 5e-3, "{}", sim.effective_restitution);
+    assert!(
+        (sim.effective_restitution - 0.8).abs() < 5e-3,
+        "{}",
+        sim.effective_restitution
+    );
     assert!((sim.harness_impulse_n_s - 0.8 * sim.engine_impulse_n_s).abs() < 1e-12);
     assert!(r.bounce_applied_by.contains("harness"));
 }
 
 #[test]
 fn engine_restitution_bounces_with_the_wheels_sliding_mass() {
-    let r = run_scene("engine", &scene("restitution = 0.8\nrestitution_mode = \"engine\"\n"));
+    let r = run_scene(
+        "engine",
+        &scene("restitution = 0.8\nrestitution_mode = \"engine\"\n"),
+    );
     assert_eq!(r.restitution_mode, RestitutionMode::Engine.name());
     let two = r.two_mass.as_ref().unwrap();
     // the sliding mass is smaller: the wheels' spin inertia is not dragged along
     assert!(two.free_mass_kg < two.rolling_mass_kg);
     let gap = r.impulse_rel_error.unwrap();
-    assert!(gap < -0.01, "the engine's bounce is short of the exact model: {gap}");
-    assert!(r.two_mass_rel_error.unwrap().abs() < 5e-3, "{:?}", r.two_mass_rel_error);
+    assert!(
+        gap < -0.01,
+        "the engine's bounce is short of the exact model: {gap}"
+    );
+    assert!(
+        r.two_mass_rel_error.unwrap().abs() < 5e-3,
+        "{:?}",
+        r.two_mass_rel_error
+    );
     assert!(r.passed, "{:?}", r.failures);
 }
 
@@ -107,7 +163,11 @@ fn a_scene_that_cannot_finish_fails_with_the_reason() {
     s.run.time_limit_s = 0.05; // ... and only 5 cm of travel allowed
     let r = run_scene("short", &s);
     assert!(!r.passed);
-    assert!(r.failures[0].contains("no complete impact"), "{:?}", r.failures);
+    assert!(
+        r.failures[0].contains("no complete impact"),
+        "{:?}",
+        r.failures
+    );
 }
 
 #[test]

@@ -410,8 +410,14 @@ impl LagrangianModel {
     ///
     /// # Errors
     /// [`ModelError::Singular`] if `M` cannot be inverted (massless chains).
-    pub fn free_effective_mass(&self, q: &Coords, contact: &WallContact) -> Result<f64, ModelError> {
-        let point = Point { terms: vec![(unit(BETA), contact.contact_in_body)] };
+    pub fn free_effective_mass(
+        &self,
+        q: &Coords,
+        contact: &WallContact,
+    ) -> Result<f64, ModelError> {
+        let point = Point {
+            terms: vec![(unit(BETA), contact.contact_in_body)],
+        };
         let jc = point.jacobian(q);
         let n_world = rot(q[BETA]) * contact.normal_in_body;
         let g = jc.transpose() * n_world;

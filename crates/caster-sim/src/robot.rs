@@ -608,7 +608,10 @@ impl SimRobot {
     /// # Errors
     /// [`SimError::Settings`] if `dt_s` is out of range.
     pub fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
-        let settings = EngineSettings { dt_s, ..self.settings };
+        let settings = EngineSettings {
+            dt_s,
+            ..self.settings
+        };
         settings.validate()?;
         self.settings = settings;
         self.world.integration_parameters.dt = dt_s;
