@@ -9,6 +9,7 @@ pub mod report;
 pub mod run;
 pub mod scene;
 pub mod sensitivity;
+pub mod snapshot;
 
 pub use report::{ValidationReport, load_scenes, run_scenes, scene_id};
 pub use run::{SceneReport, run_scene};

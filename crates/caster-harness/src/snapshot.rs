@@ -1,0 +1,205 @@
+//! The human-readable, rounded form of a scene report that the snapshot
+//! tests keep under `snapshots/` (one file per scene).
+//!
+//! Rounding, per quantity (significant digits):
+//! - impulses, effective masses, energies: 6;
+//! - twists and joint rates: 5, with values below 1e-6 shown as 0 (rounding
+//!   noise of quantities that are zero in exact arithmetic);
+//! - relative errors: 3, in per cent, with values below 1e-6 % shown as 0;
+//! - inputs (robot parameters, engine settings): as given, shortest round trip.
+//!
+//! The hard pass/fail stays the scene's tolerance check; the snapshot's job
+//! is to show that *any* number moved.
+
+use std::fmt::Write;
+
+use crate::run::SceneReport;
+
+/// `x` to `digits` significant digits, in positional notation; `|x| < floor`
+/// prints as `0`.
+#[must_use]
+pub fn sig(x: f64, digits: usize, floor: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x.abs() < floor || x == 0.0 {
+        return "0".to_owned();
+    }
+    // The exponent of a finite non-zero f64 is within ±324: the casts are exact.
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_possible_wrap,
+        clippy::cast_sign_loss
+    )]
+    let decimals = {
+        let exponent = x.abs().log10().floor() as i64;
+        (i64::try_from(digits).unwrap_or(6) - 1 - exponent).max(0) as usize
+    };
+    let s = format!("{x:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".to_owned()
+    } else {
+        s
+    }
+}
+
+fn big(x: f64) -> String {
+    sig(x, 6, 1e-12)
+}
+
+fn rate(x: f64) -> String {
+    sig(x, 5, 1e-6)
+}
+
+fn pct(x: Option<f64>) -> String {
+    x.map_or_else(
+        || "—".to_owned(),
+        |v| format!("{} %", sig(v * 100.0, 3, 1e-6)),
+    )
+}
+
+fn rates3(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", rate(v[0]), rate(v[1]), rate(v[2]))
+}
+
+/// The snapshot text of a scene report.
+#[must_use]
+pub fn snapshot_text(r: &SceneReport) -> String {
+    let mut t = String::new();
+    let _ = writeln!(t, "scene: {}", r.scene);
+    let _ = writeln!(t, "description: {}", r.description);
+    let _ = writeln!(
+        t,
+        "result: {}",
+        if r.passed {
+            "pass".to_owned()
+        } else {
+            format!("FAIL — {}", r.failures.join("; "))
+        }
+    );
+    let _ = writeln!(
+        t,
+        "restitution: {} ({}; bounce applied by {})",
+        r.restitution, r.restitution_mode, r.bounce_applied_by
+    );
+    let _ = writeln!(
+        t,
+        "contact_in_body_m: [{}, {}]",
+        big(r.contact_in_body_m[0]),
+        big(r.contact_in_body_m[1])
+    );
+    let _ = writeln!(
+        t,
+        "normal_in_body: [{}, {}]",
+        big(r.normal_in_body[0]),
+        big(r.normal_in_body[1])
+    );
+    let _ = writeln!(t, "errors:");
+    let _ = writeln!(t, "  sim_vs_exact: {}", pct(r.impulse_rel_error));
+    let _ = writeln!(t, "  sim_vs_two_mass: {}", pct(r.two_mass_rel_error));
+    let _ = writeln!(t, "  incomplete_vs_exact: {}", pct(r.incomplete_rel_error));
+    let _ = writeln!(t, "  twist: {}", pct(r.twist_rel_error));
+    let _ = writeln!(t, "  momentum: {}", pct(r.momentum_rel_error));
+    for (name, p) in [("analytic", &r.analytic), ("incomplete", &r.incomplete)] {
+        if let Some(p) = p {
+            let _ = writeln!(t, "{name}:");
+            let _ = writeln!(t, "  impulse_n_s: {}", big(p.impulse_n_s));
+            let _ = writeln!(t, "  effective_mass_kg: {}", big(p.effective_mass_kg));
+            let _ = writeln!(t, "  twist_after: {}", rates3(p.twist_after));
+            let _ = writeln!(t, "  energy_lost_j: {}", big(p.energy_lost_j));
+        }
+    }
+    if let Some(m) = &r.two_mass {
+        let _ = writeln!(t, "two_mass:");
+        let _ = writeln!(t, "  rolling_mass_kg: {}", big(m.rolling_mass_kg));
+        let _ = writeln!(t, "  free_mass_kg: {}", big(m.free_mass_kg));
+        let _ = writeln!(t, "  impulse_n_s: {}", big(m.impulse_n_s));
+    }
+    if let Some(rates) = &r.analytic_chain_rates_after {
+        let _ = writeln!(
+            t,
+            "analytic_chain_rates_after: [{}, {}, {}]",
+            rates3(rates[0]),
+            rates3(rates[1]),
+            rates3(rates[2])
+        );
+    }
+    if let Some(s) = &r.sim {
+        let _ = writeln!(t, "sim:");
+        let _ = writeln!(t, "  impulse_n_s: {}", big(s.impulse_n_s));
+        let _ = writeln!(t, "  engine_impulse_n_s: {}", big(s.engine_impulse_n_s));
+        let _ = writeln!(t, "  harness_impulse_n_s: {}", big(s.harness_impulse_n_s));
+        let _ = writeln!(
+            t,
+            "  tangential_impulse_n_s: {}",
+            big(s.tangential_impulse_n_s)
+        );
+        let _ = writeln!(t, "  momentum_impulse_n_s: {}", big(s.momentum_impulse_n_s));
+        let _ = writeln!(t, "  impact_steps: {}", s.impact_steps);
+        let _ = writeln!(t, "  phi_before_deg: {}", rates3(s.phi_before_deg));
+        let _ = writeln!(t, "  twist_before: {}", rates3(s.twist_before));
+        let _ = writeln!(t, "  twist_after: {}", rates3(s.twist_after));
+        let _ = writeln!(
+            t,
+            "  chain_rates_before: [{}, {}, {}]",
+            rates3(s.chain_rates_before[0]),
+            rates3(s.chain_rates_before[1]),
+            rates3(s.chain_rates_before[2])
+        );
+        let _ = writeln!(
+            t,
+            "  chain_rates_after: [{}, {}, {}]",
+            rates3(s.chain_rates_after[0]),
+            rates3(s.chain_rates_after[1]),
+            rates3(s.chain_rates_after[2])
+        );
+        let _ = writeln!(
+            t,
+            "  effective_restitution: {}",
+            rate(s.effective_restitution)
+        );
+        let _ = writeln!(t, "  energy_lost_j: {}", big(s.energy_lost_j));
+        let _ = writeln!(
+            t,
+            "  max_slip_during_impact_m_per_s: {}",
+            sig(s.max_slip_during_impact_m_per_s, 3, 1e-9)
+        );
+    }
+    // What produced it: every input, as given.
+    if let Some(e) = &r.engine {
+        let _ = writeln!(t, "produced_by:");
+        let _ = writeln!(t, "  rapier: {} ({})", e.rapier, e.float);
+        let value = serde_json::to_value(e).unwrap_or_default();
+        if let Some(map) = value.as_object() {
+            for (k, v) in map {
+                if k != "rapier" && k != "float" {
+                    let _ = writeln!(t, "  {k}: {v}");
+                }
+            }
+        }
+    }
+    let _ = writeln!(
+        t,
+        "robot: {}",
+        serde_json::to_string(&r.robot).unwrap_or_default()
+    );
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(sig(7.400_001_234, 6, 1e-12), "7.40000");
+        assert_eq!(sig(-0.000_123_456_7, 3, 1e-12), "-0.000123");
+        assert_eq!(sig(24.412_406, 6, 1e-12), "24.4124");
+        assert_eq!(sig(123_456_789.0, 6, 1e-12), "123456789");
+        assert_eq!(sig(-3e-9, 5, 1e-6), "0");
+        assert_eq!(sig(0.0, 5, 1e-6), "0");
+    }
+}

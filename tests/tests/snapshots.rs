@@ -1,0 +1,83 @@
+//! Every scene's report, rounded to the digits stated in
+//! `caster_harness::snapshot`, is kept under `snapshots/<scene>.snap`: a
+//! change to the model, the engine version or an engine setting that moves
+//! any number shows as a snapshot difference. The scene's own tolerances
+//! stay hard assertions beside it. A snapshot file that no scene (or the
+//! model snapshot) uses fails the suite.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use caster_harness::snapshot::snapshot_text;
+use caster_harness::{load_scenes, run_scenes};
+use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
+
+#[test]
+fn every_scene_matches_its_snapshot_and_passes() {
+    let scenes = load_scenes(&scenes_dir()).unwrap();
+    assert!(!scenes.is_empty());
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    let reports = run_scenes(&scenes, threads);
+    let mut mismatched = Vec::new();
+    let mut failed = Vec::new();
+    for r in &reports {
+        let text = snapshot_text(r);
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            insta::with_settings!({
+                snapshot_path => snapshots_dir(),
+                prepend_module_to_snapshot => false,
+                omit_expression => true,
+                description => format!("scene {}", r.scene),
+            }, {
+                insta::assert_snapshot!(r.scene.clone(), text);
+            });
+        }));
+        if outcome.is_err() {
+            mismatched.push(r.scene.clone());
+        }
+        if !r.passed {
+            failed.push(format!("{}: {}", r.scene, r.failures.join("; ")));
+        }
+    }
+    assert!(
+        mismatched.is_empty(),
+        "snapshots differ for {} scene(s): {mismatched:?} (see docs/testing.md)",
+        mismatched.len()
+    );
+    assert!(
+        failed.is_empty(),
+        "scenes outside their tolerances:\n{}",
+        failed.join("\n")
+    );
+}
+
+#[test]
+fn no_snapshot_file_is_unreferenced_or_pending() {
+    let mut expected: Vec<String> = load_scenes(&scenes_dir())
+        .unwrap()
+        .into_iter()
+        .map(|(id, _)| format!("{id}.snap"))
+        .collect();
+    expected.push(format!("{MODEL_SNAPSHOT}.snap"));
+    let mut stray = Vec::new();
+    for entry in std::fs::read_dir(snapshots_dir()).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        if name == "README.md" {
+            continue;
+        }
+        if name.ends_with(".snap.new") || name.ends_with(".pending-snap") {
+            stray.push(format!(
+                "{name} (a changed snapshot awaiting review: `cargo insta review`)"
+            ));
+        } else if !expected.contains(&name) {
+            stray.push(format!(
+                "{name} (no scene uses it: delete it or restore its scene)"
+            ));
+        }
+    }
+    assert!(
+        stray.is_empty(),
+        "snapshot files no test uses:\n{}",
+        stray.join("\n")
+    );
+}
