@@ -439,3 +439,27 @@ fn run_prints_a_scene_and_refuses_a_bad_one() {
     );
     std::fs::remove_file(&bad).unwrap();
 }
+
+/// `caster run --rrd` writes a recording the viewer can read, and says where;
+/// `--rrd` and `--spawn` exclude each other.
+#[test]
+fn run_writes_a_recording() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/fig08-headon-plastic.toml"
+    );
+    let rrd = std::env::temp_dir().join(format!("caster-run-{}.rrd", std::process::id()));
+    let o = caster(&["run", scene, "--rrd", rrd.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    assert!(o.stdout.contains("Recording:"), "{}", o.stdout);
+    let bytes = std::fs::read(&rrd).unwrap();
+    assert!(
+        bytes.len() > 10_000 && bytes.starts_with(b"RRF2"),
+        "{} bytes, starts {:?}",
+        bytes.len(),
+        &bytes[..4.min(bytes.len())]
+    );
+    std::fs::remove_file(&rrd).unwrap();
+    let o = caster(&["run", scene, "--rrd", "x.rrd", "--spawn"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+}

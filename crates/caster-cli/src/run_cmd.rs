@@ -16,7 +16,47 @@ pub struct RunArgs {
     /// Also write the scene's report as JSON to this file.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    #[command(flatten)]
+    viewer: ViewerArgs,
 }
+
+/// Where to send a Rerun recording of the run.
+#[derive(Debug, Args)]
+#[group(multiple = false)]
+pub struct ViewerArgs {
+    /// Write a Rerun recording (.rrd) of the scene to this file.
+    #[arg(long, value_name = "PATH")]
+    pub rrd: Option<PathBuf>,
+    /// Stream the recording to a running Rerun viewer (optionally at URL).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "")]
+    pub connect: Option<String>,
+    /// Start a Rerun viewer (`rerun` on PATH) and stream the recording to it.
+    #[arg(long)]
+    pub spawn: bool,
+}
+
+impl ViewerArgs {
+    /// The sink chosen, if any.
+    #[must_use]
+    pub fn sink(&self) -> Option<caster_viewer::Sink> {
+        if let Some(p) = &self.rrd {
+            Some(caster_viewer::Sink::File(p.clone()))
+        } else if let Some(url) = &self.connect {
+            Some(caster_viewer::Sink::Connect(if url.is_empty() {
+                None
+            } else {
+                Some(url.clone())
+            }))
+        } else if self.spawn {
+            Some(caster_viewer::Sink::Spawn)
+        } else {
+            None
+        }
+    }
+}
+
+/// Simulated time recorded after the impact, so that the bounce can be watched (s).
+pub const RECORD_AFTER_IMPACT_S: f64 = 0.1;
 
 /// A readable table of one scene's report.
 #[must_use]
@@ -137,8 +177,30 @@ pub fn table(r: &SceneReport) -> String {
 /// Run `caster run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scene = Scene::from_file(&args.scene).map_err(|e| CliError::usage(e.to_string()))?;
-    let report = run_scene(&scene_id(&args.scene), &scene);
+    let id = scene_id(&args.scene);
+    let report = match args.viewer.sink() {
+        None => run_scene(&id, &scene),
+        Some(sink) => {
+            let (report, recorded) =
+                caster_viewer::record_scene(&id, &scene, &sink, RECORD_AFTER_IMPACT_S);
+            if let Err(e) = recorded {
+                return Err(CliError::failed(format!(
+                    "the recording failed: {e} (the scene ran: {})",
+                    if report.passed { "pass" } else { "fail" }
+                )));
+            }
+            report
+        }
+    };
     write!(out, "{}", table(&report))?;
+    if let Some(p) = &args.viewer.rrd {
+        writeln!(
+            out,
+            "Recording: {} (open it with `rerun {}`)",
+            p.display(),
+            p.display()
+        )?;
+    }
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&report)
             .map_err(|e| CliError::failed(e.to_string()))?

@@ -55,6 +55,9 @@ pub struct ValidateArgs {
     /// Run only the analytic model cross-checks, no scenes.
     #[arg(long)]
     model_only: bool,
+    /// Also write a Rerun recording of every scene, `<out>/<scene>.rrd`.
+    #[arg(long)]
+    rrd: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -316,7 +319,35 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let threads = args
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-        let reports = caster_harness::run_scenes(&scenes, threads);
+        let reports = if args.rrd {
+            std::fs::create_dir_all(&args.out).map_err(|e| {
+                CliError::failed(format!("cannot create {}: {e}", args.out.display()))
+            })?;
+            let failed = std::sync::Mutex::new(Vec::new());
+            let reports = caster_harness::run_scenes_with(&scenes, threads, |id, scene| {
+                let sink = caster_viewer::Sink::File(caster_viewer::rrd_path(&args.out, id));
+                let (report, recorded) = caster_viewer::record_scene(
+                    id,
+                    scene,
+                    &sink,
+                    crate::run_cmd::RECORD_AFTER_IMPACT_S,
+                );
+                if let (Err(e), Ok(mut f)) = (recorded, failed.lock()) {
+                    f.push(format!("{id}: {e}"));
+                }
+                report
+            });
+            let failed = failed.into_inner().unwrap_or_default();
+            if !failed.is_empty() {
+                return Err(CliError::failed(format!(
+                    "recordings failed: {}",
+                    failed.join("; ")
+                )));
+            }
+            reports
+        } else {
+            caster_harness::run_scenes(&scenes, threads)
+        };
         Some(caster_harness::ValidationReport::new(reports))
     };
     if let Some(r) = &report {

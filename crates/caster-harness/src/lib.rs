@@ -11,6 +11,9 @@ pub mod scene;
 pub mod sensitivity;
 pub mod snapshot;
 
-pub use report::{ValidationReport, load_scenes, run_scenes, scene_id};
-pub use run::{SceneReport, run_scene};
+pub use report::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};
+pub use run::{
+    NoObserver, Phase, SceneObserver, SceneReport, StepRecord, WallGeometry, run_scene,
+    run_scene_observed,
+};
 pub use scene::{RestitutionMode, Scene, SceneError, scene_files};

@@ -240,6 +240,15 @@ pub fn scene_id(path: &Path) -> String {
 /// report does not depend on scheduling (each scene is its own world).
 #[must_use]
 pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
+    run_scenes_with(scenes, threads, run_scene)
+}
+
+/// [`run_scenes`] with another way of running one scene (e.g. recording it).
+#[must_use]
+pub fn run_scenes_with<F>(scenes: &[(String, Scene)], threads: usize, run: F) -> Vec<SceneReport>
+where
+    F: Fn(&str, &Scene) -> SceneReport + Sync,
+{
     let threads = threads.clamp(1, scenes.len().max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut out: Vec<Option<SceneReport>> = vec![None; scenes.len()];
@@ -252,7 +261,7 @@ pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport
                     let Some((id, scene)) = scenes.get(i) else {
                         break;
                     };
-                    let r = run_scene(id, scene);
+                    let r = run(id, scene);
                     if let Ok(mut guard) = results.lock() {
                         guard[i] = Some(r);
                     }

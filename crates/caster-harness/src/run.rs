@@ -27,6 +27,72 @@ const COMPRESSION_END_FRACTION: f64 = 1e-3;
 /// diverging simulation (nothing in a scene adds energy).
 const ENERGY_GROWTH_LIMIT: f64 = 1.01;
 
+/// What happens in a scene, step by step: for recordings (the viewer crate
+/// implements it; the harness knows nothing of any viewer).
+pub trait SceneObserver {
+    /// Called once the robot is built and the wall is known, before rolling.
+    fn setup(&mut self, _robot: &SimRobot, _scene: &Scene, _wall: &WallGeometry) {}
+    /// Called after every engine step.
+    fn step(&mut self, _robot: &SimRobot, _step: &StepRecord) {}
+    /// Called with the final report, before any extra steps.
+    fn finish(&mut self, _robot: &SimRobot, _report: &SceneReport) {}
+    /// Simulated time to keep stepping after the impact, for the recording
+    /// only (the report is computed at the impact's end) (s).
+    fn extra_time_s(&self) -> f64 {
+        0.0
+    }
+}
+
+/// An observer that observes nothing.
+#[derive(Debug, Default)]
+pub struct NoObserver;
+
+impl SceneObserver for NoObserver {}
+
+/// Where the wall and the contact are.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WallGeometry {
+    /// A point of the wall plane on the ground, world (m).
+    pub point_m: [f64; 2],
+    /// The wall normal, world, from the wall into the robot.
+    pub normal_in_world: [f64; 2],
+    /// Bumper radius (m).
+    pub bumper_radius_m: f64,
+    /// Bumper centre, body frame (m).
+    pub bumper_centre_in_body_m: [f64; 2],
+    /// Contact point on the bumper, body frame, from C (m).
+    pub contact_in_body_m: [f64; 2],
+}
+
+/// The phase of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Resting on the ground.
+    Settle,
+    /// Rolling towards the wall.
+    Approach,
+    /// The impact episode.
+    Impact,
+    /// After the impact (recordings only).
+    After,
+}
+
+/// One step, as the harness saw it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Step index since the robot was built.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// Phase.
+    pub phase: Phase,
+    /// The wall's normal impulse this step (N·s).
+    pub wall_normal_impulse_n_s: f64,
+    /// The harness's restitution push applied in this step (N·s).
+    pub harness_push_n_s: f64,
+}
+
 /// The model's prediction for one impact.
 #[derive(Debug, Clone, Serialize)]
 pub struct Prediction {
@@ -181,8 +247,18 @@ fn rel(a: f64, b: f64) -> f64 {
 /// Run one scene. Never panics on a bad simulation: a divergence, energy
 /// growth or a missing impact ends the scene as failed with the reason.
 #[must_use]
-#[allow(clippy::too_many_lines)] // one linear procedure, commented step by step
 pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
+    run_scene_observed(id, scene, &mut NoObserver)
+}
+
+/// [`run_scene`], telling `observer` about every step.
+#[must_use]
+#[allow(clippy::too_many_lines)] // one linear procedure, commented step by step
+pub fn run_scene_observed(
+    id: &str,
+    scene: &Scene,
+    observer: &mut dyn SceneObserver,
+) -> SceneReport {
     let params = scene.robot;
     let mode = scene.mode();
     let e = scene.wall.restitution;
@@ -252,9 +328,37 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
         0.0
     };
     robot.set_bumper_restitution(engine_e, CombineRule::Max);
-    if let Err(err) = robot.settle(scene.run.settle_s) {
-        return fail(report, format!("while settling: {err}"));
+    let mut step_index: u64 = 0;
+    let record = |step_index: &mut u64,
+                  robot: &SimRobot,
+                  phase,
+                  wall_j: f64,
+                  push: f64,
+                  observer: &mut dyn SceneObserver| {
+        *step_index += 1;
+        observer.step(
+            robot,
+            &StepRecord {
+                step: *step_index,
+                time_s: robot.time_s(),
+                phase,
+                wall_normal_impulse_n_s: wall_j,
+                harness_push_n_s: push,
+            },
+        );
+    };
+    // Settle: rest on the ground, then stop every velocity.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a small positive count
+    let settle_steps = (scene.run.settle_s / scene.run.settle_dt_s)
+        .round()
+        .max(0.0) as usize;
+    for _ in 0..settle_steps {
+        if let Err(err) = robot.step() {
+            return fail(report, format!("while settling: {err}"));
+        }
+        record(&mut step_index, &robot, Phase::Settle, 0.0, 0.0, observer);
     }
+    robot.stop();
     if let Err(err) = robot.set_dt(scene.engine.dt_s) {
         return fail(report, format!("cannot set the impact time step: {err}"));
     }
@@ -284,6 +388,17 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
             friction_combine: CombineRule::Max,
         },
     );
+    observer.setup(
+        &robot,
+        scene,
+        &WallGeometry {
+            point_m: wall_point,
+            normal_in_world: n_world,
+            bumper_radius_m: bumper_radius,
+            bumper_centre_in_body_m: offset,
+            contact_in_body_m: contact_in_body,
+        },
+    );
     robot.set_twist(&[speed * travel_in_body[0], speed * travel_in_body[1], 0.0]);
 
     // Step through the impact. The episode starts with the first step that
@@ -297,6 +412,7 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     let (mut engine_j, mut tangential, mut steps_with_impulse) = (0.0, 0.0, 0usize);
     let mut harness_j = 0.0;
     let mut pushed = false;
+    let mut push_recorded = false;
     let mut max_slip = 0.0f64;
     let mut post: Option<Snapshot> = None;
     let mut last_impulse: Option<Snapshot> = None;
@@ -321,6 +437,18 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
             );
         }
         let j = robot.pair_impulse(robot.bumper, wall);
+        let phase = if pre.is_none() && j.normal_n_s == 0.0 {
+            Phase::Approach
+        } else {
+            Phase::Impact
+        };
+        let push = if pushed && post.is_none() && harness_j > 0.0 && !push_recorded {
+            push_recorded = true;
+            harness_j
+        } else {
+            0.0
+        };
+        record(&mut step_index, &robot, phase, j.normal_n_s, push, observer);
         let now = snapshot(&robot);
         if pre.is_none() {
             if j.normal_n_s > 0.0 {
@@ -516,6 +644,26 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     report.sim = Some(measured);
     report.passed = failures.is_empty();
     report.failures = failures;
+    observer.finish(&robot, &report);
+    // For recordings only: keep stepping after the impact.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a small positive count
+    let extra = (observer.extra_time_s() / scene.engine.dt_s)
+        .round()
+        .max(0.0) as usize;
+    for _ in 0..extra {
+        if robot.step().is_err() {
+            break;
+        }
+        let j = robot.pair_impulse(robot.bumper, wall);
+        record(
+            &mut step_index,
+            &robot,
+            Phase::After,
+            j.normal_n_s,
+            0.0,
+            observer,
+        );
+    }
     report
 }
 

@@ -15,3 +15,6 @@ pub use robot::{
     WallMaterial,
 };
 pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};
+
+/// The engine's pose type (glam `DPose3`), re-exported for drawing.
+pub use rapier3d_f64::math::Pose;

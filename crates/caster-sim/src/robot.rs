@@ -634,7 +634,9 @@ impl SimRobot {
         self.time_s += self.settings.dt_s;
         if self.push_pending {
             if let Some(rb) = self.world.bodies.get_mut(self.platform) {
+                // A force at a point is a force and a torque: clear both.
                 rb.reset_forces(true);
+                rb.reset_torques(true);
             }
             self.push_pending = false;
         }

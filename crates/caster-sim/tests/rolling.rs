@@ -232,3 +232,38 @@ fn engine_record_reflects_the_settings() {
     .unwrap();
     assert_eq!(damped.engine_record().max_joint_damping, 0.1);
 }
+
+/// A push lasts exactly one step: an impulse applied off the centre (a force
+/// and a torque) changes the yaw rate once, and the step after it rolls on
+/// freely (found by a recording: the torque used to persist).
+#[test]
+fn a_push_lasts_one_step() {
+    let params = RobotParams::default();
+    let settings = EngineSettings::default();
+    let phi = steering_for_rotation_about(&params, [0.0, 0.0], 1.0, CasterSense::Trailing).unwrap();
+    let mut robot = SimRobot::new(
+        &params,
+        &settings,
+        &Placement {
+            position_m: [0.0; 2],
+            heading_rad: 0.0,
+            phi_rad: phi,
+        },
+    )
+    .unwrap();
+    robot.settle(SETTLE_S).unwrap();
+    robot.set_twist(&[0.0, 0.0, 1.0]);
+    let p = robot.state().position_m;
+    robot.push_platform([0.0, 0.05, 0.0], [p[0] + 0.1, p[1], p[2]]);
+    robot.step().unwrap();
+    let w1 = robot.state().twist_in_body[2];
+    assert!(w1 > 1.05, "the push spins the robot up: ω = {w1}");
+    let ke1 = robot.kinetic_energy_j();
+    robot.run_for(0.05).unwrap();
+    // free rolling afterwards: energy kept (see KE_DRIFT_BOUND), no further spin-up
+    assert!(
+        (robot.kinetic_energy_j() / ke1 - 1.0).abs() < KE_DRIFT_BOUND,
+        "{} vs {ke1}",
+        robot.kinetic_energy_j()
+    );
+}

@@ -1,0 +1,120 @@
+//! A scene's recording holds the robot's entity tree on the `sim_time` and
+//! `step` timelines, the wall impulse the harness measured, and the verdict;
+//! a `.rrd` written to disk decodes back to the same entities.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+
+use std::collections::BTreeSet;
+
+use caster_harness::{Scene, run_scene_observed};
+use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene};
+use rerun::log::{Chunk, LogMsg};
+
+const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n[run]\nsettle_s = 0.05\n";
+
+fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
+    msgs.iter()
+        .filter_map(|m| match m {
+            LogMsg::ArrowMsg(store, arrow) if store.is_recording() => {
+                Some(Chunk::from_arrow_msg(arrow).unwrap())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+fn scalars(chunks: &[Chunk], path: &str) -> Vec<f64> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == format!("/{path}"))
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Scalar>("Scalars:scalars".into())
+                .flat_map(|vals| vals.iter().map(|s| s.0.0).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+#[test]
+fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
+    let scene = Scene::from_toml_str(SCENE, "test.toml").unwrap();
+    let (rec, storage) = Recorder::in_memory("recording-test").unwrap();
+    let mut observer = SceneRecorder::new(rec, 0.02);
+    let report = run_scene_observed("recording-test", &scene, &mut observer);
+    observer.close().unwrap();
+    assert!(report.passed, "{:?}", report.failures);
+    let chunks = chunks(&storage.take());
+    let paths: BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    for p in [
+        "/world",
+        "/world/ground",
+        "/world/wall",
+        "/world/robot/platform",
+        "/world/robot/platform/body",
+        "/world/robot/platform/bumper",
+        "/world/robot/link_1",
+        "/world/robot/wheel_3",
+        "/world/robot/wheel_3/shape",
+        "/world/contact/point",
+        "/world/contact/impulse_sim",
+        "/world/contact/impulse_exact",
+        "/world/slip/wheel_2",
+        "/plots/twist/vx_sim",
+        "/plots/twist/vx_exact",
+        "/plots/twist_error/wz",
+        "/plots/joint_rates/chain_2/theta_dot",
+        "/plots/wall_impulse/cumulative",
+        "/plots/energy/kinetic",
+        "/log/verdict",
+    ] {
+        assert!(paths.contains(p), "missing {p}; have {paths:?}");
+    }
+    // Temporal data is on both timelines; there is no wall-clock timeline.
+    for c in chunks.iter().filter(|c| !c.is_static()) {
+        let names: BTreeSet<String> = c.timelines().keys().map(ToString::to_string).collect();
+        assert_eq!(
+            names,
+            BTreeSet::from([SIM_TIME.to_owned(), STEP.to_owned()]),
+            "{}",
+            c.entity_path()
+        );
+    }
+    // The summed wall impulse in the recording is the one the report measured.
+    let cumulative = scalars(&chunks, "plots/wall_impulse/cumulative");
+    let sim = report.sim.as_ref().unwrap();
+    let last = *cumulative.last().unwrap();
+    assert!(
+        (last - sim.impulse_n_s).abs() < 1e-9,
+        "recorded {last} vs report {}",
+        sim.impulse_n_s
+    );
+    // and the predicted impulse is logged beside it
+    let exact = scalars(&chunks, "plots/wall_impulse/exact");
+    assert_eq!(exact, vec![report.analytic.as_ref().unwrap().impulse_n_s]);
+}
+
+#[test]
+fn an_rrd_file_decodes_back() {
+    let scene = Scene::from_toml_str(SCENE, "test.toml").unwrap();
+    let path = std::env::temp_dir().join(format!("caster-viewer-{}.rrd", std::process::id()));
+    let (report, result) = record_scene("rrd-test", &scene, &Sink::File(path.clone()), 0.0);
+    result.unwrap();
+    assert!(report.passed);
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let msgs: Vec<LogMsg> = rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let chunks = chunks(&msgs);
+    let paths: BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    assert!(
+        paths.contains("/world/robot/platform") && paths.contains("/log/verdict"),
+        "{paths:?}"
+    );
+    // the default blueprint travels inside the file
+    assert!(
+        msgs.iter()
+            .any(|m| matches!(m, LogMsg::ArrowMsg(store, _) if !store.is_recording())),
+        "no blueprint in the file"
+    );
+    std::fs::remove_file(&path).unwrap();
+}
