@@ -34,6 +34,12 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_str(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", o.stdout))
 }
 
+/// A shipped scene that runs in a fraction of a second.
+const SHIPPED_PLASTIC_SCENE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../scenes/fig08-headon-plastic.toml"
+);
+
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
@@ -408,10 +414,7 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
 /// file with an out-of-range value exits 2 naming file, line and key.
 #[test]
 fn run_prints_a_scene_and_refuses_a_bad_one() {
-    let scene = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scenes/fig08-headon-plastic.toml"
-    );
+    let scene = SHIPPED_PLASTIC_SCENE;
     let json = std::env::temp_dir().join(format!("caster-run-{}.json", std::process::id()));
     let o = caster(&["run", scene, "--json", json.to_str().unwrap()]);
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
@@ -444,10 +447,7 @@ fn run_prints_a_scene_and_refuses_a_bad_one() {
 /// `--rrd` and `--spawn` exclude each other.
 #[test]
 fn run_writes_a_recording() {
-    let scene = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scenes/fig08-headon-plastic.toml"
-    );
+    let scene = SHIPPED_PLASTIC_SCENE;
     let rrd = std::env::temp_dir().join(format!("caster-run-{}.rrd", std::process::id()));
     let o = caster(&["run", scene, "--rrd", rrd.to_str().unwrap()]);
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);

@@ -485,10 +485,8 @@ pub fn run_scene_observed(
                     harness_j = e * engine_j;
                     let s = now.state;
                     let c = rot(s.heading_rad, contact_in_body);
-                    let n = s_normal(s.heading_rad, n_world);
-                    let n_w = rot(s.heading_rad, n);
                     robot.push_platform(
-                        [n_w[0] * harness_j, n_w[1] * harness_j, 0.0],
+                        [n_world[0] * harness_j, n_world[1] * harness_j, 0.0],
                         [
                             s.position_m[0] + c[0],
                             s.position_m[1] + c[1],
@@ -527,29 +525,22 @@ pub fn run_scene_observed(
         normal_in_body: Vector2::from(s_normal(pre.state.heading_rad, n_world)),
         restitution: e,
     };
-    let exact = match impulse_for_inertia(
-        &operational_inertia(&params, &phi_pre, WheelDynamics::Included),
-        &u_pre,
-        &contact,
-    ) {
-        Ok(r) => r,
-        Err(err) => {
-            return fail(
-                report,
-                format!("the exact model refused the pre-impact state: {err}"),
-            );
-        }
+    let predict = |wheels: WheelDynamics| {
+        impulse_for_inertia(
+            &operational_inertia(&params, &phi_pre, wheels),
+            &u_pre,
+            &contact,
+        )
     };
-    let incomplete = match impulse_for_inertia(
-        &operational_inertia(&params, &phi_pre, WheelDynamics::Ignored),
-        &u_pre,
-        &contact,
+    let (exact, incomplete) = match (
+        predict(WheelDynamics::Included),
+        predict(WheelDynamics::Ignored),
     ) {
-        Ok(r) => r,
-        Err(err) => {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(err), _) | (_, Err(err)) => {
             return fail(
                 report,
-                format!("the incomplete model refused the pre-impact state: {err}"),
+                format!("the model refused the pre-impact state: {err}"),
             );
         }
     };
