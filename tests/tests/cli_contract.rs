@@ -463,3 +463,49 @@ fn run_writes_a_recording() {
     let o = caster(&["run", scene, "--rrd", "x.rrd", "--spawn"]);
     assert_eq!(o.code, 2, "{}", o.stderr);
 }
+
+/// A scene outside its tolerances fails `caster validate` with exit code 1,
+/// and the report says which check failed; the other scenes still run.
+#[test]
+fn validate_exits_1_when_a_scene_fails_its_tolerances() {
+    let dir = std::env::temp_dir().join(format!("caster-validate-fail-{}", std::process::id()));
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    let base = std::fs::read_to_string(SHIPPED_PLASTIC_SCENE).unwrap();
+    std::fs::write(scenes.join("a-ok.toml"), &base).unwrap();
+    // Fig. 9 head-on agrees to ~0.05 %, not to 1e-9: this tolerance must fail.
+    // (Fig. 8 head-on would not do: there the engine matches to rounding.)
+    let fig09 = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/fig09-headon-plastic.toml"
+    ))
+    .unwrap();
+    std::fs::write(
+        scenes.join("b-strict.toml"),
+        format!("{fig09}\n[tolerances]\nimpulse_rel = 1e-9\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = caster(&[
+        "validate",
+        scenes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 1, "{}{}", o.stdout, o.stderr);
+    assert!(o.stderr.contains("1 of 2 scenes failed"), "{}", o.stderr);
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(v["passed"], Value::Bool(false));
+    assert_eq!(v["scenes"][0]["passed"], Value::Bool(true));
+    assert_eq!(v["scenes"][1]["passed"], Value::Bool(false));
+    assert!(
+        v["scenes"][1]["failures"][0]
+            .as_str()
+            .unwrap()
+            .contains("impulse"),
+        "{}",
+        v["scenes"][1]["failures"]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
