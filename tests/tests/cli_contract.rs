@@ -509,3 +509,70 @@ fn validate_exits_1_when_a_scene_fails_its_tolerances() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `caster reproduce` writes the data others can plot, the figures and a
+/// recording; the numbers table puts the paper's published matrices beside
+/// ours. (Coarse grids and no 60 s tracking runs, to keep the test short.)
+#[test]
+fn reproduce_writes_data_figures_and_the_numbers_table() {
+    let dir = std::env::temp_dir().join(format!("caster-reproduce-{}", std::process::id()));
+    let (out, figs, md) = (
+        dir.join("data"),
+        dir.join("figures"),
+        dir.join("numbers.md"),
+    );
+    let o = caster(&[
+        "reproduce",
+        "--no-tracking",
+        "--scan-step-deg",
+        "30",
+        "--direction-step-deg",
+        "90",
+        "--out",
+        out.to_str().unwrap(),
+        "--figures",
+        figs.to_str().unwrap(),
+        "--markdown",
+        md.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    for f in [
+        "circle.json",
+        "forces.csv",
+        "impulse_geometry.csv",
+        "singularity.csv",
+        "reproduce.rrd",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    for f in [
+        "fig04_forces_with_wheels.svg",
+        "fig08_impulse_geometry.svg",
+        "fig11_impulse_geometry.svg",
+        "singularity_map.svg",
+    ] {
+        assert!(
+            std::fs::read_to_string(figs.join(f))
+                .unwrap()
+                .starts_with("<svg"),
+            "{f}"
+        );
+    }
+    let circle: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("circle.json")).unwrap()).unwrap();
+    assert_eq!(circle["radius_m"], 1.0);
+    assert_eq!(circle["inertia_incomplete"][1][1], 5.0);
+    let table = std::fs::read_to_string(&md).unwrap();
+    assert!(
+        table.contains("| I[11] | 7.5379 |") && table.contains("| I[22] | 0.0397 |"),
+        "{table}"
+    );
+    let forces = std::fs::read_to_string(out.join("forces.csv")).unwrap();
+    assert_eq!(
+        forces.lines().count(),
+        602,
+        "header + 601 samples over 60 s"
+    );
+    assert_eq!(caster(&["reproduce", "--radius", "-1"]).code, 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

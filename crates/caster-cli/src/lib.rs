@@ -10,6 +10,7 @@
 
 mod args;
 mod model_cmd;
+mod reproduce_cmd;
 mod run_cmd;
 mod sensitivity_cmd;
 mod validate_cmd;
@@ -76,6 +77,8 @@ enum Command {
     Model(model_cmd::ModelArgs),
     /// Run one validation scene and print its report; exit 0 only if it passes.
     Run(run_cmd::RunArgs),
+    /// Regenerate Section 5 of the paper: circle, operational forces, impulse geometry, singularity, tracking.
+    Reproduce(reproduce_cmd::ReproduceArgs),
     /// Re-run every scene with one engine setting changed at a time; print the error statistics.
     Sensitivity(sensitivity_cmd::SensitivityArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
@@ -107,6 +110,7 @@ where
         Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
+        Command::Reproduce(r) => reproduce_cmd::run(&r, out),
     };
     match result {
         Ok(()) => 0,

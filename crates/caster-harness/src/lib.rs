@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod report;
+pub mod reproduce;
 pub mod run;
 pub mod scene;
 pub mod sensitivity;

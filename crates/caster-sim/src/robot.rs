@@ -618,6 +618,41 @@ impl SimRobot {
         Ok(())
     }
 
+    /// Set the torques of the paper's actuators `(τ_θ1, τ_θ2, τ_φ3)` (N·m),
+    /// applied from the next step on until changed: each as an equal and
+    /// opposite pair of torques on the two bodies of its joint (wheel and
+    /// link about the axle; link and platform about the steering axis, with
+    /// the sign that makes a positive `τ_φ3` drive `φ3` up).
+    pub fn set_actuator_torques(&mut self, torques_n_m: [f64; 3]) {
+        let (_, links, wheels) = self.body_poses();
+        let [t1, t2, t3] = torques_n_m;
+        let mut pairs: Vec<(RigidBodyHandle, Vector)> = Vec::new();
+        for (i, tau) in [(0, t1), (1, t2)] {
+            // the axle is the wheel's local y (the joint frame maps x to y)
+            let axle = wheels[i].rotation * Vector::Y;
+            pairs.push((self.wheels[i], axle * tau));
+            pairs.push((self.links[i], -axle * tau));
+        }
+        // φ increases when the link turns about −z relative to the platform
+        let _ = links;
+        pairs.push((self.links[2], -Vector::Z * t3));
+        pairs.push((self.platform, Vector::Z * t3));
+        for h in [self.platform]
+            .into_iter()
+            .chain(self.links)
+            .chain(self.wheels)
+        {
+            if let Some(rb) = self.world.bodies.get_mut(h) {
+                rb.reset_torques(true);
+            }
+        }
+        for (h, torque) in pairs {
+            if let Some(rb) = self.world.bodies.get_mut(h) {
+                rb.add_torque(torque, true);
+            }
+        }
+    }
+
     /// Zero every velocity.
     pub fn stop(&mut self) {
         let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)

@@ -267,3 +267,46 @@ fn a_push_lasts_one_step() {
         robot.kinetic_energy_j()
     );
 }
+
+/// Actuator torques act on the paper's joints with the paper's signs: from
+/// rest, torques τ on (θ1, θ2, φ3) accelerate the platform by
+/// u̇ = [G_a^*] [I_aa]⁻¹ τ (Eqs. 51–53), within the first step.
+#[test]
+fn actuator_torques_accelerate_the_robot_as_eq52_says() {
+    let params = RobotParams::default();
+    let settings = EngineSettings {
+        dt_s: 1e-4,
+        ..EngineSettings::default()
+    };
+    let phi = caster_model::deg_to_rad(&[94.7, 93.95, 85.7]); // the circle's configuration: well conditioned
+    let mut robot = SimRobot::new(
+        &params,
+        &settings,
+        &Placement {
+            position_m: [0.0; 2],
+            heading_rad: 0.0,
+            phi_rad: phi,
+        },
+    )
+    .unwrap();
+    robot.settle(SETTLE_S).unwrap();
+    let phi_now = robot.phi_rad();
+    let tau = nalgebra::Vector3::new(0.002, -0.001, 0.0005);
+    robot.set_actuator_torques([tau.x, tau.y, tau.z]);
+    robot.step().unwrap();
+    let ak = caster_model::kinematics::actuator_kinematics(&params, &phi_now).unwrap();
+    let i_aa = caster_model::joint_space::joint_space_inertia(
+        &params,
+        &phi_now,
+        caster_model::WheelDynamics::Included,
+    )
+    .unwrap();
+    let expected = ak.jacobian_inverse * i_aa.try_inverse().unwrap() * tau;
+    let got = nalgebra::Vector3::from(robot.state().twist_in_body) / settings.dt_s;
+    // From rest the velocity products vanish; the soft contact and the first
+    // step's friction solve leave a few per cent.
+    assert!(
+        (got - expected).norm() < 0.05 * expected.norm(),
+        "engine {got:?} vs model {expected:?}"
+    );
+}

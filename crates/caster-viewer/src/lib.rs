@@ -172,6 +172,24 @@ impl Recorder {
         Ok(())
     }
 
+    /// A point in the 3D view at the current time (m).
+    ///
+    /// # Errors
+    /// [`ViewerError::Rerun`] if rerun refuses.
+    pub fn point(
+        &self,
+        path: &str,
+        position_m: [f64; 3],
+        radius_m: f64,
+    ) -> Result<(), ViewerError> {
+        #[allow(clippy::cast_possible_truncation)]
+        self.rec.log(
+            path,
+            &rerun::Points3D::new([f32s(position_m)]).with_radii([radius_m as f32]),
+        )?;
+        Ok(())
+    }
+
     /// A line of the text log at the current time.
     ///
     /// # Errors
