@@ -395,7 +395,8 @@ pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .iter()
         .filter(|s| {
             s.noc_vs_eq53_rel.is_none()
-                && (s.actuator_condition.is_nan() || s.actuator_condition > caster_model::error::SINGULAR_CONDITION_LIMIT)
+                && (s.actuator_condition.is_nan()
+                    || s.actuator_condition > caster_model::error::SINGULAR_CONDITION_LIMIT)
         })
         .count();
     let op_max = scan

@@ -106,18 +106,7 @@ impl Plot {
         }
         let sx = |x: f64| ML + (x - x0) / (x1 - x0) * pw;
         let sy = |y: f64| MT + ph - (y - y0) / (y1 - y0) * ph;
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
-        );
-        let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="22" font-size="15" text-anchor="middle">{}</text>"#,
-            ML + pw / 2.0,
-            esc(&self.title)
-        );
+        let mut s = open_svg(&self.title);
         let _ = writeln!(
             s,
             r##"<rect x="{ML}" y="{MT}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
@@ -224,18 +213,7 @@ pub fn heat_map(
     let (pw, ph) = (W - ML - MR, H - MT - MB);
     #[allow(clippy::cast_precision_loss)]
     let (cw, chh) = (pw / cols as f64, ph / rows as f64);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="22" font-size="15" text-anchor="middle">{}</text>"#,
-        ML + pw / 2.0,
-        esc(title)
-    );
+    let mut s = open_svg(title);
     for (r, row) in values.iter().enumerate() {
         for (c, v) in row.iter().enumerate() {
             let color = if v.is_finite() {
@@ -340,6 +318,24 @@ fn viridis(f: f64) -> String {
         mix(a.1, b.1),
         mix(a.2, b.2)
     )
+}
+
+/// The SVG header, white background and centred title shared by every figure.
+fn open_svg(title: &str) -> String {
+    let pw = W - ML - MR;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="22" font-size="15" text-anchor="middle">{}</text>"#,
+        ML + pw / 2.0,
+        esc(title)
+    );
+    s
 }
 
 fn esc(s: &str) -> String {
