@@ -13,6 +13,7 @@ mod model_cmd;
 mod reproduce_cmd;
 mod run_cmd;
 mod sensitivity_cmd;
+mod sweep_cmd;
 mod validate_cmd;
 
 use std::ffi::OsString;
@@ -83,6 +84,8 @@ enum Command {
     Sensitivity(sensitivity_cmd::SensitivityArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
     Validate(validate_cmd::ValidateArgs),
+    /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 /// Run the command line with `args` (the first is the program name).
@@ -111,6 +114,7 @@ where
         Command::Validate(v) => validate_cmd::run(&v, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
         Command::Reproduce(r) => reproduce_cmd::run(&r, out),
+        Command::Sweep(s) => sweep_cmd::run(&s, out),
     };
     match result {
         Ok(()) => 0,

@@ -11,10 +11,11 @@ pub mod run;
 pub mod scene;
 pub mod sensitivity;
 pub mod snapshot;
+pub mod sweep;
 
 pub use report::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};
 pub use run::{
-    NoObserver, Phase, SceneObserver, SceneReport, StepRecord, WallGeometry, run_scene,
-    run_scene_observed,
+    NoObserver, Phase, SceneObserver, SceneReport, SettleCache, StepRecord, WallGeometry,
+    run_scene, run_scene_cached, run_scene_observed, settle_key,
 };
 pub use scene::{RestitutionMode, Scene, SceneError, scene_files};

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use caster_sim::RootMode;
 use serde::Serialize;
 
-use crate::run::{SceneReport, run_scene};
+use crate::run::{SceneReport, SettleCache, run_scene_cached};
 use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
 
 /// The target for the median impulse error of the plastic and
@@ -238,9 +238,14 @@ pub fn scene_id(path: &Path) -> String {
 
 /// Run scenes on `threads` threads; results come back in input order, so the
 /// report does not depend on scheduling (each scene is its own world).
+/// Scenes that share a configuration share one settled robot
+/// ([`SettleCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
 #[must_use]
 pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
-    run_scenes_with(scenes, threads, run_scene)
+    let cache = SettleCache::new(scenes.len());
+    run_scenes_with(scenes, threads, |id, scene| {
+        run_scene_cached(id, scene, &cache)
+    })
 }
 
 /// [`run_scenes`] with another way of running one scene (e.g. recording it).

@@ -244,21 +244,8 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b) / b
 }
 
-/// Run one scene. Never panics on a bad simulation: a divergence, energy
-/// growth or a missing impact ends the scene as failed with the reason.
-#[must_use]
-pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
-    run_scene_observed(id, scene, &mut NoObserver)
-}
-
-/// [`run_scene`], telling `observer` about every step.
-#[must_use]
-#[allow(clippy::too_many_lines)] // one linear procedure, commented step by step
-pub fn run_scene_observed(
-    id: &str,
-    scene: &Scene,
-    observer: &mut dyn SceneObserver,
-) -> SceneReport {
+/// The report before anything has run: the scene's setup, no results.
+fn initial_report(id: &str, scene: &Scene) -> SceneReport {
     let params = scene.robot;
     let mode = scene.mode();
     let e = scene.wall.restitution;
@@ -269,8 +256,7 @@ pub fn run_scene_observed(
         scene.wall.incidence_deg.to_radians(),
         [-travel_in_body[0], -travel_in_body[1]],
     );
-    let offset = scene.wall.bumper_offset_m;
-    let mut report = SceneReport {
+    SceneReport {
         scene: id.to_owned(),
         description: scene.description.clone(),
         passed: false,
@@ -296,13 +282,47 @@ pub fn run_scene_observed(
         normal_in_body,
         engine: None,
         robot: params,
-    };
-    let fail = |mut r: SceneReport, why: String| {
-        r.failures.push(why);
-        r.passed = false;
-        r
-    };
+    }
+}
 
+/// Run one scene. Never panics on a bad simulation: a divergence, energy
+/// growth or a missing impact ends the scene as failed with the reason.
+#[must_use]
+pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
+    run_scene_observed(id, scene, &mut NoObserver)
+}
+
+/// [`run_scene`], telling `observer` about every step (settling included).
+#[must_use]
+pub fn run_scene_observed(
+    id: &str,
+    scene: &Scene,
+    observer: &mut dyn SceneObserver,
+) -> SceneReport {
+    let report = initial_report(id, scene);
+    let mut step_index: u64 = 0;
+    let robot = match build_and_settle(scene, &mut |robot: &SimRobot| {
+        step_index += 1;
+        observer.step(
+            robot,
+            &StepRecord {
+                step: step_index,
+                time_s: robot.time_s(),
+                phase: Phase::Settle,
+                wall_normal_impulse_n_s: 0.0,
+                harness_push_n_s: 0.0,
+            },
+        );
+    }) {
+        Ok(r) => r,
+        Err(why) => return fail(report, why),
+    };
+    run_settled(report, scene, robot, step_index, observer)
+}
+
+/// Build the robot of `scene` and let it settle on the ground (the part of a
+/// scene that depends only on [`settle_key`]); `on_step` sees every step.
+fn build_and_settle(scene: &Scene, on_step: &mut dyn FnMut(&SimRobot)) -> Result<SimRobot, String> {
     let placement = Placement {
         position_m: [0.0, 0.0],
         heading_rad: 0.0,
@@ -312,10 +332,177 @@ pub fn run_scene_observed(
         dt_s: scene.run.settle_dt_s,
         ..scene.engine
     };
-    let mut robot = match SimRobot::with_bumper(&params, &settle_settings, &placement, offset) {
-        Ok(r) => r,
-        Err(err) => return fail(report, format!("cannot build the robot: {err}")),
+    let mut robot = SimRobot::with_bumper(
+        &scene.robot,
+        &settle_settings,
+        &placement,
+        scene.wall.bumper_offset_m,
+    )
+    .map_err(|err| format!("cannot build the robot: {err}"))?;
+    // Settle: rest on the ground, then stop every velocity.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a small positive count
+    let settle_steps = (scene.run.settle_s / scene.run.settle_dt_s)
+        .round()
+        .max(0.0) as usize;
+    for _ in 0..settle_steps {
+        robot
+            .step()
+            .map_err(|err| format!("while settling: {err}"))?;
+        on_step(&robot);
+    }
+    robot.stop();
+    Ok(robot)
+}
+
+/// What the settled robot of a scene depends on: two scenes with the same
+/// key settle to bit-identical robots, so one settled copy serves both.
+/// (Robot parameters, steering angles, bumper offset, the engine settings
+/// at the settling step, the settling time.)
+#[must_use]
+pub fn settle_key(scene: &Scene) -> String {
+    let settle_settings = caster_sim::EngineSettings {
+        dt_s: scene.run.settle_dt_s,
+        ..scene.engine
     };
+    // serde_json prints floats shortest-round-trip: equal text, equal bits.
+    serde_json::json!([
+        scene.robot,
+        scene.approach.phi_deg,
+        scene.wall.bumper_offset_m,
+        settle_settings,
+        scene.run.settle_s,
+    ])
+    .to_string()
+}
+
+/// Settled robots shared by scenes with the same [`settle_key`], bounded to
+/// the most recent `capacity` keys. Safe to share between threads: a key
+/// being settled by one thread is waited for, not settled twice.
+pub struct SettleCache {
+    capacity: usize,
+    #[allow(clippy::type_complexity)] // key → slot, plus the keys' insertion order
+    entries: std::sync::Mutex<(
+        std::collections::HashMap<
+            String,
+            std::sync::Arc<std::sync::OnceLock<Result<SimRobot, String>>>,
+        >,
+        std::collections::VecDeque<String>,
+    )>,
+    hits: std::sync::atomic::AtomicUsize,
+    misses: std::sync::atomic::AtomicUsize,
+}
+
+impl std::fmt::Debug for SettleCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SettleCache")
+            .field("capacity", &self.capacity)
+            .field("hits", &self.hits())
+            .field("misses", &self.misses())
+            .finish_non_exhaustive()
+    }
+}
+
+impl SettleCache {
+    /// A cache of at most `capacity` settled robots (at least one).
+    #[must_use]
+    pub fn new(capacity: usize) -> Self {
+        Self {
+            capacity: capacity.max(1),
+            entries: std::sync::Mutex::new(Default::default()),
+            hits: std::sync::atomic::AtomicUsize::new(0),
+            misses: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
+
+    /// Scenes that found their settled robot already there.
+    #[must_use]
+    pub fn hits(&self) -> usize {
+        self.hits.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Scenes that had to settle one.
+    #[must_use]
+    pub fn misses(&self) -> usize {
+        self.misses.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// A copy of the settled robot of `scene`, settling it if no scene with
+    /// the same key has.
+    fn settled(&self, scene: &Scene) -> Result<SimRobot, String> {
+        let key = settle_key(scene);
+        let slot = {
+            let mut guard = self
+                .entries
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let (map, order) = &mut *guard;
+            if let Some(slot) = map.get(&key) {
+                std::sync::Arc::clone(slot)
+            } else {
+                let slot = std::sync::Arc::new(std::sync::OnceLock::new());
+                map.insert(key.clone(), std::sync::Arc::clone(&slot));
+                order.push_back(key);
+                while order.len() > self.capacity {
+                    if let Some(old) = order.pop_front() {
+                        map.remove(&old);
+                    }
+                }
+                slot
+            }
+        };
+        let mut settled_here = false;
+        let robot = slot.get_or_init(|| {
+            settled_here = true;
+            build_and_settle(scene, &mut |_| {})
+        });
+        let counter = if settled_here {
+            &self.misses
+        } else {
+            &self.hits
+        };
+        counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        robot.clone()
+    }
+}
+
+/// [`run_scene`] from a settled robot out of `cache`: the same report, bit
+/// for bit (a settled copy continues exactly as the original would), without
+/// settling again for every scene that shares a configuration.
+#[must_use]
+pub fn run_scene_cached(id: &str, scene: &Scene, cache: &SettleCache) -> SceneReport {
+    let report = initial_report(id, scene);
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a small positive count
+    let settle_steps = (scene.run.settle_s / scene.run.settle_dt_s)
+        .round()
+        .max(0.0) as u64;
+    match cache.settled(scene) {
+        Ok(robot) => run_settled(report, scene, robot, settle_steps, &mut NoObserver),
+        Err(why) => fail(report, why),
+    }
+}
+
+fn fail(mut r: SceneReport, why: String) -> SceneReport {
+    r.failures.push(why);
+    r.passed = false;
+    r
+}
+
+/// The scene from the settled robot on: wall, approach, impact, judgement.
+#[allow(clippy::too_many_lines)] // one linear procedure, commented step by step
+fn run_settled(
+    mut report: SceneReport,
+    scene: &Scene,
+    mut robot: SimRobot,
+    mut step_index: u64,
+    observer: &mut dyn SceneObserver,
+) -> SceneReport {
+    let params = scene.robot;
+    let mode = scene.mode();
+    let e = scene.wall.restitution;
+    let dir = scene.approach.direction_deg.to_radians();
+    let travel_in_body = [dir.cos(), dir.sin()];
+    let normal_in_body = report.normal_in_body;
+    let offset = scene.wall.bumper_offset_m;
     let bumper_radius = robot.bumper_radius_m();
     let contact_in_body = [
         offset[0] - bumper_radius * normal_in_body[0],
@@ -328,7 +515,6 @@ pub fn run_scene_observed(
         0.0
     };
     robot.set_bumper_restitution(engine_e, CombineRule::Max);
-    let mut step_index: u64 = 0;
     let record = |step_index: &mut u64,
                   robot: &SimRobot,
                   phase,
@@ -347,18 +533,6 @@ pub fn run_scene_observed(
             },
         );
     };
-    // Settle: rest on the ground, then stop every velocity.
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a small positive count
-    let settle_steps = (scene.run.settle_s / scene.run.settle_dt_s)
-        .round()
-        .max(0.0) as usize;
-    for _ in 0..settle_steps {
-        if let Err(err) = robot.step() {
-            return fail(report, format!("while settling: {err}"));
-        }
-        record(&mut step_index, &robot, Phase::Settle, 0.0, 0.0, observer);
-    }
-    robot.stop();
     if let Err(err) = robot.set_dt(scene.engine.dt_s) {
         return fail(report, format!("cannot set the impact time step: {err}"));
     }

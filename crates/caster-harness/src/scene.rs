@@ -33,7 +33,7 @@ impl RestitutionMode {
     }
 }
 
-fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() {
         Ok(v)
@@ -44,7 +44,7 @@ fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -55,7 +55,7 @@ fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if (0.0..=1.0).contains(&v) {
         Ok(v)
@@ -66,7 +66,7 @@ fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v >= 0.0 {
         Ok(v)
@@ -77,7 +77,7 @@ fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v.abs() < 80.0 {
         Ok(v)
@@ -88,7 +88,7 @@ fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+pub(crate) fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     let v = <[f64; 3]>::deserialize(d)?;
     if v.iter().all(|x| x.is_finite()) {
         Ok(v)
@@ -99,7 +99,7 @@ fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     }
 }
 
-fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+pub(crate) fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
     let v = <[f64; 2]>::deserialize(d)?;
     if v.iter().all(|x| x.is_finite()) {
         Ok(v)
@@ -301,7 +301,7 @@ fn key_at_line(text: &str, line: usize) -> Option<String> {
 }
 
 /// Where `key` is set inside `[table]` (or at top level for `table = ""`).
-fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
+pub(crate) fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
     let mut current = String::new();
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
@@ -321,26 +321,51 @@ fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
         .map_or((1, 1), |n| (n + 1, 1))
 }
 
+/// Parse TOML into `T`, locating any error at the file, line, column and key.
+pub(crate) fn parse_located<T: serde::de::DeserializeOwned>(
+    text: &str,
+    origin: &str,
+) -> Result<T, SceneError> {
+    toml::from_str(text).map_err(|e| {
+        let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+        let message = e.message().trim().to_owned();
+        let message = match key_at_line(text, line) {
+            Some(key) if !message.contains(&key) => format!("`{key}`: {message}"),
+            _ => message,
+        };
+        SceneError {
+            path: origin.to_owned(),
+            line,
+            column,
+            message,
+        }
+    })
+}
+
+/// A [`SceneError`] at the place `key` of `[table]` is set (or its table header).
+pub(crate) fn error_at(
+    text: &str,
+    origin: &str,
+    table: &str,
+    key: &str,
+    message: String,
+) -> SceneError {
+    let (line, column) = locate_key(text, table, key);
+    SceneError {
+        path: origin.to_owned(),
+        line,
+        column,
+        message,
+    }
+}
+
 impl Scene {
     /// Parse and check a scene; `origin` names it in errors.
     ///
     /// # Errors
     /// [`SceneError`] with the file, line, column, key and what was expected.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SceneError> {
-        let scene: Self = toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-            let message = e.message().trim().to_owned();
-            let message = match key_at_line(text, line) {
-                Some(key) if !message.contains(&key) => format!("`{key}`: {message}"),
-                _ => message,
-            };
-            SceneError {
-                path: origin.to_owned(),
-                line,
-                column,
-                message,
-            }
-        })?;
+        let scene: Self = parse_located(text, origin)?;
         let at = |table: &str, key: &str, message: String| {
             let (line, column) = locate_key(text, table, key);
             SceneError {

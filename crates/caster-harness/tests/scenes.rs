@@ -177,3 +177,39 @@ fn the_same_scene_gives_the_same_report_bit_for_bit() {
     let b = serde_json::to_string(&run_scene("a", &s)).unwrap();
     assert_eq!(a, b);
 }
+
+/// Settling once and running every scene of a configuration from copies is
+/// an optimisation, not an approximation: the reports equal those of scenes
+/// settled from scratch, bit for bit (compared as shortest-round-trip JSON),
+/// for each restitution mode and an off-centre bumper, whichever scene
+/// settled the shared robot.
+#[test]
+fn a_shared_settled_robot_gives_the_same_reports_bit_for_bit() {
+    use caster_harness::{SettleCache, run_scene_cached, settle_key};
+    let walls = [
+        "restitution = 0.8\nrestitution_mode = \"engine\"\nincidence_deg = 20.0\n",
+        "restitution = 0.8\nrestitution_mode = \"harness\"\n",
+        "restitution = 0.0\nincidence_deg = -35.0\n",
+    ];
+    let scenes: Vec<Scene> = walls.iter().map(|w| scene(w)).collect();
+    let key = settle_key(&scenes[0]);
+    assert!(
+        scenes.iter().all(|s| settle_key(s) == key),
+        "the three scenes share one settled robot"
+    );
+    let offcentre = scene("restitution = 0.0\nbumper_offset_m = [0.03, 0.0]\n");
+    assert_ne!(
+        settle_key(&offcentre),
+        key,
+        "the bumper offset is part of the key"
+    );
+    let cache = SettleCache::new(4);
+    for (i, s) in scenes.iter().chain([&offcentre]).enumerate() {
+        let id = format!("s{i}");
+        let fresh = serde_json::to_string(&run_scene(&id, s)).unwrap();
+        let cached = serde_json::to_string(&run_scene_cached(&id, s, &cache)).unwrap();
+        assert!(fresh.contains("\"passed\":true"), "{fresh}");
+        assert_eq!(fresh, cached, "scene {i}");
+    }
+    assert_eq!((cache.misses(), cache.hits()), (2, 2));
+}

@@ -140,6 +140,52 @@ pub struct SimRobot {
     push_pending: bool,
 }
 
+/// A copy of the robot and its world that continues exactly as the original
+/// would: every part of the world's state is cloned (bodies, colliders,
+/// joints, islands, broad and narrow phase with their warm-start impulses);
+/// the pipelines and the CCD solver hold only workspace buffers (rapier's
+/// docs: "you can create a new one anytime"), so the copy gets fresh ones.
+/// `tests/clone.rs` checks that a copy and its original step bit for bit
+/// alike. The harness uses this to settle a configuration once and run
+/// every scene that shares it from the settled copy.
+impl Clone for SimRobot {
+    fn clone(&self) -> Self {
+        let w = &self.world;
+        let world = PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            physics_pipeline: rapier3d_f64::prelude::PhysicsPipeline::new(),
+            collision_pipeline: rapier3d_f64::prelude::CollisionPipeline::new(),
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ccd_solver: rapier3d_f64::prelude::CCDSolver::new(),
+        };
+        Self {
+            world,
+            params: self.params,
+            settings: self.settings,
+            platform: self.platform,
+            links: self.links,
+            wheels: self.wheels,
+            ground: self.ground,
+            bumper: self.bumper,
+            wheel_colliders: self.wheel_colliders,
+            bumper_radius_m: self.bumper_radius_m,
+            bumper_centre_in_body_m: self.bumper_centre_in_body_m,
+            phi0_rad: self.phi0_rad,
+            dofs: self.dofs,
+            time_s: self.time_s,
+            push_pending: self.push_pending,
+        }
+    }
+}
+
 impl std::fmt::Debug for SimRobot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SimRobot")

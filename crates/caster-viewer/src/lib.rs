@@ -25,6 +25,9 @@
 //! | `log/verdict` | the scene's verdict with its key numbers |
 #![warn(missing_docs)]
 
+mod sweep;
+pub use sweep::{record_sweep, sweep_blueprint};
+
 use std::path::{Path, PathBuf};
 
 use caster_harness::{Phase, Scene, SceneObserver, SceneReport, StepRecord, WallGeometry};
@@ -107,7 +110,15 @@ impl Recorder {
     /// # Errors
     /// [`ViewerError::Rerun`] if the sink cannot be opened.
     pub fn open(name: &str, sink: &Sink) -> Result<Self, ViewerError> {
-        let builder = Self::builder(name);
+        Self::open_with(name, sink, default_blueprint())
+    }
+
+    /// [`Recorder::open`] with another layout.
+    ///
+    /// # Errors
+    /// [`ViewerError::Rerun`] if the sink cannot be opened.
+    pub fn open_with(name: &str, sink: &Sink, blueprint: Blueprint) -> Result<Self, ViewerError> {
+        let builder = Self::builder(name).with_blueprint(blueprint);
         let rec = match sink {
             Sink::File(path) => builder.save(path)?,
             Sink::Connect(None) => builder.connect_grpc()?,
@@ -122,7 +133,9 @@ impl Recorder {
     /// # Errors
     /// [`ViewerError::Rerun`] if rerun refuses.
     pub fn in_memory(name: &str) -> Result<(Self, rerun::sink::MemorySinkStorage), ViewerError> {
-        let (rec, storage) = Self::builder(name).memory()?;
+        let (rec, storage) = Self::builder(name)
+            .with_blueprint(default_blueprint())
+            .memory()?;
         Ok((Self::init(rec)?, storage))
     }
 
@@ -131,7 +144,6 @@ impl Recorder {
         rerun::RecordingStreamBuilder::new(APP_ID)
             .recording_id(format!("{APP_ID}/{name}"))
             .recording_name(name)
-            .with_blueprint(default_blueprint())
     }
 
     fn init(rec: rerun::RecordingStream) -> Result<Self, ViewerError> {

@@ -298,9 +298,9 @@ pub fn heat_map(
     s
 }
 
-fn viridis(f: f64) -> String {
+/// A three-stop approximation of viridis at `f` in [0, 1], as RGB in 0..=255.
+fn viridis_mix(f: f64) -> (f64, f64, f64) {
     let f = f.clamp(0.0, 1.0);
-    // A three-stop approximation of viridis.
     let stops = [
         (68.0, 1.0, 84.0),
         (33.0, 145.0, 140.0),
@@ -312,12 +312,21 @@ fn viridis(f: f64) -> String {
         (stops[1], stops[2], (f - 0.5) * 2.0)
     };
     let mix = |p: f64, q: f64| p + (q - p) * t;
-    format!(
-        "rgb({:.0},{:.0},{:.0})",
-        mix(a.0, b.0),
-        mix(a.1, b.1),
-        mix(a.2, b.2)
-    )
+    (mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn viridis(f: f64) -> String {
+    let (r, g, b) = viridis_mix(f);
+    format!("rgb({r:.0},{g:.0},{b:.0})")
+}
+
+/// The heat maps' colour scale at `f` in [0, 1] (clamped; NaN gives the low
+/// end), as 8-bit RGB: for viewers that colour the same data.
+#[must_use]
+pub fn viridis_rgb(f: f64) -> [u8; 3] {
+    let (r, g, b) = viridis_mix(if f.is_nan() { 0.0 } else { f });
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // in 0..=255
+    [r, g, b].map(|x| x.round().clamp(0.0, 255.0) as u8)
 }
 
 /// The SVG header, white background and centred title shared by every figure.

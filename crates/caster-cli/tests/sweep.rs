@@ -1,0 +1,270 @@
+//! `caster sweep` as a user drives it: a real Ctrl-C stops it with exit 130
+//! and the finished points kept, the same command resumes it to the result
+//! of an uninterrupted run; shards merged with `caster sweep merge` write the
+//! same files as one run; `caster sweep scene` prints a scene `caster run`
+//! accepts; bad input exits 2 naming the file; off a terminal it prints no
+//! progress.
+#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Engine points, 10 × 10 configurations × 2 incidences = 200 points in 100
+/// settled groups: a second or two, long enough to be interrupted after the
+/// journal's first flush (at most 250 ms in).
+const SLOW: &str = "description = \"interrupt me\"\ncompare = \"engine\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 324, steps = 10 }\nphi2_deg = { from = 0, to = 324, steps = 10 }\nincidence_deg = { values = [0, 30] }\n[wall]\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+
+const ANALYTIC: &str = "description = \"small\"\ncompare = \"analytic\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 330, steps = 12 }\nphi2_deg = { from = 0, to = 330, steps = 12 }\nphi3_deg = { values = [0, 120, 240] }\nincidence_deg = { values = [0, 45] }\n";
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("caster-sweep-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn caster(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_caster"))
+        .args(args)
+        .output()
+        .expect("run caster")
+}
+
+fn write_sweep(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn same_outputs(a: &Path, b: &Path) {
+    let mut names = vec![
+        PathBuf::from("points.csv"),
+        PathBuf::from("summary.json"),
+        PathBuf::from("sweep.toml"),
+    ];
+    for e in std::fs::read_dir(a.join("heatmaps")).unwrap() {
+        names.push(Path::new("heatmaps").join(e.unwrap().file_name()));
+    }
+    assert!(names.len() > 3, "no heat maps in {}", a.display());
+    for n in names {
+        let (x, y) = (
+            std::fs::read(a.join(&n)).unwrap(),
+            std::fs::read(b.join(&n)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{} differs between {} and {}",
+            n.display(),
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn ctrl_c_keeps_finished_points_and_the_same_command_resumes() {
+    let dir = tmp("interrupt");
+    let sweep = write_sweep(&dir, "slow", SLOW);
+    let out = dir.join("out");
+    let out_s = out.display().to_string();
+    let args = [
+        "sweep",
+        sweep.as_str(),
+        "--out",
+        out_s.as_str(),
+        "--threads",
+        "2",
+        "--no-rrd",
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_caster"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait for a few finished points in the journal, then Ctrl-C
+    let journal = out.join("progress.csv");
+    let start = Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count());
+        if lines >= 2 + 4 {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no points journaled"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("interrupted") && stderr.contains("resume"),
+        "{stderr}"
+    );
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 2;
+    assert!((4..200).contains(&kept), "{kept} points kept");
+
+    let o = caster(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
+    assert!(
+        o.stderr.is_empty(),
+        "no progress off a terminal: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+
+    let fresh = dir.join("fresh");
+    let fresh_s = fresh.display().to_string();
+    let o = caster(&[
+        "sweep",
+        &sweep,
+        "--out",
+        &fresh_s,
+        "--threads",
+        "2",
+        "--no-rrd",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    same_outputs(&out, &fresh);
+}
+
+#[test]
+fn merged_shards_write_what_one_run_writes_and_a_point_reruns_as_a_scene() {
+    let dir = tmp("shards");
+    let sweep = write_sweep(&dir, "small", ANALYTIC);
+    let whole = dir.join("whole").display().to_string();
+    let o = caster(&["sweep", &sweep, "--out", &whole]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(Path::new(&whole).join("sweep.rrd").is_file());
+    let mut shard_dirs = Vec::new();
+    for k in 1..=3 {
+        let d = dir.join(format!("s{k}")).display().to_string();
+        let o = caster(&[
+            "sweep",
+            &sweep,
+            "--shard",
+            &format!("{k}/3"),
+            "--out",
+            &d,
+            "--no-rrd",
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        shard_dirs.push(d);
+    }
+    let merged = dir.join("merged").display().to_string();
+    let mut args = vec!["sweep", "merge", "--out", merged.as_str()];
+    args.extend(shard_dirs.iter().rev().map(String::as_str));
+    let o = caster(&args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    same_outputs(Path::new(&whole), Path::new(&merged));
+    let o = caster(&[
+        "sweep",
+        "merge",
+        "--out",
+        &merged,
+        &shard_dirs[0],
+        &shard_dirs[1],
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("3/3"));
+
+    // the worst point of the summary re-runs as a scene
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(Path::new(&whole).join("summary.json")).unwrap())
+            .unwrap();
+    let worst = &summary["metrics"][0]["worst"][0];
+    let point = worst["point"].as_u64().unwrap();
+    let o = caster(&["sweep", "scene", &sweep, "--point", &point.to_string()]);
+    assert_eq!(o.status.code(), Some(0));
+    let scene_text = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(scene_text, worst["scene_toml"].as_str().unwrap());
+    let scene_file = dir.join("worst.toml");
+    std::fs::write(&scene_file, &scene_text).unwrap();
+    let report_file = dir.join("worst.json");
+    let o = caster(&[
+        "run",
+        &scene_file.display().to_string(),
+        "--json",
+        &report_file.display().to_string(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&report_file).unwrap()).unwrap();
+    // the scene's incomplete-model error is the sweep's, up to the engine's
+    // pre-impact state (the scene evaluates the model at the measured state)
+    let sweep_err = worst["value"].as_f64().unwrap();
+    let scene_err = report["incomplete_rel_error"].as_f64().unwrap();
+    assert!(
+        (sweep_err - scene_err).abs() < 1e-3,
+        "{sweep_err} vs {scene_err}"
+    );
+    let o = caster(&["sweep", "scene", &sweep, "--point", "99999"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn bad_sweep_input_exits_2_naming_the_file() {
+    let dir = tmp("bad");
+    let sweep = write_sweep(
+        &dir,
+        "bad",
+        "description = \"x\"\ncompare = \"analytic\"\n[sample]\nkind = \"grid\"\n[axes]\nspeed_m_per_s = { values = [0, 1] }\n",
+    );
+    let o = caster(&["sweep", &sweep]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("bad.toml:6:1") && e.contains("axes.speed_m_per_s") && e.contains("> 0"),
+        "{e}"
+    );
+    let o = caster(&["sweep", &sweep, "--shard", "3/2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("K/N"));
+    let o = caster(&["sweep", "no-such-file.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no-such-file.toml"));
+}
+
+#[test]
+fn every_shipped_sweep_parses() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sweeps");
+    let files = caster_harness::sweep::sweep_files(&dir).unwrap();
+    assert!(files.len() >= 3);
+    for f in files {
+        caster_harness::sweep::SweepPlan::from_file(&f).unwrap();
+    }
+}

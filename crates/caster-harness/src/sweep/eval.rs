@@ -1,0 +1,291 @@
+//! One sweep point: the analytic comparison at the nominal state, and for
+//! `compare = "engine"` the point's wall scene in Rapier.
+
+use caster_model::impulse::impulse_for_inertia;
+use caster_model::kinematics::actuator_condition;
+use caster_model::lagrangian::LagrangianModel;
+use caster_model::operational::operational_inertia;
+use caster_model::{WallContact, WheelDynamics};
+use caster_sim::SimRobot;
+use nalgebra::{Vector2, Vector3};
+
+use super::{Compare, Point, SweepPlan};
+use crate::run::{SettleCache, run_scene_cached};
+
+/// The numeric columns of a sweep's CSV, in order, after `point`: the
+/// inputs (in [`super::AXIS_NAMES`] order), then the results. Relative
+/// errors are signed, `(J − J_exact)/J_exact`; twist errors are
+/// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` as in scenes.
+pub const COLUMNS: [&str; 23] = [
+    "phi1_deg",
+    "phi2_deg",
+    "phi3_deg",
+    "stabilization_iterations",
+    "wheel_friction",
+    "dt_s",
+    "direction_deg",
+    "incidence_deg",
+    "speed_m_per_s",
+    "restitution",
+    "actuator_condition",
+    "exact_impulse_n_s",
+    "exact_effective_mass_kg",
+    "exact_energy_lost_j",
+    "incomplete_impulse_n_s",
+    "incomplete_rel_error",
+    "incomplete_twist_rel_error",
+    "lagrangian_rel_error",
+    "sim_impulse_n_s",
+    "sim_rel_error",
+    "two_mass_rel_error",
+    "sim_twist_rel_error",
+    "sim_effective_restitution",
+];
+
+/// Column indices by name (into [`Row::values`]).
+#[allow(missing_docs)]
+#[derive(Debug)]
+pub struct Column;
+
+#[allow(missing_docs)]
+impl Column {
+    pub const ACTUATOR_CONDITION: usize = 10;
+    pub const EXACT_IMPULSE: usize = 11;
+    pub const EXACT_MASS: usize = 12;
+    pub const EXACT_ENERGY: usize = 13;
+    pub const INCOMPLETE_IMPULSE: usize = 14;
+    pub const INCOMPLETE_REL: usize = 15;
+    pub const INCOMPLETE_TWIST: usize = 16;
+    pub const LAGRANGIAN_REL: usize = 17;
+    pub const SIM_IMPULSE: usize = 18;
+    pub const SIM_REL: usize = 19;
+    pub const TWO_MASS_REL: usize = 20;
+    pub const SIM_TWIST: usize = 21;
+    pub const SIM_RESTITUTION: usize = 22;
+
+    /// The index of a column name.
+    #[must_use]
+    pub fn index(name: &str) -> Option<usize> {
+        COLUMNS.iter().position(|c| *c == name)
+    }
+}
+
+/// How a point came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Every comparison ran (and, for engine points, passed its tolerances).
+    Ok,
+    /// An engine point outside its scene tolerances (the reasons in `note`).
+    Failed,
+    /// A comparison could not run (the reason in `note`).
+    Error,
+}
+
+impl Status {
+    /// The name in the CSV.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Failed => "failed",
+            Self::Error => "error",
+        }
+    }
+
+    fn parse(s: &str) -> Option<Self> {
+        match s {
+            "ok" => Some(Self::Ok),
+            "failed" => Some(Self::Failed),
+            "error" => Some(Self::Error),
+            _ => None,
+        }
+    }
+}
+
+/// One row of a sweep's CSV.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The point's number.
+    pub point: u64,
+    /// [`COLUMNS`], `None` where not computed.
+    pub values: [Option<f64>; COLUMNS.len()],
+    /// How it came out.
+    pub status: Status,
+    /// Why not `ok`, or empty.
+    pub note: String,
+}
+
+/// The CSV header line (no newline).
+#[must_use]
+pub fn csv_header() -> String {
+    format!("point,{},status,note", COLUMNS.join(","))
+}
+
+impl Row {
+    /// The row as a CSV line (no newline). Numbers are printed
+    /// shortest-round-trip, so [`Row::from_csv_line`] gives back the same bits.
+    #[must_use]
+    pub fn to_csv_line(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = self.point.to_string();
+        for v in &self.values {
+            s.push(',');
+            if let Some(v) = v {
+                let _ = write!(s, "{v:?}");
+            }
+        }
+        let note = self.note.replace(['\n', '\r'], " ").replace('"', "\"\"");
+        let _ = write!(s, ",{},\"{note}\"", self.status.name());
+        s
+    }
+
+    /// Parse a line written by [`Row::to_csv_line`].
+    ///
+    /// # Errors
+    /// What is wrong with the line.
+    pub fn from_csv_line(line: &str) -> Result<Self, String> {
+        let n = COLUMNS.len();
+        let mut parts = line.splitn(n + 3, ',');
+        let point = parts
+            .next()
+            .and_then(|p| p.parse::<u64>().ok())
+            .ok_or("the first field is not a point number")?;
+        let mut values = [None; COLUMNS.len()];
+        for (slot, name) in values.iter_mut().zip(COLUMNS) {
+            let cell = parts.next().ok_or_else(|| format!("no `{name}` field"))?;
+            if !cell.is_empty() {
+                *slot = Some(
+                    cell.parse::<f64>()
+                        .map_err(|_| format!("`{name}` = `{cell}` is not a number"))?,
+                );
+            }
+        }
+        let status = parts
+            .next()
+            .and_then(Status::parse)
+            .ok_or("no status (ok, failed or error)")?;
+        let note = parts.next().ok_or("no note field")?;
+        let note = note
+            .strip_prefix('"')
+            .and_then(|n| n.strip_suffix('"'))
+            .ok_or("the note is not quoted")?
+            .replace("\"\"", "\"");
+        Ok(Self {
+            point,
+            values,
+            status,
+            note,
+        })
+    }
+
+    /// A value by column index.
+    #[must_use]
+    pub fn get(&self, column: usize) -> Option<f64> {
+        self.values.get(column).copied().flatten()
+    }
+}
+
+/// Evaluate one point: the analytic comparison always, the engine scene
+/// for `compare = "engine"` (settled robots shared through `cache`).
+#[must_use]
+pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
+    let mut values = [None; COLUMNS.len()];
+    for (slot, v) in values.iter_mut().zip(p.axis_values()) {
+        *slot = Some(v);
+    }
+    let mut row = Row {
+        point: p.index,
+        values,
+        status: Status::Ok,
+        note: String::new(),
+    };
+    if let Err(why) = analytic(plan, p, &mut row.values) {
+        row.status = Status::Error;
+        row.note = why;
+        return row;
+    }
+    if plan.sweep.compare == Compare::Engine {
+        let scene = plan.scene_at(p);
+        let report = run_scene_cached(&format!("point-{}", p.index), &scene, cache);
+        match &report.sim {
+            Some(sim) => {
+                let v = &mut row.values;
+                v[Column::SIM_IMPULSE] = Some(sim.impulse_n_s);
+                v[Column::SIM_REL] = report.impulse_rel_error;
+                v[Column::TWO_MASS_REL] = report.two_mass_rel_error;
+                v[Column::SIM_TWIST] = report.twist_rel_error;
+                v[Column::SIM_RESTITUTION] = Some(sim.effective_restitution);
+                if !report.passed {
+                    row.status = Status::Failed;
+                    row.note = report.failures.join("; ");
+                }
+            }
+            None => {
+                row.status = Status::Error;
+                row.note = report.failures.join("; ");
+            }
+        }
+    }
+    row
+}
+
+/// The analytic comparison at the nominal pre-impact state: the exact model
+/// (Eq. 45 inertia, Eq. 62), the model without wheel dynamics (Eq. 47), and
+/// the independent Lagrangian's KKT impulse.
+fn analytic(
+    plan: &SweepPlan,
+    p: &Point,
+    v: &mut [Option<f64>; COLUMNS.len()],
+) -> Result<(), String> {
+    let params = &plan.sweep.robot;
+    let phi = caster_model::deg_to_rad(&p.phi_deg);
+    let dir = p.direction_deg.to_radians();
+    let travel = Vector2::new(dir.cos(), dir.sin());
+    let (s, c) = p.incidence_deg.to_radians().sin_cos();
+    // from the wall into the robot: against the travel, turned by the incidence
+    let normal = Vector2::new(
+        -(c * travel.x - s * travel.y),
+        -(s * travel.x + c * travel.y),
+    );
+    let offset = Vector2::from(plan.sweep.wall.bumper_offset_m);
+    let bumper_radius =
+        SimRobot::bumper_radius(params, &plan.engine_at(p), plan.sweep.wall.bumper_offset_m);
+    let contact = WallContact {
+        contact_in_body: offset - normal * bumper_radius,
+        normal_in_body: normal,
+        restitution: p.restitution,
+    };
+    let u = Vector3::new(travel.x, travel.y, 0.0) * p.speed_m_per_s;
+    let refused =
+        |what: &str, e: caster_model::ModelError| format!("the {what} refused the point: {e}");
+    let exact = impulse_for_inertia(
+        &operational_inertia(params, &phi, WheelDynamics::Included),
+        &u,
+        &contact,
+    )
+    .map_err(|e| refused("exact model", e))?;
+    let incomplete = impulse_for_inertia(
+        &operational_inertia(params, &phi, WheelDynamics::Ignored),
+        &u,
+        &contact,
+    )
+    .map_err(|e| refused("model without wheel dynamics", e))?;
+    let lagrangian = LagrangianModel::new(params, WheelDynamics::Included)
+        .impulse(&LagrangianModel::coordinates(&phi, [0.0; 3]), &u, &contact)
+        .map_err(|e| refused("Lagrangian model", e))?;
+    let rel = |a: f64| (a - exact.impulse_n_s) / exact.impulse_n_s;
+    let twist_err = {
+        let d = Vector3::from(incomplete.twist_after) - Vector3::from(exact.twist_after);
+        Vector3::new(d.x, d.y, d.z * bumper_radius).norm() / p.speed_m_per_s
+    };
+    v[Column::ACTUATOR_CONDITION] = Some(actuator_condition(params, &phi));
+    v[Column::EXACT_IMPULSE] = Some(exact.impulse_n_s);
+    v[Column::EXACT_MASS] = Some(exact.effective_mass_kg);
+    v[Column::EXACT_ENERGY] = Some(exact.energy_lost_j);
+    v[Column::INCOMPLETE_IMPULSE] = Some(incomplete.impulse_n_s);
+    v[Column::INCOMPLETE_REL] = Some(rel(incomplete.impulse_n_s));
+    v[Column::INCOMPLETE_TWIST] = Some(twist_err);
+    v[Column::LAGRANGIAN_REL] = Some(rel(lagrangian.impulse_n_s));
+    Ok(())
+}

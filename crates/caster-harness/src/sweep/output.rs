@@ -1,0 +1,486 @@
+//! A sweep's outputs: `points.csv` (one row per point, in point order),
+//! `summary.json` (percentiles and worst cases of each error, each worst
+//! point with the scene file that re-runs it), heat maps over the steering
+//! angles (`heatmaps/*.svg`) and a copy of the sweep file. Everything here is
+//! a function of the sweep and its rows only, so a merged set of shards
+//! writes the same bytes as a single run.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::eval::csv_header;
+use super::{AXIS_NAMES, Axis, COLUMNS, Column, Compare, Row, Sample, Shard, Status, SweepPlan};
+use crate::reproduce::svg::heat_map;
+
+/// Worst points listed per metric in the summary.
+pub const WORST_LISTED: usize = 5;
+
+/// The metrics summarized, by sweep kind.
+fn metrics(compare: Compare) -> &'static [usize] {
+    match compare {
+        Compare::Analytic => &[
+            Column::INCOMPLETE_REL,
+            Column::INCOMPLETE_TWIST,
+            Column::LAGRANGIAN_REL,
+        ],
+        Compare::Engine => &[
+            Column::INCOMPLETE_REL,
+            Column::INCOMPLETE_TWIST,
+            Column::LAGRANGIAN_REL,
+            Column::SIM_REL,
+            Column::TWO_MASS_REL,
+            Column::SIM_TWIST,
+        ],
+    }
+}
+
+/// The metrics drawn as heat maps.
+fn mapped(compare: Compare) -> &'static [usize] {
+    match compare {
+        Compare::Analytic => &[Column::INCOMPLETE_REL],
+        Compare::Engine => &[
+            Column::INCOMPLETE_REL,
+            Column::SIM_REL,
+            Column::TWO_MASS_REL,
+        ],
+    }
+}
+
+/// One axis as the summary shows it.
+#[derive(Debug, Clone, Serialize)]
+pub struct AxisSummary {
+    /// The axis.
+    pub name: &'static str,
+    /// Its values (grid, or a random sample's choices) or range.
+    pub axis: Axis,
+}
+
+/// One worst point.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorstPoint {
+    /// The point's number.
+    pub point: u64,
+    /// The metric's value there.
+    pub value: f64,
+    /// The point's inputs.
+    pub inputs: super::Point,
+    /// Its status.
+    pub status: Status,
+    /// The scene file that re-runs it (`caster run`), also printed by
+    /// `caster sweep scene SWEEP --point N`.
+    pub scene_toml: String,
+}
+
+/// Percentiles and worst cases of one metric.
+#[derive(Debug, Clone, Serialize)]
+pub struct MetricSummary {
+    /// The column.
+    pub name: &'static str,
+    /// Points with a finite value.
+    pub count: u64,
+    /// Points where it is missing or not finite.
+    pub missing: u64,
+    /// Smallest signed value.
+    pub min: Option<f64>,
+    /// Largest signed value.
+    pub max: Option<f64>,
+    /// Percentiles of |value| (nearest rank).
+    pub abs_p50: Option<f64>,
+    /// 90th percentile of |value|.
+    pub abs_p90: Option<f64>,
+    /// 99th percentile of |value|.
+    pub abs_p99: Option<f64>,
+    /// Largest |value|.
+    pub abs_max: Option<f64>,
+    /// The points of largest |value|, worst first (ties by point number).
+    pub worst: Vec<WorstPoint>,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepSummary {
+    /// The sweep's name (file stem).
+    pub sweep: String,
+    /// Its description.
+    pub description: String,
+    /// Fingerprint of the sweep file and the code (`SweepPlan::fingerprint`).
+    pub fingerprint: String,
+    /// `analytic` or `engine`.
+    pub compare: Compare,
+    /// Grid or random.
+    pub sample: Sample,
+    /// The shard these rows are, `K/N` (`1/1` for a whole sweep).
+    pub shard: String,
+    /// Points in the whole sweep.
+    pub points_total: u64,
+    /// Points in this output.
+    pub points: u64,
+    /// Points `ok`.
+    pub ok: u64,
+    /// Engine points outside their tolerances.
+    pub failed: u64,
+    /// Points where a comparison could not run.
+    pub errors: u64,
+    /// The axes.
+    pub axes: Vec<AxisSummary>,
+    /// One entry per metric.
+    pub metrics: Vec<MetricSummary>,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_precision_loss
+    )]
+    let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    Some(sorted[rank - 1])
+}
+
+/// The summary of `rows` (sorted by point) of `shard`.
+///
+/// # Errors
+/// If a worst point's scene cannot be written.
+pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSummary, String> {
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count() as u64;
+    let mut out = Vec::new();
+    for &c in metrics(plan.sweep.compare) {
+        let mut finite: Vec<(f64, u64, &Row)> = rows
+            .iter()
+            .filter_map(|r| r.get(c).filter(|v| v.is_finite()).map(|v| (v, r.point, r)))
+            .collect();
+        let missing = rows.len() as u64 - finite.len() as u64;
+        let min = finite.iter().map(|x| x.0).reduce(f64::min);
+        let max = finite.iter().map(|x| x.0).reduce(f64::max);
+        let mut abs: Vec<f64> = finite.iter().map(|x| x.0.abs()).collect();
+        abs.sort_by(f64::total_cmp);
+        finite.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()).then(a.1.cmp(&b.1)));
+        let mut worst = Vec::new();
+        for (value, point, row) in finite.iter().take(WORST_LISTED) {
+            let inputs = plan.point(*point);
+            worst.push(WorstPoint {
+                point: *point,
+                value: *value,
+                inputs,
+                status: row.status,
+                scene_toml: plan.scene_toml(&inputs)?,
+            });
+        }
+        out.push(MetricSummary {
+            name: COLUMNS[c],
+            count: abs.len() as u64,
+            missing,
+            min,
+            max,
+            abs_p50: percentile(&abs, 0.5),
+            abs_p90: percentile(&abs, 0.9),
+            abs_p99: percentile(&abs, 0.99),
+            abs_max: abs.last().copied(),
+            worst,
+        });
+    }
+    Ok(SweepSummary {
+        sweep: plan.name.clone(),
+        description: plan.sweep.description.clone(),
+        fingerprint: plan.fingerprint(),
+        compare: plan.sweep.compare,
+        sample: plan.sweep.sample,
+        shard: shard.to_string(),
+        points_total: plan.total,
+        points: rows.len() as u64,
+        ok: count(Status::Ok),
+        failed: count(Status::Failed),
+        errors: count(Status::Error),
+        axes: AXIS_NAMES
+            .iter()
+            .zip(&plan.axes)
+            .map(|(name, axis)| AxisSummary {
+                name,
+                axis: axis.clone(),
+            })
+            .collect(),
+        metrics: out,
+    })
+}
+
+/// The pairs of axes a heat map is drawn over: every pair of varying
+/// steering angles; with fewer than two, a varying steering angle against
+/// the direction or the incidence; failing that, the first two varying axes.
+fn map_pairs(plan: &SweepPlan) -> Vec<(usize, usize)> {
+    let varies = |i: usize| plan.axes[i].varies();
+    let phis: Vec<usize> = (0..3).filter(|&i| varies(i)).collect();
+    let mut pairs = Vec::new();
+    for (k, &a) in phis.iter().enumerate() {
+        for &b in &phis[k + 1..] {
+            pairs.push((a, b));
+        }
+    }
+    if pairs.is_empty() {
+        let all: Vec<usize> = (0..AXIS_NAMES.len()).filter(|&i| varies(i)).collect();
+        let angles: Vec<usize> = [0, 1, 2, 6, 7].into_iter().filter(|&i| varies(i)).collect();
+        if angles.len() >= 2 {
+            pairs.push((angles[0], angles[1]));
+        } else if all.len() >= 2 {
+            pairs.push((all[0], all[1]));
+        }
+    }
+    pairs
+}
+
+/// Heat maps `(file name, SVG)`: for each mapped metric and axis pair, the
+/// largest |value| (in %) over every other axis, per cell.
+#[must_use]
+pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for (x, y) in map_pairs(plan) {
+        let (ax, ay) = (&plan.axes[x], &plan.axes[y]);
+        for &c in mapped(plan.sweep.compare) {
+            let mut cells = vec![vec![f64::NAN; ax.bins()]; ay.bins()];
+            for r in rows {
+                let (Some(vx), Some(vy), Some(v)) = (r.get(x), r.get(y), r.get(c)) else {
+                    continue;
+                };
+                if let (Some(bx), Some(by)) = (ax.bin(vx), ay.bin(vy)) {
+                    let cell = &mut cells[by][bx];
+                    let a = 100.0 * v.abs();
+                    if cell.is_nan() || a > *cell {
+                        *cell = a;
+                    }
+                }
+            }
+            let title = format!(
+                "{}: max |{}| over the other axes (%), {} points",
+                plan.name,
+                COLUMNS[c],
+                rows.len()
+            );
+            let svg = heat_map(
+                &title,
+                AXIS_NAMES[x],
+                AXIS_NAMES[y],
+                ax.plot_range(),
+                ay.plot_range(),
+                &cells,
+                "%",
+            );
+            out.push((
+                format!("{}__{}__{}.svg", COLUMNS[c], AXIS_NAMES[x], AXIS_NAMES[y]),
+                svg,
+            ));
+        }
+    }
+    out
+}
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+}
+
+/// Write `sweep.toml`, `points.csv`, `summary.json` and `heatmaps/` into
+/// `dir` for `rows` (sorted by point) of `shard`; returns the files written.
+///
+/// # Errors
+/// If a file cannot be written.
+pub fn write_outputs(
+    dir: &Path,
+    plan: &SweepPlan,
+    shard: Shard,
+    rows: &[Row],
+) -> Result<Vec<PathBuf>, String> {
+    let maps_dir = dir.join("heatmaps");
+    std::fs::create_dir_all(&maps_dir)
+        .map_err(|e| format!("{}: cannot create: {e}", maps_dir.display()))?;
+    // stale maps of an earlier sweep in the same folder would mislead
+    if let Ok(entries) = std::fs::read_dir(&maps_dir) {
+        for e in entries.filter_map(Result::ok) {
+            if e.path().extension().is_some_and(|x| x == "svg") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let mut files = Vec::new();
+    let sweep_path = dir.join("sweep.toml");
+    write(&sweep_path, &plan.text)?;
+    files.push(sweep_path);
+    let mut csv = csv_header();
+    csv.push('\n');
+    for r in rows {
+        csv.push_str(&r.to_csv_line());
+        csv.push('\n');
+    }
+    let csv_path = dir.join("points.csv");
+    write(&csv_path, &csv)?;
+    files.push(csv_path);
+    let summary = summarize(plan, shard, rows)?;
+    let json = serde_json::to_string_pretty(&summary)
+        .map_err(|e| format!("cannot write the summary: {e}"))?;
+    let summary_path = dir.join("summary.json");
+    write(&summary_path, &(json + "\n"))?;
+    files.push(summary_path);
+    for (name, svg) in heat_maps(plan, rows) {
+        let p = maps_dir.join(name);
+        write(&p, &svg)?;
+        files.push(p);
+    }
+    Ok(files)
+}
+
+/// Read a `points.csv`.
+///
+/// # Errors
+/// The file and line of the first problem.
+pub fn read_points_csv(path: &Path) -> Result<Vec<Row>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let mut lines = text.lines();
+    if lines.next() != Some(csv_header().as_str()) {
+        return Err(format!(
+            "{}:1: expected the sweep CSV header `{}`",
+            path.display(),
+            csv_header()
+        ));
+    }
+    lines
+        .enumerate()
+        .map(|(n, l)| {
+            Row::from_csv_line(l).map_err(|e| format!("{}:{}: {e}", path.display(), n + 2))
+        })
+        .collect()
+}
+
+fn summary_field<'a>(v: &'a serde_json::Value, key: &str, path: &Path) -> Result<&'a str, String> {
+    v.get(key)
+        .and_then(serde_json::Value::as_str)
+        .ok_or_else(|| format!("{}: no string `{key}`", path.display()))
+}
+
+/// Merge the output folders of a sweep's shards into `out`: checks that
+/// they come from one sweep (same file and code: the fingerprint), that
+/// every shard `1..N` is there exactly once and complete, then writes what a
+/// single run writes. Returns the plan, the rows and the files written.
+///
+/// # Errors
+/// What does not fit, naming the folder.
+pub fn merge_outputs(
+    out: &Path,
+    shard_dirs: &[PathBuf],
+) -> Result<(SweepPlan, Vec<Row>, Vec<PathBuf>), String> {
+    if shard_dirs.is_empty() {
+        return Err("no shard folders given".to_owned());
+    }
+    let mut plan: Option<SweepPlan> = None;
+    let mut seen: Vec<Shard> = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
+    for dir in shard_dirs {
+        let summary_path = dir.join("summary.json");
+        let text = std::fs::read_to_string(&summary_path).map_err(|e| {
+            format!(
+                "{}: cannot read ({e}): is this a finished shard's output folder?",
+                summary_path.display()
+            )
+        })?;
+        let summary: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not a sweep summary: {e}", summary_path.display()))?;
+        let name = summary_field(&summary, "sweep", &summary_path)?;
+        let fp = summary_field(&summary, "fingerprint", &summary_path)?;
+        let shard: Shard = summary_field(&summary, "shard", &summary_path)?
+            .parse()
+            .map_err(|e| format!("{}: `shard`: {e}", summary_path.display()))?;
+        let sweep_path = dir.join("sweep.toml");
+        let this = SweepPlan::from_file(&sweep_path).map_err(|e| e.to_string())?;
+        let this = SweepPlan {
+            name: name.to_owned(),
+            ..this
+        };
+        if this.fingerprint() != fp {
+            return Err(format!(
+                "{}: fingerprint {fp} does not match its sweep.toml under this version of caster ({}): the shard was run from another file or another build",
+                summary_path.display(),
+                this.fingerprint()
+            ));
+        }
+        if let Some(first) = &plan {
+            if first.fingerprint() != fp {
+                return Err(format!(
+                    "{}: a shard of another sweep (fingerprint {fp}, expected {})",
+                    dir.display(),
+                    first.fingerprint()
+                ));
+            }
+            if seen[0].count != shard.count {
+                return Err(format!(
+                    "{}: shard {shard} of a split into {}, the others are of {}",
+                    dir.display(),
+                    shard.count,
+                    seen[0].count
+                ));
+            }
+        }
+        if seen.contains(&shard) {
+            return Err(format!("{}: shard {shard} given twice", dir.display()));
+        }
+        let shard_rows = read_points_csv(&dir.join("points.csv"))?;
+        let expected = this.shard_size(shard);
+        if shard_rows.len() as u64 != expected {
+            return Err(format!(
+                "{}: shard {shard} has {} rows, expected {expected}",
+                dir.display(),
+                shard_rows.len()
+            ));
+        }
+        if let Some(r) = shard_rows.iter().find(|r| !this.in_shard(shard, r.point)) {
+            return Err(format!(
+                "{}: point {} does not belong to shard {shard}",
+                dir.display(),
+                r.point
+            ));
+        }
+        rows.extend(shard_rows);
+        seen.push(shard);
+        if plan.is_none() {
+            plan = Some(this);
+        }
+    }
+    let (Some(plan), Some(first)) = (plan, seen.first().copied()) else {
+        return Err("no shard folders given".to_owned());
+    };
+    let missing: Vec<String> = (1..=first.count)
+        .filter(|k| !seen.iter().any(|s| s.number == *k))
+        .map(|k| format!("{k}/{}", first.count))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("shards missing: {}", missing.join(", ")));
+    }
+    rows.sort_by_key(|r| r.point);
+    if let Some(w) = rows.windows(2).find(|w| w[0].point == w[1].point) {
+        return Err(format!("point {} appears twice", w[0].point));
+    }
+    let files = write_outputs(out, &plan, Shard::WHOLE, &rows)?;
+    Ok((plan, rows, files))
+}
+
+/// A one-line account of a summary for a terminal.
+#[must_use]
+pub fn summary_line(s: &SweepSummary) -> String {
+    let mut line = format!(
+        "{} points ({} ok, {} failed, {} errors)",
+        s.points, s.ok, s.failed, s.errors
+    );
+    for m in &s.metrics {
+        if let (Some(p50), Some(max)) = (m.abs_p50, m.abs_max) {
+            let _ = write!(
+                line,
+                "; {} median {:.3} % max {:.3} %",
+                m.name,
+                p50 * 100.0,
+                max * 100.0
+            );
+        }
+    }
+    line
+}

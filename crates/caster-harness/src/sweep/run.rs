@@ -1,0 +1,263 @@
+//! Running a sweep (or one shard of it) on several threads, with a journal
+//! that survives an interruption: every finished point is appended to
+//! `progress.csv` in the output folder (flushed at least every
+//! [`FLUSH_INTERVAL`]); a later run of the same sweep and shard reads it
+//! and evaluates only the points not in it. Results never depend on the
+//! number of threads or on what was resumed: a point's row depends only on
+//! the sweep and the point's number.
+
+use std::io::{BufRead as _, Seek as _, Write as _};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use super::eval::csv_header;
+use super::{Row, Shard, SweepPlan, evaluate};
+use crate::run::SettleCache;
+
+/// The journal's file name inside the output folder.
+pub const JOURNAL_FILE: &str = "progress.csv";
+/// The longest a finished point waits in memory before it is on disk: what
+/// a `kill -9` can lose (an interrupt by Ctrl-C or SIGTERM loses nothing).
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(250);
+/// How often the progress callback is called at least while points are slow.
+const POLL: Duration = Duration::from_millis(100);
+
+/// How to run.
+#[derive(Debug)]
+pub struct RunOptions<'a> {
+    /// Which part of the sweep.
+    pub shard: Shard,
+    /// Worker threads (at least one).
+    pub threads: usize,
+    /// Where the journal (and later the outputs) go.
+    pub out_dir: &'a Path,
+    /// Discard an existing journal instead of resuming from it.
+    pub fresh: bool,
+    /// Set to stop taking new points (Ctrl-C); points being evaluated finish.
+    pub cancel: &'a AtomicBool,
+}
+
+/// What a run did.
+#[derive(Debug)]
+pub struct SweepOutcome {
+    /// The shard's rows done so far (resumed and new), sorted by point.
+    pub rows: Vec<Row>,
+    /// Points in the shard.
+    pub shard_size: u64,
+    /// Whether every point of the shard is done.
+    pub complete: bool,
+    /// Rows found in the journal.
+    pub resumed: u64,
+    /// Rows evaluated by this run.
+    pub evaluated: u64,
+    /// Engine points that found their settled robot cached / had to settle.
+    pub settle_hits: usize,
+    /// See `settle_hits`.
+    pub settle_misses: usize,
+}
+
+fn journal_header(plan: &SweepPlan, shard: Shard) -> String {
+    format!(
+        "# caster sweep journal: sweep={} fingerprint={} shard={shard}",
+        plan.name,
+        plan.fingerprint()
+    )
+}
+
+/// Read the journal: its complete rows, and the byte length they end at (a
+/// last line cut short by a kill is dropped).
+fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>, u64), String> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| format!("{}: cannot read the journal: {e}", path.display()))?;
+    let mut reader = std::io::BufReader::new(file);
+    let header = journal_header(plan, shard);
+    let mut rows = Vec::new();
+    let mut good_len: u64 = 0;
+    let mut line = String::new();
+    let mut n = 0usize;
+    loop {
+        line.clear();
+        let read = reader
+            .read_line(&mut line)
+            .map_err(|e| format!("{}: cannot read the journal: {e}", path.display()))?;
+        if read == 0 || !line.ends_with('\n') {
+            break; // end, or a line cut short
+        }
+        n += 1;
+        let text = line.trim_end_matches(['\n', '\r']);
+        match n {
+            1 if text != header => {
+                return Err(format!(
+                    "{}: the journal belongs to another sweep, shard or build (`{text}`, expected `{header}`): run with --fresh to discard it",
+                    path.display()
+                ));
+            }
+            2 if text != csv_header() => {
+                return Err(format!(
+                    "{}:2: expected the sweep CSV header",
+                    path.display()
+                ));
+            }
+            1 | 2 => {}
+            _ => {
+                let row = Row::from_csv_line(text).map_err(|e| {
+                    format!(
+                        "{}:{n}: {e} (run with --fresh to discard the journal)",
+                        path.display()
+                    )
+                })?;
+                if !plan.in_shard(shard, row.point) {
+                    return Err(format!(
+                        "{}:{n}: point {} is not in shard {shard} of this sweep",
+                        path.display(),
+                        row.point
+                    ));
+                }
+                rows.push(row);
+            }
+        }
+        good_len += read as u64;
+    }
+    if n < 2 {
+        good_len = 0; // not even a header: start the file over
+    }
+    Ok((rows, good_len))
+}
+
+/// Run `plan`'s shard: resume from the journal, evaluate the rest on
+/// `threads` threads, append each row to the journal. `progress(done, of,
+/// evaluated_now)` is called as rows arrive (and every 100 ms).
+///
+/// # Errors
+/// A journal that cannot be read, written or belongs to another sweep.
+#[allow(clippy::too_many_lines)] // one procedure: resume, spawn, collect
+pub fn run_sweep(
+    plan: &SweepPlan,
+    opts: &RunOptions<'_>,
+    progress: &mut dyn FnMut(u64, u64, u64),
+) -> Result<SweepOutcome, String> {
+    let shard = opts.shard;
+    let size = plan.shard_size(shard);
+    let group = plan.group_size();
+    let groups = shard.groups(plan.groups());
+    std::fs::create_dir_all(opts.out_dir)
+        .map_err(|e| format!("{}: cannot create: {e}", opts.out_dir.display()))?;
+    let path = opts.out_dir.join(JOURNAL_FILE);
+    let (mut rows, good_len) = if !opts.fresh && path.exists() {
+        read_journal(&path, plan, shard)?
+    } else {
+        (Vec::new(), 0)
+    };
+    let index_in_shard =
+        |point: u64| (point / group - (shard.number - 1)) / shard.count * group + point % group;
+    #[allow(clippy::cast_possible_truncation)] // bounded by MAX_POINTS
+    let mut done = vec![false; size as usize];
+    rows.retain(|r| {
+        #[allow(clippy::cast_possible_truncation)]
+        let slot = &mut done[index_in_shard(r.point) as usize];
+        let first = !*slot;
+        *slot = true;
+        first // a point journaled twice (two runs at once) counts once
+    });
+    let resumed = rows.len() as u64;
+    let write_err =
+        |e: std::io::Error| format!("{}: cannot write the journal: {e}", path.display());
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(write_err)?;
+    file.set_len(good_len).map_err(write_err)?;
+    file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
+    let mut journal = std::io::BufWriter::new(file);
+    if good_len == 0 {
+        writeln!(journal, "{}\n{}", journal_header(plan, shard), csv_header())
+            .map_err(write_err)?;
+    }
+    journal.flush().map_err(write_err)?;
+
+    // each thread works through one group at a time: one robot per thread
+    let cache = SettleCache::new(2 * opts.threads.max(1) + 2);
+    let cursor = AtomicU64::new(0);
+    let mut evaluated = 0u64;
+    let mut io_error: Option<String> = None;
+    progress(resumed, size, 0);
+    if resumed < size {
+        let (tx, rx) = std::sync::mpsc::channel::<Row>();
+        let done = &done;
+        std::thread::scope(|s| {
+            for _ in 0..opts.threads.max(1) {
+                let tx = tx.clone();
+                let (cursor, cache) = (&cursor, &cache);
+                s.spawn(move || {
+                    loop {
+                        if opts.cancel.load(Ordering::Relaxed) {
+                            break;
+                        }
+                        // one group at a time: its points share a settled robot
+                        let j = cursor.fetch_add(1, Ordering::Relaxed);
+                        if j >= groups {
+                            break;
+                        }
+                        let first = shard.group(j) * group;
+                        for (k, index) in (first..(first + group).min(plan.total)).enumerate() {
+                            #[allow(clippy::cast_possible_truncation)]
+                            if done[(j * group) as usize + k] {
+                                continue;
+                            }
+                            if opts.cancel.load(Ordering::Relaxed) {
+                                break;
+                            }
+                            let point = plan.point(index);
+                            if tx.send(evaluate(plan, &point, cache)).is_err() {
+                                break;
+                            }
+                        }
+                    }
+                });
+            }
+            drop(tx);
+            let mut last_flush = Instant::now();
+            loop {
+                match rx.recv_timeout(POLL) {
+                    Ok(row) => {
+                        if io_error.is_none()
+                            && let Err(e) = writeln!(journal, "{}", row.to_csv_line())
+                        {
+                            io_error = Some(write_err(e));
+                            opts.cancel.store(true, Ordering::Relaxed);
+                        }
+                        rows.push(row);
+                        evaluated += 1;
+                    }
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+                }
+                if last_flush.elapsed() >= FLUSH_INTERVAL {
+                    if let Err(e) = journal.flush() {
+                        io_error.get_or_insert(write_err(e));
+                        opts.cancel.store(true, Ordering::Relaxed);
+                    }
+                    last_flush = Instant::now();
+                }
+                progress(resumed + evaluated, size, evaluated);
+            }
+        });
+    }
+    journal.flush().map_err(write_err)?;
+    if let Some(e) = io_error {
+        return Err(e);
+    }
+    rows.sort_by_key(|r| r.point);
+    Ok(SweepOutcome {
+        complete: rows.len() as u64 == size,
+        rows,
+        shard_size: size,
+        resumed,
+        evaluated,
+        settle_hits: cache.hits(),
+        settle_misses: cache.misses(),
+    })
+}
