@@ -405,3 +405,23 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
     }
     assert_eq!((cache.misses(), cache.hits()), (2, 2));
 }
+
+/// The impulse is linear in the approach velocity (Eq. 62), so relative
+/// errors cannot depend on the speed: the summary's per-value breakdown
+/// shows the same worst error at 0.5 and 1 m/s, and different ones at the
+/// two incidences (the effective mass depends on the contact normal).
+#[test]
+fn the_per_value_breakdown_shows_relative_errors_independent_of_speed() {
+    let p = plan(GRID);
+    let rows = run(&p, &tmp("breakdown"), Shard::WHOLE, 2);
+    let s = caster_harness::sweep::summarize(&p, Shard::WHOLE, &rows).unwrap();
+    let worst = |axis: &str, value: f64| {
+        let b = s.by_value.iter().find(|b| b.axis == axis && b.value == value).unwrap();
+        assert_eq!(b.points, 24);
+        b.metrics.iter().find(|m| m.name == "incomplete_rel_error").unwrap().abs_max.unwrap()
+    };
+    let (slow, fast) = (worst("speed_m_per_s", 0.5), worst("speed_m_per_s", 1.0));
+    assert!((slow - fast).abs() < 1e-12, "{slow} vs {fast}");
+    assert!((worst("incidence_deg", 0.0) - worst("incidence_deg", 30.0)).abs() > 1e-3);
+    assert!(s.by_value.iter().all(|b| b.axis != "phi1_deg"), "steering angles are mapped, not broken down");
+}

@@ -38,6 +38,24 @@ fn bench(c: &mut Criterion) {
             b.iter(|| robot.step().expect("finite"));
         });
     }
+    // The wall scenes' settings (dt 0.25 ms, 16 stabilization iterations,
+    // μ = 1000): the robot's `step` against Rapier's own `world.step()`,
+    // whose difference is what `SimRobot` adds per step (time keeping, the
+    // push reset, the finite-velocity check).
+    let impact = EngineSettings {
+        dt_s: 2.5e-4,
+        stabilization_iterations: 16,
+        wheel_friction: 1000.0,
+        ..EngineSettings::default()
+    };
+    let mut robot = rolling_robot(&impact);
+    g.bench_function("step_rolling_impact_settings", |b| {
+        b.iter(|| robot.step().expect("finite"));
+    });
+    let mut robot = rolling_robot(&impact);
+    g.bench_function("world_step_rolling_impact_settings", |b| {
+        b.iter(|| robot.world.step());
+    });
     g.finish();
 }
 

@@ -10,7 +10,7 @@
 //! | `log/summary` | the summary line |
 
 use caster_harness::reproduce::svg::viridis_rgb;
-use caster_harness::sweep::{COLUMNS, Column, Compare, Row, SweepPlan};
+use caster_harness::sweep::{COLUMNS, Row, SweepPlan, mapped_metrics};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
@@ -40,17 +40,6 @@ pub fn sweep_blueprint() -> Blueprint {
     .with_time_panel(TimePanel::new().with_timeline(POINT))
 }
 
-fn mapped(compare: Compare) -> &'static [usize] {
-    match compare {
-        Compare::Analytic => &[Column::INCOMPLETE_REL],
-        Compare::Engine => &[
-            Column::INCOMPLETE_REL,
-            Column::SIM_REL,
-            Column::TWO_MASS_REL,
-        ],
-    }
-}
-
 /// Record the sweep's `rows` into `sink`; `summary` goes to the text log.
 ///
 /// # Errors
@@ -69,7 +58,8 @@ pub fn record_sweep(
         .iter()
         .map(|r| [0, 1, 2].map(|c| f(r.get(c).unwrap_or(0.0))))
         .collect();
-    for &c in mapped(plan.sweep.compare) {
+    let mapped = mapped_metrics(plan);
+    for &c in &mapped {
         let abs: Vec<f64> = rows
             .iter()
             .map(|r| r.get(c).map_or(f64::NAN, f64::abs))
@@ -103,7 +93,7 @@ pub fn record_sweep(
     }
     for r in rows {
         stream.set_time_sequence(POINT, i64::try_from(r.point).unwrap_or(i64::MAX));
-        for &c in mapped(plan.sweep.compare) {
+        for &c in &mapped {
             if let Some(v) = r.get(c).filter(|v| v.is_finite()) {
                 rec.scalar(&format!("plots/sweep/{}", COLUMNS[c]), 100.0 * v.abs())?;
             }

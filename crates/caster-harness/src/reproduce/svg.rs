@@ -271,20 +271,23 @@ pub fn heat_map(
     for k in 0..=10 {
         let f = f64::from(k) / 10.0;
         let y = MT + ph - f * ph;
-        let _ = writeln!(
-            s,
-            r#"<rect x="{}" y="{:.2}" width="16" height="{:.2}" fill="{}"/>"#,
-            W - MR + 20.0,
-            y - ph / 10.0,
-            ph / 10.0 + 0.5,
-            viridis(f)
-        );
+        // ten swatches between the eleven labels, each its band's middle colour
+        if k < 10 {
+            let _ = writeln!(
+                s,
+                r#"<rect x="{}" y="{:.2}" width="16" height="{:.2}" fill="{}"/>"#,
+                W - MR + 20.0,
+                y - ph / 10.0,
+                ph / 10.0 + 0.5,
+                viridis(f + 0.05)
+            );
+        }
         let _ = writeln!(
             s,
             r#"<text x="{}" y="{:.2}">{}</text>"#,
             W - MR + 42.0,
             y + 4.0,
-            fmt_tick((lo + f * (hi - lo) * 100.0).round() / 100.0)
+            fmt_tick(((lo + f * (hi - lo)) * 100.0).round() / 100.0)
         );
     }
     let _ = writeln!(

@@ -25,8 +25,8 @@ use crate::scene::{
 
 pub use eval::{COLUMNS, Column, Row, Status, csv_header, evaluate};
 pub use output::{
-    AxisSummary, MetricSummary, SweepSummary, WorstPoint, heat_maps, merge_outputs,
-    read_points_csv, summarize, summary_line, write_outputs,
+    AxisSummary, MetricSummary, SweepSummary, WorstPoint, heat_maps, mapped_metrics, merge_outputs,
+    read_points_csv, summarize, summarized_metrics, summary_line, write_outputs,
 };
 pub use run::{JOURNAL_FILE, RunOptions, SweepOutcome, run_sweep};
 

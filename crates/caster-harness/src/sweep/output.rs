@@ -17,35 +17,37 @@ use crate::reproduce::svg::heat_map;
 /// Worst points listed per metric in the summary.
 pub const WORST_LISTED: usize = 5;
 
-/// The metrics summarized, by sweep kind.
-fn metrics(compare: Compare) -> &'static [usize] {
-    match compare {
-        Compare::Analytic => &[
-            Column::INCOMPLETE_REL,
-            Column::INCOMPLETE_TWIST,
-            Column::LAGRANGIAN_REL,
-        ],
-        Compare::Engine => &[
-            Column::INCOMPLETE_REL,
-            Column::INCOMPLETE_TWIST,
-            Column::LAGRANGIAN_REL,
-            Column::SIM_REL,
-            Column::TWO_MASS_REL,
-            Column::SIM_TWIST,
-        ],
+/// The metrics summarized: the analytic ones, and for engine sweeps the
+/// engine's errors (the two-mass explanation only where the engine bounces:
+/// in harness mode it explains nothing).
+#[must_use]
+pub fn summarized_metrics(plan: &SweepPlan) -> Vec<usize> {
+    let mut m = vec![Column::INCOMPLETE_REL, Column::INCOMPLETE_TWIST, Column::LAGRANGIAN_REL];
+    if plan.sweep.compare == Compare::Engine {
+        m.push(Column::SIM_REL);
+        if engine_bounces(plan) {
+            m.push(Column::TWO_MASS_REL);
+        }
+        m.push(Column::SIM_TWIST);
     }
+    m
 }
 
-/// The metrics drawn as heat maps.
-fn mapped(compare: Compare) -> &'static [usize] {
-    match compare {
-        Compare::Analytic => &[Column::INCOMPLETE_REL],
-        Compare::Engine => &[
-            Column::INCOMPLETE_REL,
-            Column::SIM_REL,
-            Column::TWO_MASS_REL,
-        ],
+fn engine_bounces(plan: &SweepPlan) -> bool {
+    plan.sweep.wall.restitution_mode == Some(crate::scene::RestitutionMode::Engine)
+}
+
+/// The metrics drawn as heat maps and in the recording.
+#[must_use]
+pub fn mapped_metrics(plan: &SweepPlan) -> Vec<usize> {
+    let mut m = vec![Column::INCOMPLETE_REL];
+    if plan.sweep.compare == Compare::Engine {
+        m.push(Column::SIM_REL);
+        if engine_bounces(plan) {
+            m.push(Column::TWO_MASS_REL);
+        }
     }
+    m
 }
 
 /// One axis as the summary shows it.
@@ -127,6 +129,80 @@ pub struct SweepSummary {
     pub axes: Vec<AxisSummary>,
     /// One entry per metric.
     pub metrics: Vec<MetricSummary>,
+    /// The errors at each value of every varying axis other than the
+    /// steering angles (grid values or a random sample's choices, at most
+    /// [`MAX_BREAKDOWN_VALUES`] per axis): which setting, speed or incidence
+    /// makes the difference.
+    pub by_value: Vec<ValueBreakdown>,
+}
+
+/// Axes with more values than this get no per-value breakdown.
+pub const MAX_BREAKDOWN_VALUES: usize = 64;
+
+/// The errors at one value of one axis.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValueBreakdown {
+    /// The axis.
+    pub axis: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Points at this value.
+    pub points: u64,
+    /// Of which `failed` or `error`.
+    pub not_ok: u64,
+    /// Per metric: median and largest |value| (nearest rank).
+    pub metrics: Vec<BreakdownMetric>,
+}
+
+/// Median and largest |value| of a metric over some points.
+#[derive(Debug, Clone, Serialize)]
+pub struct BreakdownMetric {
+    /// The column.
+    pub name: &'static str,
+    /// Median |value|.
+    pub abs_p50: Option<f64>,
+    /// Largest |value|.
+    pub abs_max: Option<f64>,
+}
+
+fn breakdown(plan: &SweepPlan, rows: &[Row]) -> Vec<ValueBreakdown> {
+    let metrics = summarized_metrics(plan);
+    let mut out = Vec::new();
+    for (i, axis) in plan.axes.iter().enumerate().skip(3) {
+        let Axis::Values(values) = axis else { continue };
+        if values.len() < 2 || values.len() > MAX_BREAKDOWN_VALUES {
+            continue;
+        }
+        for &value in values {
+            let at: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.get(i).is_some_and(|v| v.to_bits() == value.to_bits()))
+                .collect();
+            let metrics = metrics
+                .iter()
+                .map(|&c| {
+                    let mut abs: Vec<f64> = at
+                        .iter()
+                        .filter_map(|r| r.get(c).filter(|v| v.is_finite()).map(f64::abs))
+                        .collect();
+                    abs.sort_by(f64::total_cmp);
+                    BreakdownMetric {
+                        name: COLUMNS[c],
+                        abs_p50: percentile(&abs, 0.5),
+                        abs_max: abs.last().copied(),
+                    }
+                })
+                .collect();
+            out.push(ValueBreakdown {
+                axis: AXIS_NAMES[i],
+                value,
+                points: at.len() as u64,
+                not_ok: at.iter().filter(|r| r.status != Status::Ok).count() as u64,
+                metrics,
+            });
+        }
+    }
+    out
 }
 
 fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
@@ -149,7 +225,7 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
 pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSummary, String> {
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count() as u64;
     let mut out = Vec::new();
-    for &c in metrics(plan.sweep.compare) {
+    for c in summarized_metrics(plan) {
         let mut finite: Vec<(f64, u64, &Row)> = rows
             .iter()
             .filter_map(|r| r.get(c).filter(|v| v.is_finite()).map(|v| (v, r.point, r)))
@@ -205,6 +281,7 @@ pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSu
             })
             .collect(),
         metrics: out,
+        by_value: breakdown(plan, rows),
     })
 }
 
@@ -239,7 +316,7 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
     let mut out = Vec::new();
     for (x, y) in map_pairs(plan) {
         let (ax, ay) = (&plan.axes[x], &plan.axes[y]);
-        for &c in mapped(plan.sweep.compare) {
+        for &c in &mapped_metrics(plan) {
             let mut cells = vec![vec![f64::NAN; ax.bins()]; ay.bins()];
             for r in rows {
                 let (Some(vx), Some(vy), Some(v)) = (r.get(x), r.get(y), r.get(c)) else {
@@ -253,12 +330,7 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
                     }
                 }
             }
-            let title = format!(
-                "{}: max |{}| over the other axes (%), {} points",
-                plan.name,
-                COLUMNS[c],
-                rows.len()
-            );
+            let title = format!("max |{}| over the other axes (%)", COLUMNS[c]);
             let svg = heat_map(
                 &title,
                 AXIS_NAMES[x],
