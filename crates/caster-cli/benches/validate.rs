@@ -15,7 +15,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let (mut o, mut e) = (Vec::new(), Vec::new());
             let code = caster_cli::run(
-                ["caster", "validate", scenes.as_str(), "--out", out_s.as_str()],
+                [
+                    "caster",
+                    "validate",
+                    scenes.as_str(),
+                    "--out",
+                    out_s.as_str(),
+                ],
                 &mut o,
                 &mut e,
             );

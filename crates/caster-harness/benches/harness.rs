@@ -101,7 +101,9 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("validate");
     g.sample_size(10);
-    g.bench_function("all_scenes_2_threads", |b| b.iter(|| run_scenes(&scenes, 2)));
+    g.bench_function("all_scenes_2_threads", |b| {
+        b.iter(|| run_scenes(&scenes, 2))
+    });
     g.finish();
 
     let plan = SweepPlan::from_file(&root().join("scenes/sweeps/analytic-random-10k.toml"))

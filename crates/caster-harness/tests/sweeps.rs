@@ -416,12 +416,24 @@ fn the_per_value_breakdown_shows_relative_errors_independent_of_speed() {
     let rows = run(&p, &tmp("breakdown"), Shard::WHOLE, 2);
     let s = caster_harness::sweep::summarize(&p, Shard::WHOLE, &rows).unwrap();
     let worst = |axis: &str, value: f64| {
-        let b = s.by_value.iter().find(|b| b.axis == axis && b.value == value).unwrap();
+        let b = s
+            .by_value
+            .iter()
+            .find(|b| b.axis == axis && b.value == value)
+            .unwrap();
         assert_eq!(b.points, 24);
-        b.metrics.iter().find(|m| m.name == "incomplete_rel_error").unwrap().abs_max.unwrap()
+        b.metrics
+            .iter()
+            .find(|m| m.name == "incomplete_rel_error")
+            .unwrap()
+            .abs_max
+            .unwrap()
     };
     let (slow, fast) = (worst("speed_m_per_s", 0.5), worst("speed_m_per_s", 1.0));
     assert!((slow - fast).abs() < 1e-12, "{slow} vs {fast}");
     assert!((worst("incidence_deg", 0.0) - worst("incidence_deg", 30.0)).abs() > 1e-3);
-    assert!(s.by_value.iter().all(|b| b.axis != "phi1_deg"), "steering angles are mapped, not broken down");
+    assert!(
+        s.by_value.iter().all(|b| b.axis != "phi1_deg"),
+        "steering angles are mapped, not broken down"
+    );
 }

@@ -22,7 +22,11 @@ pub const WORST_LISTED: usize = 5;
 /// in harness mode it explains nothing).
 #[must_use]
 pub fn summarized_metrics(plan: &SweepPlan) -> Vec<usize> {
-    let mut m = vec![Column::INCOMPLETE_REL, Column::INCOMPLETE_TWIST, Column::LAGRANGIAN_REL];
+    let mut m = vec![
+        Column::INCOMPLETE_REL,
+        Column::INCOMPLETE_TWIST,
+        Column::LAGRANGIAN_REL,
+    ];
     if plan.sweep.compare == Compare::Engine {
         m.push(Column::SIM_REL);
         if engine_bounces(plan) {
