@@ -806,7 +806,15 @@ impl SimRobot {
         let (mb, _) = self.multibody();
         let id = Self::link_id(&self.world.multibody_joints, body)
             .expect("robot body is in the multibody");
-        let v = mb.body_jacobian(id) * mb.generalized_velocity();
+        // J·q̇ by hand into a fixed array: the harness reads velocities every
+        // step, and a matrix-vector product would allocate its result.
+        let (jac, qdot) = (mb.body_jacobian(id), mb.generalized_velocity());
+        let mut v = [0.0; 6];
+        for (row, out) in v.iter_mut().enumerate() {
+            for (col, q) in qdot.iter().enumerate() {
+                *out += jac[(row, col)] * q;
+            }
+        }
         (v3(v[0], v[1], v[2]), v3(v[3], v[4], v[5]))
     }
 
