@@ -118,3 +118,54 @@ fn an_rrd_file_decodes_back() {
     );
     std::fs::remove_file(&path).unwrap();
 }
+
+/// A sweep's recording holds one map per mapped error, one point per sweep
+/// point, and |error| per point on the `point` timeline equal to the rows'.
+#[test]
+fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
+    use caster_harness::sweep::{Column, RunOptions, Shard, SweepPlan, run_sweep};
+    let plan = SweepPlan::from_toml_str(
+        "description = \"t\"\ncompare = \"analytic\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 300, steps = 6 }\nphi2_deg = { values = [0, 90] }\n",
+        "t.toml",
+        "rec-test",
+    )
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("caster-viewer-sweep-{}", std::process::id()));
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let rows = run_sweep(
+        &plan,
+        &RunOptions { shard: Shard::WHOLE, threads: 1, out_dir: &dir, fresh: true, cancel: &cancel },
+        &mut |_, _, _| {},
+    )
+    .unwrap()
+    .rows;
+    let path = dir.join("sweep.rrd");
+    caster_viewer::record_sweep(&plan, &rows, "summary", &Sink::File(path.clone())).unwrap();
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let msgs: Vec<LogMsg> = rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let chunks = chunks(&msgs);
+    let map: Vec<&Chunk> = chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/map/incomplete_rel_error")
+        .collect();
+    assert!(!map.is_empty(), "no map");
+    let n_points: usize = map
+        .iter()
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Position3D>("Points3D:positions".into())
+                .map(|v| v.len())
+                .collect::<Vec<_>>()
+        })
+        .sum();
+    assert_eq!(n_points, 12);
+    let logged = scalars(&chunks, "plots/sweep/incomplete_rel_error");
+    let expected: Vec<f64> = rows
+        .iter()
+        .map(|r| 100.0 * r.get(Column::INCOMPLETE_REL).unwrap().abs())
+        .collect();
+    assert_eq!(logged, expected);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
