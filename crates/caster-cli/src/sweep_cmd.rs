@@ -54,7 +54,7 @@ pub struct RunSweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
-    /// Run only part K of N (points with number % N == K − 1); merge the parts with `caster sweep merge`.
+    /// Run only part K of N (whole groups of points that share a settled robot, dealt out in turn); merge the parts with `caster sweep merge`.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
     /// Discard the journal of an earlier, interrupted run instead of resuming it.
