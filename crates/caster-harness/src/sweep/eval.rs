@@ -202,7 +202,7 @@ pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
     };
     if let Err(why) = analytic(plan, p, &mut row.values) {
         row.status = Status::Error;
-        row.note = why;
+        row.note = one_line(&why);
         return row;
     }
     if plan.sweep.compare == Compare::Engine {
@@ -218,16 +218,21 @@ pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
                 v[Column::SIM_RESTITUTION] = Some(sim.effective_restitution);
                 if !report.passed {
                     row.status = Status::Failed;
-                    row.note = report.failures.join("; ");
+                    row.note = one_line(&report.failures.join("; "));
                 }
             }
             None => {
                 row.status = Status::Error;
-                row.note = report.failures.join("; ");
+                row.note = one_line(&report.failures.join("; "));
             }
         }
     }
     row
+}
+
+/// A note as the CSV keeps it (one line), so a row read back equals the row.
+fn one_line(note: &str) -> String {
+    note.replace(['\n', '\r'], " ")
 }
 
 /// The analytic comparison at the nominal pre-impact state: the exact model
