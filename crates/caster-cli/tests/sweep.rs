@@ -15,6 +15,13 @@ use std::time::{Duration, Instant};
 /// journal's first flush (at most 250 ms in).
 const SLOW: &str = "description = \"interrupt me\"\ncompare = \"engine\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 324, steps = 10 }\nphi2_deg = { from = 0, to = 324, steps = 10 }\nincidence_deg = { values = [0, 30] }\n[wall]\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 
+/// A sweep's analytic error is evaluated at the nominal state, the scene's
+/// at the state Rapier measures just before contact (steering angles and
+/// twist after settling and the approach): they agree to the engine's
+/// drift, well below a part in a thousand of an error of ~30 %; measured 0
+/// at the point this test picks.
+const NOMINAL_VS_MEASURED_STATE_ABS: f64 = 1e-3;
+
 const ANALYTIC: &str = "description = \"small\"\ncompare = \"analytic\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 330, steps = 12 }\nphi2_deg = { from = 0, to = 330, steps = 12 }\nphi3_deg = { values = [0, 120, 240] }\nincidence_deg = { values = [0, 45] }\n";
 
 fn tmp(name: &str) -> PathBuf {
@@ -229,7 +236,7 @@ fn merged_shards_write_what_one_run_writes_and_a_point_reruns_as_a_scene() {
     let sweep_err = worst["value"].as_f64().unwrap();
     let scene_err = report["incomplete_rel_error"].as_f64().unwrap();
     assert!(
-        (sweep_err - scene_err).abs() < 1e-3,
+        (sweep_err - scene_err).abs() < NOMINAL_VS_MEASURED_STATE_ABS,
         "{sweep_err} vs {scene_err}"
     );
     let o = caster(&["sweep", "scene", &sweep, "--point", "99999"]);

@@ -359,6 +359,40 @@ pub(crate) fn error_at(
     }
 }
 
+/// The `[robot]` and `[engine]` tables checked by their own types, an error
+/// located at the offending key (shared by scene and sweep files).
+pub(crate) fn check_robot_and_engine(
+    text: &str,
+    origin: &str,
+    robot: &RobotParams,
+    engine: &EngineSettings,
+) -> Result<(), SceneError> {
+    if let Err(caster_model::ParamsError::Invalid {
+        field,
+        value,
+        expected,
+    }) = robot.validate()
+    {
+        return Err(error_at(
+            text,
+            origin,
+            "robot",
+            &field,
+            format!("robot.{field} = {value}: expected {expected}"),
+        ));
+    }
+    if let Err(e) = engine.validate() {
+        return Err(error_at(
+            text,
+            origin,
+            "engine",
+            e.field,
+            format!("engine.{} = {}: expected {}", e.field, e.value, e.expected),
+        ));
+    }
+    Ok(())
+}
+
 impl Scene {
     /// Parse and check a scene; `origin` names it in errors.
     ///
@@ -366,34 +400,9 @@ impl Scene {
     /// [`SceneError`] with the file, line, column, key and what was expected.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, SceneError> {
         let scene: Self = parse_located(text, origin)?;
-        let at = |table: &str, key: &str, message: String| {
-            let (line, column) = locate_key(text, table, key);
-            SceneError {
-                path: origin.to_owned(),
-                line,
-                column,
-                message,
-            }
-        };
-        if let Err(caster_model::ParamsError::Invalid {
-            field,
-            value,
-            expected,
-        }) = scene.robot.validate()
-        {
-            return Err(at(
-                "robot",
-                &field,
-                format!("robot.{field} = {value}: expected {expected}"),
-            ));
-        }
-        if let Err(e) = scene.engine.validate() {
-            return Err(at(
-                "engine",
-                e.field,
-                format!("engine.{} = {}: expected {}", e.field, e.value, e.expected),
-            ));
-        }
+        let at =
+            |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
+        check_robot_and_engine(text, origin, &scene.robot, &scene.engine)?;
         let e = scene.wall.restitution;
         match (e > 0.0, scene.wall.restitution_mode) {
             (true, None) => {

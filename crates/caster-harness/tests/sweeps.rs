@@ -20,6 +20,14 @@ use caster_harness::{Scene, SettleCache, run_scene};
 /// agrees with it to rounding: a few hundred flops and one 15×15 solve.
 const LAGRANGIAN_AGREEMENT_REL: f64 = 1e-10;
 
+/// Relative errors at two speeds of one configuration are the same ratio of
+/// two impulses each linear in the speed: equal up to a few roundings.
+const SPEED_INDEPENDENCE_ABS: f64 = 1e-12;
+/// The worst incomplete-model error must differ between head-on and 30°
+/// incidence by more than this (the effective mass depends on the normal;
+/// in this grid they are 32.4 % and 26.3 %, so 0.1 % cannot be rounding).
+const INCIDENCE_DEPENDENCE_ABS: f64 = 1e-3;
+
 fn plan(text: &str) -> SweepPlan {
     SweepPlan::from_toml_str(text, "test.toml", "test").unwrap()
 }
@@ -430,8 +438,15 @@ fn the_per_value_breakdown_shows_relative_errors_independent_of_speed() {
             .unwrap()
     };
     let (slow, fast) = (worst("speed_m_per_s", 0.5), worst("speed_m_per_s", 1.0));
-    assert!((slow - fast).abs() < 1e-12, "{slow} vs {fast}");
-    assert!((worst("incidence_deg", 0.0) - worst("incidence_deg", 30.0)).abs() > 1e-3);
+    assert!(
+        (slow - fast).abs() < SPEED_INDEPENDENCE_ABS,
+        "{slow} vs {fast}"
+    );
+    let (head_on, oblique) = (worst("incidence_deg", 0.0), worst("incidence_deg", 30.0));
+    assert!(
+        (head_on - oblique).abs() > INCIDENCE_DEPENDENCE_ABS,
+        "{head_on} vs {oblique}"
+    );
     assert!(
         s.by_value.iter().all(|b| b.axis != "phi1_deg"),
         "steering angles are mapped, not broken down"

@@ -22,6 +22,15 @@ fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
         .collect()
 }
 
+/// Every message of an `.rrd` file.
+fn decode(path: &std::path::Path) -> Vec<LogMsg> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect()
+}
+
 fn scalars(chunks: &[Chunk], path: &str) -> Vec<f64> {
     chunks
         .iter()
@@ -99,11 +108,7 @@ fn an_rrd_file_decodes_back() {
     let (report, result) = record_scene("rrd-test", &scene, &Sink::File(path.clone()), 0.0);
     result.unwrap();
     assert!(report.passed);
-    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
-    let msgs: Vec<LogMsg> = rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
-        .unwrap()
-        .map(Result::unwrap)
-        .collect();
+    let msgs = decode(&path);
     let chunks = chunks(&msgs);
     let paths: BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
     assert!(
@@ -134,18 +139,20 @@ fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
     let cancel = std::sync::atomic::AtomicBool::new(false);
     let rows = run_sweep(
         &plan,
-        &RunOptions { shard: Shard::WHOLE, threads: 1, out_dir: &dir, fresh: true, cancel: &cancel },
+        &RunOptions {
+            shard: Shard::WHOLE,
+            threads: 1,
+            out_dir: &dir,
+            fresh: true,
+            cancel: &cancel,
+        },
         &mut |_, _, _| {},
     )
     .unwrap()
     .rows;
     let path = dir.join("sweep.rrd");
     caster_viewer::record_sweep(&plan, &rows, "summary", &Sink::File(path.clone())).unwrap();
-    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
-    let msgs: Vec<LogMsg> = rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
-        .unwrap()
-        .map(Result::unwrap)
-        .collect();
+    let msgs = decode(&path);
     let chunks = chunks(&msgs);
     let map: Vec<&Chunk> = chunks
         .iter()

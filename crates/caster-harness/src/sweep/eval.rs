@@ -294,3 +294,17 @@ fn analytic(
     v[Column::LAGRANGIAN_REL] = Some(rel(lagrangian.impulse_n_s));
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::COLUMNS;
+    use crate::sweep::AXIS_NAMES;
+
+    /// The CSV's input columns are the axes, in the order `Point::axis_values`
+    /// writes them: a column added to one list and not the other would
+    /// shift every value after it.
+    #[test]
+    fn the_input_columns_are_the_axes_in_order() {
+        assert_eq!(&COLUMNS[..AXIS_NAMES.len()], &AXIS_NAMES[..]);
+    }
+}

@@ -19,8 +19,8 @@ use caster_sim::EngineSettings;
 use serde::{Deserialize, Serialize};
 
 use crate::scene::{
-    Approach, RestitutionMode, RunLimits, Scene, SceneError, Tolerances, Wall, error_at, finite2,
-    nonnegative, parse_located, positive,
+    Approach, RestitutionMode, RunLimits, Scene, SceneError, Tolerances, Wall,
+    check_robot_and_engine, error_at, finite2, nonnegative, parse_located, positive,
 };
 
 pub use eval::{COLUMNS, Column, Row, Status, csv_header, evaluate};
@@ -463,25 +463,7 @@ impl SweepPlan {
         let sweep: Sweep = parse_located(text, origin)?;
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
-        if let Err(caster_model::ParamsError::Invalid {
-            field,
-            value,
-            expected,
-        }) = sweep.robot.validate()
-        {
-            return Err(at(
-                "robot",
-                &field,
-                format!("robot.{field} = {value}: expected {expected}"),
-            ));
-        }
-        if let Err(e) = sweep.engine.validate() {
-            return Err(at(
-                "engine",
-                e.field,
-                format!("engine.{} = {}: expected {}", e.field, e.value, e.expected),
-            ));
-        }
+        check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
         if let Sample::Random { count, .. } = sweep.sample
             && (count == 0 || count > MAX_POINTS)
         {
