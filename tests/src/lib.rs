@@ -8,7 +8,12 @@
 //! - `determinism.rs`: the same scene gives the same unrounded report, bit for
 //!   bit, twice in one process, on one thread or two, and in a fresh process.
 //!
+//! The library holds what they share: the repository's folders and the
+//! snapshot text format ([`snapshot`]), which only the tests use.
+//!
 //! See `docs/testing.md`.
+
+pub mod snapshot;
 
 use std::path::PathBuf;
 

@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use caster_harness::snapshot::sig;
+use caster_tests::snapshot::sig;
 use caster_model::kinematics::actuator_condition;
 use caster_model::operational::operational_inertia;
 use caster_model::{

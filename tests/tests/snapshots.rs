@@ -8,7 +8,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use caster_harness::snapshot::snapshot_text;
+use caster_tests::snapshot::snapshot_text;
 use caster_harness::{load_scenes, run_scenes};
 use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
 

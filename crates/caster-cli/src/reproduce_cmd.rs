@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use caster_harness::reproduce::svg::{Plot, Series, heat_map};
-use caster_harness::reproduce::{self as rp, FORCE_MODELS};
+use caster_plot::{Plot, Series, heat_map};
+use caster_reproduce::{self as rp, FORCE_MODELS};
 use caster_model::RobotParams;
 use clap::Args;
 

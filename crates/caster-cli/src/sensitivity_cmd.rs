@@ -29,12 +29,12 @@ pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-    let rows = caster_harness::sensitivity::study(
+    let rows = caster_sweep::sensitivity::study(
         &scenes,
-        &caster_harness::sensitivity::default_variations(),
+        &caster_sweep::sensitivity::default_variations(),
         threads,
     );
-    let md = caster_harness::sensitivity::to_markdown(&rows);
+    let md = caster_sweep::sensitivity::to_markdown(&rows);
     write!(out, "{md}")?;
     if let Some(path) = &args.markdown {
         std::fs::write(path, &md)

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use caster_harness::sweep::{
+use caster_sweep::{
     JOURNAL_FILE, RunOptions, Shard, SweepPlan, merge_outputs, run_sweep, summarize, summary_line,
     write_outputs,
 };
@@ -104,7 +104,7 @@ fn hms(d: Duration) -> String {
 
 fn record(
     plan: &SweepPlan,
-    rows: &[caster_harness::sweep::Row],
+    rows: &[caster_sweep::Row],
     dir: &Path,
     summary: &str,
 ) -> Result<PathBuf, CliError> {

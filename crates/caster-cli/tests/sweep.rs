@@ -269,9 +269,9 @@ fn bad_sweep_input_exits_2_naming_the_file() {
 #[test]
 fn every_shipped_sweep_parses() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sweeps");
-    let files = caster_harness::sweep::sweep_files(&dir).unwrap();
+    let files = caster_sweep::sweep_files(&dir).unwrap();
     assert!(files.len() >= 3);
     for f in files {
-        caster_harness::sweep::SweepPlan::from_file(&f).unwrap();
+        caster_sweep::SweepPlan::from_file(&f).unwrap();
     }
 }

@@ -1,14 +1,12 @@
 //! End-to-end costs (release): one wall scene settled from scratch and from
 //! a shared settled robot, the same engine work without the harness (the
-//! harness's own share is the difference), every shipped scene, and the
-//! 10 000-point analytic sweep on one and two threads.
+//! harness's own share is the difference), and every shipped scene (the
+//! sweep benchmarks are `caster-sweep`'s).
 //!
 //! `cargo bench -p caster-harness --bench harness`
 
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 
-use caster_harness::sweep::{RunOptions, Shard, SweepPlan, run_sweep};
 use caster_harness::{
     Scene, SceneObserver, SettleCache, StepRecord, load_scenes, run_scene, run_scene_cached,
     run_scene_observed, run_scenes,
@@ -106,33 +104,6 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    let plan = SweepPlan::from_file(&root().join("scenes/sweeps/analytic-random-10k.toml"))
-        .expect("shipped sweep");
-    let dir = std::env::temp_dir().join(format!("caster-bench-sweep-{}", std::process::id()));
-    let cancel = AtomicBool::new(false);
-    let mut g = c.benchmark_group("sweep");
-    g.sample_size(10);
-    for threads in [1, 2] {
-        g.bench_function(format!("analytic_random_10k_{threads}_threads"), |b| {
-            b.iter(|| {
-                let o = run_sweep(
-                    &plan,
-                    &RunOptions {
-                        shard: Shard::WHOLE,
-                        threads,
-                        out_dir: &dir,
-                        fresh: true,
-                        cancel: &cancel,
-                    },
-                    &mut |_, _, _| {},
-                )
-                .expect("runs");
-                assert!(o.complete);
-            });
-        });
-    }
-    g.finish();
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 criterion_group!(benches, bench);

@@ -6,12 +6,8 @@
 #![warn(missing_docs)]
 
 pub mod report;
-pub mod reproduce;
 pub mod run;
 pub mod scene;
-pub mod sensitivity;
-pub mod snapshot;
-pub mod sweep;
 
 pub use report::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};
 pub use run::{

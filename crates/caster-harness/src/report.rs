@@ -26,7 +26,9 @@ pub struct ErrorStats {
     pub worst_scene: String,
 }
 
-pub(crate) fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
+/// Median and worst |error| over `(scene, error)` pairs (`None` if empty).
+#[must_use]
+pub fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
     let mut v: Vec<(&str, f64)> = items.map(|(s, e)| (s, e.abs())).collect();
     if v.is_empty() {
         return None;

@@ -33,7 +33,11 @@ impl RestitutionMode {
     }
 }
 
-pub(crate) fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// Deserialize a finite number.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() {
         Ok(v)
@@ -44,7 +48,11 @@ pub(crate) fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
-pub(crate) fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// Deserialize a number > 0.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v > 0.0 {
         Ok(v)
@@ -55,7 +63,11 @@ pub(crate) fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error>
     }
 }
 
-pub(crate) fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// Deserialize a number in [0, 1].
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if (0.0..=1.0).contains(&v) {
         Ok(v)
@@ -66,7 +78,11 @@ pub(crate) fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::E
     }
 }
 
-pub(crate) fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// Deserialize a finite number >= 0.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v >= 0.0 {
         Ok(v)
@@ -77,7 +93,11 @@ pub(crate) fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Err
     }
 }
 
-pub(crate) fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// Deserialize an incidence angle in (-80, 80) degrees.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if v.is_finite() && v.abs() < 80.0 {
         Ok(v)
@@ -88,7 +108,11 @@ pub(crate) fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error
     }
 }
 
-pub(crate) fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+/// Deserialize three finite numbers.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     let v = <[f64; 3]>::deserialize(d)?;
     if v.iter().all(|x| x.is_finite()) {
         Ok(v)
@@ -99,7 +123,11 @@ pub(crate) fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Er
     }
 }
 
-pub(crate) fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+/// Deserialize two finite numbers.
+///
+/// # Errors
+/// The deserializer's, or a value out of range.
+pub fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
     let v = <[f64; 2]>::deserialize(d)?;
     if v.iter().all(|x| x.is_finite()) {
         Ok(v)
@@ -301,7 +329,7 @@ fn key_at_line(text: &str, line: usize) -> Option<String> {
 }
 
 /// Where `key` is set inside `[table]` (or at top level for `table = ""`).
-pub(crate) fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
+fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
     let mut current = String::new();
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
@@ -322,7 +350,10 @@ pub(crate) fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
 }
 
 /// Parse TOML into `T`, locating any error at the file, line, column and key.
-pub(crate) fn parse_located<T: serde::de::DeserializeOwned>(
+///
+/// # Errors
+/// [`SceneError`] at the offending place.
+pub fn parse_located<T: serde::de::DeserializeOwned>(
     text: &str,
     origin: &str,
 ) -> Result<T, SceneError> {
@@ -343,7 +374,8 @@ pub(crate) fn parse_located<T: serde::de::DeserializeOwned>(
 }
 
 /// A [`SceneError`] at the place `key` of `[table]` is set (or its table header).
-pub(crate) fn error_at(
+#[must_use]
+pub fn error_at(
     text: &str,
     origin: &str,
     table: &str,
@@ -361,7 +393,10 @@ pub(crate) fn error_at(
 
 /// The `[robot]` and `[engine]` tables checked by their own types, an error
 /// located at the offending key (shared by scene and sweep files).
-pub(crate) fn check_robot_and_engine(
+///
+/// # Errors
+/// [`SceneError`] at the offending key.
+pub fn check_robot_and_engine(
     text: &str,
     origin: &str,
     robot: &RobotParams,

@@ -9,8 +9,8 @@
 //! | `plots/sweep/<metric>` | |metric| in % per point, on the `point` timeline |
 //! | `log/summary` | the summary line |
 
-use caster_harness::reproduce::svg::viridis_rgb;
-use caster_harness::sweep::{COLUMNS, Row, SweepPlan, mapped_metrics};
+use caster_plot::viridis_rgb;
+use caster_sweep::{COLUMNS, Row, SweepPlan, mapped_metrics};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };

@@ -128,7 +128,7 @@ fn an_rrd_file_decodes_back() {
 /// point, and |error| per point on the `point` timeline equal to the rows'.
 #[test]
 fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
-    use caster_harness::sweep::{Column, RunOptions, Shard, SweepPlan, run_sweep};
+    use caster_sweep::{Column, RunOptions, Shard, SweepPlan, run_sweep};
     let plan = SweepPlan::from_toml_str(
         "description = \"t\"\ncompare = \"analytic\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 300, steps = 6 }\nphi2_deg = { values = [0, 90] }\n",
         "t.toml",

@@ -6,7 +6,7 @@
 //! as the paper says of Fig. 10.
 #![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_harness::reproduce::{CIRCLE_DURATION_S, beta, circle, circle_motion, forces};
+use caster_reproduce::{CIRCLE_DURATION_S, beta, circle, circle_motion, forces};
 use caster_model::kinematics::chain_rates;
 use caster_model::{RobotParams, WallContact, WheelDynamics};
 use nalgebra::{Vector2, Vector3};

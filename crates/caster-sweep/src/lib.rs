@@ -1,3 +1,5 @@
+//! # caster-sweep
+//!
 //! Sweeps over the configuration space: a TOML sweep file (format in
 //! `docs/sweeps.md`) names a grid or a seeded random sample over steering
 //! angles, approach directions, speeds, restitution and engine settings, and
@@ -8,17 +10,20 @@
 //! Points are numbered; a point's values depend only on the sweep and its
 //! number, never on threads, shards or what ran before, so a sweep split in
 //! shards (whole groups of points that share a settled robot, dealt out in
-//! turn) and merged is the same sweep.
+//! turn) and merged is the same sweep. The sensitivity study
+//! ([`sensitivity`]) re-runs the shipped scenes under varied engine settings.
+#![warn(missing_docs)]
 
 mod eval;
 mod output;
 mod run;
+pub mod sensitivity;
 
 use caster_model::RobotParams;
 use caster_sim::EngineSettings;
 use serde::{Deserialize, Serialize};
 
-use crate::scene::{
+use caster_harness::scene::{
     Approach, RestitutionMode, RunLimits, Scene, SceneError, Tolerances, Wall,
     check_robot_and_engine, error_at, finite2, nonnegative, parse_located, positive,
 };
@@ -674,7 +679,7 @@ impl SweepPlan {
             column: 1,
             message: format!("cannot read: {e}"),
         })?;
-        Self::from_toml_str(&text, &path.display().to_string(), &crate::scene_id(path))
+        Self::from_toml_str(&text, &path.display().to_string(), &caster_harness::scene_id(path))
     }
 
     /// A fingerprint of the sweep file and the code that runs it: outputs
@@ -861,7 +866,7 @@ impl SweepPlan {
 /// Every `*.toml` sweep directly in `dir`, sorted.
 ///
 /// # Errors
-/// As [`crate::scene_files`].
+/// As [`caster_harness::scene_files`].
 pub fn sweep_files(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, SceneError> {
-    crate::scene_files(dir)
+    caster_harness::scene_files(dir)
 }

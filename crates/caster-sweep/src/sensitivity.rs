@@ -3,9 +3,8 @@
 
 use caster_sim::{EngineSettings, RootMode};
 
-use crate::report::{ErrorStats, run_scenes, stats};
-use crate::run::SceneReport;
-use crate::scene::{RestitutionMode, Scene};
+use caster_harness::report::{ErrorStats, run_scenes, stats};
+use caster_harness::{RestitutionMode, Scene, SceneReport};
 
 /// One variation of the engine settings.
 #[derive(Debug, Clone)]

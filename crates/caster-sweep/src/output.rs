@@ -10,9 +10,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::eval::csv_header;
-use super::{AXIS_NAMES, Axis, COLUMNS, Column, Compare, Row, Sample, Shard, Status, SweepPlan};
-use crate::reproduce::svg::heat_map;
+use caster_plot::heat_map;
+
+use crate::eval::csv_header;
+use crate::{AXIS_NAMES, Axis, COLUMNS, Column, Compare, Row, Sample, Shard, Status, SweepPlan};
 
 /// Worst points listed per metric in the summary.
 pub const WORST_LISTED: usize = 5;
@@ -38,7 +39,7 @@ pub fn summarized_metrics(plan: &SweepPlan) -> Vec<usize> {
 }
 
 fn engine_bounces(plan: &SweepPlan) -> bool {
-    plan.sweep.wall.restitution_mode == Some(crate::scene::RestitutionMode::Engine)
+    plan.sweep.wall.restitution_mode == Some(caster_harness::RestitutionMode::Engine)
 }
 
 /// The metrics drawn as heat maps and in the recording.
@@ -71,7 +72,7 @@ pub struct WorstPoint {
     /// The metric's value there.
     pub value: f64,
     /// The point's inputs.
-    pub inputs: super::Point,
+    pub inputs: crate::Point,
     /// Its status.
     pub status: Status,
     /// The scene file that re-runs it (`caster run`), also printed by

@@ -9,11 +9,12 @@ use caster_model::{WallContact, WheelDynamics};
 use caster_sim::SimRobot;
 use nalgebra::{Vector2, Vector3};
 
-use super::{Compare, Point, SweepPlan};
-use crate::run::{SettleCache, run_scene_cached};
+use caster_harness::{SettleCache, run_scene_cached};
+
+use crate::{Compare, Point, SweepPlan};
 
 /// The numeric columns of a sweep's CSV, in order, after `point`: the
-/// inputs (in [`super::AXIS_NAMES`] order), then the results. Relative
+/// inputs (in [`crate::AXIS_NAMES`] order), then the results. Relative
 /// errors are signed, `(J − J_exact)/J_exact`; twist errors are
 /// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` as in scenes.
 pub const COLUMNS: [&str; 23] = [
@@ -298,7 +299,7 @@ fn analytic(
 #[cfg(test)]
 mod tests {
     use super::COLUMNS;
-    use crate::sweep::AXIS_NAMES;
+    use crate::AXIS_NAMES;
 
     /// The CSV's input columns are the axes, in the order `Point::axis_values`
     /// writes them: a column added to one list and not the other would

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use caster_harness::sweep::{
+use caster_sweep::{
     Column, JOURNAL_FILE, RunOptions, Shard, Status, SweepPlan, merge_outputs, run_sweep,
     write_outputs,
 };
@@ -208,7 +208,7 @@ fn run(
     dir: &Path,
     shard: Shard,
     threads: usize,
-) -> Vec<caster_harness::sweep::Row> {
+) -> Vec<caster_sweep::Row> {
     let cancel = AtomicBool::new(false);
     let outcome = run_sweep(
         plan,
@@ -422,7 +422,7 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
 fn the_per_value_breakdown_shows_relative_errors_independent_of_speed() {
     let p = plan(GRID);
     let rows = run(&p, &tmp("breakdown"), Shard::WHOLE, 2);
-    let s = caster_harness::sweep::summarize(&p, Shard::WHOLE, &rows).unwrap();
+    let s = caster_sweep::summarize(&p, Shard::WHOLE, &rows).unwrap();
     let worst = |axis: &str, value: f64| {
         let b = s
             .by_value

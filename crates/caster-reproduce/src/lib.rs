@@ -1,10 +1,13 @@
+//! # caster-reproduce
+//!
 //! Section 5 of the paper regenerated: the circular path (Eq. 63), the
 //! operational forces with and without wheel dynamics, feed-forward tracking
 //! in Rapier, the impulse geometry of Figs. 8–11 and the algorithmic
 //! singularity. `caster reproduce` writes the data, the figures and the
-//! recordings; this module computes them.
-
-pub mod svg;
+//! recordings; this crate computes them (the figures are drawn with
+//! `caster-plot`). Not wall-collision validation: it uses the harness only
+//! to run the impulse-geometry scenes.
+#![warn(missing_docs)]
 
 use caster_model::kinematics::{CasterSense, actuator_condition, steering_for_rotation_about};
 use caster_model::noc::{NocModel, jp_condition};
@@ -13,9 +16,7 @@ use caster_sim::{EngineSettings, Placement, SimError, SimRobot};
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::report::run_scenes;
-use crate::run::SceneReport;
-use crate::scene::Scene;
+use caster_harness::{Scene, SceneReport, run_scenes};
 
 /// Duration of the circular motion (s), Eq. (63).
 pub const CIRCLE_DURATION_S: f64 = 60.0;

@@ -11,9 +11,10 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use super::eval::csv_header;
-use super::{Row, Shard, SweepPlan, evaluate};
-use crate::run::SettleCache;
+use caster_harness::SettleCache;
+
+use crate::eval::csv_header;
+use crate::{Row, Shard, SweepPlan, evaluate};
 
 /// The journal's file name inside the output folder.
 pub const JOURNAL_FILE: &str = "progress.csv";

@@ -13,7 +13,7 @@
 
 use std::fmt::Write;
 
-use crate::run::SceneReport;
+use caster_harness::SceneReport;
 
 /// `x` to `digits` significant digits, in positional notation; `|x| < floor`
 /// prints as `0`.
