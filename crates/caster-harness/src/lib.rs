@@ -1,17 +1,50 @@
 //! # caster-harness
 //!
 //! Wall-collision validation scenes: the analytic model (`caster-model`) and
-//! the Rapier robot (`caster-sim`) side by side. The only crate that knows the
-//! scene file format. See `docs/scenes.md` and `docs/validation.md`.
+//! a simulated robot side by side. The only crate that knows the scene file
+//! format. See `docs/scenes.md` and `docs/validation.md`.
+//!
+//! A scene run is a pipeline of small parts, each tested on its own:
+//!
+//! | module | part |
+//! |---|---|
+//! | [`scene`] | the scene file, parsed and checked, errors located at file:line:column |
+//! | [`engine`] | the engine boundary: the [`Subject`] trait the run drives, and the Rapier multibody |
+//! | [`settle`] | the settling specification (its serialized form is the cache key) and the cache |
+//! | [`episode`] | the impact episode as a state machine (approaching, in contact, pushed, done) |
+//! | [`predict`] | pure: the model's predictions, the measurement, the errors |
+//! | [`judge`] | pure: the verdict |
+//! | [`run`] | the pipeline end to end, with observers for recordings |
+//! | [`report`] | what a scene reports |
+//! | [`validation`] | many scenes in parallel and their summary |
+//!
+//! ```no_run
+//! use caster_harness::{Scene, run_scene};
+//! let scene = Scene::from_file("scenes/fig08-headon-plastic.toml".as_ref())?;
+//! let report = run_scene("fig08-headon-plastic", &scene);
+//! println!("passed: {}", report.passed);
+//! # Ok::<(), caster_harness::SceneError>(())
+//! ```
 #![warn(missing_docs)]
 
+pub mod engine;
+pub mod episode;
+pub mod error;
+pub mod judge;
+pub mod predict;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod settle;
+pub mod steps;
+pub mod validation;
 
-pub use report::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};
+pub use engine::{BuildSpec, RapierMultibody, Subject};
+pub use error::RunError;
+pub use report::{Measured, Phase, Prediction, SceneReport, StepRecord, TwoMass, WallGeometry};
 pub use run::{
-    NoObserver, Phase, SceneObserver, SceneReport, SettleCache, StepRecord, WallGeometry,
-    run_scene, run_scene_cached, run_scene_observed, settle_key,
+    NoObserver, SceneObserver, run_scene, run_scene_cached, run_scene_observed, run_scene_on,
 };
 pub use scene::{RestitutionMode, Scene, SceneError, scene_files};
+pub use settle::{SettleCache, SettleSpec, settle_key};
+pub use validation::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};

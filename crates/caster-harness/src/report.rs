@@ -1,286 +1,217 @@
-//! Running many scenes and summarizing them: the validation report.
+//! What one scene reports: the setup, the model's predictions, what the
+//! engine did, the errors between them and the verdict.
 
-use std::path::{Path, PathBuf};
-
-use caster_sim::RootMode;
+use caster_model::ImpulseResult;
+use caster_sim::{EngineRecord, SimState};
 use serde::Serialize;
 
-use crate::run::{SceneReport, SettleCache, run_scene_cached};
-use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
+use crate::scene::{RestitutionMode, Scene};
 
-/// The target for the median impulse error of the plastic and
-/// harness-mode scenes against the exact model (0.1 %). The worst case is
-/// judged per scene by its own tolerance.
-pub const MEDIAN_IMPULSE_REL_TARGET: f64 = 1e-3;
+/// Where the wall and the contact are.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WallGeometry {
+    /// A point of the wall plane on the ground, world (m).
+    pub point_m: [f64; 2],
+    /// The wall normal, world, from the wall into the robot.
+    pub normal_in_world: [f64; 2],
+    /// Bumper radius (m).
+    pub bumper_radius_m: f64,
+    /// Bumper centre, body frame (m).
+    pub bumper_centre_in_body_m: [f64; 2],
+    /// Contact point on the bumper, body frame, from C (m).
+    pub contact_in_body_m: [f64; 2],
+}
 
-/// Statistics over a set of scenes.
+/// The phase of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Resting on the ground.
+    Settle,
+    /// Rolling towards the wall.
+    Approach,
+    /// The impact episode.
+    Impact,
+    /// After the impact (recordings only).
+    After,
+}
+
+/// One step, as the harness saw it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Step index since the robot was built.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// Phase.
+    pub phase: Phase,
+    /// The wall's normal impulse this step (N·s).
+    pub wall_normal_impulse_n_s: f64,
+    /// The harness's restitution push applied in this step (N·s).
+    pub harness_push_n_s: f64,
+}
+
+/// The model's prediction for one impact.
 #[derive(Debug, Clone, Serialize)]
-pub struct ErrorStats {
-    /// How many scenes.
-    pub scenes: usize,
-    /// Median of |error|.
-    pub median_abs: f64,
-    /// Worst |error|.
-    pub worst_abs: f64,
-    /// The scene with the worst error.
-    pub worst_scene: String,
+pub struct Prediction {
+    /// Impulse magnitude (N·s).
+    pub impulse_n_s: f64,
+    /// Effective mass at the contact along the normal (kg).
+    pub effective_mass_kg: f64,
+    /// Twist after impact (v_x, v_y, ω), body frame.
+    pub twist_after: [f64; 3],
+    /// Kinetic energy lost, ½(1−e²) m_n v_n² (J).
+    pub energy_lost_j: f64,
 }
 
-/// Median and worst |error| over `(scene, error)` pairs (`None` if empty).
-#[must_use]
-pub fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
-    let mut v: Vec<(&str, f64)> = items.map(|(s, e)| (s, e.abs())).collect();
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let n = v.len();
-    let median = if n % 2 == 1 {
-        v[n / 2].1
-    } else {
-        0.5 * (v[n / 2 - 1].1 + v[n / 2].1)
-    };
-    let (worst_scene, worst) = v[n - 1];
-    Some(ErrorStats {
-        scenes: n,
-        median_abs: median,
-        worst_abs: worst,
-        worst_scene: worst_scene.to_owned(),
-    })
-}
-
-/// The summary over all scenes.
-#[derive(Debug, Clone, Serialize)]
-pub struct Summary {
-    /// Scenes run.
-    pub scenes: usize,
-    /// Scenes passed.
-    pub passed: usize,
-    /// Plastic and harness-mode scenes, root held level: simulated vs exact
-    /// impulse (the target: median 0.1 %).
-    pub exact_impulse: Option<ErrorStats>,
-    /// Plastic and harness-mode scenes with a free root: the documented
-    /// deviation of a robot that may pitch.
-    pub free_root_exact_impulse: Option<ErrorStats>,
-    /// Whether their median meets [`MEDIAN_IMPULSE_REL_TARGET`].
-    pub exact_impulse_median_ok: bool,
-    /// Engine-mode scenes, root held level: simulated vs exact impulse (the measured gap).
-    pub engine_gap_to_exact: Option<ErrorStats>,
-    /// Engine-mode scenes, root held level: simulated vs the two-mass explanation.
-    pub engine_vs_two_mass: Option<ErrorStats>,
-    /// All scenes: the model without wheel dynamics vs the exact model.
-    pub incomplete_vs_exact: Option<ErrorStats>,
-    /// Plastic and harness-mode scenes, root held level: post-impact twist error.
-    pub twist: Option<ErrorStats>,
-}
-
-/// Every scene's report and the summary.
-#[derive(Debug, Clone, Serialize)]
-pub struct ValidationReport {
-    /// The summary.
-    pub summary: Summary,
-    /// One report per scene, in file-name order.
-    pub scenes: Vec<SceneReport>,
-}
-
-impl ValidationReport {
-    /// Summarize scene reports.
-    #[must_use]
-    pub fn new(scenes: Vec<SceneReport>) -> Self {
-        let held = |r: &SceneReport| {
-            r.engine
-                .as_ref()
-                .is_none_or(|e| e.settings.root == RootMode::HeldLevel)
-        };
-        let judged_exact =
-            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && held(r);
-        let free_exact =
-            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name() && !held(r);
-        let engine =
-            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine.name() && held(r);
-        let exact_impulse = stats(
-            scenes
-                .iter()
-                .filter(judged_exact)
-                .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
-        );
-        let summary = Summary {
-            scenes: scenes.len(),
-            passed: scenes.iter().filter(|r| r.passed).count(),
-            exact_impulse_median_ok: exact_impulse
-                .as_ref()
-                .is_none_or(|s| s.median_abs <= MEDIAN_IMPULSE_REL_TARGET),
-            exact_impulse,
-            free_root_exact_impulse: stats(
-                scenes
-                    .iter()
-                    .filter(free_exact)
-                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
-            ),
-            engine_gap_to_exact: stats(
-                scenes
-                    .iter()
-                    .filter(engine)
-                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
-            ),
-            engine_vs_two_mass: stats(
-                scenes
-                    .iter()
-                    .filter(engine)
-                    .filter_map(|r| r.two_mass_rel_error.map(|e| (r.scene.as_str(), e))),
-            ),
-            incomplete_vs_exact: stats(
-                scenes
-                    .iter()
-                    .filter_map(|r| r.incomplete_rel_error.map(|e| (r.scene.as_str(), e))),
-            ),
-            twist: stats(
-                scenes
-                    .iter()
-                    .filter(judged_exact)
-                    .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
-            ),
-        };
-        Self { summary, scenes }
-    }
-
-    /// Every scene passed and the median target is met.
-    #[must_use]
-    pub fn passed(&self) -> bool {
-        self.summary.passed == self.summary.scenes && self.summary.exact_impulse_median_ok
-    }
-
-    /// A Markdown table of every scene and the summary.
-    #[must_use]
-    pub fn to_markdown(&self) -> String {
-        let pct =
-            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3}", v * 100.0));
-        let num = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.4}"));
-        let mut md = String::new();
-        md += "| scene | mode | e | J exact (N·s) | J sim (N·s) | sim vs exact (%) | J incomplete vs exact (%) | sim vs two-mass (%) | twist err (%) | e_eff | result |\n";
-        md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
-        for r in &self.scenes {
-            let sim = r.sim.as_ref();
-            md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                r.scene,
-                r.restitution_mode,
-                r.restitution,
-                num(r.analytic.as_ref().map(|a| a.impulse_n_s)),
-                num(sim.map(|s| s.impulse_n_s)),
-                pct(r.impulse_rel_error),
-                pct(r.incomplete_rel_error),
-                pct(r.two_mass_rel_error),
-                r.twist_rel_error
-                    .map_or_else(|| "—".to_owned(), |v| format!("{:.3}", v * 100.0)),
-                num(sim.map(|s| s.effective_restitution)),
-                if r.passed {
-                    "pass".to_owned()
-                } else {
-                    format!("**FAIL**: {}", r.failures.join("; "))
-                },
-            );
+impl From<&ImpulseResult> for Prediction {
+    fn from(r: &ImpulseResult) -> Self {
+        Self {
+            impulse_n_s: r.impulse_n_s,
+            effective_mass_kg: r.effective_mass_kg,
+            twist_after: r.twist_after,
+            energy_lost_j: r.energy_lost_j,
         }
-        let s = &self.summary;
-        let line = |name: &str, st: &Option<ErrorStats>| {
-            st.as_ref().map_or_else(String::new, |st| {
-                format!(
-                    "| {name} | {} | {:.3} | {:.3} | {} |\n",
-                    st.scenes,
-                    st.median_abs * 100.0,
-                    st.worst_abs * 100.0,
-                    st.worst_scene
-                )
-            })
-        };
-        md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
-        md += "| comparison | scenes | median abs (%) | worst abs (%) | worst scene |\n|---|---|---|---|---|\n";
-        md += &line(
-            "held level, plastic + harness: sim vs exact impulse",
-            &s.exact_impulse,
-        );
-        md += &line("held level, plastic + harness: post-impact twist", &s.twist);
-        md += &line(
-            "held level, engine: sim vs exact impulse (the gap)",
-            &s.engine_gap_to_exact,
-        );
-        md += &line(
-            "held level, engine: sim vs two-mass explanation",
-            &s.engine_vs_two_mass,
-        );
-        md += &line(
-            "free root, plastic + harness: sim vs exact impulse",
-            &s.free_root_exact_impulse,
-        );
-        md += &line("incomplete model vs exact impulse", &s.incomplete_vs_exact);
-        md
     }
 }
 
-/// Read every scene file of a folder, refusing the whole run on the first
-/// bad file (a typo must not silently drop a scene).
-///
-/// # Errors
-/// The first [`SceneError`].
-pub fn load_scenes(dir: &Path) -> Result<Vec<(String, Scene)>, SceneError> {
-    scene_files(dir)?
-        .into_iter()
-        .map(|p| Ok((scene_id(&p), Scene::from_file(&p)?)))
-        .collect()
+/// The explanation of the engine's own restitution: compression with the
+/// wheels rolling, the bounce re-solved with the wheels free to slide,
+/// `J = m_c v + e m_free v`.
+#[derive(Debug, Clone, Serialize)]
+pub struct TwoMass {
+    /// Effective mass with the wheels rolling (the exact model's) (kg).
+    pub rolling_mass_kg: f64,
+    /// Effective mass of the seven bodies with the wheels free to slide (kg).
+    pub free_mass_kg: f64,
+    /// `m_c |v_n| + e m_free |v_n|` (N·s).
+    pub impulse_n_s: f64,
 }
 
-/// A scene's id: its file stem.
-#[must_use]
-pub fn scene_id(path: &Path) -> String {
-    path.file_stem().map_or_else(
-        || path.display().to_string(),
-        |s| s.to_string_lossy().into_owned(),
-    )
+/// What the engine did.
+#[derive(Debug, Clone, Serialize)]
+pub struct Measured {
+    /// Total impulse at the wall: the engine's plus, in harness mode, the
+    /// restitution impulse the harness applied (N·s).
+    pub impulse_n_s: f64,
+    /// The engine's normal impulse at the wall summed over the episode (N·s).
+    pub engine_impulse_n_s: f64,
+    /// The restitution impulse applied by the harness (harness mode) (N·s).
+    pub harness_impulse_n_s: f64,
+    /// Tangential (friction) impulse at the wall, summed magnitudes (N·s).
+    pub tangential_impulse_n_s: f64,
+    /// Steps in which the wall carried impulse.
+    pub impact_steps: usize,
+    /// Twist just before contact, body frame.
+    pub twist_before: [f64; 3],
+    /// Twist just after the episode, body frame.
+    pub twist_after: [f64; 3],
+    /// Steering angles just before contact (degrees).
+    pub phi_before_deg: [f64; 3],
+    /// `(η̇, θ̇, φ̇)` per chain just before contact (rad/s).
+    pub chain_rates_before: [[f64; 3]; 3],
+    /// `(η̇, θ̇, φ̇)` per chain just after (rad/s).
+    pub chain_rates_after: [[f64; 3]; 3],
+    /// `−v_n⁺ / v_n⁻` at the contact point.
+    pub effective_restitution: f64,
+    /// Kinetic energy before minus after (J).
+    pub energy_lost_j: f64,
+    /// Worst wheel contact slip during the episode (m/s).
+    pub max_slip_during_impact_m_per_s: f64,
+    /// The impulse implied by the measured twist change through the exact
+    /// inertia, `wᵀ[I_uu]Δu / |w|²` (N·s).
+    pub momentum_impulse_n_s: f64,
 }
 
-/// Run scenes on `threads` threads; results come back in input order, so the
-/// report does not depend on scheduling (each scene is its own world).
-/// Scenes that share a configuration share one settled robot
-/// ([`SettleCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
-#[must_use]
-pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
-    let cache = SettleCache::new(scenes.len());
-    run_scenes_with(scenes, threads, |id, scene| {
-        run_scene_cached(id, scene, &cache)
-    })
+/// `(η̇, θ̇, φ̇)` of each chain.
+pub(crate) fn chain_rates_of(s: &SimState) -> [[f64; 3]; 3] {
+    s.chains.map(|c| [c.eta_dot, c.theta_dot, c.phi_dot])
 }
 
-/// [`run_scenes`] with another way of running one scene (e.g. recording it).
-#[must_use]
-pub fn run_scenes_with<F>(scenes: &[(String, Scene)], threads: usize, run: F) -> Vec<SceneReport>
-where
-    F: Fn(&str, &Scene) -> SceneReport + Sync,
-{
-    let threads = threads.clamp(1, scenes.len().max(1));
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut out: Vec<Option<SceneReport>> = vec![None; scenes.len()];
-    let results = std::sync::Mutex::new(&mut out);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((id, scene)) = scenes.get(i) else {
-                        break;
-                    };
-                    let r = run(id, scene);
-                    if let Ok(mut guard) = results.lock() {
-                        guard[i] = Some(r);
-                    }
-                }
-            });
+/// Everything reported for one scene.
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneReport {
+    /// The scene id (file stem).
+    pub scene: String,
+    /// The scene's description.
+    pub description: String,
+    /// Whether every check passed.
+    pub passed: bool,
+    /// Why not, one line per failed check (empty if passed).
+    pub failures: Vec<String>,
+    /// `engine`, `harness` or `plastic`.
+    pub restitution_mode: RestitutionMode,
+    /// Said plainly: who produced the bounce.
+    pub bounce_applied_by: &'static str,
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// The exact model's prediction (Eqs. 59, 62, Eq. 45 inertia).
+    pub analytic: Option<Prediction>,
+    /// The model without wheel dynamics (Eq. 47 inertia).
+    pub incomplete: Option<Prediction>,
+    /// The two-mass explanation of the engine's restitution.
+    pub two_mass: Option<TwoMass>,
+    /// The joint rates after impact predicted by the exact model.
+    pub analytic_chain_rates_after: Option<[[f64; 3]; 3]>,
+    /// What the engine did.
+    pub sim: Option<Measured>,
+    /// `(J_sim − J_exact)/J_exact`.
+    pub impulse_rel_error: Option<f64>,
+    /// `(J_incomplete − J_exact)/J_exact`.
+    pub incomplete_rel_error: Option<f64>,
+    /// `(J_sim − J_two_mass)/J_two_mass`.
+    pub two_mass_rel_error: Option<f64>,
+    /// Post-impact twist error against the exact model, as a velocity:
+    /// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` with `R_b` the bumper radius, so each
+    /// component is the error of a point's velocity on the bumper rim.
+    pub twist_rel_error: Option<f64>,
+    /// `(J_momentum − J_sim)/J_sim`.
+    pub momentum_rel_error: Option<f64>,
+    /// Contact point, body frame, from C (m) and wall normal, body frame.
+    pub contact_in_body_m: [f64; 2],
+    /// Wall normal (from the wall into the robot), body frame.
+    pub normal_in_body: [f64; 2],
+    /// Engine parameters in force.
+    pub engine: Option<EngineRecord>,
+    /// Robot parameters.
+    pub robot: caster_model::RobotParams,
+}
+
+impl SceneReport {
+    /// The report before anything has run: the scene's setup, no results.
+    #[must_use]
+    pub fn initial(id: &str, scene: &Scene) -> Self {
+        let mode = scene.mode();
+        Self {
+            scene: id.to_owned(),
+            description: scene.description.clone(),
+            passed: false,
+            failures: Vec::new(),
+            restitution_mode: mode,
+            bounce_applied_by: mode.bounce_applied_by(),
+            restitution: scene.wall.restitution,
+            analytic: None,
+            incomplete: None,
+            two_mass: None,
+            analytic_chain_rates_after: None,
+            sim: None,
+            impulse_rel_error: None,
+            incomplete_rel_error: None,
+            two_mass_rel_error: None,
+            twist_rel_error: None,
+            momentum_rel_error: None,
+            contact_in_body_m: [0.0; 2],
+            normal_in_body: scene.normal_in_body(),
+            engine: None,
+            robot: scene.robot,
         }
-    });
-    out.into_iter().flatten().collect()
-}
+    }
 
-/// Where `caster validate` writes its reports.
-#[must_use]
-pub fn default_output_dir() -> PathBuf {
-    PathBuf::from("target/validation")
+    /// The report as failed for `why`.
+    #[must_use]
+    pub fn failed(mut self, why: impl std::fmt::Display) -> Self {
+        self.failures.push(why.to_string());
+        self.passed = false;
+        self
+    }
 }

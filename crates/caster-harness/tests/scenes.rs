@@ -139,7 +139,7 @@ fn engine_restitution_bounces_with_the_wheels_sliding_mass() {
         "engine",
         &scene("restitution = 0.8\nrestitution_mode = \"engine\"\n"),
     );
-    assert_eq!(r.restitution_mode, RestitutionMode::Engine.name());
+    assert_eq!(r.restitution_mode, RestitutionMode::Engine);
     let two = r.two_mass.as_ref().unwrap();
     // the sliding mass is smaller: the wheels' spin inertia is not dragged along
     assert!(two.free_mass_kg < two.rolling_mass_kg);

@@ -20,6 +20,8 @@
 //! | [`joint_space`] | Sec. 3.4, Eqs. 50–54 |
 //! | [`impulse`] | Sec. 4, Eqs. 55–62 |
 //! | [`lagrangian`] | none: the independent check |
+//! | [`crosscheck`] | the paper's formulation against the independent check, over a grid |
+//! | [`planar`] | planar rotations shared by every crate |
 //!
 //! ```
 //! use caster_model::{RobotParams, WheelDynamics, operational::operational_inertia};
@@ -36,6 +38,7 @@
 #![warn(missing_docs)]
 
 pub mod bodies;
+pub mod crosscheck;
 pub mod error;
 pub mod formulation;
 pub mod impulse;
@@ -45,6 +48,7 @@ pub mod lagrangian;
 pub mod noc;
 pub mod operational;
 pub mod params;
+pub mod planar;
 
 pub use error::ModelError;
 pub use formulation::Formulation;

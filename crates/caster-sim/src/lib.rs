@@ -16,5 +16,7 @@ pub use robot::{
 };
 pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};
 
+/// The engine's collider handle (the bumper's, a wall's).
+pub use rapier3d_f64::geometry::ColliderHandle;
 /// The engine's pose type (glam `DPose3`), re-exported for drawing.
 pub use rapier3d_f64::math::Pose;

@@ -673,12 +673,7 @@ impl SweepPlan {
     /// # Errors
     /// [`SceneError`] if it cannot be read or used.
     pub fn from_file(path: &std::path::Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            path: path.display().to_string(),
-            line: 1,
-            column: 1,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::read(path, false, &e))?;
         Self::from_toml_str(&text, &path.display().to_string(), &caster_harness::scene_id(path))
     }
 

@@ -3,7 +3,7 @@
 
 use caster_sim::{EngineSettings, RootMode};
 
-use caster_harness::report::{ErrorStats, run_scenes, stats};
+use caster_harness::validation::{ErrorStats, run_scenes, stats};
 use caster_harness::{RestitutionMode, Scene, SceneReport};
 
 /// One variation of the engine settings.
@@ -105,8 +105,8 @@ pub fn study(
                 .collect();
             let reports = run_scenes(&varied, threads);
             // Every scene counts here, whatever its root: the root is one of the variations.
-            let exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine.name();
-            let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine.name();
+            let exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine;
+            let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine;
             let of = |f: fn(&SceneReport) -> Option<f64>, keep: &dyn Fn(&&SceneReport) -> bool| {
                 stats(
                     reports

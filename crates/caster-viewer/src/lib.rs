@@ -30,7 +30,9 @@ pub use sweep::{record_sweep, sweep_blueprint};
 
 use std::path::{Path, PathBuf};
 
-use caster_harness::{Phase, Scene, SceneObserver, SceneReport, StepRecord, WallGeometry};
+use caster_harness::{
+    Phase, RapierMultibody, Scene, SceneObserver, SceneReport, StepRecord, WallGeometry,
+};
 use caster_sim::{SimRobot, WheelShape};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
@@ -541,20 +543,20 @@ fn contact_in_world(s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
 }
 
 impl SceneObserver for SceneRecorder {
-    fn setup(&mut self, robot: &SimRobot, _scene: &Scene, wall: &WallGeometry) {
+    fn setup(&mut self, robot: &RapierMultibody, _scene: &Scene, wall: &WallGeometry) {
         self.wall = Some(*wall);
-        let r = self.log_geometry(robot, wall);
+        let r = self.log_geometry(robot.robot(), wall);
         self.keep(r);
     }
 
-    fn step(&mut self, robot: &SimRobot, step: &StepRecord) {
-        let r = self.log_step(robot, step);
+    fn step(&mut self, robot: &RapierMultibody, step: &StepRecord) {
+        let r = self.log_step(robot.robot(), step);
         self.keep(r);
     }
 
-    fn finish(&mut self, robot: &SimRobot, report: &SceneReport) {
+    fn finish(&mut self, robot: &RapierMultibody, report: &SceneReport) {
         self.exact_twist_after = report.analytic.as_ref().map(|a| a.twist_after);
-        let r = self.log_verdict(robot, report);
+        let r = self.log_verdict(robot.robot(), report);
         self.keep(r);
     }
 

@@ -2,11 +2,18 @@
 //! id. A scene states the setup and the tolerances it is judged by; it never
 //! holds expected numbers (those are computed). Format: `docs/scenes.md`.
 
+mod located;
+mod values;
+
 use std::path::Path;
 
 use caster_model::RobotParams;
+use caster_model::planar::rotate;
 use caster_sim::EngineSettings;
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::{Deserialize, Serialize};
+
+pub use located::{SceneError, error_at, parse_located};
+pub use values::{finite, finite2, finite3, incidence, nonnegative, positive, unit_interval};
 
 /// How the bounce (restitution) is produced in the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -31,111 +38,53 @@ impl RestitutionMode {
             Self::Plastic => "plastic",
         }
     }
-}
 
-/// Deserialize a finite number.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected a finite number, got {v}"
-        )))
+    /// Said plainly in every report: who produces the bounce.
+    #[must_use]
+    pub fn bounce_applied_by(self) -> &'static str {
+        match self {
+            Self::Engine => "the engine (Rapier's restitution)",
+            Self::Harness => "the harness (an impulse e·J_c applied after compression)",
+            Self::Plastic => "nobody (e = 0)",
+        }
     }
 }
 
-/// Deserialize a number > 0.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected a number > 0, got {v}"
-        )))
+impl std::fmt::Display for RestitutionMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
-/// Deserialize a number in [0, 1].
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if (0.0..=1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected a number in [0, 1], got {v}"
-        )))
-    }
+/// The direction of travel of `C` in the body frame (a unit vector) at
+/// `direction_deg` from `x`.
+#[must_use]
+pub fn travel_in_body(direction_deg: f64) -> [f64; 2] {
+    let dir = direction_deg.to_radians();
+    [dir.cos(), dir.sin()]
 }
 
-/// Deserialize a finite number >= 0.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected a number >= 0, got {v}"
-        )))
-    }
+/// The wall normal in the body frame, from the wall into the robot:
+/// against the travel, turned by the incidence (counter-clockwise).
+#[must_use]
+pub fn normal_in_body(direction_deg: f64, incidence_deg: f64) -> [f64; 2] {
+    let travel = travel_in_body(direction_deg);
+    rotate(incidence_deg.to_radians(), [-travel[0], -travel[1]])
 }
 
-/// Deserialize an incidence angle in (-80, 80) degrees.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn incidence<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if v.is_finite() && v.abs() < 80.0 {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected an incidence angle in (-80, 80) degrees (0 = head-on; grazing impacts are not scenes), got {v}"
-        )))
-    }
-}
-
-/// Deserialize three finite numbers.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
-    let v = <[f64; 3]>::deserialize(d)?;
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected three finite numbers, got {v:?}"
-        )))
-    }
-}
-
-/// Deserialize two finite numbers.
-///
-/// # Errors
-/// The deserializer's, or a value out of range.
-pub fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
-    let v = <[f64; 2]>::deserialize(d)?;
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(v)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "expected two finite numbers, got {v:?}"
-        )))
-    }
+/// The contact point on a round bumper of radius `bumper_radius_m` centred
+/// at `bumper_offset_m` from `C` (body frame), for a wall of inward normal
+/// `normal_in_body`: the bumper's point furthest along `−n`.
+#[must_use]
+pub fn contact_point_in_body(
+    bumper_offset_m: [f64; 2],
+    bumper_radius_m: f64,
+    normal_in_body: [f64; 2],
+) -> [f64; 2] {
+    [
+        bumper_offset_m[0] - bumper_radius_m * normal_in_body[0],
+        bumper_offset_m[1] - bumper_radius_m * normal_in_body[1],
+    ]
 }
 
 /// The robot's state as it approaches the wall.
@@ -282,115 +231,6 @@ pub struct Scene {
     pub run: RunLimits,
 }
 
-/// A scene file that cannot be used, with where and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{path}:{line}:{column}: {message}")]
-pub struct SceneError {
-    /// The file.
-    pub path: String,
-    /// 1-based line (1 if unknown).
-    pub line: usize,
-    /// 1-based column (1 if unknown).
-    pub column: usize,
-    /// What is wrong: the key and what was expected.
-    pub message: String,
-}
-
-/// 1-based (line, column) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.len(), |nl| before.len() - nl - 1)
-        + 1;
-    (line, column)
-}
-
-/// The dotted key (`table.key`) assigned on a 1-based line, if the line is an assignment.
-fn key_at_line(text: &str, line: usize) -> Option<String> {
-    let mut table = String::new();
-    for (n, raw) in text.lines().enumerate() {
-        let l = raw.trim();
-        if let Some(name) = l.strip_prefix('[').and_then(|x| x.strip_suffix(']')) {
-            table = name.trim().to_owned();
-        }
-        if n + 1 == line {
-            let (key, _) = l.split_once('=')?;
-            let key = key.trim();
-            return Some(if table.is_empty() {
-                key.to_owned()
-            } else {
-                format!("{table}.{key}")
-            });
-        }
-    }
-    None
-}
-
-/// Where `key` is set inside `[table]` (or at top level for `table = ""`).
-fn locate_key(text: &str, table: &str, key: &str) -> (usize, usize) {
-    let mut current = String::new();
-    for (n, raw) in text.lines().enumerate() {
-        let line = raw.trim();
-        if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
-            current = name.trim().to_owned();
-            continue;
-        }
-        let bare = key.split('[').next().unwrap_or(key);
-        if current == table && line.split('=').next().is_some_and(|k| k.trim() == bare) {
-            let column = raw.len() - raw.trim_start().len() + 1;
-            return (n + 1, column);
-        }
-    }
-    // Not set in the file: the value is a default; point at the table header.
-    text.lines()
-        .position(|l| l.trim() == format!("[{table}]"))
-        .map_or((1, 1), |n| (n + 1, 1))
-}
-
-/// Parse TOML into `T`, locating any error at the file, line, column and key.
-///
-/// # Errors
-/// [`SceneError`] at the offending place.
-pub fn parse_located<T: serde::de::DeserializeOwned>(
-    text: &str,
-    origin: &str,
-) -> Result<T, SceneError> {
-    toml::from_str(text).map_err(|e| {
-        let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-        let message = e.message().trim().to_owned();
-        let message = match key_at_line(text, line) {
-            Some(key) if !message.contains(&key) => format!("`{key}`: {message}"),
-            _ => message,
-        };
-        SceneError {
-            path: origin.to_owned(),
-            line,
-            column,
-            message,
-        }
-    })
-}
-
-/// A [`SceneError`] at the place `key` of `[table]` is set (or its table header).
-#[must_use]
-pub fn error_at(
-    text: &str,
-    origin: &str,
-    table: &str,
-    key: &str,
-    message: String,
-) -> SceneError {
-    let (line, column) = locate_key(text, table, key);
-    SceneError {
-        path: origin.to_owned(),
-        line,
-        column,
-        message,
-    }
-}
-
 /// The `[robot]` and `[engine]` tables checked by their own types, an error
 /// located at the offending key (shared by scene and sweep files).
 ///
@@ -478,13 +318,29 @@ impl Scene {
     /// # Errors
     /// [`SceneError`] if it cannot be read or used.
     pub fn from_file(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            path: path.display().to_string(),
-            line: 1,
-            column: 1,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::read(path, false, &e))?;
         Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// The direction of travel of `C`, body frame.
+    #[must_use]
+    pub fn travel_in_body(&self) -> [f64; 2] {
+        travel_in_body(self.approach.direction_deg)
+    }
+
+    /// The wall normal (from the wall into the robot), body frame.
+    #[must_use]
+    pub fn normal_in_body(&self) -> [f64; 2] {
+        normal_in_body(self.approach.direction_deg, self.wall.incidence_deg)
+    }
+
+    /// The twist the robot is set rolling with: the approach speed along
+    /// the direction of travel, no spin.
+    #[must_use]
+    pub fn twist_in_body(&self) -> [f64; 3] {
+        let travel = self.travel_in_body();
+        let speed = self.approach.speed_m_per_s;
+        [speed * travel[0], speed * travel[1], 0.0]
     }
 
     /// The restitution mode in force.
@@ -505,12 +361,7 @@ impl Scene {
 /// # Errors
 /// [`SceneError`] if the folder cannot be read.
 pub fn scene_files(dir: &Path) -> Result<Vec<std::path::PathBuf>, SceneError> {
-    let entries = std::fs::read_dir(dir).map_err(|e| SceneError {
-        path: dir.display().to_string(),
-        line: 1,
-        column: 1,
-        message: format!("cannot read the scene folder: {e}"),
-    })?;
+    let entries = std::fs::read_dir(dir).map_err(|e| SceneError::read(dir, true, &e))?;
     let mut files: Vec<_> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())

@@ -1,0 +1,146 @@
+//! The engine boundary: what a scene run needs from a simulated robot.
+//!
+//! The run drives a [`Subject`] (build, settle, place the wall, set it
+//! rolling, step, read state and contact impulses) and never names an
+//! engine. Today's subject is the Rapier multibody of `caster-sim`
+//! ([`RapierMultibody`]); another engine is another implementation of the
+//! trait, not a branch in the run. The state it reports ([`SimState`],
+//! [`PairImpulse`]) is the engine's own measurement: nothing here computes
+//! it from the model.
+
+use caster_model::RobotParams;
+use caster_sim::{
+    CombineRule, EngineRecord, EngineSettings, PairImpulse, Placement, SimError, SimRobot,
+    SimState, WallMaterial,
+};
+use caster_sim::ColliderHandle;
+
+/// What a subject needs to be built: the robot, its pose and steering, the
+/// bumper's offset from `C`, and the engine settings in force while it settles.
+#[derive(Debug, Clone, Copy)]
+pub struct BuildSpec<'a> {
+    /// Robot parameters.
+    pub robot: &'a RobotParams,
+    /// Engine settings (the settling step's).
+    pub settings: &'a EngineSettings,
+    /// Pose and steering angles at rest.
+    pub placement: &'a Placement,
+    /// Bumper centre offset from `C`, body frame (m).
+    pub bumper_offset_m: [f64; 2],
+}
+
+/// A simulated robot the scene run can drive. Reads must not change the
+/// simulation: a run that reads more often gives the same report.
+pub trait Subject: Clone + Send + Sync + Sized {
+    /// Build the robot at rest, as `spec` says.
+    ///
+    /// # Errors
+    /// The engine refused the robot or the settings.
+    fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError>;
+    /// Advance one time step.
+    ///
+    /// # Errors
+    /// The engine diverged (a non-finite state).
+    fn step(&mut self) -> Result<(), SimError>;
+    /// Stop every body (velocities to zero), keeping the pose.
+    fn stop(&mut self);
+    /// Change the time step.
+    ///
+    /// # Errors
+    /// A time step the engine cannot use.
+    fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError>;
+    /// Simulated time since the robot was built (s).
+    fn time_s(&self) -> f64;
+    /// Pose, twist and joint rates, as the engine holds them.
+    fn state(&self) -> SimState;
+    /// Kinetic energy of every body (J).
+    fn kinetic_energy_j(&self) -> f64;
+    /// Each wheel's contact-point slip velocity on the ground (m/s).
+    fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3];
+    /// The bumper's radius (m).
+    fn bumper_radius_m(&self) -> f64;
+    /// The bumper's restitution and how it combines with the wall's.
+    fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule);
+    /// Put a wall (a half-space) through `point_m` with inward normal `normal_in_world`.
+    fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial);
+    /// The impulse between bumper and wall in the last step (zero without a wall).
+    fn wall_impulse(&self) -> PairImpulse;
+    /// Set the platform rolling with this twist, every joint rate consistent
+    /// with rolling.
+    fn set_twist(&mut self, twist_in_body: &[f64; 3]);
+    /// Apply an impulse to the platform at a point in the next step.
+    fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]);
+    /// Every engine setting in force, for the report.
+    fn engine_record(&self) -> EngineRecord;
+}
+
+/// The `rapier3d-f64` multibody of `caster-sim`, with the wall it hits.
+#[derive(Debug, Clone)]
+pub struct RapierMultibody {
+    robot: SimRobot,
+    wall: Option<ColliderHandle>,
+}
+
+impl RapierMultibody {
+    /// The engine's robot, for observers that draw it.
+    #[must_use]
+    pub fn robot(&self) -> &SimRobot {
+        &self.robot
+    }
+}
+
+impl Subject for RapierMultibody {
+    fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
+        let robot = SimRobot::with_bumper(
+            spec.robot,
+            spec.settings,
+            spec.placement,
+            spec.bumper_offset_m,
+        )?;
+        Ok(Self { robot, wall: None })
+    }
+    fn step(&mut self) -> Result<(), SimError> {
+        self.robot.step()
+    }
+    fn stop(&mut self) {
+        self.robot.stop();
+    }
+    fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+        self.robot.set_dt(dt_s)
+    }
+    fn time_s(&self) -> f64 {
+        self.robot.time_s()
+    }
+    fn state(&self) -> SimState {
+        self.robot.state()
+    }
+    fn kinetic_energy_j(&self) -> f64 {
+        self.robot.kinetic_energy_j()
+    }
+    fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3] {
+        self.robot.wheel_slip_m_per_s()
+    }
+    fn bumper_radius_m(&self) -> f64 {
+        self.robot.bumper_radius_m()
+    }
+    fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
+        self.robot.set_bumper_restitution(restitution, combine);
+    }
+    fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
+        self.wall = Some(self.robot.add_wall(point_m, normal_in_world, material));
+    }
+    fn wall_impulse(&self) -> PairImpulse {
+        self.wall.map_or_else(PairImpulse::default, |wall| {
+            self.robot.pair_impulse(self.robot.bumper, wall)
+        })
+    }
+    fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
+        self.robot.set_twist(twist_in_body);
+    }
+    fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+        self.robot.push_platform(impulse_in_world, point_in_world);
+    }
+    fn engine_record(&self) -> EngineRecord {
+        self.robot.engine_record()
+    }
+}

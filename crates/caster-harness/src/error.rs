@@ -1,0 +1,44 @@
+//! Why a scene could not produce a verdict. Each ends the scene as failed,
+//! its message the report's failure line; the other scenes of a run go on.
+
+use caster_model::ModelError;
+use caster_sim::SimError;
+
+/// A scene that ended without a complete measurement.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The engine refused the robot or its settings.
+    #[error("cannot build the robot: {0}")]
+    Build(SimError),
+    /// The engine failed while the robot settled.
+    #[error("while settling: {0}")]
+    Settle(SimError),
+    /// The engine refused the impact time step.
+    #[error("cannot set the impact time step: {0}")]
+    ImpactStep(SimError),
+    /// The engine failed during the approach or the impact.
+    #[error("{0}")]
+    Step(SimError),
+    /// Kinetic energy grew (nothing in a scene adds energy) or stopped being finite.
+    #[error("the simulation diverged: kinetic energy grew from {start_j} J to {now_j} J")]
+    EnergyGrowth {
+        /// At the start of the approach (J).
+        start_j: f64,
+        /// Now (J).
+        now_j: f64,
+    },
+    /// The time limit ran out before the impact ended.
+    #[error("no complete impact within the time limit of {limit_s} s (impact {}started)", if *.started { "" } else { "never " })]
+    NoImpact {
+        /// The scene's time limit (s).
+        limit_s: f64,
+        /// Whether the wall carried any impulse.
+        started: bool,
+    },
+    /// The model refused the state measured just before contact.
+    #[error("the model refused the pre-impact state: {0}")]
+    Model(ModelError),
+    /// The free (wheels-sliding) effective mass could not be computed.
+    #[error("cannot compute the free effective mass: {0}")]
+    FreeMass(ModelError),
+}

@@ -1,0 +1,72 @@
+//! The verdict: a pure function of the mode, the tolerances, what was
+//! measured and what was predicted. One failure line per check not met;
+//! a non-finite error always fails its check.
+
+use crate::predict::{Errors, Predictions, rel};
+use crate::report::Measured;
+use crate::scene::{RestitutionMode, Tolerances};
+
+/// `|x| <= tol`, and false for NaN: a non-finite result must fail its check.
+fn within(x: f64, tol: f64) -> bool {
+    x.abs() <= tol
+}
+
+/// The impulse's reference: the two-mass explanation when the engine
+/// bounces, the exact model otherwise.
+fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'static str) {
+    match mode {
+        RestitutionMode::Engine => (predicted.two_mass.impulse_n_s, "the two-mass explanation"),
+        RestitutionMode::Harness | RestitutionMode::Plastic => {
+            (predicted.exact.impulse_n_s, "the exact model")
+        }
+    }
+}
+
+/// Every check the scene fails, one line each (empty: it passes).
+#[must_use]
+pub fn judge(
+    mode: RestitutionMode,
+    restitution: f64,
+    tol: &Tolerances,
+    measured: &Measured,
+    predicted: &Predictions,
+    errors: &Errors,
+) -> Vec<String> {
+    let mut failures = Vec::new();
+    let total = measured.impulse_n_s;
+    let (reference, name) = impulse_reference(mode, predicted);
+    let impulse_err = rel(total, reference);
+    if !within(impulse_err, tol.impulse_rel) {
+        failures.push(format!(
+            "impulse {total:.6} N·s is {:+.4} % from {name} ({reference:.6} N·s); tolerance {} %",
+            impulse_err * 100.0,
+            tol.impulse_rel * 100.0
+        ));
+    }
+    if mode != RestitutionMode::Engine {
+        if !within(errors.twist_rel, tol.twist_rel) {
+            failures.push(format!(
+                "post-impact twist is {:.4} % of |v_C⁻| from the exact model's (ω scaled by the bumper radius); tolerance {} %",
+                errors.twist_rel * 100.0,
+                tol.twist_rel * 100.0
+            ));
+        }
+        if !within(errors.momentum_rel, tol.momentum_rel) {
+            failures.push(format!(
+                "the measured momentum change implies {:.6} N·s, {:+.4} % from the summed contact impulse; tolerance {} %",
+                measured.momentum_impulse_n_s,
+                errors.momentum_rel * 100.0,
+                tol.momentum_rel * 100.0
+            ));
+        }
+    }
+    if mode == RestitutionMode::Harness
+        && !within(measured.effective_restitution - restitution, tol.restitution_abs)
+    {
+        failures.push(format!(
+            "effective restitution {:.5} vs e = {restitution}; tolerance {}",
+            measured.effective_restitution, tol.restitution_abs
+        ));
+    }
+    failures
+}

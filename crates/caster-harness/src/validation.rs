@@ -1,0 +1,288 @@
+//! Running many scenes and summarizing them: the validation report.
+
+use std::path::{Path, PathBuf};
+
+use caster_sim::RootMode;
+use serde::Serialize;
+
+use crate::report::SceneReport;
+use crate::run::run_scene_cached;
+use crate::settle::SettleCache;
+use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
+
+/// The target for the median impulse error of the plastic and
+/// harness-mode scenes against the exact model (0.1 %). The worst case is
+/// judged per scene by its own tolerance.
+pub const MEDIAN_IMPULSE_REL_TARGET: f64 = 1e-3;
+
+/// Statistics over a set of scenes.
+#[derive(Debug, Clone, Serialize)]
+pub struct ErrorStats {
+    /// How many scenes.
+    pub scenes: usize,
+    /// Median of |error|.
+    pub median_abs: f64,
+    /// Worst |error|.
+    pub worst_abs: f64,
+    /// The scene with the worst error.
+    pub worst_scene: String,
+}
+
+/// Median and worst |error| over `(scene, error)` pairs (`None` if empty).
+#[must_use]
+pub fn stats<'a>(items: impl Iterator<Item = (&'a str, f64)>) -> Option<ErrorStats> {
+    let mut v: Vec<(&str, f64)> = items.map(|(s, e)| (s, e.abs())).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2].1
+    } else {
+        0.5 * (v[n / 2 - 1].1 + v[n / 2].1)
+    };
+    let (worst_scene, worst) = v[n - 1];
+    Some(ErrorStats {
+        scenes: n,
+        median_abs: median,
+        worst_abs: worst,
+        worst_scene: worst_scene.to_owned(),
+    })
+}
+
+/// The summary over all scenes.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Scenes run.
+    pub scenes: usize,
+    /// Scenes passed.
+    pub passed: usize,
+    /// Plastic and harness-mode scenes, root held level: simulated vs exact
+    /// impulse (the target: median 0.1 %).
+    pub exact_impulse: Option<ErrorStats>,
+    /// Plastic and harness-mode scenes with a free root: the documented
+    /// deviation of a robot that may pitch.
+    pub free_root_exact_impulse: Option<ErrorStats>,
+    /// Whether their median meets [`MEDIAN_IMPULSE_REL_TARGET`].
+    pub exact_impulse_median_ok: bool,
+    /// Engine-mode scenes, root held level: simulated vs exact impulse (the measured gap).
+    pub engine_gap_to_exact: Option<ErrorStats>,
+    /// Engine-mode scenes, root held level: simulated vs the two-mass explanation.
+    pub engine_vs_two_mass: Option<ErrorStats>,
+    /// All scenes: the model without wheel dynamics vs the exact model.
+    pub incomplete_vs_exact: Option<ErrorStats>,
+    /// Plastic and harness-mode scenes, root held level: post-impact twist error.
+    pub twist: Option<ErrorStats>,
+}
+
+/// Every scene's report and the summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidationReport {
+    /// The summary.
+    pub summary: Summary,
+    /// One report per scene, in file-name order.
+    pub scenes: Vec<SceneReport>,
+}
+
+impl ValidationReport {
+    /// Summarize scene reports.
+    #[must_use]
+    pub fn new(scenes: Vec<SceneReport>) -> Self {
+        let held = |r: &SceneReport| {
+            r.engine
+                .as_ref()
+                .is_none_or(|e| e.settings.root == RootMode::HeldLevel)
+        };
+        let judged_exact =
+            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && held(r);
+        let free_exact =
+            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && !held(r);
+        let engine =
+            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && held(r);
+        let exact_impulse = stats(
+            scenes
+                .iter()
+                .filter(judged_exact)
+                .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+        );
+        let summary = Summary {
+            scenes: scenes.len(),
+            passed: scenes.iter().filter(|r| r.passed).count(),
+            exact_impulse_median_ok: exact_impulse
+                .as_ref()
+                .is_none_or(|s| s.median_abs <= MEDIAN_IMPULSE_REL_TARGET),
+            exact_impulse,
+            free_root_exact_impulse: stats(
+                scenes
+                    .iter()
+                    .filter(free_exact)
+                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            engine_gap_to_exact: stats(
+                scenes
+                    .iter()
+                    .filter(engine)
+                    .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            engine_vs_two_mass: stats(
+                scenes
+                    .iter()
+                    .filter(engine)
+                    .filter_map(|r| r.two_mass_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            incomplete_vs_exact: stats(
+                scenes
+                    .iter()
+                    .filter_map(|r| r.incomplete_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            twist: stats(
+                scenes
+                    .iter()
+                    .filter(judged_exact)
+                    .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+        };
+        Self { summary, scenes }
+    }
+
+    /// Every scene passed and the median target is met.
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.summary.passed == self.summary.scenes && self.summary.exact_impulse_median_ok
+    }
+
+    /// A Markdown table of every scene and the summary.
+    #[must_use]
+    pub fn to_markdown(&self) -> String {
+        let pct =
+            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3}", v * 100.0));
+        let num = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.4}"));
+        let mut md = String::new();
+        md += "| scene | mode | e | J exact (N·s) | J sim (N·s) | sim vs exact (%) | J incomplete vs exact (%) | sim vs two-mass (%) | twist err (%) | e_eff | result |\n";
+        md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for r in &self.scenes {
+            let sim = r.sim.as_ref();
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                r.scene,
+                r.restitution_mode.name(),
+                r.restitution,
+                num(r.analytic.as_ref().map(|a| a.impulse_n_s)),
+                num(sim.map(|s| s.impulse_n_s)),
+                pct(r.impulse_rel_error),
+                pct(r.incomplete_rel_error),
+                pct(r.two_mass_rel_error),
+                r.twist_rel_error
+                    .map_or_else(|| "—".to_owned(), |v| format!("{:.3}", v * 100.0)),
+                num(sim.map(|s| s.effective_restitution)),
+                if r.passed {
+                    "pass".to_owned()
+                } else {
+                    format!("**FAIL**: {}", r.failures.join("; "))
+                },
+            );
+        }
+        let s = &self.summary;
+        let line = |name: &str, st: &Option<ErrorStats>| {
+            st.as_ref().map_or_else(String::new, |st| {
+                format!(
+                    "| {name} | {} | {:.3} | {:.3} | {} |\n",
+                    st.scenes,
+                    st.median_abs * 100.0,
+                    st.worst_abs * 100.0,
+                    st.worst_scene
+                )
+            })
+        };
+        md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
+        md += "| comparison | scenes | median abs (%) | worst abs (%) | worst scene |\n|---|---|---|---|---|\n";
+        md += &line(
+            "held level, plastic + harness: sim vs exact impulse",
+            &s.exact_impulse,
+        );
+        md += &line("held level, plastic + harness: post-impact twist", &s.twist);
+        md += &line(
+            "held level, engine: sim vs exact impulse (the gap)",
+            &s.engine_gap_to_exact,
+        );
+        md += &line(
+            "held level, engine: sim vs two-mass explanation",
+            &s.engine_vs_two_mass,
+        );
+        md += &line(
+            "free root, plastic + harness: sim vs exact impulse",
+            &s.free_root_exact_impulse,
+        );
+        md += &line("incomplete model vs exact impulse", &s.incomplete_vs_exact);
+        md
+    }
+}
+
+/// Read every scene file of a folder, refusing the whole run on the first
+/// bad file (a typo must not silently drop a scene).
+///
+/// # Errors
+/// The first [`SceneError`].
+pub fn load_scenes(dir: &Path) -> Result<Vec<(String, Scene)>, SceneError> {
+    scene_files(dir)?
+        .into_iter()
+        .map(|p| Ok((scene_id(&p), Scene::from_file(&p)?)))
+        .collect()
+}
+
+/// A scene's id: its file stem.
+#[must_use]
+pub fn scene_id(path: &Path) -> String {
+    path.file_stem().map_or_else(
+        || path.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
+}
+
+/// Run scenes on `threads` threads; results come back in input order, so the
+/// report does not depend on scheduling (each scene is its own world).
+/// Scenes that share a configuration share one settled robot
+/// ([`SettleCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
+#[must_use]
+pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
+    let cache = SettleCache::new(scenes.len());
+    run_scenes_with(scenes, threads, |id, scene| {
+        run_scene_cached(id, scene, &cache)
+    })
+}
+
+/// [`run_scenes`] with another way of running one scene (e.g. recording it).
+#[must_use]
+pub fn run_scenes_with<F>(scenes: &[(String, Scene)], threads: usize, run: F) -> Vec<SceneReport>
+where
+    F: Fn(&str, &Scene) -> SceneReport + Sync,
+{
+    let threads = threads.clamp(1, scenes.len().max(1));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut out: Vec<Option<SceneReport>> = vec![None; scenes.len()];
+    let results = std::sync::Mutex::new(&mut out);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some((id, scene)) = scenes.get(i) else {
+                        break;
+                    };
+                    let r = run(id, scene);
+                    if let Ok(mut guard) = results.lock() {
+                        guard[i] = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    out.into_iter().flatten().collect()
+}
+
+/// Where `caster validate` writes its reports.
+#[must_use]
+pub fn default_output_dir() -> PathBuf {
+    PathBuf::from("target/validation")
+}
