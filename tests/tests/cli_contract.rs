@@ -350,6 +350,28 @@ fn validate_model_checks_pass() {
     assert_eq!(o.stdout.matches(" pass\n").count(), 7, "{}", o.stdout);
 }
 
+/// The exit codes are distinct: 2 for bad input, 3 when an output cannot be
+/// written (here the report folder's parent is a file), 1 for a failed check.
+#[test]
+fn an_output_that_cannot_be_written_exits_3_and_bad_input_2() {
+    let dir = std::env::temp_dir().join(format!("caster-exit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let blocker = dir.join("a-file");
+    std::fs::write(&blocker, "").unwrap();
+    let out = blocker.join("out");
+    let o = caster(&["validate", "--model-only", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "--model-only writes no report: {}", o.stderr);
+    let scene = caster_tests::scenes_dir().join("fig08-headon-plastic.toml");
+    let json = blocker.join("report.json");
+    let o = caster(&["run", scene.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    assert_eq!(o.code, caster_cli::EXIT_IO, "{}", o.stderr);
+    assert!(o.stderr.contains("cannot create") || o.stderr.contains("cannot write"), "{}", o.stderr);
+    let o = caster(&["run", dir.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(o.code, caster_cli::EXIT_USAGE, "{}", o.stderr);
+    assert!(o.stderr.contains("missing.toml: cannot read"), "{}", o.stderr);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// `caster validate DIR` runs the scenes of a folder and writes both reports;
 /// a bad scene file stops the run with exit code 2 and names file, line and key.
 #[test]

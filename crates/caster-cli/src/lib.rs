@@ -5,7 +5,10 @@
 //! Exit codes: `0` success; `1` a check failed or the model refused the
 //! question (a singular configuration, a contact that does not approach the
 //! wall); `2` bad usage or bad input (unknown flag, malformed value, invalid
-//! parameter file).
+//! parameter, scene or sweep file, shards that do not belong together); `3`
+//! an I/O or internal failure (an output that cannot be written, a folder
+//! that cannot be created, a recording that fails); `130` a sweep
+//! interrupted (its finished points are kept).
 #![warn(missing_docs)]
 
 mod args;
@@ -25,11 +28,13 @@ use clap::{Parser, Subcommand};
 pub const EXIT_FAILED: i32 = 1;
 /// Exit code for bad usage or bad input.
 pub const EXIT_USAGE: i32 = 2;
+/// Exit code for an I/O or internal failure (not the user's input, not a check).
+pub const EXIT_IO: i32 = 3;
 
 /// An error with the exit code it should end the process with.
 #[derive(Debug)]
 pub struct CliError {
-    /// [`EXIT_FAILED`] or [`EXIT_USAGE`].
+    /// [`EXIT_FAILED`], [`EXIT_USAGE`] or [`EXIT_IO`].
     pub code: i32,
     /// What to tell the user.
     pub message: String,
@@ -53,12 +58,67 @@ impl CliError {
             message: message.into(),
         }
     }
+
+    /// An I/O failure: exit code 3.
+    #[must_use]
+    pub fn io(message: impl Into<String>) -> Self {
+        Self {
+            code: EXIT_IO,
+            message: message.into(),
+        }
+    }
+
+    /// A failure of our own (a value that cannot be serialized): exit code 3.
+    #[must_use]
+    pub fn internal(message: impl Into<String>) -> Self {
+        Self::io(message)
+    }
+
+    /// A scene or sweep file that cannot be read or used: bad input.
+    #[must_use]
+    pub fn from_scene(e: caster_harness::SceneError) -> Self {
+        Self::usage(e.to_string())
+    }
+
+    /// A sweep error, by its kind: the file or the shards given (2), or
+    /// the disk or ourselves (3).
+    #[must_use]
+    pub fn from_sweep(e: caster_sweep::SweepError) -> Self {
+        if e.is_input() {
+            Self::usage(e.to_string())
+        } else {
+            Self::io(e.to_string())
+        }
+    }
 }
 
 impl From<std::io::Error> for CliError {
+    /// Writing to standard output or error failed.
     fn from(e: std::io::Error) -> Self {
-        Self::failed(format!("cannot write output: {e}"))
+        Self::io(format!("cannot write output: {e}"))
     }
+}
+
+/// Create `dir` and its parents (exit code 3 if that fails).
+pub(crate) fn create_dir(dir: &std::path::Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::io(format!("cannot create {}: {e}", dir.display())))
+}
+
+/// Write `text` to `path`, creating its folder (exit code 3 if that fails).
+pub(crate) fn write_file(path: &std::path::Path, text: &str) -> Result<(), CliError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        create_dir(dir)?;
+    }
+    std::fs::write(path, text)
+        .map_err(|e| CliError::io(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Pretty JSON with a final newline.
+pub(crate) fn to_json<T: serde::Serialize>(value: &T) -> Result<String, CliError> {
+    serde_json::to_string_pretty(value)
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::internal(format!("cannot serialize: {e}")))
 }
 
 #[derive(Debug, Parser)]

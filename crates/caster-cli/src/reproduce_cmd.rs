@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use caster_plot::{Plot, Series, heat_map};
 use caster_reproduce::{self as rp, FORCE_MODELS};
@@ -41,20 +41,7 @@ pub struct ReproduceArgs {
     threads: Option<usize>,
 }
 
-fn write(path: &Path, text: &str) -> Result<(), CliError> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::failed(format!("cannot create {}: {e}", dir.display())))?;
-    }
-    std::fs::write(path, text)
-        .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))
-}
-
-fn json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
-    serde_json::to_string_pretty(v)
-        .map(|s| s + "\n")
-        .map_err(|e| CliError::failed(e.to_string()))
-}
+use crate::{to_json as json, write_file as write};
 
 const COLORS: [&str; 5] = ["#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"];
 

@@ -176,7 +176,7 @@ pub fn table(r: &SceneReport) -> String {
 
 /// Run `caster run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let scene = Scene::from_file(&args.scene).map_err(|e| CliError::usage(e.to_string()))?;
+    let scene = Scene::from_file(&args.scene).map_err(CliError::from_scene)?;
     let id = scene_id(&args.scene);
     let report = match args.viewer.sink() {
         None => run_scene(&id, &scene),
@@ -184,7 +184,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             let (report, recorded) =
                 caster_viewer::record_scene(&id, &scene, &sink, RECORD_AFTER_IMPACT_S);
             if let Err(e) = recorded {
-                return Err(CliError::failed(format!(
+                return Err(CliError::io(format!(
                     "the recording failed: {e} (the scene ran: {})",
                     if report.passed { "pass" } else { "fail" }
                 )));
@@ -202,11 +202,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )?;
     }
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&report)
-            .map_err(|e| CliError::failed(e.to_string()))?
-            + "\n";
-        std::fs::write(path, text)
-            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+        crate::write_file(path, &crate::to_json(&report)?)?;
     }
     if report.passed {
         Ok(())

@@ -25,7 +25,7 @@ pub struct SensitivityArgs {
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scenes =
-        caster_harness::load_scenes(&args.dir).map_err(|e| CliError::usage(e.to_string()))?;
+        caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
@@ -37,8 +37,7 @@ pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let md = caster_sweep::sensitivity::to_markdown(&rows);
     write!(out, "{md}")?;
     if let Some(path) = &args.markdown {
-        std::fs::write(path, &md)
-            .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+        crate::write_file(path, &md)?;
     }
     Ok(())
 }

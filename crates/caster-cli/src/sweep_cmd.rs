@@ -90,7 +90,7 @@ pub struct SceneArgs {
 }
 
 fn load(path: &Path) -> Result<SweepPlan, CliError> {
-    SweepPlan::from_file(path).map_err(|e| CliError::usage(e.to_string()))
+    SweepPlan::from_file(path).map_err(CliError::from_scene)
 }
 
 fn hms(d: Duration) -> String {
@@ -115,14 +115,14 @@ fn record(
         summary,
         &caster_viewer::Sink::File(path.clone()),
     )
-    .map_err(|e| CliError::failed(format!("{}: {e}", path.display())))?;
+    .map_err(|e| CliError::io(format!("{}: {e}", path.display())))?;
     Ok(path)
 }
 
 /// Run `caster sweep`.
 ///
 /// # Errors
-/// Bad input (exit 2), a failure to write (exit 1), an interruption (exit 130).
+/// Bad input (exit 2), a failure to write (exit 3), an interruption (exit 130).
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     match &args.action {
         Some(SweepAction::Merge(m)) => merge(m, out),
@@ -138,7 +138,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             }
             let toml = plan
                 .scene_toml(&plan.point(s.point))
-                .map_err(CliError::failed)?;
+                .map_err(CliError::from_sweep)?;
             write!(out, "{toml}")?;
             Ok(())
         }
@@ -211,7 +211,7 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         },
         &mut progress,
     )
-    .map_err(CliError::failed)?;
+    .map_err(CliError::from_sweep)?;
     if tty {
         eprintln!();
     }
@@ -228,8 +228,8 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ),
         });
     }
-    let files = write_outputs(&dir, &plan, shard, &outcome.rows).map_err(CliError::failed)?;
-    let summary = summarize(&plan, shard, &outcome.rows).map_err(CliError::failed)?;
+    let files = write_outputs(&dir, &plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
+    let summary = summarize(&plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
     let line = summary_line(&summary);
     writeln!(
         out,
@@ -259,8 +259,8 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn merge(args: &MergeArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (plan, rows, files) = merge_outputs(&args.out, &args.shards).map_err(CliError::usage)?;
-    let summary = summarize(&plan, Shard::WHOLE, &rows).map_err(CliError::failed)?;
+    let (plan, rows, files) = merge_outputs(&args.out, &args.shards).map_err(CliError::from_sweep)?;
+    let summary = summarize(&plan, Shard::WHOLE, &rows).map_err(CliError::from_sweep)?;
     let line = summary_line(&summary);
     writeln!(
         out,

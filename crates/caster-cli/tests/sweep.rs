@@ -203,6 +203,16 @@ fn merged_shards_write_what_one_run_writes_and_a_point_reruns_as_a_scene() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("3/3"));
+    // A complete set of shards with an output folder that cannot be made is
+    // an I/O failure (3), not bad input (2): here a file stands in its way.
+    let blocker = dir.join("a-file");
+    std::fs::write(&blocker, "").unwrap();
+    let unwritable = blocker.join("merged").display().to_string();
+    let mut args = vec!["sweep", "merge", "--out", unwritable.as_str()];
+    args.extend(shard_dirs.iter().map(String::as_str));
+    let o = caster(&args);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot create"));
 
     // the worst point of the summary re-runs as a scene
     let summary: serde_json::Value =

@@ -11,6 +11,7 @@ use nalgebra::{Vector2, Vector3};
 
 use caster_harness::{SettleCache, run_scene_cached};
 
+use crate::error::RowError;
 use crate::{Compare, Point, SweepPlan};
 
 /// The numeric columns of a sweep's CSV, in order, after `point`: the
@@ -145,7 +146,11 @@ impl Row {
     ///
     /// # Errors
     /// What is wrong with the line.
-    pub fn from_csv_line(line: &str) -> Result<Self, String> {
+    pub fn from_csv_line(line: &str) -> Result<Self, RowError> {
+        Self::parse_csv_line(line).map_err(RowError)
+    }
+
+    fn parse_csv_line(line: &str) -> Result<Self, String> {
         let n = COLUMNS.len();
         let mut parts = line.splitn(n + 3, ',');
         let point = parts

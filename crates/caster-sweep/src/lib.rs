@@ -14,6 +14,7 @@
 //! ([`sensitivity`]) re-runs the shipped scenes under varied engine settings.
 #![warn(missing_docs)]
 
+mod error;
 mod eval;
 mod output;
 mod run;
@@ -28,6 +29,7 @@ use caster_harness::scene::{
     check_robot_and_engine, error_at, finite2, nonnegative, parse_located, positive,
 };
 
+pub use error::{RowError, SweepError};
 pub use eval::{COLUMNS, Column, Row, Status, csv_header, evaluate};
 pub use output::{
     AxisSummary, MetricSummary, SweepSummary, WorstPoint, heat_maps, mapped_metrics, merge_outputs,
@@ -371,10 +373,14 @@ impl std::fmt::Display for Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = SweepError;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("expected a shard as K/N with 1 <= K <= N (e.g. 2/8), got `{s}`");
+    fn from_str(s: &str) -> Result<Self, SweepError> {
+        let bad = || {
+            SweepError::Input(format!(
+                "expected a shard as K/N with 1 <= K <= N (e.g. 2/8), got `{s}`"
+            ))
+        };
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let number: u64 = k.trim().parse().map_err(|_| bad())?;
         let count: u64 = n.trim().parse().map_err(|_| bad())?;
@@ -853,8 +859,9 @@ impl SweepPlan {
     ///
     /// # Errors
     /// If TOML cannot represent the scene (it always can; kept an error, not a panic).
-    pub fn scene_toml(&self, p: &Point) -> Result<String, String> {
-        toml::to_string(&self.scene_at(p)).map_err(|e| format!("cannot write the scene: {e}"))
+    pub fn scene_toml(&self, p: &Point) -> Result<String, SweepError> {
+        toml::to_string(&self.scene_at(p))
+            .map_err(|e| SweepError::Internal(format!("cannot write the scene: {e}")))
     }
 }
 

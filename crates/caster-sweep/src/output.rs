@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use caster_plot::heat_map;
 
+use crate::error::SweepError;
 use crate::eval::csv_header;
 use crate::{AXIS_NAMES, Axis, COLUMNS, Column, Compare, Row, Sample, Shard, Status, SweepPlan};
 
@@ -227,7 +228,7 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
 ///
 /// # Errors
 /// If a worst point's scene cannot be written.
-pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSummary, String> {
+pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSummary, SweepError> {
     let count = |s: Status| rows.iter().filter(|r| r.status == s).count() as u64;
     let mut out = Vec::new();
     for c in summarized_metrics(plan) {
@@ -354,8 +355,8 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
     out
 }
 
-fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+fn write(path: &Path, text: &str) -> Result<(), SweepError> {
+    std::fs::write(path, text).map_err(|e| SweepError::io(path, "cannot write", &e))
 }
 
 /// Write `sweep.toml`, `points.csv`, `summary.json` and `heatmaps/` into
@@ -368,10 +369,10 @@ pub fn write_outputs(
     plan: &SweepPlan,
     shard: Shard,
     rows: &[Row],
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<PathBuf>, SweepError> {
     let maps_dir = dir.join("heatmaps");
     std::fs::create_dir_all(&maps_dir)
-        .map_err(|e| format!("{}: cannot create: {e}", maps_dir.display()))?;
+        .map_err(|e| SweepError::io(&maps_dir, "cannot create", &e))?;
     // stale maps of an earlier sweep in the same folder would mislead
     if let Ok(entries) = std::fs::read_dir(&maps_dir) {
         for e in entries.filter_map(Result::ok) {
@@ -395,7 +396,7 @@ pub fn write_outputs(
     files.push(csv_path);
     let summary = summarize(plan, shard, rows)?;
     let json = serde_json::to_string_pretty(&summary)
-        .map_err(|e| format!("cannot write the summary: {e}"))?;
+        .map_err(|e| SweepError::Internal(format!("cannot write the summary: {e}")))?;
     let summary_path = dir.join("summary.json");
     write(&summary_path, &(json + "\n"))?;
     files.push(summary_path);
@@ -411,29 +412,34 @@ pub fn write_outputs(
 ///
 /// # Errors
 /// The file and line of the first problem.
-pub fn read_points_csv(path: &Path) -> Result<Vec<Row>, String> {
+pub fn read_points_csv(path: &Path) -> Result<Vec<Row>, SweepError> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+        .map_err(|e| SweepError::Input(format!("{}: cannot read: {e}", path.display())))?;
     let mut lines = text.lines();
     if lines.next() != Some(csv_header().as_str()) {
-        return Err(format!(
+        return Err(SweepError::Input(format!(
             "{}:1: expected the sweep CSV header `{}`",
             path.display(),
             csv_header()
-        ));
+        )));
     }
     lines
         .enumerate()
         .map(|(n, l)| {
-            Row::from_csv_line(l).map_err(|e| format!("{}:{}: {e}", path.display(), n + 2))
+            Row::from_csv_line(l)
+                .map_err(|e| SweepError::Input(format!("{}:{}: {e}", path.display(), n + 2)))
         })
         .collect()
 }
 
-fn summary_field<'a>(v: &'a serde_json::Value, key: &str, path: &Path) -> Result<&'a str, String> {
+fn summary_field<'a>(
+    v: &'a serde_json::Value,
+    key: &str,
+    path: &Path,
+) -> Result<&'a str, SweepError> {
     v.get(key)
         .and_then(serde_json::Value::as_str)
-        .ok_or_else(|| format!("{}: no string `{key}`", path.display()))
+        .ok_or_else(|| SweepError::Input(format!("{}: no string `{key}`", path.display())))
 }
 
 /// Merge the output folders of a sweep's shards into `out`: checks that
@@ -446,9 +452,9 @@ fn summary_field<'a>(v: &'a serde_json::Value, key: &str, path: &Path) -> Result
 pub fn merge_outputs(
     out: &Path,
     shard_dirs: &[PathBuf],
-) -> Result<(SweepPlan, Vec<Row>, Vec<PathBuf>), String> {
+) -> Result<(SweepPlan, Vec<Row>, Vec<PathBuf>), SweepError> {
     if shard_dirs.is_empty() {
-        return Err("no shard folders given".to_owned());
+        return Err(SweepError::Input("no shard folders given".to_owned()));
     }
     let mut plan: Option<SweepPlan> = None;
     let mut seen: Vec<Shard> = Vec::new();
@@ -456,66 +462,67 @@ pub fn merge_outputs(
     for dir in shard_dirs {
         let summary_path = dir.join("summary.json");
         let text = std::fs::read_to_string(&summary_path).map_err(|e| {
-            format!(
+            SweepError::Input(format!(
                 "{}: cannot read ({e}): is this a finished shard's output folder?",
                 summary_path.display()
-            )
+            ))
         })?;
-        let summary: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a sweep summary: {e}", summary_path.display()))?;
+        let summary: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+            SweepError::Input(format!("{}: not a sweep summary: {e}", summary_path.display()))
+        })?;
         let name = summary_field(&summary, "sweep", &summary_path)?;
         let fp = summary_field(&summary, "fingerprint", &summary_path)?;
         let shard: Shard = summary_field(&summary, "shard", &summary_path)?
             .parse()
-            .map_err(|e| format!("{}: `shard`: {e}", summary_path.display()))?;
+            .map_err(|e| SweepError::Input(format!("{}: `shard`: {e}", summary_path.display())))?;
         let sweep_path = dir.join("sweep.toml");
-        let this = SweepPlan::from_file(&sweep_path).map_err(|e| e.to_string())?;
+        let this = SweepPlan::from_file(&sweep_path)?;
         let this = SweepPlan {
             name: name.to_owned(),
             ..this
         };
         if this.fingerprint() != fp {
-            return Err(format!(
+            return Err(SweepError::Input(format!(
                 "{}: fingerprint {fp} does not match its sweep.toml under this version of caster ({}): the shard was run from another file or another build",
                 summary_path.display(),
                 this.fingerprint()
-            ));
+            )));
         }
         if let Some(first) = &plan {
             if first.fingerprint() != fp {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{}: a shard of another sweep (fingerprint {fp}, expected {})",
                     dir.display(),
                     first.fingerprint()
-                ));
+                )));
             }
             if seen[0].count != shard.count {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{}: shard {shard} of a split into {}, the others are of {}",
                     dir.display(),
                     shard.count,
                     seen[0].count
-                ));
+                )));
             }
         }
         if seen.contains(&shard) {
-            return Err(format!("{}: shard {shard} given twice", dir.display()));
+            return Err(SweepError::Input(format!("{}: shard {shard} given twice", dir.display())));
         }
         let shard_rows = read_points_csv(&dir.join("points.csv"))?;
         let expected = this.shard_size(shard);
         if shard_rows.len() as u64 != expected {
-            return Err(format!(
+            return Err(SweepError::Input(format!(
                 "{}: shard {shard} has {} rows, expected {expected}",
                 dir.display(),
                 shard_rows.len()
-            ));
+            )));
         }
         if let Some(r) = shard_rows.iter().find(|r| !this.in_shard(shard, r.point)) {
-            return Err(format!(
+            return Err(SweepError::Input(format!(
                 "{}: point {} does not belong to shard {shard}",
                 dir.display(),
                 r.point
-            ));
+            )));
         }
         rows.extend(shard_rows);
         seen.push(shard);
@@ -524,18 +531,18 @@ pub fn merge_outputs(
         }
     }
     let (Some(plan), Some(first)) = (plan, seen.first().copied()) else {
-        return Err("no shard folders given".to_owned());
+        return Err(SweepError::Input("no shard folders given".to_owned()));
     };
     let missing: Vec<String> = (1..=first.count)
         .filter(|k| !seen.iter().any(|s| s.number == *k))
         .map(|k| format!("{k}/{}", first.count))
         .collect();
     if !missing.is_empty() {
-        return Err(format!("shards missing: {}", missing.join(", ")));
+        return Err(SweepError::Input(format!("shards missing: {}", missing.join(", "))));
     }
     rows.sort_by_key(|r| r.point);
     if let Some(w) = rows.windows(2).find(|w| w[0].point == w[1].point) {
-        return Err(format!("point {} appears twice", w[0].point));
+        return Err(SweepError::Input(format!("point {} appears twice", w[0].point)));
     }
     let files = write_outputs(out, &plan, Shard::WHOLE, &rows)?;
     Ok((plan, rows, files))

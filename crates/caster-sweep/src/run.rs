@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 
 use caster_harness::SettleCache;
 
+use crate::error::SweepError;
 use crate::eval::csv_header;
 use crate::{Row, Shard, SweepPlan, evaluate};
 
@@ -68,9 +69,9 @@ fn journal_header(plan: &SweepPlan, shard: Shard) -> String {
 
 /// Read the journal: its complete rows, and the byte length they end at (a
 /// last line cut short by a kill is dropped).
-fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>, u64), String> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| format!("{}: cannot read the journal: {e}", path.display()))?;
+fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>, u64), SweepError> {
+    let file =
+        std::fs::File::open(path).map_err(|e| SweepError::io(path, "cannot read the journal", &e))?;
     let mut reader = std::io::BufReader::new(file);
     let header = journal_header(plan, shard);
     let mut rows = Vec::new();
@@ -81,7 +82,7 @@ fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>
         line.clear();
         let read = reader
             .read_line(&mut line)
-            .map_err(|e| format!("{}: cannot read the journal: {e}", path.display()))?;
+            .map_err(|e| SweepError::io(path, "cannot read the journal", &e))?;
         if read == 0 || !line.ends_with('\n') {
             break; // end, or a line cut short
         }
@@ -89,31 +90,31 @@ fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>
         let text = line.trim_end_matches(['\n', '\r']);
         match n {
             1 if text != header => {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{}: the journal belongs to another sweep, shard or build (`{text}`, expected `{header}`): run with --fresh to discard it",
                     path.display()
-                ));
+                )));
             }
             2 if text != csv_header() => {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{}:2: expected the sweep CSV header",
                     path.display()
-                ));
+                )));
             }
             1 | 2 => {}
             _ => {
                 let row = Row::from_csv_line(text).map_err(|e| {
-                    format!(
+                    SweepError::Input(format!(
                         "{}:{n}: {e} (run with --fresh to discard the journal)",
                         path.display()
-                    )
+                    ))
                 })?;
                 if !plan.in_shard(shard, row.point) {
-                    return Err(format!(
+                    return Err(SweepError::Input(format!(
                         "{}:{n}: point {} is not in shard {shard} of this sweep",
                         path.display(),
                         row.point
-                    ));
+                    )));
                 }
                 rows.push(row);
             }
@@ -137,13 +138,13 @@ pub fn run_sweep(
     plan: &SweepPlan,
     opts: &RunOptions<'_>,
     progress: &mut dyn FnMut(u64, u64, u64),
-) -> Result<SweepOutcome, String> {
+) -> Result<SweepOutcome, SweepError> {
     let shard = opts.shard;
     let size = plan.shard_size(shard);
     let group = plan.group_size();
     let groups = shard.groups(plan.groups());
     std::fs::create_dir_all(opts.out_dir)
-        .map_err(|e| format!("{}: cannot create: {e}", opts.out_dir.display()))?;
+        .map_err(|e| SweepError::io(opts.out_dir, "cannot create", &e))?;
     let path = opts.out_dir.join(JOURNAL_FILE);
     let (mut rows, good_len) = if !opts.fresh && path.exists() {
         read_journal(&path, plan, shard)?
@@ -162,8 +163,7 @@ pub fn run_sweep(
         first // a point journaled twice (two runs at once) counts once
     });
     let resumed = rows.len() as u64;
-    let write_err =
-        |e: std::io::Error| format!("{}: cannot write the journal: {e}", path.display());
+    let write_err = |e: std::io::Error| SweepError::io(&path, "cannot write the journal", &e);
     let mut file = std::fs::OpenOptions::new()
         .create(true)
         .write(true)
@@ -183,7 +183,7 @@ pub fn run_sweep(
     let cache = SettleCache::new(2 * opts.threads.max(1) + 2);
     let cursor = AtomicU64::new(0);
     let mut evaluated = 0u64;
-    let mut io_error: Option<String> = None;
+    let mut io_error: Option<SweepError> = None;
     progress(resumed, size, 0);
     if resumed < size {
         let (tx, rx) = std::sync::mpsc::channel::<Row>();

@@ -199,7 +199,8 @@ fn shards_partition_a_sweep_into_whole_groups() {
         }
     );
     for bad in ["0/3", "4/3", "3", "a/b", "1/0"] {
-        assert!(bad.parse::<Shard>().unwrap_err().contains("K/N"), "{bad}");
+        let e = bad.parse::<Shard>().unwrap_err();
+        assert!(e.is_input() && e.to_string().contains("K/N"), "{bad}");
     }
 }
 
@@ -323,6 +324,8 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
         &mut |_, _, _| {},
     )
     .unwrap_err();
+    assert!(e.is_input(), "a journal of another sweep is the user's input");
+    let e = e.to_string();
     assert!(e.contains("another sweep") && e.contains("--fresh"), "{e}");
 
     // Three shards, merged in any order: the same files, byte for byte.
@@ -356,6 +359,8 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
     }
     // Missing, doubled and foreign shards are refused.
     let e = merge_outputs(&tmp("m2"), &shard_dirs[..2]).unwrap_err();
+    assert!(e.is_input(), "missing shards are bad input, not an I/O failure");
+    let e = e.to_string();
     assert!(e.contains("missing") && e.contains("3/3"), "{e}");
     let e = merge_outputs(
         &tmp("m3"),
@@ -365,9 +370,12 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
             shard_dirs[1].clone(),
         ],
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("twice"), "{e}");
-    let e = merge_outputs(&tmp("m4"), &[shard_dirs[0].clone(), whole_dir.clone()]).unwrap_err();
+    let e = merge_outputs(&tmp("m4"), &[shard_dirs[0].clone(), whole_dir.clone()])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("split into") || e.contains("twice"), "{e}");
 }
 
