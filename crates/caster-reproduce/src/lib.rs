@@ -9,6 +9,10 @@
 //! to run the impulse-geometry scenes.
 #![warn(missing_docs)]
 
+mod sections;
+
+pub use sections::{Options, Outputs, ReproduceError, Reproduction, SLICE_PHI2_DEG, reproduce};
+
 use caster_model::kinematics::{CasterSense, actuator_condition, steering_for_rotation_about};
 use caster_model::noc::{NocModel, jp_condition};
 use caster_model::{Formulation, ModelError, RobotParams, WheelDynamics, formulation, joint_space};
@@ -343,6 +347,26 @@ pub struct SingularityRow {
     pub noc_vs_eq53_rel: Option<f64>,
     /// Largest entry of `[I_uu]` (stays finite everywhere).
     pub operational_inertia_max: f64,
+}
+
+/// `log10 cond J_p` (Eq. 23), capped at 16 (a singular `J_p`), over
+/// `(φ1, φ3)` on a grid of `step_deg` at `phi2_deg`: rows `φ1 = 0, step, …`,
+/// columns `φ3 = 0, step, …`. `phi2_deg` need not be on the grid.
+#[must_use]
+pub fn singularity_slice(params: &RobotParams, step_deg: u32, phi2_deg: f64) -> Vec<Vec<f64>> {
+    let steps: Vec<f64> = (0..360).step_by(step_deg as usize).map(f64::from).collect();
+    steps
+        .iter()
+        .map(|&phi1| {
+            steps
+                .iter()
+                .map(|&phi3| {
+                    let phi = caster_model::deg_to_rad(&[phi1, phi2_deg, phi3]);
+                    jp_condition(params, &phi).log10().min(16.0)
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Scan the steering configurations on a grid of `step_deg`.

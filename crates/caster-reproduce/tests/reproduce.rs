@@ -100,3 +100,40 @@ fn the_turning_configuration_has_a_round_impulse_geometry() {
     // anisotropy (Figs. 8, 9, 11: 14–36 %) is orders of magnitude above 1e-6.
     assert!(hi / lo - 1.0 < 1e-6, "{lo}..{hi}");
 }
+
+/// The singularity figure shows `cond J_p` at the φ2 its title names: its
+/// data equal the scan's rows at φ2 = 45° on a grid that holds 45° (15°),
+/// and on the default 10° grid, which does not, they are computed at 45°
+/// exactly (stop 10's figure took the 40° rows and called them 45°).
+#[test]
+fn the_singularity_figure_is_the_scan_at_the_phi2_its_title_names() {
+    use caster_reproduce::{SLICE_PHI2_DEG, singularity_scan, singularity_slice};
+    let params = RobotParams::default();
+    assert_eq!(SLICE_PHI2_DEG, 45.0);
+    let step = 15;
+    let scan = singularity_scan(&params, step);
+    let slice = singularity_slice(&params, step, SLICE_PHI2_DEG);
+    let n = 360 / step as usize;
+    assert_eq!((slice.len(), slice[0].len()), (n, n));
+    for (i, row) in slice.iter().enumerate() {
+        for (k, v) in row.iter().enumerate() {
+            let s = scan
+                .iter()
+                .find(|s| s.phi_deg == [(i * 15) as f64, 45.0, (k * 15) as f64])
+                .unwrap();
+            assert_eq!(*v, s.jp_condition.log10().min(16.0), "φ1 {}, φ3 {}", i * 15, k * 15);
+        }
+    }
+    let at_10 = singularity_slice(&params, 10, SLICE_PHI2_DEG);
+    let scan_10 = singularity_scan(&params, 10);
+    let at_40: Vec<f64> = scan_10
+        .iter()
+        .filter(|s| s.phi_deg[1] == 40.0)
+        .map(|s| s.jp_condition.log10().min(16.0))
+        .collect();
+    let flat: Vec<f64> = at_10.iter().flatten().copied().collect();
+    assert_eq!(flat.len(), at_40.len());
+    assert_ne!(flat, at_40, "the 10° figure must not be the φ2 = 40° slice");
+    let direct = caster_model::noc::jp_condition(&params, &caster_model::deg_to_rad(&[30.0, 45.0, 70.0]));
+    assert_eq!(at_10[3][7], direct.log10().min(16.0));
+}

@@ -25,7 +25,9 @@
 //! | `log/verdict` | the scene's verdict with its key numbers |
 #![warn(missing_docs)]
 
+mod reproduction;
 mod sweep;
+pub use reproduction::record_reproduction;
 pub use sweep::{record_sweep, sweep_blueprint};
 
 use std::path::{Path, PathBuf};

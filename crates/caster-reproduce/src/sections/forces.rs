@@ -1,0 +1,140 @@
+//! The operational forces along the circle from three formulations (Figs. 4–7).
+
+use std::fmt::Write as _;
+
+use caster_model::{ModelError, RobotParams};
+use caster_plot::{Plot, Series};
+
+use super::{COLORS, Options, Outputs};
+use crate::{FORCE_MODELS, ForceRow};
+
+/// The forces are sampled every this many seconds of the circle (s).
+const FORCE_SAMPLE_S: f64 = 0.1;
+
+/// `forces.csv`, Figs. 4–7 and the peak-force table.
+///
+/// # Errors
+/// The model's, if a configuration on the circle is singular.
+pub fn forces(
+    params: &RobotParams,
+    opts: &Options,
+    o: &mut Outputs,
+) -> Result<Vec<ForceRow>, ModelError> {
+    let forces = crate::forces(params, opts.radius_m, FORCE_SAMPLE_S)?;
+    let mut csv = String::from("t_s");
+    for m in FORCE_MODELS {
+        let _ = write!(csv, ",{m}_fx_n,{m}_fy_n,{m}_mz_n_m");
+    }
+    csv.push('\n');
+    for r in &forces {
+        let _ = write!(csv, "{}", r.t_s);
+        for f in &r.forces {
+            let _ = write!(csv, ",{},{},{}", f[0], f[1], f[2]);
+        }
+        csv.push('\n');
+    }
+    o.data("forces.csv", csv);
+    let series = |model: usize, comp: usize, name: &str, color: &'static str| Series {
+        name: name.to_owned(),
+        points: forces
+            .iter()
+            .map(|r| (r.t_s, r.forces[model][comp]))
+            .collect(),
+        color,
+        markers: false,
+    };
+    let figs = [
+        (
+            "fig04_forces_with_wheels.svg",
+            "Fig. 4: F_x, F_y with wheel dynamics",
+            "force (N)",
+            vec![
+                series(2, 0, "F_x exact", COLORS[0]),
+                series(2, 1, "F_y exact", COLORS[1]),
+                series(0, 0, "F_x as printed (E3)", COLORS[3]),
+                series(0, 1, "F_y as printed (E3)", COLORS[4]),
+            ],
+        ),
+        (
+            "fig05_forces_without_wheels.svg",
+            "Fig. 5: F_x, F_y without wheel dynamics",
+            "force (N)",
+            vec![
+                series(3, 0, "F_x incomplete", COLORS[0]),
+                series(3, 1, "F_y incomplete", COLORS[1]),
+            ],
+        ),
+        (
+            "fig06_moment_with_wheels.svg",
+            "Fig. 6: M_z with wheel dynamics",
+            "moment (N·m)",
+            vec![
+                series(2, 2, "M_z exact", COLORS[2]),
+                series(0, 2, "M_z as printed (E3)", COLORS[3]),
+            ],
+        ),
+        (
+            "fig07_moment_without_wheels.svg",
+            "Fig. 7: M_z without wheel dynamics",
+            "moment (N·m)",
+            vec![series(3, 2, "M_z incomplete", COLORS[2])],
+        ),
+    ];
+    for (file, title, y, s) in figs {
+        let p = Plot {
+            title: title.to_owned(),
+            x_label: "t (s)".to_owned(),
+            y_label: y.to_owned(),
+            series: s,
+            equal_aspect: false,
+        };
+        o.figure(file, p.to_svg());
+    }
+    let peak = |m: usize, c: usize| {
+        forces
+            .iter()
+            .map(|r| r.forces[m][c].abs())
+            .fold(0.0, f64::max)
+    };
+    let max_diff = |m1: usize, m2: usize, c: usize| {
+        forces
+            .iter()
+            .map(|r| (r.forces[m1][c] - r.forces[m2][c]).abs())
+            .fold(0.0, f64::max)
+    };
+    let _ = writeln!(
+        o.markdown,
+        "\n### Operational forces along the circle (Figs. 4–7; body frame)\n"
+    );
+    let _ = writeln!(
+        o.markdown,
+        "| quantity | exact (Lagrangian) | paper, E3 restored | paper as printed | without wheels |\n|---|---|---|---|---|"
+    );
+    for (c, name) in [
+        (0, "peak |F_x| (N)"),
+        (1, "peak |F_y| (N)"),
+        (2, "peak |M_z| (N·m)"),
+    ] {
+        let _ = writeln!(
+            o.markdown,
+            "| {name} | {:.5} | {:.5} | {:.5} | {:.5} |",
+            peak(2, c),
+            peak(1, c),
+            peak(0, c),
+            peak(3, c)
+        );
+    }
+    let _ = writeln!(
+        o.markdown,
+        "\nLargest difference over the 60 s: paper (E3 restored) vs Lagrangian {:.2e} N; as printed vs Lagrangian F_x {:.5} N, F_y {:.5} N, M_z {:.6} N·m; without wheels vs exact F_x {:.5} N, F_y {:.5} N, M_z {:.6} N·m.",
+        (0..3).map(|c| max_diff(1, 2, c)).fold(0.0, f64::max),
+        max_diff(0, 2, 0),
+        max_diff(0, 2, 1),
+        max_diff(0, 2, 2),
+        max_diff(3, 2, 0),
+        max_diff(3, 2, 1),
+        max_diff(3, 2, 2)
+    );
+
+    Ok(forces)
+}
