@@ -9,68 +9,12 @@ use caster_model::{WallContact, WheelDynamics};
 use caster_sim::SimRobot;
 use nalgebra::{Vector2, Vector3};
 
+use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
 use caster_harness::{SettleCache, run_scene_cached};
 
 use crate::error::RowError;
-use crate::{Compare, Point, SweepPlan};
-
-/// The numeric columns of a sweep's CSV, in order, after `point`: the
-/// inputs (in [`crate::AXIS_NAMES`] order), then the results. Relative
-/// errors are signed, `(J − J_exact)/J_exact`; twist errors are
-/// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` as in scenes.
-pub const COLUMNS: [&str; 23] = [
-    "phi1_deg",
-    "phi2_deg",
-    "phi3_deg",
-    "stabilization_iterations",
-    "wheel_friction",
-    "dt_s",
-    "direction_deg",
-    "incidence_deg",
-    "speed_m_per_s",
-    "restitution",
-    "actuator_condition",
-    "exact_impulse_n_s",
-    "exact_effective_mass_kg",
-    "exact_energy_lost_j",
-    "incomplete_impulse_n_s",
-    "incomplete_rel_error",
-    "incomplete_twist_rel_error",
-    "lagrangian_rel_error",
-    "sim_impulse_n_s",
-    "sim_rel_error",
-    "two_mass_rel_error",
-    "sim_twist_rel_error",
-    "sim_effective_restitution",
-];
-
-/// Column indices by name (into [`Row::values`]).
-#[allow(missing_docs)]
-#[derive(Debug)]
-pub struct Column;
-
-#[allow(missing_docs)]
-impl Column {
-    pub const ACTUATOR_CONDITION: usize = 10;
-    pub const EXACT_IMPULSE: usize = 11;
-    pub const EXACT_MASS: usize = 12;
-    pub const EXACT_ENERGY: usize = 13;
-    pub const INCOMPLETE_IMPULSE: usize = 14;
-    pub const INCOMPLETE_REL: usize = 15;
-    pub const INCOMPLETE_TWIST: usize = 16;
-    pub const LAGRANGIAN_REL: usize = 17;
-    pub const SIM_IMPULSE: usize = 18;
-    pub const SIM_REL: usize = 19;
-    pub const TWO_MASS_REL: usize = 20;
-    pub const SIM_TWIST: usize = 21;
-    pub const SIM_RESTITUTION: usize = 22;
-
-    /// The index of a column name.
-    #[must_use]
-    pub fn index(name: &str) -> Option<usize> {
-        COLUMNS.iter().position(|c| *c == name)
-    }
-}
+use crate::column::{COLUMN_COUNT, COLUMNS, Column};
+use crate::{Compare, Input, Point, SweepPlan};
 
 /// How a point came out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -110,8 +54,8 @@ impl Status {
 pub struct Row {
     /// The point's number.
     pub point: u64,
-    /// [`COLUMNS`], `None` where not computed.
-    pub values: [Option<f64>; COLUMNS.len()],
+    /// One value per [`Column::ALL`], `None` where not computed.
+    pub values: [Option<f64>; COLUMN_COUNT],
     /// How it came out.
     pub status: Status,
     /// Why not `ok`, or empty.
@@ -151,13 +95,13 @@ impl Row {
     }
 
     fn parse_csv_line(line: &str) -> Result<Self, String> {
-        let n = COLUMNS.len();
+        let n = COLUMN_COUNT;
         let mut parts = line.splitn(n + 3, ',');
         let point = parts
             .next()
             .and_then(|p| p.parse::<u64>().ok())
             .ok_or("the first field is not a point number")?;
-        let mut values = [None; COLUMNS.len()];
+        let mut values = [None; COLUMN_COUNT];
         for (slot, name) in values.iter_mut().zip(COLUMNS) {
             let cell = parts.next().ok_or_else(|| format!("no `{name}` field"))?;
             if !cell.is_empty() {
@@ -185,10 +129,10 @@ impl Row {
         })
     }
 
-    /// A value by column index.
+    /// The value of a column.
     #[must_use]
-    pub fn get(&self, column: usize) -> Option<f64> {
-        self.values.get(column).copied().flatten()
+    pub fn get(&self, column: Column) -> Option<f64> {
+        self.values[column.index()]
     }
 }
 
@@ -196,9 +140,9 @@ impl Row {
 /// for `compare = "engine"` (settled robots shared through `cache`).
 #[must_use]
 pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
-    let mut values = [None; COLUMNS.len()];
-    for (slot, v) in values.iter_mut().zip(p.axis_values()) {
-        *slot = Some(v);
+    let mut values = [None; COLUMN_COUNT];
+    for input in Input::ALL {
+        values[input.index()] = Some(input.of(p));
     }
     let mut row = Row {
         point: p.index,
@@ -217,11 +161,11 @@ pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
         match &report.sim {
             Some(sim) => {
                 let v = &mut row.values;
-                v[Column::SIM_IMPULSE] = Some(sim.impulse_n_s);
-                v[Column::SIM_REL] = report.impulse_rel_error;
-                v[Column::TWO_MASS_REL] = report.two_mass_rel_error;
-                v[Column::SIM_TWIST] = report.twist_rel_error;
-                v[Column::SIM_RESTITUTION] = Some(sim.effective_restitution);
+                v[Column::SimImpulse.index()] = Some(sim.impulse_n_s);
+                v[Column::SimRel.index()] = report.impulse_rel_error;
+                v[Column::TwoMassRel.index()] = report.two_mass_rel_error;
+                v[Column::SimTwist.index()] = report.twist_rel_error;
+                v[Column::SimRestitution.index()] = Some(sim.effective_restitution);
                 if !report.passed {
                     row.status = Status::Failed;
                     row.note = one_line(&report.failures.join("; "));
@@ -247,24 +191,17 @@ fn one_line(note: &str) -> String {
 fn analytic(
     plan: &SweepPlan,
     p: &Point,
-    v: &mut [Option<f64>; COLUMNS.len()],
+    v: &mut [Option<f64>; COLUMN_COUNT],
 ) -> Result<(), String> {
     let params = &plan.sweep.robot;
     let phi = caster_model::deg_to_rad(&p.phi_deg);
-    let dir = p.direction_deg.to_radians();
-    let travel = Vector2::new(dir.cos(), dir.sin());
-    let (s, c) = p.incidence_deg.to_radians().sin_cos();
-    // from the wall into the robot: against the travel, turned by the incidence
-    let normal = Vector2::new(
-        -(c * travel.x - s * travel.y),
-        -(s * travel.x + c * travel.y),
-    );
-    let offset = Vector2::from(plan.sweep.wall.bumper_offset_m);
-    let bumper_radius =
-        SimRobot::bumper_radius(params, &plan.engine_at(p), plan.sweep.wall.bumper_offset_m);
+    let travel = Vector2::from(travel_in_body(p.direction_deg));
+    let normal = normal_in_body(p.direction_deg, p.incidence_deg);
+    let offset = plan.sweep.wall.bumper_offset_m;
+    let bumper_radius = SimRobot::bumper_radius(params, &plan.engine_at(p), offset);
     let contact = WallContact {
-        contact_in_body: offset - normal * bumper_radius,
-        normal_in_body: normal,
+        contact_in_body: Vector2::from(contact_point_in_body(offset, bumper_radius, normal)),
+        normal_in_body: Vector2::from(normal),
         restitution: p.restitution,
     };
     let u = Vector3::new(travel.x, travel.y, 0.0) * p.speed_m_per_s;
@@ -290,27 +227,13 @@ fn analytic(
         let d = Vector3::from(incomplete.twist_after) - Vector3::from(exact.twist_after);
         Vector3::new(d.x, d.y, d.z * bumper_radius).norm() / p.speed_m_per_s
     };
-    v[Column::ACTUATOR_CONDITION] = Some(actuator_condition(params, &phi));
-    v[Column::EXACT_IMPULSE] = Some(exact.impulse_n_s);
-    v[Column::EXACT_MASS] = Some(exact.effective_mass_kg);
-    v[Column::EXACT_ENERGY] = Some(exact.energy_lost_j);
-    v[Column::INCOMPLETE_IMPULSE] = Some(incomplete.impulse_n_s);
-    v[Column::INCOMPLETE_REL] = Some(rel(incomplete.impulse_n_s));
-    v[Column::INCOMPLETE_TWIST] = Some(twist_err);
-    v[Column::LAGRANGIAN_REL] = Some(rel(lagrangian.impulse_n_s));
+    v[Column::ActuatorCondition.index()] = Some(actuator_condition(params, &phi));
+    v[Column::ExactImpulse.index()] = Some(exact.impulse_n_s);
+    v[Column::ExactMass.index()] = Some(exact.effective_mass_kg);
+    v[Column::ExactEnergy.index()] = Some(exact.energy_lost_j);
+    v[Column::IncompleteImpulse.index()] = Some(incomplete.impulse_n_s);
+    v[Column::IncompleteRel.index()] = Some(rel(incomplete.impulse_n_s));
+    v[Column::IncompleteTwist.index()] = Some(twist_err);
+    v[Column::LagrangianRel.index()] = Some(rel(lagrangian.impulse_n_s));
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::COLUMNS;
-    use crate::AXIS_NAMES;
-
-    /// The CSV's input columns are the axes, in the order `Point::axis_values`
-    /// writes them: a column added to one list and not the other would
-    /// shift every value after it.
-    #[test]
-    fn the_input_columns_are_the_axes_in_order() {
-        assert_eq!(&COLUMNS[..AXIS_NAMES.len()], &AXIS_NAMES[..]);
-    }
 }

@@ -14,7 +14,7 @@ use caster_plot::heat_map;
 
 use crate::error::SweepError;
 use crate::eval::csv_header;
-use crate::{AXIS_NAMES, Axis, COLUMNS, Column, Compare, Row, Sample, Shard, Status, SweepPlan};
+use crate::{Axis, Column, Compare, Input, Row, Sample, Shard, Status, SweepPlan};
 
 /// Worst points listed per metric in the summary.
 pub const WORST_LISTED: usize = 5;
@@ -23,18 +23,18 @@ pub const WORST_LISTED: usize = 5;
 /// engine's errors (the two-mass explanation only where the engine bounces:
 /// in harness mode it explains nothing).
 #[must_use]
-pub fn summarized_metrics(plan: &SweepPlan) -> Vec<usize> {
+pub fn summarized_metrics(plan: &SweepPlan) -> Vec<Column> {
     let mut m = vec![
-        Column::INCOMPLETE_REL,
-        Column::INCOMPLETE_TWIST,
-        Column::LAGRANGIAN_REL,
+        Column::IncompleteRel,
+        Column::IncompleteTwist,
+        Column::LagrangianRel,
     ];
     if plan.sweep.compare == Compare::Engine {
-        m.push(Column::SIM_REL);
+        m.push(Column::SimRel);
         if engine_bounces(plan) {
-            m.push(Column::TWO_MASS_REL);
+            m.push(Column::TwoMassRel);
         }
-        m.push(Column::SIM_TWIST);
+        m.push(Column::SimTwist);
     }
     m
 }
@@ -45,12 +45,12 @@ fn engine_bounces(plan: &SweepPlan) -> bool {
 
 /// The metrics drawn as heat maps and in the recording.
 #[must_use]
-pub fn mapped_metrics(plan: &SweepPlan) -> Vec<usize> {
-    let mut m = vec![Column::INCOMPLETE_REL];
+pub fn mapped_metrics(plan: &SweepPlan) -> Vec<Column> {
+    let mut m = vec![Column::IncompleteRel];
     if plan.sweep.compare == Compare::Engine {
-        m.push(Column::SIM_REL);
+        m.push(Column::SimRel);
         if engine_bounces(plan) {
-            m.push(Column::TWO_MASS_REL);
+            m.push(Column::TwoMassRel);
         }
     }
     m
@@ -174,15 +174,21 @@ pub struct BreakdownMetric {
 fn breakdown(plan: &SweepPlan, rows: &[Row]) -> Vec<ValueBreakdown> {
     let metrics = summarized_metrics(plan);
     let mut out = Vec::new();
-    for (i, axis) in plan.axes.iter().enumerate().skip(3) {
+    for (input, axis) in Input::ALL.into_iter().zip(&plan.axes) {
         let Axis::Values(values) = axis else { continue };
+        if input.is_steering() {
+            continue; // the heat maps show the steering angles
+        }
         if values.len() < 2 || values.len() > MAX_BREAKDOWN_VALUES {
             continue;
         }
         for &value in values {
             let at: Vec<&Row> = rows
                 .iter()
-                .filter(|r| r.get(i).is_some_and(|v| v.to_bits() == value.to_bits()))
+                .filter(|r| {
+                    r.get(Column::Input(input))
+                        .is_some_and(|v| v.to_bits() == value.to_bits())
+                })
                 .collect();
             let metrics = metrics
                 .iter()
@@ -193,14 +199,14 @@ fn breakdown(plan: &SweepPlan, rows: &[Row]) -> Vec<ValueBreakdown> {
                         .collect();
                     abs.sort_by(f64::total_cmp);
                     BreakdownMetric {
-                        name: COLUMNS[c],
+                        name: c.name(),
                         abs_p50: percentile(&abs, 0.5),
                         abs_max: abs.last().copied(),
                     }
                 })
                 .collect();
             out.push(ValueBreakdown {
-                axis: AXIS_NAMES[i],
+                axis: input.name(),
                 value,
                 points: at.len() as u64,
                 not_ok: at.iter().filter(|r| r.status != Status::Ok).count() as u64,
@@ -215,11 +221,7 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     if sorted.is_empty() {
         return None;
     }
-    #[allow(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        clippy::cast_precision_loss
-    )]
+    // p in [0, 1]: the rank is clamped to 1..=len, so the cast is exact
     let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
     Some(sorted[rank - 1])
 }
@@ -254,7 +256,7 @@ pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSu
             });
         }
         out.push(MetricSummary {
-            name: COLUMNS[c],
+            name: c.name(),
             count: abs.len() as u64,
             missing,
             min,
@@ -278,11 +280,11 @@ pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSu
         ok: count(Status::Ok),
         failed: count(Status::Failed),
         errors: count(Status::Error),
-        axes: AXIS_NAMES
+        axes: Input::ALL
             .iter()
             .zip(&plan.axes)
-            .map(|(name, axis)| AxisSummary {
-                name,
+            .map(|(input, axis)| AxisSummary {
+                name: input.name(),
                 axis: axis.clone(),
             })
             .collect(),
@@ -294,9 +296,14 @@ pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSu
 /// The pairs of axes a heat map is drawn over: every pair of varying
 /// steering angles; with fewer than two, a varying steering angle against
 /// the direction or the incidence; failing that, the first two varying axes.
-fn map_pairs(plan: &SweepPlan) -> Vec<(usize, usize)> {
-    let varies = |i: usize| plan.axes[i].varies();
-    let phis: Vec<usize> = (0..3).filter(|&i| varies(i)).collect();
+fn map_pairs(plan: &SweepPlan) -> Vec<(Input, Input)> {
+    let varying = |keep: fn(Input) -> bool| -> Vec<Input> {
+        Input::ALL
+            .into_iter()
+            .filter(|i| keep(*i) && plan.axes[i.index()].varies())
+            .collect()
+    };
+    let phis = varying(Input::is_steering);
     let mut pairs = Vec::new();
     for (k, &a) in phis.iter().enumerate() {
         for &b in &phis[k + 1..] {
@@ -304,8 +311,8 @@ fn map_pairs(plan: &SweepPlan) -> Vec<(usize, usize)> {
         }
     }
     if pairs.is_empty() {
-        let all: Vec<usize> = (0..AXIS_NAMES.len()).filter(|&i| varies(i)).collect();
-        let angles: Vec<usize> = [0, 1, 2, 6, 7].into_iter().filter(|&i| varies(i)).collect();
+        let all = varying(|_| true);
+        let angles = varying(Input::is_angle);
         if angles.len() >= 2 {
             pairs.push((angles[0], angles[1]));
         } else if all.len() >= 2 {
@@ -321,11 +328,15 @@ fn map_pairs(plan: &SweepPlan) -> Vec<(usize, usize)> {
 pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
     let mut out = Vec::new();
     for (x, y) in map_pairs(plan) {
-        let (ax, ay) = (&plan.axes[x], &plan.axes[y]);
+        let (ax, ay) = (&plan.axes[x.index()], &plan.axes[y.index()]);
         for &c in &mapped_metrics(plan) {
             let mut cells = vec![vec![f64::NAN; ax.bins()]; ay.bins()];
             for r in rows {
-                let (Some(vx), Some(vy), Some(v)) = (r.get(x), r.get(y), r.get(c)) else {
+                let (Some(vx), Some(vy), Some(v)) = (
+                    r.get(Column::Input(x)),
+                    r.get(Column::Input(y)),
+                    r.get(c),
+                ) else {
                     continue;
                 };
                 if let (Some(bx), Some(by)) = (ax.bin(vx), ay.bin(vy)) {
@@ -336,18 +347,18 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
                     }
                 }
             }
-            let title = format!("max |{}| over the other axes (%)", COLUMNS[c]);
+            let title = format!("max |{}| over the other axes (%)", c.name());
             let svg = heat_map(
                 &title,
-                AXIS_NAMES[x],
-                AXIS_NAMES[y],
+                x.name(),
+                y.name(),
                 ax.plot_range(),
                 ay.plot_range(),
                 &cells,
                 "%",
             );
             out.push((
-                format!("{}__{}__{}.svg", COLUMNS[c], AXIS_NAMES[x], AXIS_NAMES[y]),
+                format!("{}__{}__{}.svg", c.name(), x.name(), y.name()),
                 svg,
             ));
         }

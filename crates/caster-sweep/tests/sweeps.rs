@@ -234,7 +234,7 @@ fn analytic_rows_are_physics_the_lagrangian_agrees_and_the_incomplete_model_fall
     assert_eq!(rows.len(), 2000);
     for r in &rows {
         assert_eq!(r.status, Status::Ok, "{}", r.note);
-        let lag = r.get(Column::LAGRANGIAN_REL).unwrap();
+        let lag = r.get(Column::LagrangianRel).unwrap();
         assert!(
             lag.abs() < LAGRANGIAN_AGREEMENT_REL,
             "point {}: {lag}",
@@ -242,10 +242,10 @@ fn analytic_rows_are_physics_the_lagrangian_agrees_and_the_incomplete_model_fall
         );
         // leaving out the wheels' inertia leaves out positive-definite
         // terms: the effective mass, and so the impulse, can only drop
-        let inc = r.get(Column::INCOMPLETE_REL).unwrap();
+        let inc = r.get(Column::IncompleteRel).unwrap();
         assert!(inc < 0.0, "point {}: {inc}", r.point);
         // e = 0 plastic ... e = 1 elastic: the exact energy loss ½(1−e²)m v_n²
-        assert!(r.get(Column::EXACT_ENERGY).unwrap() >= 0.0);
+        assert!(r.get(Column::ExactEnergy).unwrap() >= 0.0);
     }
 }
 
@@ -401,15 +401,15 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
             }
         );
         assert_eq!(
-            r.get(Column::SIM_REL).map(f64::to_bits),
+            r.get(Column::SimRel).map(f64::to_bits),
             report.impulse_rel_error.map(f64::to_bits)
         );
         assert_eq!(
-            r.get(Column::TWO_MASS_REL).map(f64::to_bits),
+            r.get(Column::TwoMassRel).map(f64::to_bits),
             report.two_mass_rel_error.map(f64::to_bits)
         );
         assert_eq!(
-            r.get(Column::SIM_TWIST).map(f64::to_bits),
+            r.get(Column::SimTwist).map(f64::to_bits),
             report.twist_rel_error.map(f64::to_bits)
         );
         assert!(report.passed, "{:?}", report.failures);

@@ -10,7 +10,7 @@
 //! | `log/summary` | the summary line |
 
 use caster_plot::viridis_rgb;
-use caster_sweep::{COLUMNS, Row, SweepPlan, mapped_metrics};
+use caster_sweep::{Column, Input, Row, SweepPlan, mapped_metrics};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
@@ -52,11 +52,12 @@ pub fn record_sweep(
 ) -> Result<(), ViewerError> {
     let rec = Recorder::open_with(&format!("sweep-{}", plan.name), sink, sweep_blueprint())?;
     let stream = rec.stream();
-    #[allow(clippy::cast_possible_truncation)] // display precision only
+    // f32 is display precision only
     let f = |x: f64| (x * MAP_UNITS_PER_DEG) as f32;
+    let steering = [Input::Phi1, Input::Phi2, Input::Phi3].map(Column::Input);
     let positions: Vec<[f32; 3]> = rows
         .iter()
-        .map(|r| [0, 1, 2].map(|c| f(r.get(c).unwrap_or(0.0))))
+        .map(|r| steering.map(|c| f(r.get(c).unwrap_or(0.0))))
         .collect();
     let mapped = mapped_metrics(plan);
     for &c in &mapped {
@@ -81,21 +82,21 @@ pub fn record_sweep(
             })
             .collect();
         stream.log_static(
-            format!("map/{}", COLUMNS[c]),
+            format!("map/{}", c.name()),
             &rerun::Points3D::new(positions.clone())
                 .with_colors(colors)
                 .with_radii([0.015f32]),
         )?;
         rec.name_series(
-            &format!("plots/sweep/{}", COLUMNS[c]),
-            &format!("|{}| (%)", COLUMNS[c]),
+            &format!("plots/sweep/{}", c.name()),
+            &format!("|{}| (%)", c.name()),
         )?;
     }
     for r in rows {
         stream.set_time_sequence(POINT, i64::try_from(r.point).unwrap_or(i64::MAX));
         for &c in &mapped {
             if let Some(v) = r.get(c).filter(|v| v.is_finite()) {
-                rec.scalar(&format!("plots/sweep/{}", COLUMNS[c]), 100.0 * v.abs())?;
+                rec.scalar(&format!("plots/sweep/{}", c.name()), 100.0 * v.abs())?;
             }
         }
     }

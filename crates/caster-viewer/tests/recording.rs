@@ -171,7 +171,7 @@ fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
     let logged = scalars(&chunks, "plots/sweep/incomplete_rel_error");
     let expected: Vec<f64> = rows
         .iter()
-        .map(|r| 100.0 * r.get(Column::INCOMPLETE_REL).unwrap().abs())
+        .map(|r| 100.0 * r.get(Column::IncompleteRel).unwrap().abs())
         .collect();
     assert_eq!(logged, expected);
     std::fs::remove_dir_all(&dir).unwrap();

@@ -1,0 +1,161 @@
+//! The columns of a sweep's CSV, as one fixed set: the inputs, then the
+//! results, each with its name. Relative errors are signed,
+//! `(J − J_exact)/J_exact`; twist errors are `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|`
+//! as in scenes.
+
+use crate::Input;
+
+/// One numeric column of a sweep's CSV (after `point`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Column {
+    /// An input of the point.
+    Input(Input),
+    /// Condition number of the actuator Jacobian at the point.
+    ActuatorCondition,
+    /// The exact model's impulse (N·s).
+    ExactImpulse,
+    /// The exact model's effective mass (kg).
+    ExactMass,
+    /// The exact model's energy lost (J).
+    ExactEnergy,
+    /// The impulse without wheel dynamics (N·s).
+    IncompleteImpulse,
+    /// Without wheel dynamics vs exact, relative.
+    IncompleteRel,
+    /// Without wheel dynamics: post-impact twist error.
+    IncompleteTwist,
+    /// The independent Lagrangian vs exact, relative.
+    LagrangianRel,
+    /// The engine's impulse (N·s).
+    SimImpulse,
+    /// The engine vs exact, relative.
+    SimRel,
+    /// The engine vs the two-mass explanation, relative.
+    TwoMassRel,
+    /// The engine's post-impact twist error.
+    SimTwist,
+    /// The engine's effective restitution.
+    SimRestitution,
+}
+
+/// The results, in CSV order after the inputs.
+const RESULTS: [Column; 13] = [
+    Column::ActuatorCondition,
+    Column::ExactImpulse,
+    Column::ExactMass,
+    Column::ExactEnergy,
+    Column::IncompleteImpulse,
+    Column::IncompleteRel,
+    Column::IncompleteTwist,
+    Column::LagrangianRel,
+    Column::SimImpulse,
+    Column::SimRel,
+    Column::TwoMassRel,
+    Column::SimTwist,
+    Column::SimRestitution,
+];
+
+/// Number of numeric columns.
+pub const COLUMN_COUNT: usize = Input::ALL.len() + RESULTS.len();
+
+const fn all() -> [Column; COLUMN_COUNT] {
+    let mut out = [Column::ActuatorCondition; COLUMN_COUNT];
+    let mut k = 0;
+    while k < Input::ALL.len() {
+        out[k] = Column::Input(Input::ALL[k]);
+        k += 1;
+    }
+    while k < COLUMN_COUNT {
+        out[k] = RESULTS[k - Input::ALL.len()];
+        k += 1;
+    }
+    out
+}
+
+const fn names() -> [&'static str; COLUMN_COUNT] {
+    let mut out = [""; COLUMN_COUNT];
+    let mut k = 0;
+    while k < COLUMN_COUNT {
+        out[k] = Column::ALL[k].name();
+        k += 1;
+    }
+    out
+}
+
+/// The names of [`Column::ALL`], in order.
+pub const COLUMNS: [&str; COLUMN_COUNT] = names();
+
+impl Column {
+    /// Every column, in CSV order.
+    pub const ALL: [Self; COLUMN_COUNT] = all();
+
+    /// Its position in [`Column::ALL`] (and in [`crate::Row::values`]).
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            Self::Input(i) => i.index(),
+            Self::ActuatorCondition => 10,
+            Self::ExactImpulse => 11,
+            Self::ExactMass => 12,
+            Self::ExactEnergy => 13,
+            Self::IncompleteImpulse => 14,
+            Self::IncompleteRel => 15,
+            Self::IncompleteTwist => 16,
+            Self::LagrangianRel => 17,
+            Self::SimImpulse => 18,
+            Self::SimRel => 19,
+            Self::TwoMassRel => 20,
+            Self::SimTwist => 21,
+            Self::SimRestitution => 22,
+        }
+    }
+
+    /// Its name in the CSV header, summaries and heat-map file names.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Input(i) => i.name(),
+            Self::ActuatorCondition => "actuator_condition",
+            Self::ExactImpulse => "exact_impulse_n_s",
+            Self::ExactMass => "exact_effective_mass_kg",
+            Self::ExactEnergy => "exact_energy_lost_j",
+            Self::IncompleteImpulse => "incomplete_impulse_n_s",
+            Self::IncompleteRel => "incomplete_rel_error",
+            Self::IncompleteTwist => "incomplete_twist_rel_error",
+            Self::LagrangianRel => "lagrangian_rel_error",
+            Self::SimImpulse => "sim_impulse_n_s",
+            Self::SimRel => "sim_rel_error",
+            Self::TwoMassRel => "two_mass_rel_error",
+            Self::SimTwist => "sim_twist_rel_error",
+            Self::SimRestitution => "sim_effective_restitution",
+        }
+    }
+
+    /// The column of a name.
+    #[must_use]
+    pub fn by_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column whose index and place in `ALL` disagree would shift every
+    /// value after it in the CSV.
+    #[test]
+    fn every_column_sits_at_its_index_and_the_inputs_come_first() {
+        for (k, c) in Column::ALL.iter().enumerate() {
+            assert_eq!(c.index(), k, "{}", c.name());
+            assert_eq!(Column::by_name(c.name()), Some(*c));
+        }
+        for (k, i) in Input::ALL.iter().enumerate() {
+            assert_eq!(COLUMNS[k], i.name());
+        }
+        let mut names = COLUMNS.to_vec();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), COLUMN_COUNT, "names are unique");
+    }
+}

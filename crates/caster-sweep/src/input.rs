@@ -1,0 +1,222 @@
+//! The inputs a sweep can vary, as one fixed set: each with its name in
+//! files and CSV columns, its default, its domain and what it changes.
+
+use caster_sim::EngineSettings;
+
+use crate::{AxisSpec, Axes, Point};
+
+/// One input of a sweep point. [`Input::ALL`] is the point-numbering order,
+/// outermost first (points that share a settled robot are consecutive, so a
+/// small settle cache serves a whole grid), and the order of the CSV's
+/// input columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Input {
+    /// `φ1` (degrees).
+    Phi1,
+    /// `φ2` (degrees).
+    Phi2,
+    /// `φ3` (degrees).
+    Phi3,
+    /// Rapier's stabilization iterations (a whole number).
+    StabilizationIterations,
+    /// Wheel friction coefficient.
+    WheelFriction,
+    /// Engine time step at impact (s).
+    ImpactStep,
+    /// Direction of travel of `C`, body frame (degrees).
+    Direction,
+    /// Wall incidence (degrees, 0 = head-on).
+    Incidence,
+    /// Approach speed of `C` (m/s).
+    Speed,
+    /// Coefficient of restitution `e`.
+    Restitution,
+}
+
+impl Input {
+    /// Every input, outermost first.
+    pub const ALL: [Self; 10] = [
+        Self::Phi1,
+        Self::Phi2,
+        Self::Phi3,
+        Self::StabilizationIterations,
+        Self::WheelFriction,
+        Self::ImpactStep,
+        Self::Direction,
+        Self::Incidence,
+        Self::Speed,
+        Self::Restitution,
+    ];
+
+    /// Its position in [`Input::ALL`] (and among the CSV's columns).
+    #[must_use]
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Its key in `[axes]` and its CSV column.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Phi1 => "phi1_deg",
+            Self::Phi2 => "phi2_deg",
+            Self::Phi3 => "phi3_deg",
+            Self::StabilizationIterations => "stabilization_iterations",
+            Self::WheelFriction => "wheel_friction",
+            Self::ImpactStep => "dt_s",
+            Self::Direction => "direction_deg",
+            Self::Incidence => "incidence_deg",
+            Self::Speed => "speed_m_per_s",
+            Self::Restitution => "restitution",
+        }
+    }
+
+    /// An engine setting: only `compare = "engine"` may vary it.
+    #[must_use]
+    pub const fn is_engine_setting(self) -> bool {
+        matches!(
+            self,
+            Self::StabilizationIterations | Self::WheelFriction | Self::ImpactStep
+        )
+    }
+
+    /// Whether it changes the settled robot (the steering angles and the
+    /// engine settings that settle); the others change only the impact.
+    #[must_use]
+    pub const fn changes_settling(self) -> bool {
+        matches!(
+            self,
+            Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::StabilizationIterations | Self::WheelFriction
+        )
+    }
+
+    /// A steering angle.
+    #[must_use]
+    pub const fn is_steering(self) -> bool {
+        matches!(self, Self::Phi1 | Self::Phi2 | Self::Phi3)
+    }
+
+    /// An angle of the configuration or the approach (a heat-map axis
+    /// before any other).
+    #[must_use]
+    pub const fn is_angle(self) -> bool {
+        matches!(
+            self,
+            Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction | Self::Incidence
+        )
+    }
+
+    /// A whole number (random samples draw integers for it).
+    #[must_use]
+    pub const fn is_whole(self) -> bool {
+        matches!(self, Self::StabilizationIterations)
+    }
+
+    /// Its value when the sweep file leaves it out: steering angles and
+    /// direction 0°, head-on, 1 m/s, e = 0.8, the `[engine]` table's settings.
+    #[must_use]
+    pub fn default_in(self, engine: &EngineSettings) -> f64 {
+        match self {
+            Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction | Self::Incidence => 0.0,
+            Self::StabilizationIterations => engine.stabilization_iterations as f64,
+            Self::WheelFriction => engine.wheel_friction,
+            Self::ImpactStep => engine.dt_s,
+            Self::Speed => 1.0,
+            Self::Restitution => 0.8,
+        }
+    }
+
+    /// `Ok` if `v` is in its domain, else what was expected.
+    ///
+    /// # Errors
+    /// The domain, in words.
+    pub fn check(self, v: f64) -> Result<(), &'static str> {
+        let (ok, expected) = match self {
+            Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction => {
+                (v.is_finite(), "finite numbers")
+            }
+            Self::Incidence => (
+                v.is_finite() && v.abs() < 80.0,
+                "an incidence in (-80, 80) degrees",
+            ),
+            Self::Speed | Self::ImpactStep => (v.is_finite() && v > 0.0, "numbers > 0"),
+            Self::Restitution => ((0.0..=1.0).contains(&v), "numbers in [0, 1]"),
+            Self::WheelFriction => (v.is_finite() && v >= 0.0, "numbers >= 0"),
+            Self::StabilizationIterations => (
+                v.is_finite() && v >= 1.0 && v.fract() == 0.0 && v <= 1e4,
+                "whole numbers from 1 to 10000",
+            ),
+        };
+        if ok { Ok(()) } else { Err(expected) }
+    }
+
+    /// How the sweep file writes it, if it does.
+    #[must_use]
+    pub fn spec(self, axes: &Axes) -> Option<&AxisSpec> {
+        match self {
+            Self::Phi1 => axes.phi1_deg.as_ref(),
+            Self::Phi2 => axes.phi2_deg.as_ref(),
+            Self::Phi3 => axes.phi3_deg.as_ref(),
+            Self::StabilizationIterations => axes.stabilization_iterations.as_ref(),
+            Self::WheelFriction => axes.wheel_friction.as_ref(),
+            Self::ImpactStep => axes.dt_s.as_ref(),
+            Self::Direction => axes.direction_deg.as_ref(),
+            Self::Incidence => axes.incidence_deg.as_ref(),
+            Self::Speed => axes.speed_m_per_s.as_ref(),
+            Self::Restitution => axes.restitution.as_ref(),
+        }
+    }
+
+    /// Its value at a point.
+    #[must_use]
+    pub fn of(self, p: &Point) -> f64 {
+        match self {
+            Self::Phi1 => p.phi_deg[0],
+            Self::Phi2 => p.phi_deg[1],
+            Self::Phi3 => p.phi_deg[2],
+            Self::StabilizationIterations => p.stabilization_iterations as f64,
+            Self::WheelFriction => p.wheel_friction,
+            Self::ImpactStep => p.dt_s,
+            Self::Direction => p.direction_deg,
+            Self::Incidence => p.incidence_deg,
+            Self::Speed => p.speed_m_per_s,
+            Self::Restitution => p.restitution,
+        }
+    }
+
+    /// `settings` with this input (an engine setting) set to `v`.
+    #[must_use]
+    pub fn set_in(self, settings: EngineSettings, v: f64) -> EngineSettings {
+        let mut s = settings;
+        match self {
+            // checked whole and in 1..=10000 before it is used
+            Self::StabilizationIterations => s.stabilization_iterations = v as usize,
+            Self::WheelFriction => s.wheel_friction = v,
+            Self::ImpactStep => s.dt_s = v,
+            _ => {}
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_order_of_all_is_the_index_order() {
+        for (k, input) in Input::ALL.iter().enumerate() {
+            assert_eq!(input.index(), k);
+        }
+    }
+
+    #[test]
+    fn settling_inputs_come_first_so_a_group_of_consecutive_points_shares_a_robot() {
+        let first_impact_only = Input::ALL
+            .iter()
+            .position(|i| !i.changes_settling())
+            .unwrap_or(Input::ALL.len());
+        assert!(Input::ALL[first_impact_only..].iter().all(|i| !i.changes_settling()));
+        assert_eq!(first_impact_only, 5);
+    }
+}
