@@ -26,11 +26,6 @@ pub fn sig(x: f64, digits: usize, floor: f64) -> String {
         return "0".to_owned();
     }
     // The exponent of a finite non-zero f64 is within ±324: the casts are exact.
-    #[allow(
-        clippy::cast_possible_truncation,
-        clippy::cast_possible_wrap,
-        clippy::cast_sign_loss
-    )]
     let decimals = {
         let exponent = x.abs().log10().floor() as i64;
         (i64::try_from(digits).unwrap_or(6) - 1 - exponent).max(0) as usize

@@ -2,7 +2,7 @@
 //! library computes, in the documented JSON shapes, accept negative values in
 //! both `--flag v` and `--flag=v` forms, and refuse bad input with exit code 2
 //! and a message naming what was wrong.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::{Formulation, RobotParams, WallContact, WheelDynamics, formulation};
 use nalgebra::{Vector2, Vector3};
@@ -363,12 +363,25 @@ fn an_output_that_cannot_be_written_exits_3_and_bad_input_2() {
     assert_eq!(o.code, 0, "--model-only writes no report: {}", o.stderr);
     let scene = caster_tests::scenes_dir().join("fig08-headon-plastic.toml");
     let json = blocker.join("report.json");
-    let o = caster(&["run", scene.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    let o = caster(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     assert_eq!(o.code, caster_cli::EXIT_IO, "{}", o.stderr);
-    assert!(o.stderr.contains("cannot create") || o.stderr.contains("cannot write"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("cannot create") || o.stderr.contains("cannot write"),
+        "{}",
+        o.stderr
+    );
     let o = caster(&["run", dir.join("missing.toml").to_str().unwrap()]);
     assert_eq!(o.code, caster_cli::EXIT_USAGE, "{}", o.stderr);
-    assert!(o.stderr.contains("missing.toml: cannot read"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("missing.toml: cannot read"),
+        "{}",
+        o.stderr
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -1,7 +1,7 @@
 //! Results are deterministic: the same scene gives the same unrounded report
 //! (every f64, via JSON's shortest round trip) twice in one process, on one
 //! worker thread or several, and in a fresh process.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_harness::{Scene, load_scenes, run_scene, run_scenes};
 use caster_tests::scenes_dir;

@@ -4,16 +4,15 @@
 //! The hard checks beside it: the incomplete inertia is Section 5's
 //! diag(5, 5, 0.025), and the exact impulse exceeds the incomplete one in
 //! every direction.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::fmt::Write;
 
-use caster_tests::snapshot::sig;
 use caster_model::kinematics::actuator_condition;
 use caster_model::operational::operational_inertia;
 use caster_model::{
     PAPER_CONFIGURATIONS_DEG, RobotParams, WallContact, WheelDynamics, deg_to_rad, impulse,
 };
+use caster_tests::snapshot::sig;
 use caster_tests::{MODEL_SNAPSHOT, snapshots_dir};
 use nalgebra::{Vector2, Vector3};
 

@@ -4,12 +4,11 @@
 //! any number shows as a snapshot difference. The scene's own tolerances
 //! stay hard assertions beside it. A snapshot file that no scene (or the
 //! model snapshot) uses fails the suite.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use caster_tests::snapshot::snapshot_text;
 use caster_harness::{load_scenes, run_scenes};
+use caster_tests::snapshot::snapshot_text;
 use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
 
 #[test]

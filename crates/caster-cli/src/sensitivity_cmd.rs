@@ -24,8 +24,7 @@ pub struct SensitivityArgs {
 
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let scenes =
-        caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
+    let scenes = caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));

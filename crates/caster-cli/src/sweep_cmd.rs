@@ -184,15 +184,12 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
         last_draw = Some(Instant::now());
         let elapsed = start.elapsed();
-        #[allow(clippy::cast_precision_loss)]
         let rate = now as f64 / elapsed.as_secs_f64().max(1e-9);
-        #[allow(clippy::cast_precision_loss)]
         let eta = if rate > 0.0 {
             hms(Duration::from_secs_f64((of - done) as f64 / rate))
         } else {
             "?".to_owned()
         };
-        #[allow(clippy::cast_precision_loss)]
         let pct = 100.0 * done as f64 / of.max(1) as f64;
         eprint!(
             "\r\x1b[2K{} {shard}: {done}/{of} points ({pct:.1} %), {rate:.0}/s, elapsed {}, ETA {eta}",
@@ -259,7 +256,8 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn merge(args: &MergeArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (plan, rows, files) = merge_outputs(&args.out, &args.shards).map_err(CliError::from_sweep)?;
+    let (plan, rows, files) =
+        merge_outputs(&args.out, &args.shards).map_err(CliError::from_sweep)?;
     let summary = summarize(&plan, Shard::WHOLE, &rows).map_err(CliError::from_sweep)?;
     let line = summary_line(&summary);
     writeln!(

@@ -10,8 +10,8 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_model::RobotParams;
 use caster_harness::{SceneReport, ValidationReport, load_scenes, run_scenes, run_scenes_with};
+use caster_model::RobotParams;
 use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks};
 use clap::Args;
 
@@ -132,7 +132,10 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
     if failed.is_empty() {
         Ok(reports)
     } else {
-        Err(CliError::io(format!("recordings failed: {}", failed.join("; "))))
+        Err(CliError::io(format!(
+            "recordings failed: {}",
+            failed.join("; ")
+        )))
     }
 }
 

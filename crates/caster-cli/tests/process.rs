@@ -1,6 +1,5 @@
 //! The real `caster` process: exit codes reach the shell and output goes to
 //! the right stream.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::process::Command;
 

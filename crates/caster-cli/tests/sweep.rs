@@ -4,7 +4,7 @@
 //! same files as one run; `caster sweep scene` prints a scene `caster run`
 //! accepts; bad input exits 2 naming the file; off a terminal it prints no
 //! progress.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -211,7 +211,12 @@ fn merged_shards_write_what_one_run_writes_and_a_point_reruns_as_a_scene() {
     let mut args = vec!["sweep", "merge", "--out", unwritable.as_str()];
     args.extend(shard_dirs.iter().map(String::as_str));
     let o = caster(&args);
-    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(String::from_utf8_lossy(&o.stderr).contains("cannot create"));
 
     // the worst point of the summary re-runs as a scene

@@ -8,8 +8,8 @@
 use std::path::Path;
 
 use caster_harness::{
-    Scene, SceneObserver, SettleCache, StepRecord, load_scenes, run_scene, run_scene_cached,
-    run_scene_observed, run_scenes,
+    RapierMultibody, Scene, SceneObserver, SettleCache, SettleSpec, StepRecord, load_scenes,
+    run_scene, run_scene_cached, run_scene_observed, run_scenes,
 };
 use caster_sim::{CombineRule, EngineSettings, Placement, SimRobot, WallMaterial};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -25,7 +25,7 @@ fn root() -> &'static Path {
 struct Steps(usize);
 
 impl SceneObserver for Steps {
-    fn step(&mut self, _robot: &SimRobot, _step: &StepRecord) {
+    fn step(&mut self, _robot: &RapierMultibody, _step: &StepRecord) {
         self.0 += 1;
     }
 }
@@ -81,8 +81,7 @@ fn bench(c: &mut Criterion) {
     let mut steps = Steps::default();
     let report = run_scene_observed(SCENE, &scene, &mut steps);
     assert!(report.passed, "{:?}", report.failures);
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let settle_steps = (scene.run.settle_s / scene.run.settle_dt_s).round() as usize;
+    let settle_steps = usize::try_from(SettleSpec::of(&scene).steps()).expect("a small count");
     let impact_steps = steps.0 - settle_steps;
 
     let mut g = c.benchmark_group("wall_scene");
@@ -103,7 +102,6 @@ fn bench(c: &mut Criterion) {
         b.iter(|| run_scenes(&scenes, 2))
     });
     g.finish();
-
 }
 
 criterion_group!(benches, bench);

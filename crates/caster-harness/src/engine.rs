@@ -9,11 +9,11 @@
 //! it from the model.
 
 use caster_model::RobotParams;
+use caster_sim::ColliderHandle;
 use caster_sim::{
     CombineRule, EngineRecord, EngineSettings, PairImpulse, Placement, SimError, SimRobot,
     SimState, WallMaterial,
 };
-use caster_sim::ColliderHandle;
 
 /// What a subject needs to be built: the robot, its pose and steering, the
 /// bumper's offset from `C`, and the engine settings in force while it settles.

@@ -61,7 +61,10 @@ pub fn judge(
         }
     }
     if mode == RestitutionMode::Harness
-        && !within(measured.effective_restitution - restitution, tol.restitution_abs)
+        && !within(
+            measured.effective_restitution - restitution,
+            tol.restitution_abs,
+        )
     {
         failures.push(format!(
             "effective restitution {:.5} vs e = {restitution}; tolerance {}",

@@ -63,8 +63,7 @@ pub fn predict(
         impulse_n_s: exact.effective_mass_kg * vn_abs + e * free_mass * vn_abs,
     };
     let exact_after = Vector3::from(exact.twist_after);
-    let chain_rates_after =
-        chain_rates(params, phi_rad, &exact_after).map(|r| [r[0], r[1], r[2]]);
+    let chain_rates_after = chain_rates(params, phi_rad, &exact_after).map(|r| [r[0], r[1], r[2]]);
     Ok(Predictions {
         exact,
         incomplete,

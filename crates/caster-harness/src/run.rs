@@ -95,7 +95,11 @@ pub fn run_scene_on<S: Subject>(
 /// for bit (a settled copy continues exactly as the original would), without
 /// settling again for every scene that shares a configuration.
 #[must_use]
-pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &SettleCache<S>) -> SceneReport {
+pub fn run_scene_cached<S: Subject>(
+    id: &str,
+    scene: &Scene,
+    cache: &SettleCache<S>,
+) -> SceneReport {
     let report = SceneReport::initial(id, scene);
     let spec = SettleSpec::of(scene);
     match cache.settled(&spec) {
@@ -183,8 +187,11 @@ impl<'a, S: Subject> Run<'a, S> {
         let contact_in_body = contact_point_in_body(offset, bumper_radius, normal);
         report.contact_in_body_m = contact_in_body;
         let engine_e = self.engine_restitution();
-        self.robot.set_bumper_restitution(engine_e, CombineRule::Max);
-        self.robot.set_dt(scene.engine.dt_s).map_err(RunError::ImpactStep)?;
+        self.robot
+            .set_bumper_restitution(engine_e, CombineRule::Max);
+        self.robot
+            .set_dt(scene.engine.dt_s)
+            .map_err(RunError::ImpactStep)?;
         report.engine = Some(self.robot.engine_record());
         let state = self.robot.state();
         let n_world = rotate(state.heading_rad, normal);
@@ -280,7 +287,11 @@ impl<'a, S: Subject> Run<'a, S> {
         let c = rotate(s.heading_rad, wall.contact_in_body_m);
         self.robot.push_platform(
             [n[0] * impulse_n_s, n[1] * impulse_n_s, 0.0],
-            [s.position_m[0] + c[0], s.position_m[1] + c[1], s.position_m[2]],
+            [
+                s.position_m[0] + c[0],
+                s.position_m[1] + c[1],
+                s.position_m[2],
+            ],
         );
     }
 
@@ -292,7 +303,12 @@ impl<'a, S: Subject> Run<'a, S> {
 
     /// The model at the state just before contact, what the engine did, the
     /// errors and the verdict.
-    fn evaluate(&self, mut report: SceneReport, wall: &WallGeometry, impact: &Impact) -> SceneReport {
+    fn evaluate(
+        &self,
+        mut report: SceneReport,
+        wall: &WallGeometry,
+        impact: &Impact,
+    ) -> SceneReport {
         let scene = self.scene;
         let pre = &impact.pre.state;
         let contact = WallContact {

@@ -181,7 +181,11 @@ impl<S: Subject> SettleCache<S> {
             settled_here = true;
             spec.settle(&mut |_| {})
         });
-        let counter = if settled_here { &self.misses } else { &self.hits };
+        let counter = if settled_here {
+            &self.misses
+        } else {
+            &self.hits
+        };
         counter.fetch_add(1, Ordering::Relaxed);
         robot.clone()
     }

@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::report::SceneReport;
 use crate::run::run_scene_cached;
-use crate::settle::SettleCache;
 use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
+use crate::settle::SettleCache;
 
 /// The target for the median impulse error of the plastic and
 /// harness-mode scenes against the exact model (0.1 %). The worst case is
@@ -98,8 +98,7 @@ impl ValidationReport {
             |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && held(r);
         let free_exact =
             |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && !held(r);
-        let engine =
-            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && held(r);
+        let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && held(r);
         let exact_impulse = stats(
             scenes
                 .iter()

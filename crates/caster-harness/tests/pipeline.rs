@@ -3,7 +3,7 @@
 //! push later, engine at the first step without wall impulse); the verdict
 //! fails exactly the checks that are off; the settle specification's key
 //! changes with everything settling reads and with nothing else.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_harness::episode::{Action, Episode, Observation, Rules, Snapshot};
 use caster_harness::judge::judge;
@@ -81,8 +81,14 @@ fn a_plastic_impact_ends_when_compression_ends_and_starts_after_the_last_free_st
     ];
     let (e, actions) = run(RestitutionMode::Plastic, &steps);
     let impact = e.impact().unwrap();
-    assert_eq!(impact.pre.state.time_s, 1.0, "pre is the last step without impulse");
-    assert_eq!(impact.post.state.time_s, 3.0, "|v_n| < 1e-3 of the approach ends it");
+    assert_eq!(
+        impact.pre.state.time_s, 1.0,
+        "pre is the last step without impulse"
+    );
+    assert_eq!(
+        impact.post.state.time_s, 3.0,
+        "|v_n| < 1e-3 of the approach ends it"
+    );
     assert_eq!(impact.sums.engine_impulse_n_s, 5.0);
     assert_eq!(impact.sums.steps_with_impulse, 2);
     assert_eq!(impact.harness_impulse_n_s, 0.0);
@@ -102,8 +108,17 @@ fn the_harness_pushes_e_times_the_compression_impulse_once_and_the_next_step_end
     let (e1, a1) = e.advance(&steps[0], &r);
     assert_eq!(a1, Action::Continue);
     let (e2, a2) = e1.advance(&steps[1], &r);
-    assert_eq!(a2, Action::Push { impulse_n_s: 0.8 * 5.0 });
-    assert_eq!(e2.push_in_flight_n_s(), 0.8 * 5.0, "the push is recorded with the next step");
+    assert_eq!(
+        a2,
+        Action::Push {
+            impulse_n_s: 0.8 * 5.0
+        }
+    );
+    assert_eq!(
+        e2.push_in_flight_n_s(),
+        0.8 * 5.0,
+        "the push is recorded with the next step"
+    );
     e = e2;
     let (e3, _) = e.advance(&steps[2], &r);
     let impact = e3.impact().unwrap();
@@ -200,7 +215,10 @@ fn the_engine_bounce_is_judged_against_the_two_mass_explanation_only() {
     let e = compare(&m, &p, 0.15);
     assert!(judge(RestitutionMode::Engine, 0.8, &tol, &m, &p, &e).is_empty());
     let failures = judge(RestitutionMode::Harness, 0.8, &tol, &m, &p, &e);
-    assert!(failures.iter().any(|f| f.contains("effective restitution")), "{failures:?}");
+    assert!(
+        failures.iter().any(|f| f.contains("effective restitution")),
+        "{failures:?}"
+    );
 }
 
 const SCENE: &str = "description = \"t\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nrestitution = 0.8\nrestitution_mode = \"harness\"\n";

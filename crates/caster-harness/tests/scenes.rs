@@ -3,7 +3,7 @@
 //! exact model's impulse, the harness's bounce leaves it at −e times its
 //! approach speed, and the engine's own restitution bounces with the
 //! wheels-sliding mass (the two-mass explanation).
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_harness::{RestitutionMode, Scene, run_scene};
 

@@ -160,13 +160,14 @@ fn check_impulses(params: &RobotParams, phi: &[f64; 3], w: &mut Worsts) -> Resul
             restitution: 0.8,
         };
         let u = Vector3::new(-n.x, -n.y, 0.0);
-        let impulse = |f| {
-            formulation::impulse(f, params, phi, &u, &contact, WheelDynamics::Included)
-        };
-        let (a, b) = (impulse(Formulation::Paper)?, impulse(Formulation::Lagrangian)?);
-        w.impulse.add(
-            rel(&[a.impulse_n_s], &[b.impulse_n_s]).max(rel(&a.twist_after, &b.twist_after)),
+        let impulse =
+            |f| formulation::impulse(f, params, phi, &u, &contact, WheelDynamics::Included);
+        let (a, b) = (
+            impulse(Formulation::Paper)?,
+            impulse(Formulation::Lagrangian)?,
         );
+        w.impulse
+            .add(rel(&[a.impulse_n_s], &[b.impulse_n_s]).max(rel(&a.twist_after, &b.twist_after)));
     }
     Ok(())
 }
@@ -174,7 +175,11 @@ fn check_impulses(params: &RobotParams, phi: &[f64; 3], w: &mut Worsts) -> Resul
 /// Actuator torques (Eq. 52) and the orthogonal complement (Eqs. 26–27,
 /// Eq. 53), each divided by its condition number; skipped near the
 /// actuator singularity.
-fn check_joint_space(params: &RobotParams, phi: &[f64; 3], w: &mut Worsts) -> Result<(), ModelError> {
+fn check_joint_space(
+    params: &RobotParams,
+    phi: &[f64; 3],
+    w: &mut Worsts,
+) -> Result<(), ModelError> {
     let cond = actuator_condition(params, phi);
     if cond.is_nan() || cond >= JOINT_SPACE_CONDITION_LIMIT {
         return Ok(());
@@ -182,7 +187,10 @@ fn check_joint_space(params: &RobotParams, phi: &[f64; 3], w: &mut Worsts) -> Re
     let (r, acc) = (Vector3::new(10.0, -20.0, 1.0), Vector3::new(1.0, 2.0, -0.5));
     let torque =
         |f| formulation::actuator_torque(f, params, phi, &r, &acc, WheelDynamics::Included);
-    let (a, b) = (torque(Formulation::Paper)?, torque(Formulation::Lagrangian)?);
+    let (a, b) = (
+        torque(Formulation::Paper)?,
+        torque(Formulation::Lagrangian)?,
+    );
     w.torque.add(rel(a.as_slice(), b.as_slice()) / cond);
     let m = NocModel::new(params, phi)?;
     let i53 = joint_space::joint_space_inertia(params, phi, WheelDynamics::Included)?;
@@ -231,8 +239,16 @@ pub fn model_checks(params: &RobotParams) -> Result<Vec<Check>, ModelError> {
             w.inertia_no_wheels,
         ),
         check("joint rates", "Eqs. 13–15 vs rolling constraints", w.rates),
-        check("operational force", "Eq. 44 (E3 restored) vs Lagrangian", w.force),
-        check("wall impulse", "Eq. 62 vs constrained-impulse KKT", w.impulse),
+        check(
+            "operational force",
+            "Eq. 44 (E3 restored) vs Lagrangian",
+            w.force,
+        ),
+        check(
+            "wall impulse",
+            "Eq. 62 vs constrained-impulse KKT",
+            w.impulse,
+        ),
         check("actuator torque ÷ cond", "Eq. 52 vs Lagrangian", w.torque),
         check(
             "orthogonal complement ÷ cond",
@@ -249,7 +265,10 @@ mod tests {
     #[test]
     fn the_grid_is_the_paper_configurations_then_twelve_cubed() {
         let c = configurations();
-        assert_eq!(c.len(), crate::PAPER_CONFIGURATIONS_DEG.len() + 12 * 12 * 12);
+        assert_eq!(
+            c.len(),
+            crate::PAPER_CONFIGURATIONS_DEG.len() + 12 * 12 * 12
+        );
         assert_eq!(c[crate::PAPER_CONFIGURATIONS_DEG.len()], [0.0, 0.0, 0.0]);
         assert_eq!(c.last(), Some(&[330.0, 330.0, 330.0]));
     }

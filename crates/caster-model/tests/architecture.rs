@@ -1,7 +1,6 @@
 //! The architecture's invariants that a test can see: the independent
 //! Lagrangian model imports nothing of the paper's derivation, and the
 //! analytic crate depends on no physics engine or viewer.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 /// What `lagrangian.rs` may import from its own crate: data types, the error
 /// type and a generic linear-algebra helper — no paper formula.

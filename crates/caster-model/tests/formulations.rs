@@ -3,7 +3,6 @@
 //! kinetic energy, the same inertia at C and the same forces — once the
 //! rolling terms the paper drops (errata E3) are restored. As printed, the
 //! paper's force misses exactly those terms, which vanish when p = 0.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 

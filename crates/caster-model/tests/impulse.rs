@@ -2,7 +2,6 @@
 //! −e times its approach speed, the impulse equals the change of generalized
 //! momentum, the energy lost is ½(1−e²)m_n v_n², and the constrained impulse
 //! equations of the Lagrangian model (never forming [I_uu]) agree.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 

@@ -1,7 +1,6 @@
 //! Chain kinematics (Eqs. 10–21): the inverse Jacobians invert the Jacobians,
 //! the wheel heading and steering rates add up to the platform's yaw rate, and
 //! the Hessians are the derivatives they claim to be.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 

@@ -2,7 +2,6 @@
 //! Eqs. (52)–(53) and the Lagrangian model wherever J_p can be inverted, and
 //! it breaks down exactly on the actuator singularity, where the
 //! operational-space model stays finite.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 mod common;
 

@@ -1,6 +1,5 @@
 //! Robot parameters: Table 1 by default, overridable from TOML, and every
 //! invalid value refused with the field's name and allowed range.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::{ParamsError, RobotParams};
 

@@ -2,7 +2,9 @@
 
 use std::fmt::Write;
 
-use crate::scale::{ML, MR, MT, W, axis_labels, esc, fmt_tick, nice_ticks, open_svg, plot_area, viridis};
+use crate::scale::{
+    ML, MR, MT, W, axis_labels, esc, fmt_tick, nice_ticks, open_svg, plot_area, viridis,
+};
 
 /// Labelled steps of the colour bar (eleven labels, ten swatches).
 const BAR_STEPS: u32 = 10;
@@ -181,7 +183,9 @@ mod tests {
         let svg = heat_map("t", "x", "y", (0.0, 3.0), (0.0, 1.0), &data, "v");
         let fills: Vec<&str> = svg
             .lines()
-            .filter(|l| l.starts_with("<rect x=") && l.contains("height") && !l.contains("width=\"16\""))
+            .filter(|l| {
+                l.starts_with("<rect x=") && l.contains("height") && !l.contains("width=\"16\"")
+            })
             .filter_map(|l| l.split("fill=\"").nth(1)?.split('"').next())
             .collect();
         assert_eq!(fills[0], "rgb(68,1,84)");
@@ -205,7 +209,15 @@ mod tests {
 
     #[test]
     fn the_bar_has_ten_swatches() {
-        let svg = heat_map("t", "x", "y", (0.0, 1.0), (0.0, 1.0), &[vec![0.0, 1.0]], "v");
+        let svg = heat_map(
+            "t",
+            "x",
+            "y",
+            (0.0, 1.0),
+            (0.0, 1.0),
+            &[vec![0.0, 1.0]],
+            "v",
+        );
         assert_eq!(svg.matches("width=\"16\"").count(), 10);
     }
 }

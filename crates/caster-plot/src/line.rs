@@ -189,9 +189,16 @@ mod tests {
 
     #[test]
     fn non_finite_points_are_left_out_of_the_range() {
-        let (x0, x1, _, y1) =
-            plot(vec![(0.0, 0.0), (1.0, f64::NAN), (f64::INFINITY, 3.0), (2.0, 1.0)], false)
-                .bounds();
+        let (x0, x1, _, y1) = plot(
+            vec![
+                (0.0, 0.0),
+                (1.0, f64::NAN),
+                (f64::INFINITY, 3.0),
+                (2.0, 1.0),
+            ],
+            false,
+        )
+        .bounds();
         assert_eq!((x0, x1), (0.0, 2.0));
         assert!(y1 < 1.1);
     }

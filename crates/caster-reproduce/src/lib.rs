@@ -153,11 +153,9 @@ pub fn forces(
         (Formulation::Paper, WheelDynamics::Ignored),
         (Formulation::Lagrangian, WheelDynamics::Ignored),
     ];
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let n = (CIRCLE_DURATION_S / step_s).round() as usize;
     (0..=n)
         .map(|k| {
-            #[allow(clippy::cast_precision_loss)]
             let t = k as f64 * step_s;
             let (u, ud) = circle_motion(radius_m, t);
             let mut forces = [[0.0; 3]; 5];
@@ -213,9 +211,7 @@ pub fn tracking(
         robot.settle(0.3)?;
         let t0 = robot.time_s();
         let mut samples = Vec::new();
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = (CIRCLE_DURATION_S / settings.dt_s).round() as usize;
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let every = (sample_s / settings.dt_s).round().max(1.0) as usize;
         for k in 0..=n {
             let s = robot.state();
@@ -225,7 +221,6 @@ pub fn tracking(
             if k == n {
                 break;
             }
-            #[allow(clippy::cast_precision_loss)]
             let t = (k as f64 + 0.5) * settings.dt_s; // torques at mid-step
             let (u, ud) = circle_motion(radius_m, t);
             let tau = joint_space::actuator_torque_for_twist(
@@ -259,7 +254,6 @@ pub fn tracking(
         .zip(&runs[1])
         .enumerate()
         .map(|(k, (a, b))| {
-            #[allow(clippy::cast_precision_loss)]
             let t =
                 (k * ((sample_s / settings.dt_s).round().max(1.0) as usize)) as f64 * settings.dt_s;
             let [bt, _, _] = beta(t);

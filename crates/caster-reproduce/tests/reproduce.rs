@@ -4,11 +4,10 @@
 //! restored gives the Lagrangian forces along the circle; the impulse of the
 //! "turning" configuration (240°, 120°, 0°) is the same in every direction,
 //! as the paper says of Fig. 10.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_reproduce::{CIRCLE_DURATION_S, beta, circle, circle_motion, forces};
 use caster_model::kinematics::chain_rates;
 use caster_model::{RobotParams, WallContact, WheelDynamics};
+use caster_reproduce::{CIRCLE_DURATION_S, beta, circle, circle_motion, forces};
 use nalgebra::{Vector2, Vector3};
 
 #[test]
@@ -121,7 +120,13 @@ fn the_singularity_figure_is_the_scan_at_the_phi2_its_title_names() {
                 .iter()
                 .find(|s| s.phi_deg == [(i * 15) as f64, 45.0, (k * 15) as f64])
                 .unwrap();
-            assert_eq!(*v, s.jp_condition.log10().min(16.0), "φ1 {}, φ3 {}", i * 15, k * 15);
+            assert_eq!(
+                *v,
+                s.jp_condition.log10().min(16.0),
+                "φ1 {}, φ3 {}",
+                i * 15,
+                k * 15
+            );
         }
     }
     let at_10 = singularity_slice(&params, 10, SLICE_PHI2_DEG);
@@ -134,6 +139,7 @@ fn the_singularity_figure_is_the_scan_at_the_phi2_its_title_names() {
     let flat: Vec<f64> = at_10.iter().flatten().copied().collect();
     assert_eq!(flat.len(), at_40.len());
     assert_ne!(flat, at_40, "the 10° figure must not be the φ2 = 40° slice");
-    let direct = caster_model::noc::jp_condition(&params, &caster_model::deg_to_rad(&[30.0, 45.0, 70.0]));
+    let direct =
+        caster_model::noc::jp_condition(&params, &caster_model::deg_to_rad(&[30.0, 45.0, 70.0]));
     assert_eq!(at_10[3][7], direct.log10().min(16.0));
 }

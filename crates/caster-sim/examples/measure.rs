@@ -3,11 +3,7 @@
 //! ball and cylinder wheels, root held level or free, and a few engine
 //! settings. `cargo run --release -p caster-sim --example measure`
 
-#![allow(
-    clippy::unwrap_used,
-    clippy::cast_possible_truncation,
-    clippy::cast_sign_loss
-)] // a measurement script
+#![expect(clippy::unwrap_used)] // a measurement script: a panic is its failure report
 use caster_model::RobotParams;
 use caster_model::kinematics::{
     CasterSense, steering_for_rotation_about, steering_for_translation,

@@ -259,7 +259,7 @@ impl SimRobot {
     ///
     /// # Errors
     /// Invalid parameters or settings, or a joint Rapier refuses.
-    #[allow(clippy::too_many_lines)] // one linear recipe: bodies, colliders, joints
+    // one linear recipe: bodies, colliders, joints
     pub fn with_bumper(
         params: &RobotParams,
         settings: &EngineSettings,
@@ -737,7 +737,6 @@ impl SimRobot {
     /// As [`SimRobot::step`].
     pub fn run_for(&mut self, duration_s: f64) -> Result<(), SimError> {
         // Whole steps: the count is small and positive by construction.
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = (duration_s / self.settings.dt_s).round().max(0.0) as usize;
         for _ in 0..n {
             self.step()?;

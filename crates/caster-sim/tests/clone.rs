@@ -2,7 +2,6 @@
 //! original stay bit-identical, through settling, rolling, a wall impact and
 //! a harness push. This is what lets the harness settle a configuration once
 //! and run every scene that shares it from copies.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::RobotParams;
 use caster_sim::{CombineRule, EngineSettings, Placement, SimRobot, SimState, WallMaterial};

@@ -1,7 +1,7 @@
 //! At placement the engine holds exactly the analytic model's system: its
 //! kinetic energy is ½uᵀ[I_uu]u and, computed from the engine's own body
 //! velocities, no wheel slips.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::{RobotParams, WheelDynamics, operational::operational_inertia};
 use caster_sim::{EngineSettings, Placement, RootMode, SimRobot, WheelShape};

@@ -1,7 +1,7 @@
 //! Free rolling without slipping conserves kinetic energy and, at a motion
 //! the exact model says is steady, keeps the steering angles and the twist:
 //! a spin about C with trailing casters, and a straight coast.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::RobotParams;
 use caster_model::kinematics::{

@@ -12,8 +12,8 @@ use nalgebra::{Vector2, Vector3};
 use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
 use caster_harness::{SettleCache, run_scene_cached};
 
-use crate::error::RowError;
 use crate::column::{COLUMN_COUNT, COLUMNS, Column};
+use crate::error::RowError;
 use crate::{Compare, Input, Point, SweepPlan};
 
 /// How a point came out.

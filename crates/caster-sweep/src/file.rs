@@ -2,7 +2,9 @@
 //! the axes, and the robot, wall, engine and tolerances every point shares.
 //! Format: `docs/sweeps.md`.
 
-use caster_harness::scene::{RestitutionMode, RunLimits, Tolerances, finite2, nonnegative, positive};
+use caster_harness::scene::{
+    RestitutionMode, RunLimits, Tolerances, finite2, nonnegative, positive,
+};
 use caster_model::RobotParams;
 use caster_sim::EngineSettings;
 use serde::{Deserialize, Serialize};
@@ -147,4 +149,3 @@ pub struct Sweep {
     #[serde(default)]
     pub run: RunLimits,
 }
-

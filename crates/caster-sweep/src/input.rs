@@ -3,7 +3,7 @@
 
 use caster_sim::EngineSettings;
 
-use crate::{AxisSpec, Axes, Point};
+use crate::{Axes, AxisSpec, Point};
 
 /// One input of a sweep point. [`Input::ALL`] is the point-numbering order,
 /// outermost first (points that share a settled robot are consecutive, so a
@@ -86,7 +86,11 @@ impl Input {
     pub const fn changes_settling(self) -> bool {
         matches!(
             self,
-            Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::StabilizationIterations | Self::WheelFriction
+            Self::Phi1
+                | Self::Phi2
+                | Self::Phi3
+                | Self::StabilizationIterations
+                | Self::WheelFriction
         )
     }
 
@@ -216,7 +220,11 @@ mod tests {
             .iter()
             .position(|i| !i.changes_settling())
             .unwrap_or(Input::ALL.len());
-        assert!(Input::ALL[first_impact_only..].iter().all(|i| !i.changes_settling()));
+        assert!(
+            Input::ALL[first_impact_only..]
+                .iter()
+                .all(|i| !i.changes_settling())
+        );
         assert_eq!(first_impact_only, 5);
     }
 }

@@ -35,14 +35,15 @@ pub use error::{RowError, SweepError};
 pub use eval::{Row, Status, csv_header, evaluate};
 pub use file::{Axes, AxisSpec, Compare, Sample, Sweep, SweepWall};
 pub use input::Input;
+pub use output::{
+    AxisSummary, MAX_BREAKDOWN_VALUES, MetricSummary, SweepSummary, WorstPoint, heat_maps,
+    mapped_metrics, merge_outputs, read_points_csv, summarize, summarized_metrics, summary_line,
+    write_outputs,
+};
 pub use plan::SweepPlan;
 pub use point::Point;
-pub use shard::Shard;
-pub use output::{
-    AxisSummary, MetricSummary, SweepSummary, WorstPoint, heat_maps, mapped_metrics, merge_outputs,
-    read_points_csv, summarize, summarized_metrics, summary_line, write_outputs,
-};
 pub use run::{JOURNAL_FILE, RunOptions, SweepOutcome, run_sweep};
+pub use shard::Shard;
 
 /// Sweeps larger than this are refused: a typo in `steps`, not a sweep (a
 /// run keeps its rows in memory, about half a kilobyte each; split larger
@@ -69,4 +70,3 @@ pub fn fingerprint(text: &str) -> String {
 pub fn sweep_files(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, SceneError> {
     caster_harness::scene_files(dir)
 }
-

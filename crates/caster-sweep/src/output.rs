@@ -332,11 +332,9 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
         for &c in &mapped_metrics(plan) {
             let mut cells = vec![vec![f64::NAN; ax.bins()]; ay.bins()];
             for r in rows {
-                let (Some(vx), Some(vy), Some(v)) = (
-                    r.get(Column::Input(x)),
-                    r.get(Column::Input(y)),
-                    r.get(c),
-                ) else {
+                let (Some(vx), Some(vy), Some(v)) =
+                    (r.get(Column::Input(x)), r.get(Column::Input(y)), r.get(c))
+                else {
                     continue;
                 };
                 if let (Some(bx), Some(by)) = (ax.bin(vx), ay.bin(vy)) {
@@ -357,10 +355,7 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
                 &cells,
                 "%",
             );
-            out.push((
-                format!("{}__{}__{}.svg", c.name(), x.name(), y.name()),
-                svg,
-            ));
+            out.push((format!("{}__{}__{}.svg", c.name(), x.name(), y.name()), svg));
         }
     }
     out
@@ -479,7 +474,10 @@ pub fn merge_outputs(
             ))
         })?;
         let summary: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-            SweepError::Input(format!("{}: not a sweep summary: {e}", summary_path.display()))
+            SweepError::Input(format!(
+                "{}: not a sweep summary: {e}",
+                summary_path.display()
+            ))
         })?;
         let name = summary_field(&summary, "sweep", &summary_path)?;
         let fp = summary_field(&summary, "fingerprint", &summary_path)?;
@@ -517,7 +515,10 @@ pub fn merge_outputs(
             }
         }
         if seen.contains(&shard) {
-            return Err(SweepError::Input(format!("{}: shard {shard} given twice", dir.display())));
+            return Err(SweepError::Input(format!(
+                "{}: shard {shard} given twice",
+                dir.display()
+            )));
         }
         let shard_rows = read_points_csv(&dir.join("points.csv"))?;
         let expected = this.shard_size(shard);
@@ -549,11 +550,17 @@ pub fn merge_outputs(
         .map(|k| format!("{k}/{}", first.count))
         .collect();
     if !missing.is_empty() {
-        return Err(SweepError::Input(format!("shards missing: {}", missing.join(", "))));
+        return Err(SweepError::Input(format!(
+            "shards missing: {}",
+            missing.join(", ")
+        )));
     }
     rows.sort_by_key(|r| r.point);
     if let Some(w) = rows.windows(2).find(|w| w[0].point == w[1].point) {
-        return Err(SweepError::Input(format!("point {} appears twice", w[0].point)));
+        return Err(SweepError::Input(format!(
+            "point {} appears twice",
+            w[0].point
+        )));
     }
     let files = write_outputs(out, &plan, Shard::WHOLE, &rows)?;
     Ok((plan, rows, files))

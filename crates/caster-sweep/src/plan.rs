@@ -64,7 +64,9 @@ fn resolve(
         None => Axis::Values(vec![default]),
         Some(AxisSpec::Fixed(v)) => Axis::Values(vec![*v]),
         Some(AxisSpec::Values { values }) if values.is_empty() => {
-            return err(format!("axes.{name}.values is empty: expected at least one value"));
+            return err(format!(
+                "axes.{name}.values is empty: expected at least one value"
+            ));
         }
         Some(AxisSpec::Values { values }) => Axis::Values(values.clone()),
         Some(AxisSpec::Range { from, to, steps }) => match (grid, steps) {
@@ -110,7 +112,13 @@ fn resolve_axes(sweep: &Sweep, at: &At<'_>) -> Result<Vec<Axis>, SceneError> {
                 ),
             ));
         }
-        axes.push(resolve(input, spec, input.default_in(&sweep.engine), grid, at)?);
+        axes.push(resolve(
+            input,
+            spec,
+            input.default_in(&sweep.engine),
+            grid,
+            at,
+        )?);
     }
     Ok(axes)
 }
@@ -125,7 +133,10 @@ fn check_engine_sweep(sweep: &Sweep, axes: &[Axis], at: &At<'_>) -> Result<(), S
                 return Err(at(
                     "axes",
                     name,
-                    format!("axes.{name} takes {v}: engine.{} expected {}", e.field, e.expected),
+                    format!(
+                        "axes.{name} takes {v}: engine.{} expected {}",
+                        e.field, e.expected
+                    ),
                 ));
             }
         }
@@ -188,7 +199,8 @@ impl SweepPlan {
     /// [`SceneError`] with the file, line, column, key and what was expected.
     pub fn from_toml_str(text: &str, origin: &str, name: &str) -> Result<Self, SceneError> {
         let sweep: Sweep = parse_located(text, origin)?;
-        let at = |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
+        let at =
+            |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
         if let Sample::Random { .. } = sweep.sample {
             count_points(&sweep, &[], &at)?;
@@ -213,7 +225,11 @@ impl SweepPlan {
     /// [`SceneError`] if it cannot be read or used.
     pub fn from_file(path: &std::path::Path) -> Result<Self, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| SceneError::read(path, false, &e))?;
-        Self::from_toml_str(&text, &path.display().to_string(), &caster_harness::scene_id(path))
+        Self::from_toml_str(
+            &text,
+            &path.display().to_string(),
+            &caster_harness::scene_id(path),
+        )
     }
 
     /// A fingerprint of the sweep file and the code that runs it: outputs
@@ -396,4 +412,3 @@ impl SweepPlan {
             .map_err(|e| SweepError::Internal(format!("cannot write the scene: {e}")))
     }
 }
-

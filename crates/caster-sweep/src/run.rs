@@ -69,9 +69,13 @@ fn journal_header(plan: &SweepPlan, shard: Shard) -> String {
 
 /// Read the journal: its complete rows, and the byte length they end at (a
 /// last line cut short by a kill is dropped).
-fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>, u64), SweepError> {
-    let file =
-        std::fs::File::open(path).map_err(|e| SweepError::io(path, "cannot read the journal", &e))?;
+fn read_journal(
+    path: &Path,
+    plan: &SweepPlan,
+    shard: Shard,
+) -> Result<(Vec<Row>, u64), SweepError> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| SweepError::io(path, "cannot read the journal", &e))?;
     let mut reader = std::io::BufReader::new(file);
     let header = journal_header(plan, shard);
     let mut rows = Vec::new();
@@ -133,7 +137,7 @@ fn read_journal(path: &Path, plan: &SweepPlan, shard: Shard) -> Result<(Vec<Row>
 ///
 /// # Errors
 /// A journal that cannot be read, written or belongs to another sweep.
-#[allow(clippy::too_many_lines)] // one procedure: resume, spawn, collect
+// one procedure: resume, spawn, collect
 pub fn run_sweep(
     plan: &SweepPlan,
     opts: &RunOptions<'_>,
@@ -153,10 +157,9 @@ pub fn run_sweep(
     };
     let index_in_shard =
         |point: u64| (point / group - (shard.number - 1)) / shard.count * group + point % group;
-    #[allow(clippy::cast_possible_truncation)] // bounded by MAX_POINTS
+    // bounded by MAX_POINTS
     let mut done = vec![false; size as usize];
     rows.retain(|r| {
-        #[allow(clippy::cast_possible_truncation)]
         let slot = &mut done[index_in_shard(r.point) as usize];
         let first = !*slot;
         *slot = true;
@@ -204,7 +207,6 @@ pub fn run_sweep(
                         }
                         let first = shard.group(j) * group;
                         for (k, index) in (first..(first + group).min(plan.total)).enumerate() {
-                            #[allow(clippy::cast_possible_truncation)]
                             if done[(j * group) as usize + k] {
                                 continue;
                             }

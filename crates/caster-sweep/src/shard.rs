@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::SweepError;
 
 /// A part of a sweep. Points come in groups that share a settled robot
-/// ([`SweepPlan::group_size`] consecutive points); shard `K` of `N` holds the
+/// ([`crate::SweepPlan::group_size`] consecutive points); shard `K` of `N` holds the
 /// groups with `group % N == K − 1`, so no settled robot is split between
 /// shards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -71,4 +71,3 @@ impl std::str::FromStr for Shard {
         Ok(Self { number, count })
     }
 }
-

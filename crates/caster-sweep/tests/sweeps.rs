@@ -5,16 +5,16 @@
 //! rows say is physics: the independent Lagrangian model agrees everywhere,
 //! the model without wheel dynamics always underestimates the impulse, and
 //! an engine point is the scene `caster run` runs.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use caster_harness::{Scene, SettleCache, run_scene};
 use caster_sweep::{
     Column, JOURNAL_FILE, RunOptions, Shard, Status, SweepPlan, merge_outputs, run_sweep,
     write_outputs,
 };
-use caster_harness::{Scene, SettleCache, run_scene};
 
 /// The Lagrangian model's KKT impulse shares no formula with Eq. 62 and
 /// agrees with it to rounding: a few hundred flops and one 15×15 solve.
@@ -204,12 +204,7 @@ fn shards_partition_a_sweep_into_whole_groups() {
     }
 }
 
-fn run(
-    plan: &SweepPlan,
-    dir: &Path,
-    shard: Shard,
-    threads: usize,
-) -> Vec<caster_sweep::Row> {
+fn run(plan: &SweepPlan, dir: &Path, shard: Shard, threads: usize) -> Vec<caster_sweep::Row> {
     let cancel = AtomicBool::new(false);
     let outcome = run_sweep(
         plan,
@@ -324,7 +319,10 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
         &mut |_, _, _| {},
     )
     .unwrap_err();
-    assert!(e.is_input(), "a journal of another sweep is the user's input");
+    assert!(
+        e.is_input(),
+        "a journal of another sweep is the user's input"
+    );
     let e = e.to_string();
     assert!(e.contains("another sweep") && e.contains("--fresh"), "{e}");
 
@@ -359,7 +357,10 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
     }
     // Missing, doubled and foreign shards are refused.
     let e = merge_outputs(&tmp("m2"), &shard_dirs[..2]).unwrap_err();
-    assert!(e.is_input(), "missing shards are bad input, not an I/O failure");
+    assert!(
+        e.is_input(),
+        "missing shards are bad input, not an I/O failure"
+    );
     let e = e.to_string();
     assert!(e.contains("missing") && e.contains("3/3"), "{e}");
     let e = merge_outputs(

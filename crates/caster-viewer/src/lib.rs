@@ -198,7 +198,6 @@ impl Recorder {
         position_m: [f64; 3],
         radius_m: f64,
     ) -> Result<(), ViewerError> {
-        #[allow(clippy::cast_possible_truncation)]
         self.rec.log(
             path,
             &rerun::Points3D::new([f32s(position_m)]).with_radii([radius_m as f32]),
@@ -234,14 +233,12 @@ impl Recorder {
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
     // Rerun's geometry is f32: display precision only, never used for results.
-    #[allow(clippy::cast_possible_truncation)]
     v.map(|x| x as f32)
 }
 
 fn pose_transform(pose: &caster_sim::Pose) -> rerun::Transform3D {
     let t = pose.translation;
     let q = pose.rotation;
-    #[allow(clippy::cast_possible_truncation)]
     rerun::Transform3D::from_translation_rotation(
         f32s([t.x, t.y, t.z]),
         rerun::Quaternion::from_xyzw([q.x as f32, q.y as f32, q.z as f32, q.w as f32]),
@@ -297,7 +294,6 @@ impl SceneRecorder {
     fn log_geometry(&self, robot: &SimRobot, wall: &WallGeometry) -> Result<(), ViewerError> {
         let rec = self.rec.stream();
         let p = robot.params();
-        #[allow(clippy::cast_possible_truncation)]
         let f = |x: f64| x as f32;
         rec.log_static(
             "world/ground",

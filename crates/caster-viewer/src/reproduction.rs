@@ -16,16 +16,14 @@ pub fn record_reproduction(rp: &Reproduction, sink: &Sink) -> Result<(), ViewerE
             rec.name_series(
                 &format!("plots/forces/{comp}/{model}"),
                 &format!("{comp} {model}"),
-            )
-            ?;
+            )?;
         }
     }
     for (k, r) in rp.forces.iter().enumerate() {
         rec.set_time(k as u64, r.t_s);
         for (m, model) in FORCE_MODELS.iter().enumerate() {
             for (c, comp) in ["fx", "fy", "mz"].iter().enumerate() {
-                rec.scalar(&format!("plots/forces/{comp}/{model}"), r.forces[m][c])
-                    ?;
+                rec.scalar(&format!("plots/forces/{comp}/{model}"), r.forces[m][c])?;
             }
         }
     }
@@ -36,12 +34,9 @@ pub fn record_reproduction(rp: &Reproduction, sink: &Sink) -> Result<(), ViewerE
         );
         // directions are whole degrees in [0, 360): the cast is exact
         rec.set_time(g.direction_deg as u64, g.direction_deg);
-        rec.scalar(&format!("{path}/exact"), g.exact_n_s)
-            ?;
-        rec.scalar(&format!("{path}/incomplete"), g.incomplete_n_s)
-            ?;
-        rec.scalar(&format!("{path}/rapier"), g.rapier_n_s)
-            ?;
+        rec.scalar(&format!("{path}/exact"), g.exact_n_s)?;
+        rec.scalar(&format!("{path}/incomplete"), g.incomplete_n_s)?;
+        rec.scalar(&format!("{path}/rapier"), g.rapier_n_s)?;
     }
     if let Some(rows) = &rp.tracking {
         for (k, r) in rows.iter().enumerate() {
@@ -51,15 +46,11 @@ pub fn record_reproduction(rp: &Reproduction, sink: &Sink) -> Result<(), ViewerE
                 ("exact_ff", r.exact_ff),
                 ("incomplete_ff", r.incomplete_ff),
             ] {
-                rec.scalar(&format!("plots/tracking/{name}/x"), p[0])
-                    ?;
-                rec.scalar(&format!("plots/tracking/{name}/y"), p[1])
-                    ?;
-                rec.point(&format!("world/tracking/{name}"), [p[0], p[1], 0.0], 0.01)
-                    ?;
+                rec.scalar(&format!("plots/tracking/{name}/x"), p[0])?;
+                rec.scalar(&format!("plots/tracking/{name}/y"), p[1])?;
+                rec.point(&format!("world/tracking/{name}"), [p[0], p[1], 0.0], 0.01)?;
             }
         }
     }
     rec.flush()
-
 }

@@ -1,7 +1,7 @@
 //! A scene's recording holds the robot's entity tree on the `sim_time` and
 //! `step` timelines, the wall impulse the harness measured, and the verdict;
 //! a `.rrd` written to disk decodes back to the same entities.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::collections::BTreeSet;
 

@@ -198,18 +198,21 @@ mod tests {
     #[test]
     fn a_type_error_inside_an_inline_table_names_the_dotted_key() {
         #[derive(Debug, serde::Deserialize)]
-        #[allow(dead_code)] // only parsed
+        #[expect(dead_code)] // only parsed
         struct T {
             a: Inner,
         }
         #[derive(Debug, serde::Deserialize)]
-        #[allow(dead_code)] // only parsed
+        #[expect(dead_code)] // only parsed
         struct Inner {
             b: f64,
         }
         let e = parse_located::<T>("a = { b = \"no\" }\n", "f.toml").unwrap_err();
         let text = e.to_string();
-        assert!(text.starts_with("f.toml:1:") && text.contains("a.b"), "{text}");
+        assert!(
+            text.starts_with("f.toml:1:") && text.contains("a.b"),
+            "{text}"
+        );
     }
 
     #[test]
@@ -219,6 +222,9 @@ mod tests {
             false,
             &std::io::Error::from(std::io::ErrorKind::NotFound),
         );
-        assert!(e.to_string().starts_with("missing.toml: cannot read: "), "{e}");
+        assert!(
+            e.to_string().starts_with("missing.toml: cannot read: "),
+            "{e}"
+        );
     }
 }

@@ -1,6 +1,5 @@
 //! Shared strategies and tolerances for the model's property tests.
-#![allow(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
-#![allow(dead_code)]
+#![allow(dead_code)] // shared by several test files; each uses part of it
 
 use caster_model::RobotParams;
 use nalgebra::Vector3;

@@ -88,7 +88,10 @@ pub fn impulse_geometry(opts: &Options, o: &mut Outputs) -> Vec<GeometryRow> {
             ],
             equal_aspect: true,
         };
-        o.figure(&format!("fig{:02}_impulse_geometry.svg", 8 + n), plot.to_svg());
+        o.figure(
+            &format!("fig{:02}_impulse_geometry.svg", 8 + n),
+            plot.to_svg(),
+        );
         let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(l, h), g| {
             (l.min(g.exact_n_s), h.max(g.exact_n_s))
         });

@@ -93,5 +93,4 @@ pub fn tracking(
         }
     }
     Ok(rows)
-
 }
