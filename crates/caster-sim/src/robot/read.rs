@@ -1,0 +1,130 @@
+//! Reading the robot's state back from the engine: generalized velocities,
+//! body velocities, kinetic energy, wheel slip, contact impulses.
+
+use super::*;
+
+impl SimRobot {
+    /// The state, read from the multibody's generalized velocities.
+    #[must_use]
+    pub fn state(&self) -> SimState {
+        let (mb, _) = self.multibody();
+        let gv = mb.generalized_velocity();
+        let p = self.dofs.platform;
+        let pose = self.platform_pose();
+        let (v_world, w_world) = if self.settings.root == RootMode::HeldLevel {
+            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
+        } else {
+            (
+                v3(gv[p], gv[p + 1], gv[p + 2]),
+                v3(gv[p + 3], gv[p + 4], gv[p + 5]),
+            )
+        };
+        let beta = self.heading_rad();
+        let (s, c) = beta.sin_cos();
+        let twist = [
+            c * v_world.x + s * v_world.y,
+            -s * v_world.x + c * v_world.y,
+            w_world.z,
+        ];
+        let phi = self.phi_rad();
+        let chains = std::array::from_fn(|i| {
+            let phi_dot = gv[self.dofs.steer[i]];
+            ChainState {
+                phi_rad: phi[i],
+                eta_dot: twist[2] - phi_dot,
+                theta_dot: gv[self.dofs.spin[i]],
+                phi_dot,
+            }
+        });
+        SimState {
+            time_s: self.time_s,
+            position_m: pose.translation.into(),
+            heading_rad: beta,
+            twist_in_body: twist,
+            vertical_velocity_m_per_s: v_world.z,
+            chains,
+        }
+    }
+
+    /// Linear (of the centre of mass) and angular velocity of a robot body,
+    /// world frame, from the multibody's own body Jacobian and generalized
+    /// velocities (never from the possibly stale `RigidBody` velocities).
+    fn body_velocity(&self, body: RigidBodyHandle) -> (Vector, Vector) {
+        let (mb, _) = self.multibody();
+        let id = Self::link_id(&self.world.multibody_joints, body)
+            .expect("robot body is in the multibody");
+        // J·q̇ by hand into a fixed array: the harness reads velocities every
+        // step, and a matrix-vector product would allocate its result.
+        let (jac, qdot) = (mb.body_jacobian(id), mb.generalized_velocity());
+        let mut v = [0.0; 6];
+        for (row, out) in v.iter_mut().enumerate() {
+            for (col, q) in qdot.iter().enumerate() {
+                *out += jac[(row, col)] * q;
+            }
+        }
+        (v3(v[0], v[1], v[2]), v3(v[3], v[4], v[5]))
+    }
+
+    /// Total kinetic energy of the seven bodies (J), from the engine's body
+    /// velocities and its stored mass properties.
+    #[must_use]
+    pub fn kinetic_energy_j(&self) -> f64 {
+        [self.platform]
+            .into_iter()
+            .chain(self.links)
+            .chain(self.wheels)
+            .map(|h| {
+                let rb = &self.world.bodies[h];
+                let mp = &rb.mass_properties().local_mprops;
+                let (v, w) = self.body_velocity(h);
+                let rot = self.body_pose(h).rotation * mp.principal_inertia_local_frame;
+                let w_local = rot.inverse() * w;
+                let i = mp.principal_inertia();
+                0.5 * rb.mass() * v.length_squared()
+                    + 0.5
+                        * (i.x * w_local.x * w_local.x
+                            + i.y * w_local.y * w_local.y
+                            + i.z * w_local.z * w_local.z)
+            })
+            .sum()
+    }
+
+    /// Horizontal slip velocity of each wheel's ground contact point, world
+    /// frame (m/s): the velocity of the wheel's material point directly below
+    /// its centre, from the engine's body velocities.
+    #[must_use]
+    pub fn wheel_slip_m_per_s(&self) -> [[f64; 2]; CHAINS] {
+        self.wheels.map(|h| {
+            let (v, w) = self.body_velocity(h);
+            let at_contact = v + w.cross(v3(0.0, 0.0, -self.params.r_m));
+            [at_contact.x, at_contact.y]
+        })
+    }
+
+    /// The step's contact impulses between two colliders (zero if none).
+    #[must_use]
+    pub fn pair_impulse(&self, first: ColliderHandle, second: ColliderHandle) -> PairImpulse {
+        let Some(pair) = self.world.narrow_phase.contact_pair(first, second) else {
+            return PairImpulse::default();
+        };
+        // The manifold normal points from the pair's collider1 towards collider2,
+        // and its impulse pushes collider1 along −normal.
+        let sign = if pair.collider1 == first { -1.0 } else { 1.0 };
+        let mut out = PairImpulse::default();
+        let mut vec = Vector::ZERO;
+        for m in pair.solver_manifolds() {
+            for pt in &m.points {
+                let j = pt.data.impulse;
+                let t = pt.data.tangent_impulse.norm();
+                if j != 0.0 || t != 0.0 {
+                    out.points += 1;
+                }
+                out.normal_n_s += j;
+                out.tangential_n_s += t;
+                vec += m.data.normal * (sign * j);
+            }
+        }
+        out.normal_on_first_in_world = vec.into();
+        out
+    }
+}

@@ -1,0 +1,89 @@
+//! The engine settings in force, recorded with every result.
+
+use super::*;
+
+/// The rapier version this crate is pinned to (Cargo.toml: `=0.36.1`).
+pub const RAPIER_VERSION: &str = "0.36.1";
+
+/// Every engine parameter that can change the simulated physics, as the
+/// engine holds them: recorded next to every result.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EngineRecord {
+    /// `rapier3d-f64` version.
+    pub rapier: &'static str,
+    /// Always "f64" (the `rapier3d-f64` build) with `enhanced-determinism`.
+    pub float: &'static str,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// `num_solver_iterations` (substeps).
+    pub num_solver_iterations: usize,
+    /// `num_internal_stabilization_iterations`.
+    pub num_internal_stabilization_iterations: usize,
+    /// `num_internal_pgs_iterations`.
+    pub num_internal_pgs_iterations: usize,
+    /// `contact_softness` (natural frequency Hz, damping ratio).
+    pub contact_softness: [f64; 2],
+    /// `static_contact_softness` (natural frequency Hz, damping ratio).
+    pub static_contact_softness: [f64; 2],
+    /// `warmstart_coefficient`.
+    pub warmstart_coefficient: f64,
+    /// `normalized_allowed_linear_error` (m).
+    pub normalized_allowed_linear_error: f64,
+    /// `normalized_prediction_distance` (m).
+    pub normalized_prediction_distance: f64,
+    /// `normalized_max_corrective_velocity` (m/s).
+    pub normalized_max_corrective_velocity: f64,
+    /// `contact_recycling`.
+    pub contact_recycling: bool,
+    /// `contact_clustering`.
+    pub contact_clustering: bool,
+    /// `friction_in_bias_pass`.
+    pub friction_in_bias_pass: bool,
+    /// `max_ccd_substeps`.
+    pub max_ccd_substeps: usize,
+    /// `friction_model` (its Debug form).
+    pub friction_model: String,
+    /// Gravity (m/s²), world frame.
+    pub gravity_m_per_s2: [f64; 3],
+    /// Multibody DoF damping actually in force (max over DoFs).
+    pub max_joint_damping: f64,
+    /// The project's own settings.
+    pub settings: EngineSettings,
+}
+
+impl SimRobot {
+    /// What the engine is running with.
+    #[must_use]
+    pub fn engine_record(&self) -> EngineRecord {
+        let ip = &self.world.integration_parameters;
+        let (mb, _) = self.multibody();
+        EngineRecord {
+            rapier: RAPIER_VERSION,
+            float: "f64, enhanced-determinism",
+            dt_s: ip.dt,
+            num_solver_iterations: ip.num_solver_iterations,
+            num_internal_stabilization_iterations: ip.num_internal_stabilization_iterations,
+            num_internal_pgs_iterations: ip.num_internal_pgs_iterations,
+            contact_softness: [
+                ip.contact_softness.natural_frequency,
+                ip.contact_softness.damping_ratio,
+            ],
+            static_contact_softness: [
+                ip.static_contact_softness.natural_frequency,
+                ip.static_contact_softness.damping_ratio,
+            ],
+            warmstart_coefficient: ip.warmstart_coefficient,
+            normalized_allowed_linear_error: ip.normalized_allowed_linear_error,
+            normalized_prediction_distance: ip.normalized_prediction_distance,
+            normalized_max_corrective_velocity: ip.normalized_max_corrective_velocity,
+            contact_recycling: ip.contact_recycling,
+            contact_clustering: ip.contact_clustering,
+            friction_in_bias_pass: ip.friction_in_bias_pass,
+            max_ccd_substeps: ip.max_ccd_substeps,
+            friction_model: format!("{:?}", ip.friction_model),
+            gravity_m_per_s2: self.world.gravity.into(),
+            max_joint_damping: mb.damping().iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+            settings: self.settings,
+        }
+    }
+}
