@@ -135,68 +135,34 @@ fn header(common: &Common, what: &str) -> String {
     )
 }
 
+/// The arguments of `caster model impulse`.
+#[derive(Debug, Clone, Copy)]
+struct ImpulseQuery<'a> {
+    common: &'a Common,
+    twist: &'a [f64; 3],
+    normal: &'a [f64; 2],
+    contact: &'a [f64; 2],
+    restitution: &'a f64,
+    no_wheels: &'a bool,
+}
+
+/// The arguments of `caster model torque`.
+#[derive(Debug, Clone, Copy)]
+struct TorqueQuery<'a> {
+    phi_deg: &'a [f64; 3],
+    rates: &'a [f64; 3],
+    accelerations: &'a [f64; 3],
+    params: &'a Option<std::path::PathBuf>,
+    name: &'a String,
+    no_wheels: &'a bool,
+    json: &'a bool,
+}
+
 /// Run `caster model …`.
 pub fn run(args: &ModelArgs, out: &mut dyn Write) -> Result<(), CliError> {
     match &args.query {
-        Query::Inertia { common, no_wheels } => {
-            let params = common.robot()?;
-            let w = wheels(*no_wheels);
-            let i = formulation::inertia(common.formulation, &params, &common.phi_rad(), w)
-                .map_err(|e| refused(&e))?;
-            let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
-            let value = json!({
-                "inertia": rows,
-                "phi_deg": common.phi_deg,
-                "formulation": common.formulation.name(),
-                "wheel_dynamics": w,
-                "units": "kg (rows/columns v_x, v_y) and kg·m, kg·m² (ω)",
-            });
-            let mut table = header(
-                common,
-                if *no_wheels {
-                    "[I_uu] without wheel dynamics"
-                } else {
-                    "[I_uu]"
-                },
-            );
-            for r in &rows {
-                table += &format!("  {:>14.8} {:>14.8} {:>14.8}\n", r[0], r[1], r[2]);
-            }
-            emit(out, common.json, &value, &table)
-        }
-        Query::Rates { common, twist } => {
-            let params = common.robot()?;
-            let rates = formulation::chain_rates(
-                common.formulation,
-                &params,
-                &common.phi_rad(),
-                &Vector3::from(*twist),
-            )
-            .map_err(|e| refused(&e))?;
-            let chains: Vec<_> = rates
-                .iter()
-                .map(|r| json!({"eta_dot": r[0], "theta_dot": r[1], "phi_dot": r[2]}))
-                .collect();
-            let value = json!({
-                "chains": chains,
-                "phi_deg": common.phi_deg,
-                "twist": twist,
-                "formulation": common.formulation.name(),
-                "units": "rad/s",
-            });
-            let mut table = header(common, "Joint rates (rad/s)");
-            table += &format!("  {:<6} {:>14} {:>14} {:>14}\n", "chain", "η̇", "θ̇", "φ̇");
-            for (i, r) in rates.iter().enumerate() {
-                table += &format!(
-                    "  {:<6} {:>14.8} {:>14.8} {:>14.8}\n",
-                    i + 1,
-                    r[0],
-                    r[1],
-                    r[2]
-                );
-            }
-            emit(out, common.json, &value, &table)
-        }
+        Query::Inertia { common, no_wheels } => inertia(common, no_wheels, out),
+        Query::Rates { common, twist } => rates(common, twist, out),
         Query::Impulse {
             common,
             twist,
@@ -204,163 +170,279 @@ pub fn run(args: &ModelArgs, out: &mut dyn Write) -> Result<(), CliError> {
             contact,
             restitution,
             no_wheels,
-        } => {
-            let params = common.robot()?;
-            let wall = WallContact {
-                contact_in_body: Vector2::from(*contact),
-                normal_in_body: Vector2::from(*normal),
-                restitution: *restitution,
-            };
-            let r = formulation::impulse(
-                common.formulation,
-                &params,
-                &common.phi_rad(),
-                &Vector3::from(*twist),
-                &wall,
-                wheels(*no_wheels),
-            )
-            .map_err(|e| refused(&e))?;
-            let value = json!({
-                "impulse_n_s": r.impulse_n_s,
-                "twist_after": r.twist_after,
-                "effective_mass_kg": r.effective_mass_kg,
-                "energy_lost_j": r.energy_lost_j,
-                "normal_velocity_before_m_per_s": r.normal_velocity_before_m_per_s,
-                "twist_before": r.twist_before,
-                "restitution": restitution,
-                "phi_deg": common.phi_deg,
-                "formulation": common.formulation.name(),
-                "wheel_dynamics": wheels(*no_wheels),
-            });
-            let [vx, vy, wz] = r.twist_after;
-            let table = header(common, "Wall impact")
-                + &format!(
-                    "  impulse          {:.8} N·s\n  effective mass   {:.8} kg\n  v_n before       {:.8} m/s\n  twist after      ({vx:.8}, {vy:.8}, {wz:.8})\n  energy lost      {:.8} J\n",
-                    r.impulse_n_s,
-                    r.effective_mass_kg,
-                    r.normal_velocity_before_m_per_s,
-                    r.energy_lost_j
-                );
-            emit(out, common.json, &value, &table)
-        }
+        } => impulse(
+            &ImpulseQuery {
+                common,
+                twist,
+                normal,
+                contact,
+                restitution,
+                no_wheels,
+            },
+            out,
+        ),
         Query::Force {
             common,
             twist,
             twist_rate,
             no_wheels,
-        } => {
-            let params = common.robot()?;
-            let f = formulation::operational_force(
-                common.formulation,
-                &params,
-                &common.phi_rad(),
-                &Vector3::from(*twist),
-                &Vector3::from(*twist_rate),
-                wheels(*no_wheels),
-            )
-            .map_err(|e| refused(&e))?;
-            let value = json!({
-                "force": [f.x, f.y, f.z],
-                "twist": twist,
-                "twist_rate": twist_rate,
-                "phi_deg": common.phi_deg,
-                "formulation": common.formulation.name(),
-                "wheel_dynamics": wheels(*no_wheels),
-                "units": "N, N, N·m",
-            });
-            let table = header(common, "Operational force")
-                + &format!(
-                    "  F_x {:.8} N\n  F_y {:.8} N\n  M_z {:.8} N·m\n",
-                    f.x, f.y, f.z
-                );
-            emit(out, common.json, &value, &table)
-        }
+        } => force(common, twist, twist_rate, no_wheels, out),
         Query::Torque {
             phi_deg,
             rates,
             accelerations,
             params,
-            formulation: name,
+            formulation,
             no_wheels,
             json,
-        } => {
-            let robot = match params {
-                None => caster_model::RobotParams::default(),
-                Some(p) => caster_model::RobotParams::from_toml_file(p)
-                    .map_err(|e| CliError::usage(e.to_string()))?,
-            };
-            let phi = caster_model::deg_to_rad(phi_deg);
-            let (r, a) = (Vector3::from(*rates), Vector3::from(*accelerations));
-            let tau = if name == "noc" {
-                if *no_wheels {
-                    return Err(CliError::usage(
-                        "--formulation noc models all seven bodies; --no-wheels is not available with it",
-                    ));
-                }
-                NocModel::new(&robot, &phi)
-                    .map_err(|e| refused(&e))?
-                    .torque(&r, &a)
-            } else {
-                let f: Formulation = name
-                    .parse()
-                    .map_err(|e: String| CliError::usage(format!("{e}, or noc")))?;
-                formulation::actuator_torque(f, &robot, &phi, &r, &a, wheels(*no_wheels))
-                    .map_err(|e| refused(&e))?
-            };
-            let value = json!({
-                "torque": [tau.x, tau.y, tau.z],
-                "actuators": ["theta1", "theta2", "phi3"],
-                "phi_deg": phi_deg,
-                "formulation": name,
-                "units": "N·m",
-            });
-            let [p1, p2, p3] = *phi_deg;
-            let table = format!(
-                "Actuator torques at φ = ({p1}°, {p2}°, {p3}°), formulation {name}\n  τ_θ1 {:.8} N·m\n  τ_θ2 {:.8} N·m\n  τ_φ3 {:.8} N·m\n",
-                tau.x, tau.y, tau.z
-            );
-            emit(out, *json, &value, &table)
-        }
-        Query::Singularity { common } => {
-            let params = common.robot()?;
-            let phi = common.phi_rad();
-            let ca = actuator_condition(&params, &phi);
-            let cj = jp_condition(&params, &phi);
-            let singular = actuator_singular_phi3(&params, phi[0], phi[1]);
-            let (kind, roots): (&str, Vec<f64>) = match &singular {
-                SingularPhi3::Never => ("never", vec![]),
-                SingularPhi3::At(r) => ("at", r.iter().map(|x| x.to_degrees()).collect()),
-                SingularPhi3::Always => ("always", vec![]),
-            };
-            let finite = |x: f64| {
-                if x.is_finite() {
-                    json!(x)
-                } else {
-                    json!("inf")
-                }
-            };
-            let value = json!({
-                "actuator_condition": finite(ca),
-                "jp_condition": finite(cj),
-                "limit": caster_model::error::SINGULAR_CONDITION_LIMIT,
-                "singular": ca.is_nan() || ca > caster_model::error::SINGULAR_CONDITION_LIMIT,
-                "singular_phi3": {"kind": kind, "phi3_deg": roots},
-                "phi_deg": common.phi_deg,
-            });
-            let roots_text = match singular {
-                SingularPhi3::Never => "none".to_owned(),
-                SingularPhi3::Always => "every φ3 (θ1 and θ2 rows are parallel)".to_owned(),
-                SingularPhi3::At(_) => roots
-                    .iter()
-                    .map(|d| format!("{d:.6}°"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            };
-            let [a, b, c] = common.phi_deg;
-            let table = format!(
-                "Actuator set (θ1, θ2, φ3) at φ = ({a}°, {b}°, {c}°)\n  cond [G_u^a]      {ca:.6e}\n  cond J_p (Eq. 23) {cj:.6e}\n  singular φ3 for φ1 = {a}°, φ2 = {b}°: {roots_text}\n"
-            );
-            emit(out, common.json, &value, &table)
-        }
+        } => torque(
+            &TorqueQuery {
+                phi_deg,
+                rates,
+                accelerations,
+                params,
+                name: formulation,
+                no_wheels,
+                json,
+            },
+            out,
+        ),
+        Query::Singularity { common } => singularity(common, out),
     }
+}
+
+/// `caster model inertia`.
+fn inertia(common: &Common, no_wheels: &bool, out: &mut dyn Write) -> Result<(), CliError> {
+    let params = common.robot()?;
+    let w = wheels(*no_wheels);
+    let i = formulation::inertia(common.formulation, &params, &common.phi_rad(), w)
+        .map_err(|e| refused(&e))?;
+    let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
+    let value = json!({
+        "inertia": rows,
+        "phi_deg": common.phi_deg,
+        "formulation": common.formulation.name(),
+        "wheel_dynamics": w,
+        "units": "kg (rows/columns v_x, v_y) and kg·m, kg·m² (ω)",
+    });
+    let mut table = header(
+        common,
+        if *no_wheels {
+            "[I_uu] without wheel dynamics"
+        } else {
+            "[I_uu]"
+        },
+    );
+    for r in &rows {
+        table += &format!("  {:>14.8} {:>14.8} {:>14.8}\n", r[0], r[1], r[2]);
+    }
+    emit(out, common.json, &value, &table)
+}
+
+/// `caster model rates`.
+fn rates(common: &Common, twist: &[f64; 3], out: &mut dyn Write) -> Result<(), CliError> {
+    let params = common.robot()?;
+    let rates = formulation::chain_rates(
+        common.formulation,
+        &params,
+        &common.phi_rad(),
+        &Vector3::from(*twist),
+    )
+    .map_err(|e| refused(&e))?;
+    let chains: Vec<_> = rates
+        .iter()
+        .map(|r| json!({"eta_dot": r[0], "theta_dot": r[1], "phi_dot": r[2]}))
+        .collect();
+    let value = json!({
+        "chains": chains,
+        "phi_deg": common.phi_deg,
+        "twist": twist,
+        "formulation": common.formulation.name(),
+        "units": "rad/s",
+    });
+    let mut table = header(common, "Joint rates (rad/s)");
+    table += &format!("  {:<6} {:>14} {:>14} {:>14}\n", "chain", "η̇", "θ̇", "φ̇");
+    for (i, r) in rates.iter().enumerate() {
+        table += &format!(
+            "  {:<6} {:>14.8} {:>14.8} {:>14.8}\n",
+            i + 1,
+            r[0],
+            r[1],
+            r[2]
+        );
+    }
+    emit(out, common.json, &value, &table)
+}
+
+/// `caster model impulse`.
+fn impulse(q: &ImpulseQuery<'_>, out: &mut dyn Write) -> Result<(), CliError> {
+    let ImpulseQuery {
+        common,
+        twist,
+        normal,
+        contact,
+        restitution,
+        no_wheels,
+    } = *q;
+    let params = common.robot()?;
+    let wall = WallContact {
+        contact_in_body: Vector2::from(*contact),
+        normal_in_body: Vector2::from(*normal),
+        restitution: *restitution,
+    };
+    let r = formulation::impulse(
+        common.formulation,
+        &params,
+        &common.phi_rad(),
+        &Vector3::from(*twist),
+        &wall,
+        wheels(*no_wheels),
+    )
+    .map_err(|e| refused(&e))?;
+    let value = json!({
+        "impulse_n_s": r.impulse_n_s,
+        "twist_after": r.twist_after,
+        "effective_mass_kg": r.effective_mass_kg,
+        "energy_lost_j": r.energy_lost_j,
+        "normal_velocity_before_m_per_s": r.normal_velocity_before_m_per_s,
+        "twist_before": r.twist_before,
+        "restitution": restitution,
+        "phi_deg": common.phi_deg,
+        "formulation": common.formulation.name(),
+        "wheel_dynamics": wheels(*no_wheels),
+    });
+    let [vx, vy, wz] = r.twist_after;
+    let table = header(common, "Wall impact")
+        + &format!(
+            "  impulse          {:.8} N·s\n  effective mass   {:.8} kg\n  v_n before       {:.8} m/s\n  twist after      ({vx:.8}, {vy:.8}, {wz:.8})\n  energy lost      {:.8} J\n",
+            r.impulse_n_s, r.effective_mass_kg, r.normal_velocity_before_m_per_s, r.energy_lost_j
+        );
+    emit(out, common.json, &value, &table)
+}
+
+/// `caster model force`.
+fn force(
+    common: &Common,
+    twist: &[f64; 3],
+    twist_rate: &[f64; 3],
+    no_wheels: &bool,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let params = common.robot()?;
+    let f = formulation::operational_force(
+        common.formulation,
+        &params,
+        &common.phi_rad(),
+        &Vector3::from(*twist),
+        &Vector3::from(*twist_rate),
+        wheels(*no_wheels),
+    )
+    .map_err(|e| refused(&e))?;
+    let value = json!({
+        "force": [f.x, f.y, f.z],
+        "twist": twist,
+        "twist_rate": twist_rate,
+        "phi_deg": common.phi_deg,
+        "formulation": common.formulation.name(),
+        "wheel_dynamics": wheels(*no_wheels),
+        "units": "N, N, N·m",
+    });
+    let table = header(common, "Operational force")
+        + &format!(
+            "  F_x {:.8} N\n  F_y {:.8} N\n  M_z {:.8} N·m\n",
+            f.x, f.y, f.z
+        );
+    emit(out, common.json, &value, &table)
+}
+
+/// `caster model torque`.
+fn torque(q: &TorqueQuery<'_>, out: &mut dyn Write) -> Result<(), CliError> {
+    let TorqueQuery {
+        phi_deg,
+        rates,
+        accelerations,
+        params,
+        name,
+        no_wheels,
+        json,
+    } = *q;
+    let robot = match params {
+        None => caster_model::RobotParams::default(),
+        Some(p) => caster_model::RobotParams::from_toml_file(p)
+            .map_err(|e| CliError::usage(e.to_string()))?,
+    };
+    let phi = caster_model::deg_to_rad(phi_deg);
+    let (r, a) = (Vector3::from(*rates), Vector3::from(*accelerations));
+    let tau = if name == "noc" {
+        if *no_wheels {
+            return Err(CliError::usage(
+                "--formulation noc models all seven bodies; --no-wheels is not available with it",
+            ));
+        }
+        NocModel::new(&robot, &phi)
+            .map_err(|e| refused(&e))?
+            .torque(&r, &a)
+    } else {
+        let f: Formulation = name
+            .parse()
+            .map_err(|e: String| CliError::usage(format!("{e}, or noc")))?;
+        formulation::actuator_torque(f, &robot, &phi, &r, &a, wheels(*no_wheels))
+            .map_err(|e| refused(&e))?
+    };
+    let value = json!({
+        "torque": [tau.x, tau.y, tau.z],
+        "actuators": ["theta1", "theta2", "phi3"],
+        "phi_deg": phi_deg,
+        "formulation": name,
+        "units": "N·m",
+    });
+    let [p1, p2, p3] = *phi_deg;
+    let table = format!(
+        "Actuator torques at φ = ({p1}°, {p2}°, {p3}°), formulation {name}\n  τ_θ1 {:.8} N·m\n  τ_θ2 {:.8} N·m\n  τ_φ3 {:.8} N·m\n",
+        tau.x, tau.y, tau.z
+    );
+    emit(out, *json, &value, &table)
+}
+
+/// `caster model singularity`.
+fn singularity(common: &Common, out: &mut dyn Write) -> Result<(), CliError> {
+    let params = common.robot()?;
+    let phi = common.phi_rad();
+    let ca = actuator_condition(&params, &phi);
+    let cj = jp_condition(&params, &phi);
+    let singular = actuator_singular_phi3(&params, phi[0], phi[1]);
+    let (kind, roots): (&str, Vec<f64>) = match &singular {
+        SingularPhi3::Never => ("never", vec![]),
+        SingularPhi3::At(r) => ("at", r.iter().map(|x| x.to_degrees()).collect()),
+        SingularPhi3::Always => ("always", vec![]),
+    };
+    let finite = |x: f64| {
+        if x.is_finite() {
+            json!(x)
+        } else {
+            json!("inf")
+        }
+    };
+    let value = json!({
+        "actuator_condition": finite(ca),
+        "jp_condition": finite(cj),
+        "limit": caster_model::error::SINGULAR_CONDITION_LIMIT,
+        "singular": ca.is_nan() || ca > caster_model::error::SINGULAR_CONDITION_LIMIT,
+        "singular_phi3": {"kind": kind, "phi3_deg": roots},
+        "phi_deg": common.phi_deg,
+    });
+    let roots_text = match singular {
+        SingularPhi3::Never => "none".to_owned(),
+        SingularPhi3::Always => "every φ3 (θ1 and θ2 rows are parallel)".to_owned(),
+        SingularPhi3::At(_) => roots
+            .iter()
+            .map(|d| format!("{d:.6}°"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
+    let [a, b, c] = common.phi_deg;
+    let table = format!(
+        "Actuator set (θ1, θ2, φ3) at φ = ({a}°, {b}°, {c}°)\n  cond [G_u^a]      {ca:.6e}\n  cond J_p (Eq. 23) {cj:.6e}\n  singular φ3 for φ1 = {a}°, φ2 = {b}°: {roots_text}\n"
+    );
+    emit(out, common.json, &value, &table)
 }
