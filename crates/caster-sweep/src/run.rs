@@ -131,125 +131,196 @@ fn read_journal(
     Ok((rows, good_len))
 }
 
-/// Run `plan`'s shard: resume from the journal, evaluate the rest on
-/// `threads` threads, append each row to the journal. `progress(done, of,
-/// evaluated_now)` is called as rows arrive (and every 100 ms).
-///
-/// # Errors
-/// A journal that cannot be read, written or belongs to another sweep.
-// one procedure: resume, spawn, collect
-pub fn run_sweep(
+/// The journal, open for appending after its last complete row.
+struct Journal {
+    writer: std::io::BufWriter<std::fs::File>,
+    path: std::path::PathBuf,
+}
+
+impl Journal {
+    /// Open `path`, cut it to `good_len` bytes, and write the header if that is 0.
+    fn open(
+        path: &Path,
+        good_len: u64,
+        plan: &SweepPlan,
+        shard: Shard,
+    ) -> Result<Self, SweepError> {
+        let err = |e: std::io::Error| SweepError::io(path, "cannot write the journal", &e);
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .truncate(false)
+            .open(path)
+            .map_err(err)?;
+        file.set_len(good_len).map_err(err)?;
+        file.seek(std::io::SeekFrom::End(0)).map_err(err)?;
+        let mut journal = Self {
+            writer: std::io::BufWriter::new(file),
+            path: path.to_owned(),
+        };
+        if good_len == 0 {
+            let header = format!("{}\n{}", journal_header(plan, shard), csv_header());
+            writeln!(journal.writer, "{header}").map_err(err)?;
+        }
+        journal.flush()?;
+        Ok(journal)
+    }
+
+    fn error(&self, e: &std::io::Error) -> SweepError {
+        SweepError::io(&self.path, "cannot write the journal", e)
+    }
+
+    fn append(&mut self, row: &Row) -> Result<(), SweepError> {
+        writeln!(self.writer, "{}", row.to_csv_line()).map_err(|e| self.error(&e))
+    }
+
+    fn flush(&mut self) -> Result<(), SweepError> {
+        self.writer.flush().map_err(|e| self.error(&e))
+    }
+}
+
+/// The journal's rows of this shard, each point once, and which of the
+/// shard's points they cover (by position in the shard).
+fn resume(
     plan: &SweepPlan,
     opts: &RunOptions<'_>,
-    progress: &mut dyn FnMut(u64, u64, u64),
-) -> Result<SweepOutcome, SweepError> {
+    path: &Path,
+) -> Result<(Vec<Row>, Vec<bool>, u64), SweepError> {
     let shard = opts.shard;
-    let size = plan.shard_size(shard);
     let group = plan.group_size();
-    let groups = shard.groups(plan.groups());
-    std::fs::create_dir_all(opts.out_dir)
-        .map_err(|e| SweepError::io(opts.out_dir, "cannot create", &e))?;
-    let path = opts.out_dir.join(JOURNAL_FILE);
     let (mut rows, good_len) = if !opts.fresh && path.exists() {
-        read_journal(&path, plan, shard)?
+        read_journal(path, plan, shard)?
     } else {
         (Vec::new(), 0)
     };
     let index_in_shard =
         |point: u64| (point / group - (shard.number - 1)) / shard.count * group + point % group;
-    // bounded by MAX_POINTS
-    let mut done = vec![false; size as usize];
+    // the shard size is bounded by MAX_POINTS: the casts are exact
+    let mut done = vec![false; plan.shard_size(shard) as usize];
     rows.retain(|r| {
         let slot = &mut done[index_in_shard(r.point) as usize];
         let first = !*slot;
         *slot = true;
         first // a point journaled twice (two runs at once) counts once
     });
-    let resumed = rows.len() as u64;
-    let write_err = |e: std::io::Error| SweepError::io(&path, "cannot write the journal", &e);
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .write(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(write_err)?;
-    file.set_len(good_len).map_err(write_err)?;
-    file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
-    let mut journal = std::io::BufWriter::new(file);
-    if good_len == 0 {
-        writeln!(journal, "{}\n{}", journal_header(plan, shard), csv_header())
-            .map_err(write_err)?;
-    }
-    journal.flush().map_err(write_err)?;
+    Ok((rows, done, good_len))
+}
 
+/// A worker: take one group of points at a time (its points share a
+/// settled robot) and send each point not yet done, until the shard is
+/// dealt out or the run is cancelled.
+fn work(
+    plan: &SweepPlan,
+    opts: &RunOptions<'_>,
+    done: &[bool],
+    cursor: &AtomicU64,
+    cache: &SettleCache,
+    tx: &std::sync::mpsc::Sender<Row>,
+) {
+    let (shard, group) = (opts.shard, plan.group_size());
+    let groups = shard.groups(plan.groups());
+    while !opts.cancel.load(Ordering::Relaxed) {
+        let j = cursor.fetch_add(1, Ordering::Relaxed);
+        if j >= groups {
+            return;
+        }
+        let first = shard.group(j) * group;
+        for (k, index) in (first..(first + group).min(plan.total)).enumerate() {
+            if done[(j * group) as usize + k] {
+                continue;
+            }
+            if opts.cancel.load(Ordering::Relaxed) {
+                return;
+            }
+            if tx.send(evaluate(plan, &plan.point(index), cache)).is_err() {
+                return;
+            }
+        }
+    }
+}
+
+/// Rows as they arrive: journaled (flushed every [`FLUSH_INTERVAL`]) and
+/// kept. The first write error cancels the run and is returned.
+fn collect(
+    rx: &std::sync::mpsc::Receiver<Row>,
+    journal: &mut Journal,
+    rows: &mut Vec<Row>,
+    opts: &RunOptions<'_>,
+    progress: &mut dyn FnMut(u64, u64, u64),
+    (resumed, size): (u64, u64),
+) -> (u64, Option<SweepError>) {
+    let (mut evaluated, mut io_error) = (0u64, None);
+    let mut last_flush = Instant::now();
+    loop {
+        match rx.recv_timeout(POLL) {
+            Ok(row) => {
+                if io_error.is_none()
+                    && let Err(e) = journal.append(&row)
+                {
+                    io_error = Some(e);
+                    opts.cancel.store(true, Ordering::Relaxed);
+                }
+                rows.push(row);
+                evaluated += 1;
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+        if last_flush.elapsed() >= FLUSH_INTERVAL {
+            if let Err(e) = journal.flush() {
+                io_error.get_or_insert(e);
+                opts.cancel.store(true, Ordering::Relaxed);
+            }
+            last_flush = Instant::now();
+        }
+        progress(resumed + evaluated, size, evaluated);
+    }
+    (evaluated, io_error)
+}
+
+/// Run `plan`'s shard: resume from the journal, evaluate the rest on
+/// `threads` threads, append each row to the journal. `progress(done, of,
+/// evaluated_now)` is called as rows arrive (and every 100 ms).
+///
+/// # Errors
+/// A journal that cannot be read, written or belongs to another sweep.
+pub fn run_sweep(
+    plan: &SweepPlan,
+    opts: &RunOptions<'_>,
+    progress: &mut dyn FnMut(u64, u64, u64),
+) -> Result<SweepOutcome, SweepError> {
+    let size = plan.shard_size(opts.shard);
+    std::fs::create_dir_all(opts.out_dir)
+        .map_err(|e| SweepError::io(opts.out_dir, "cannot create", &e))?;
+    let path = opts.out_dir.join(JOURNAL_FILE);
+    let (mut rows, done, good_len) = resume(plan, opts, &path)?;
+    let resumed = rows.len() as u64;
+    let mut journal = Journal::open(&path, good_len, plan, opts.shard)?;
     // each thread works through one group at a time: one robot per thread
     let cache = SettleCache::new(2 * opts.threads.max(1) + 2);
     let cursor = AtomicU64::new(0);
-    let mut evaluated = 0u64;
-    let mut io_error: Option<SweepError> = None;
+    let (mut evaluated, mut io_error) = (0, None);
     progress(resumed, size, 0);
     if resumed < size {
         let (tx, rx) = std::sync::mpsc::channel::<Row>();
-        let done = &done;
         std::thread::scope(|s| {
             for _ in 0..opts.threads.max(1) {
                 let tx = tx.clone();
-                let (cursor, cache) = (&cursor, &cache);
-                s.spawn(move || {
-                    loop {
-                        if opts.cancel.load(Ordering::Relaxed) {
-                            break;
-                        }
-                        // one group at a time: its points share a settled robot
-                        let j = cursor.fetch_add(1, Ordering::Relaxed);
-                        if j >= groups {
-                            break;
-                        }
-                        let first = shard.group(j) * group;
-                        for (k, index) in (first..(first + group).min(plan.total)).enumerate() {
-                            if done[(j * group) as usize + k] {
-                                continue;
-                            }
-                            if opts.cancel.load(Ordering::Relaxed) {
-                                break;
-                            }
-                            let point = plan.point(index);
-                            if tx.send(evaluate(plan, &point, cache)).is_err() {
-                                break;
-                            }
-                        }
-                    }
-                });
+                let (cursor, cache, done) = (&cursor, &cache, &done);
+                s.spawn(move || work(plan, opts, done, cursor, cache, &tx));
             }
             drop(tx);
-            let mut last_flush = Instant::now();
-            loop {
-                match rx.recv_timeout(POLL) {
-                    Ok(row) => {
-                        if io_error.is_none()
-                            && let Err(e) = writeln!(journal, "{}", row.to_csv_line())
-                        {
-                            io_error = Some(write_err(e));
-                            opts.cancel.store(true, Ordering::Relaxed);
-                        }
-                        rows.push(row);
-                        evaluated += 1;
-                    }
-                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
-                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
-                }
-                if last_flush.elapsed() >= FLUSH_INTERVAL {
-                    if let Err(e) = journal.flush() {
-                        io_error.get_or_insert(write_err(e));
-                        opts.cancel.store(true, Ordering::Relaxed);
-                    }
-                    last_flush = Instant::now();
-                }
-                progress(resumed + evaluated, size, evaluated);
-            }
+            (evaluated, io_error) = collect(
+                &rx,
+                &mut journal,
+                &mut rows,
+                opts,
+                progress,
+                (resumed, size),
+            );
         });
     }
-    journal.flush().map_err(write_err)?;
+    journal.flush()?;
     if let Some(e) = io_error {
         return Err(e);
     }
