@@ -20,6 +20,7 @@ mod error;
 mod eval;
 mod file;
 mod input;
+mod merge;
 mod output;
 mod plan;
 mod point;
@@ -35,10 +36,10 @@ pub use error::{RowError, SweepError};
 pub use eval::{Row, Status, csv_header, evaluate};
 pub use file::{Axes, AxisSpec, Compare, Sample, Sweep, SweepWall};
 pub use input::Input;
+pub use merge::{merge_outputs, read_points_csv};
 pub use output::{
     AxisSummary, MAX_BREAKDOWN_VALUES, MetricSummary, SweepSummary, WorstPoint, heat_maps,
-    mapped_metrics, merge_outputs, read_points_csv, summarize, summarized_metrics, summary_line,
-    write_outputs,
+    mapped_metrics, summarize, summarized_metrics, summary_line, write_outputs,
 };
 pub use plan::SweepPlan;
 pub use point::Point;
