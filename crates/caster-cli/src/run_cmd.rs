@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{Scene, SceneReport, run_scene, scene_id};
+use caster_harness::{Measured, Scene, SceneReport, run_scene, scene_id};
 use clap::Args;
 
 use crate::CliError;
@@ -58,6 +58,24 @@ impl ViewerArgs {
 /// Simulated time recorded after the impact, so that the bounce can be watched (s).
 pub const RECORD_AFTER_IMPACT_S: f64 = 0.1;
 
+/// A number to six decimals, or a dash.
+fn f(x: Option<f64>) -> String {
+    x.map_or_else(|| "—".to_owned(), |v| format!("{v:.6}"))
+}
+
+/// A relative error in per cent, signed, or a dash.
+fn p(x: Option<f64>) -> String {
+    x.map_or_else(|| "—".to_owned(), |v| format!("{:+.4} %", v * 100.0))
+}
+
+/// A twist, or a dash.
+fn v3(x: Option<[f64; 3]>) -> String {
+    x.map_or_else(
+        || "—".to_owned(),
+        |v| format!("({:.5}, {:.5}, {:.5})", v[0], v[1], v[2]),
+    )
+}
+
 /// A readable table of one scene's report.
 #[must_use]
 pub fn table(r: &SceneReport) -> String {
@@ -66,16 +84,26 @@ pub fn table(r: &SceneReport) -> String {
         "  restitution e = {}, mode {}: the bounce is applied by {}\n",
         r.restitution, r.restitution_mode, r.bounce_applied_by
     );
-    let f = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.6}"));
-    let p = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.4} %", v * 100.0));
-    let v3 = |x: Option<[f64; 3]>| {
-        x.map_or_else(
-            || "—".to_owned(),
-            |v| format!("({:.5}, {:.5}, {:.5})", v[0], v[1], v[2]),
-        )
-    };
-    let sim = r.sim.as_ref();
+    t += &impulse_lines(r);
+    t += &twist_lines(r);
+    if let Some(s) = r.sim.as_ref() {
+        t += &after_lines(r, s);
+    }
     t += &format!(
+        "  result: {}\n",
+        if r.passed {
+            "pass".to_owned()
+        } else {
+            format!("FAIL — {}", r.failures.join("; "))
+        }
+    );
+    t
+}
+
+/// The impulses: exact, without wheels, two-mass, simulated, and its parts.
+fn impulse_lines(r: &SceneReport) -> String {
+    let sim = r.sim.as_ref();
+    let mut t = format!(
         "  {:<44} {:>14}\n",
         "impulse, exact model (N·s)",
         f(r.analytic.as_ref().map(|a| a.impulse_n_s))
@@ -119,7 +147,12 @@ pub fn table(r: &SceneReport) -> String {
             v3(Some(s.twist_before))
         );
     }
-    t += &format!(
+    t
+}
+
+/// The twist after impact, exact and simulated.
+fn twist_lines(r: &SceneReport) -> String {
+    let mut t = format!(
         "  {:<44} {}\n",
         "twist after, exact model",
         v3(r.analytic.as_ref().map(|a| a.twist_after))
@@ -127,50 +160,46 @@ pub fn table(r: &SceneReport) -> String {
     t += &format!(
         "  {:<44} {}  (error {})\n",
         "twist after, simulated",
-        v3(sim.map(|s| s.twist_after)),
+        v3(r.sim.as_ref().map(|s| s.twist_after)),
         r.twist_rel_error
             .map_or_else(|| "—".to_owned(), |v| format!("{:.4} %", v * 100.0))
     );
-    if let Some(s) = sim {
-        t += &format!(
-            "  {:<44} {:>14.6}\n",
-            "effective restitution −v_n⁺/v_n⁻", s.effective_restitution
-        );
-        t += &format!(
-            "  {:<44} {:>14.6}  (exact {})\n",
-            "energy lost (J)",
-            s.energy_lost_j,
-            f(r.analytic.as_ref().map(|a| a.energy_lost_j))
-        );
-        t += &format!(
-            "  {:<44} {:>14.3e}\n",
-            "max wheel slip during impact (m/s)", s.max_slip_during_impact_m_per_s
-        );
-        t += &format!(
-            "  {:<44} {:>14}\n",
-            "steps with wall impulse", s.impact_steps
-        );
-        for i in 0..3 {
-            let [a, b, c] = s.chain_rates_after[i];
-            let exact = r.analytic_chain_rates_after.map(|x| x[i]);
-            t += &format!(
-                "  chain {} (η̇, θ̇, φ̇) after: sim ({a:.4}, {b:.4}, {c:.4}) exact {}\n",
-                i + 1,
-                exact.map_or_else(
-                    || "—".to_owned(),
-                    |[x, y, z]| format!("({x:.4}, {y:.4}, {z:.4})")
-                )
-            );
-        }
-    }
-    t += &format!(
-        "  result: {}\n",
-        if r.passed {
-            "pass".to_owned()
-        } else {
-            format!("FAIL — {}", r.failures.join("; "))
-        }
+    t
+}
+
+/// What the engine measured after the impact: restitution, energy, slip,
+/// steps and joint rates beside the exact model's.
+fn after_lines(r: &SceneReport, s: &Measured) -> String {
+    let mut t = format!(
+        "  {:<44} {:>14.6}\n",
+        "effective restitution −v_n⁺/v_n⁻", s.effective_restitution
     );
+    t += &format!(
+        "  {:<44} {:>14.6}  (exact {})\n",
+        "energy lost (J)",
+        s.energy_lost_j,
+        f(r.analytic.as_ref().map(|a| a.energy_lost_j))
+    );
+    t += &format!(
+        "  {:<44} {:>14.3e}\n",
+        "max wheel slip during impact (m/s)", s.max_slip_during_impact_m_per_s
+    );
+    t += &format!(
+        "  {:<44} {:>14}\n",
+        "steps with wall impulse", s.impact_steps
+    );
+    for i in 0..3 {
+        let [a, b, c] = s.chain_rates_after[i];
+        let exact = r.analytic_chain_rates_after.map(|x| x[i]);
+        t += &format!(
+            "  chain {} (η̇, θ̇, φ̇) after: sim ({a:.4}, {b:.4}, {c:.4}) exact {}\n",
+            i + 1,
+            exact.map_or_else(
+                || "—".to_owned(),
+                |[x, y, z]| format!("({x:.4}, {y:.4}, {z:.4})")
+            )
+        );
+    }
     t
 }
 
