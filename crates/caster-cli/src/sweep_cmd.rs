@@ -1,24 +1,25 @@
 //! `caster sweep`: run a sweep file (or one shard of it), merge shards, or
 //! print the scene of one point. Format and outputs: `docs/sweeps.md`.
 
-use std::io::{IsTerminal as _, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use caster_sweep::{
     JOURNAL_FILE, RunOptions, Shard, SweepPlan, merge_outputs, run_sweep, summarize, summary_line,
     write_outputs,
 };
 use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::CliError;
 
 /// Exit code of a sweep stopped by Ctrl-C or SIGTERM (128 + SIGINT, the
 /// shell's convention); its finished points are kept for a resume.
 pub const EXIT_INTERRUPTED: i32 = 130;
-/// How often the progress line is redrawn on a terminal.
-const PROGRESS_EVERY: Duration = Duration::from_millis(200);
+/// How often the progress line may be redrawn on a terminal (per second).
+const PROGRESS_HZ: u8 = 5;
 
 /// Set by Ctrl-C / SIGTERM: workers take no new points.
 static CANCEL: AtomicBool = AtomicBool::new(false);
@@ -93,15 +94,6 @@ fn load(path: &Path) -> Result<SweepPlan, CliError> {
     SweepPlan::from_file(path).map_err(CliError::from_scene)
 }
 
-fn hms(d: Duration) -> String {
-    let s = d.as_secs();
-    if s >= 3600 {
-        format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
-    } else {
-        format!("{}:{:02}", s / 60, s % 60)
-    }
-}
-
 fn record(
     plan: &SweepPlan,
     rows: &[caster_sweep::Row],
@@ -146,28 +138,22 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
 }
 
-fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let Some(path) = &args.sweep else {
-        return Err(CliError::usage("no sweep file given"));
-    };
-    let plan = load(path)?;
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
-    let dir = args.out.clone().unwrap_or_else(|| {
+/// Where a sweep's outputs go: `--out`, or `target/sweeps/<name>` (with
+/// `shard-K-of-N` below it for a shard).
+fn output_dir(args: &RunSweepArgs, plan: &SweepPlan, shard: Shard) -> PathBuf {
+    args.out.clone().unwrap_or_else(|| {
         let base = PathBuf::from("target/sweeps").join(&plan.name);
         if shard == Shard::WHOLE {
             base
         } else {
             base.join(format!("shard-{}-of-{}", shard.number, shard.count))
         }
-    });
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    if threads == 0 {
-        return Err(CliError::usage("--threads 0: expected at least 1"));
-    }
+    })
+}
+
+/// Ctrl-C and SIGTERM stop taking points (a second one ends the process at once).
+fn stop_on_interrupt() {
     HANDLER.call_once(|| {
-        // A second Ctrl-C while stopping ends the process at once.
         let _ = ctrlc::set_handler(|| {
             if CANCEL.swap(true, Ordering::SeqCst) {
                 std::process::exit(EXIT_INTERRUPTED);
@@ -175,27 +161,50 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         });
     });
     CANCEL.store(false, Ordering::SeqCst);
-    let tty = std::io::stderr().is_terminal();
+}
+
+/// The progress line on standard error: drawn only on a terminal (indicatif
+/// hides it otherwise, so logs and CI output stay clean), at most
+/// [`PROGRESS_HZ`] times a second, with the rate and ETA of the points
+/// evaluated in this run.
+fn progress_bar(plan: &SweepPlan, shard: Shard) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(PROGRESS_HZ));
+    if let Ok(style) = ProgressStyle::with_template(
+        "{prefix} {pos}/{len} points ({percent} %), {rate}, elapsed {elapsed}, ETA {eta}",
+    ) {
+        bar.set_style(style.with_key(
+            "rate",
+            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0}/s", s.per_sec());
+            },
+        ));
+    }
+    bar.set_prefix(format!("{} {shard}:", plan.name));
+    bar
+}
+
+fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let Some(path) = &args.sweep else {
+        return Err(CliError::usage("no sweep file given"));
+    };
+    let plan = load(path)?;
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let dir = output_dir(args, &plan, shard);
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    if threads == 0 {
+        return Err(CliError::usage("--threads 0: expected at least 1"));
+    }
+    stop_on_interrupt();
     let start = Instant::now();
-    let mut last_draw: Option<Instant> = None;
+    let bar = progress_bar(&plan, shard);
     let mut progress = |done: u64, of: u64, now: u64| {
-        if !tty || last_draw.is_some_and(|t| t.elapsed() < PROGRESS_EVERY) && done < of {
-            return;
+        bar.set_length(of);
+        bar.set_position(done);
+        if now == 0 {
+            bar.reset_eta(); // resumed points are not this run's rate
         }
-        last_draw = Some(Instant::now());
-        let elapsed = start.elapsed();
-        let rate = now as f64 / elapsed.as_secs_f64().max(1e-9);
-        let eta = if rate > 0.0 {
-            hms(Duration::from_secs_f64((of - done) as f64 / rate))
-        } else {
-            "?".to_owned()
-        };
-        let pct = 100.0 * done as f64 / of.max(1) as f64;
-        eprint!(
-            "\r\x1b[2K{} {shard}: {done}/{of} points ({pct:.1} %), {rate:.0}/s, elapsed {}, ETA {eta}",
-            plan.name,
-            hms(elapsed)
-        );
     };
     let outcome = run_sweep(
         &plan,
@@ -209,10 +218,7 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         &mut progress,
     )
     .map_err(CliError::from_sweep)?;
-    if tty {
-        eprintln!();
-    }
-    let elapsed = start.elapsed();
+    bar.abandon();
     if !outcome.complete {
         return Err(CliError {
             code: EXIT_INTERRUPTED,
@@ -225,34 +231,65 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ),
         });
     }
-    let files = write_outputs(&dir, &plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
-    let summary = summarize(&plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
-    let line = summary_line(&summary);
-    writeln!(
-        out,
-        "sweep {} shard {shard}: {} ({} resumed, {} evaluated in {:.2} s on {threads} threads{})",
-        plan.name,
-        line,
-        outcome.resumed,
-        outcome.evaluated,
-        elapsed.as_secs_f64(),
-        if outcome.settle_misses + outcome.settle_hits > 0 {
-            format!(
-                "; {} settled robots reused, {} settled",
-                outcome.settle_hits, outcome.settle_misses
-            )
-        } else {
-            String::new()
+    let run = Finished {
+        plan: &plan,
+        shard,
+        dir: &dir,
+        threads,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    };
+    run.report(args, &outcome, out)
+}
+
+/// A sweep run to completion.
+struct Finished<'a> {
+    plan: &'a SweepPlan,
+    shard: Shard,
+    dir: &'a Path,
+    threads: usize,
+    elapsed_s: f64,
+}
+
+impl Finished<'_> {
+    /// Write the outputs (and the recording) and say what was written.
+    fn report(
+        &self,
+        args: &RunSweepArgs,
+        outcome: &caster_sweep::SweepOutcome,
+        out: &mut dyn Write,
+    ) -> Result<(), CliError> {
+        let (plan, shard) = (self.plan, self.shard);
+        let files =
+            write_outputs(self.dir, plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
+        let summary = summarize(plan, shard, &outcome.rows).map_err(CliError::from_sweep)?;
+        let line = summary_line(&summary);
+        writeln!(
+            out,
+            "sweep {} shard {shard}: {} ({} resumed, {} evaluated in {:.2} s on {} threads{})",
+            plan.name,
+            line,
+            outcome.resumed,
+            outcome.evaluated,
+            self.elapsed_s,
+            self.threads,
+            if outcome.settle_misses + outcome.settle_hits > 0 {
+                format!(
+                    "; {} settled robots reused, {} settled",
+                    outcome.settle_hits, outcome.settle_misses
+                )
+            } else {
+                String::new()
+            }
+        )?;
+        for f in &files {
+            writeln!(out, "  {}", f.display())?;
         }
-    )?;
-    for f in &files {
-        writeln!(out, "  {}", f.display())?;
+        if !args.no_rrd {
+            let rrd = record(plan, &outcome.rows, self.dir, &line)?;
+            writeln!(out, "  {}", rrd.display())?;
+        }
+        Ok(())
     }
-    if !args.no_rrd {
-        let rrd = record(&plan, &outcome.rows, &dir, &line)?;
-        writeln!(out, "  {}", rrd.display())?;
-    }
-    Ok(())
 }
 
 fn merge(args: &MergeArgs, out: &mut dyn Write) -> Result<(), CliError> {
