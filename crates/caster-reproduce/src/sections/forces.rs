@@ -11,6 +11,16 @@ use crate::{FORCE_MODELS, ForceRow};
 /// The forces are sampled every this many seconds of the circle (s).
 const FORCE_SAMPLE_S: f64 = 0.1;
 
+// Indices into [`FORCE_MODELS`] (and each row's `forces`).
+/// The exact model as the paper prints it (errata E3 not applied).
+const AS_PRINTED: usize = 0;
+/// The paper's exact model with E3 restored.
+const E3_RESTORED: usize = 1;
+/// The independent Lagrangian (the reference).
+const EXACT: usize = 2;
+/// The model without wheel dynamics.
+const INCOMPLETE: usize = 3;
+
 /// `forces.csv`, Figs. 4–7 and the peak-force table.
 ///
 /// # Errors
@@ -21,19 +31,31 @@ pub fn forces(
     o: &mut Outputs,
 ) -> Result<Vec<ForceRow>, ModelError> {
     let forces = crate::forces(params, opts.radius_m, FORCE_SAMPLE_S)?;
+    o.data("forces.csv", csv(&forces));
+    figures(&forces, o);
+    table(&forces, o);
+    Ok(forces)
+}
+
+/// One row per sample: the time, then `(F_x, F_y, M_z)` of every model.
+fn csv(forces: &[ForceRow]) -> String {
     let mut csv = String::from("t_s");
     for m in FORCE_MODELS {
         let _ = write!(csv, ",{m}_fx_n,{m}_fy_n,{m}_mz_n_m");
     }
     csv.push('\n');
-    for r in &forces {
+    for r in forces {
         let _ = write!(csv, "{}", r.t_s);
         for f in &r.forces {
             let _ = write!(csv, ",{},{},{}", f[0], f[1], f[2]);
         }
         csv.push('\n');
     }
-    o.data("forces.csv", csv);
+    csv
+}
+
+/// Figs. 4–7: forces and moment with and without wheel dynamics.
+fn figures(forces: &[ForceRow], o: &mut Outputs) {
     let series = |model: usize, comp: usize, name: &str, color: &'static str| Series {
         name: name.to_owned(),
         points: forces
@@ -49,10 +71,10 @@ pub fn forces(
             "Fig. 4: F_x, F_y with wheel dynamics",
             "force (N)",
             vec![
-                series(2, 0, "F_x exact", COLORS[0]),
-                series(2, 1, "F_y exact", COLORS[1]),
-                series(0, 0, "F_x as printed (E3)", COLORS[3]),
-                series(0, 1, "F_y as printed (E3)", COLORS[4]),
+                series(EXACT, 0, "F_x exact", COLORS[0]),
+                series(EXACT, 1, "F_y exact", COLORS[1]),
+                series(AS_PRINTED, 0, "F_x as printed (E3)", COLORS[3]),
+                series(AS_PRINTED, 1, "F_y as printed (E3)", COLORS[4]),
             ],
         ),
         (
@@ -60,8 +82,8 @@ pub fn forces(
             "Fig. 5: F_x, F_y without wheel dynamics",
             "force (N)",
             vec![
-                series(3, 0, "F_x incomplete", COLORS[0]),
-                series(3, 1, "F_y incomplete", COLORS[1]),
+                series(INCOMPLETE, 0, "F_x incomplete", COLORS[0]),
+                series(INCOMPLETE, 1, "F_y incomplete", COLORS[1]),
             ],
         ),
         (
@@ -69,15 +91,15 @@ pub fn forces(
             "Fig. 6: M_z with wheel dynamics",
             "moment (N·m)",
             vec![
-                series(2, 2, "M_z exact", COLORS[2]),
-                series(0, 2, "M_z as printed (E3)", COLORS[3]),
+                series(EXACT, 2, "M_z exact", COLORS[2]),
+                series(AS_PRINTED, 2, "M_z as printed (E3)", COLORS[3]),
             ],
         ),
         (
             "fig07_moment_without_wheels.svg",
             "Fig. 7: M_z without wheel dynamics",
             "moment (N·m)",
-            vec![series(3, 2, "M_z incomplete", COLORS[2])],
+            vec![series(INCOMPLETE, 2, "M_z incomplete", COLORS[2])],
         ),
     ];
     for (file, title, y, s) in figs {
@@ -90,6 +112,10 @@ pub fn forces(
         };
         o.figure(file, p.to_svg());
     }
+}
+
+/// The peak forces of every model and the largest differences between them.
+fn table(forces: &[ForceRow], o: &mut Outputs) {
     let peak = |m: usize, c: usize| {
         forces
             .iter()
@@ -118,23 +144,23 @@ pub fn forces(
         let _ = writeln!(
             o.markdown,
             "| {name} | {:.5} | {:.5} | {:.5} | {:.5} |",
-            peak(2, c),
-            peak(1, c),
-            peak(0, c),
-            peak(3, c)
+            peak(EXACT, c),
+            peak(E3_RESTORED, c),
+            peak(AS_PRINTED, c),
+            peak(INCOMPLETE, c)
         );
     }
     let _ = writeln!(
         o.markdown,
         "\nLargest difference over the 60 s: paper (E3 restored) vs Lagrangian {:.2e} N; as printed vs Lagrangian F_x {:.5} N, F_y {:.5} N, M_z {:.6} N·m; without wheels vs exact F_x {:.5} N, F_y {:.5} N, M_z {:.6} N·m.",
-        (0..3).map(|c| max_diff(1, 2, c)).fold(0.0, f64::max),
-        max_diff(0, 2, 0),
-        max_diff(0, 2, 1),
-        max_diff(0, 2, 2),
-        max_diff(3, 2, 0),
-        max_diff(3, 2, 1),
-        max_diff(3, 2, 2)
+        (0..3)
+            .map(|c| max_diff(E3_RESTORED, EXACT, c))
+            .fold(0.0, f64::max),
+        max_diff(AS_PRINTED, EXACT, 0),
+        max_diff(AS_PRINTED, EXACT, 1),
+        max_diff(AS_PRINTED, EXACT, 2),
+        max_diff(INCOMPLETE, EXACT, 0),
+        max_diff(INCOMPLETE, EXACT, 1),
+        max_diff(INCOMPLETE, EXACT, 2)
     );
-
-    Ok(forces)
 }

@@ -41,56 +41,9 @@ pub fn impulse_geometry(opts: &Options, o: &mut Outputs) -> Vec<GeometryRow> {
     );
     for (n, cfg) in caster_model::PAPER_CONFIGURATIONS_DEG.iter().enumerate() {
         let rows: Vec<_> = geometry.iter().filter(|g| g.phi_deg == *cfg).collect();
-        let pol = |f: fn(&GeometryRow) -> f64| {
-            rows.iter()
-                .map(|g| {
-                    let a = g.direction_deg.to_radians();
-                    (f(g) * a.cos(), f(g) * a.sin())
-                })
-                .collect::<Vec<_>>()
-        };
-        let closed = |f: fn(&GeometryRow) -> f64| {
-            let mut p = pol(f);
-            if let Some(first) = p.first().copied() {
-                p.push(first);
-            }
-            p
-        };
-        let plot = Plot {
-            title: format!(
-                "Fig. {}: impulse over directions, φ = ({}°, {}°, {}°)",
-                8 + n,
-                cfg[0],
-                cfg[1],
-                cfg[2]
-            ),
-            x_label: "J cos(direction) (N·s)".to_owned(),
-            y_label: "J sin(direction) (N·s)".to_owned(),
-            series: vec![
-                Series {
-                    name: "exact model".to_owned(),
-                    points: closed(|g| g.exact_n_s),
-                    color: COLORS[1],
-                    markers: false,
-                },
-                Series {
-                    name: "without wheels".to_owned(),
-                    points: closed(|g| g.incomplete_n_s),
-                    color: COLORS[3],
-                    markers: false,
-                },
-                Series {
-                    name: "Rapier (harness bounce)".to_owned(),
-                    points: pol(|g| g.rapier_n_s),
-                    color: COLORS[0],
-                    markers: true,
-                },
-            ],
-            equal_aspect: true,
-        };
         o.figure(
             &format!("fig{:02}_impulse_geometry.svg", 8 + n),
-            plot.to_svg(),
+            figure(n, cfg, &rows).to_svg(),
         );
         let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(l, h), g| {
             (l.min(g.exact_n_s), h.max(g.exact_n_s))
@@ -113,4 +66,57 @@ pub fn impulse_geometry(opts: &Options, o: &mut Outputs) -> Vec<GeometryRow> {
     }
 
     geometry
+}
+
+/// Fig. `8 + n`: the impulse over directions at configuration `cfg`, as a
+/// polar curve (exact and without wheels closed, Rapier as markers).
+fn figure(n: usize, cfg: &[f64; 3], rows: &[&GeometryRow]) -> Plot {
+    let pol = |f: fn(&GeometryRow) -> f64| {
+        rows.iter()
+            .map(|g| {
+                let a = g.direction_deg.to_radians();
+                (f(g) * a.cos(), f(g) * a.sin())
+            })
+            .collect::<Vec<_>>()
+    };
+    let closed = |f: fn(&GeometryRow) -> f64| {
+        let mut p = pol(f);
+        if let Some(first) = p.first().copied() {
+            p.push(first);
+        }
+        p
+    };
+    let plot = Plot {
+        title: format!(
+            "Fig. {}: impulse over directions, φ = ({}°, {}°, {}°)",
+            8 + n,
+            cfg[0],
+            cfg[1],
+            cfg[2]
+        ),
+        x_label: "J cos(direction) (N·s)".to_owned(),
+        y_label: "J sin(direction) (N·s)".to_owned(),
+        series: vec![
+            Series {
+                name: "exact model".to_owned(),
+                points: closed(|g| g.exact_n_s),
+                color: COLORS[1],
+                markers: false,
+            },
+            Series {
+                name: "without wheels".to_owned(),
+                points: closed(|g| g.incomplete_n_s),
+                color: COLORS[3],
+                markers: false,
+            },
+            Series {
+                name: "Rapier (harness bounce)".to_owned(),
+                points: pol(|g| g.rapier_n_s),
+                color: COLORS[0],
+                markers: true,
+            },
+        ],
+        equal_aspect: true,
+    };
+    plot
 }
