@@ -1,0 +1,389 @@
+//! Recording a wall-collision scene: [`SceneRecorder`] observes the run
+//! (a [`caster_harness::SceneObserver`]) and logs the robot in 3D, the
+//! contact and the impulses, the time series and the verdict.
+
+use std::path::{Path, PathBuf};
+
+use caster_harness::{
+    Phase, RapierMultibody, Scene, SceneObserver, SceneReport, StepRecord, WallGeometry,
+};
+use caster_sim::{SimRobot, WheelShape};
+
+use crate::{Recorder, Sink, ViewerError, f32s};
+
+/// Slip arrows: metres per m/s of slip.
+const SLIP_ARROW_SCALE_S: f64 = 1.0;
+/// Impulse arrows: metres per N·s.
+const IMPULSE_ARROW_M_PER_N_S: f64 = 0.02;
+
+fn pose_transform(pose: &caster_sim::Pose) -> rerun::Transform3D {
+    let t = pose.translation;
+    let q = pose.rotation;
+    rerun::Transform3D::from_translation_rotation(
+        f32s([t.x, t.y, t.z]),
+        rerun::Quaternion::from_xyzw([q.x as f32, q.y as f32, q.z as f32, q.w as f32]),
+    )
+}
+
+/// Records one wall-collision scene: attach it to
+/// [`caster_harness::run_scene_observed`].
+#[derive(Debug)]
+pub struct SceneRecorder {
+    rec: Recorder,
+    wall: Option<WallGeometry>,
+    exact_twist_after: Option<[f64; 3]>,
+    cumulative_impulse_n_s: f64,
+    extra_time_s: f64,
+    /// The first error rerun reported, if any (logging never stops the run).
+    error: Option<String>,
+}
+
+impl SceneRecorder {
+    /// Record into `rec`, continuing `extra_time_s` after the impact so that
+    /// the bounce can be watched.
+    #[must_use]
+    pub fn new(rec: Recorder, extra_time_s: f64) -> Self {
+        Self {
+            rec,
+            wall: None,
+            exact_twist_after: None,
+            cumulative_impulse_n_s: 0.0,
+            extra_time_s,
+            error: None,
+        }
+    }
+
+    /// Finish: flush, and report the first logging error, if any.
+    ///
+    /// # Errors
+    /// [`ViewerError::Rerun`] if logging or flushing failed.
+    pub fn close(self) -> Result<(), ViewerError> {
+        self.rec.flush()?;
+        match self.error {
+            Some(e) => Err(ViewerError::Rerun(e)),
+            None => Ok(()),
+        }
+    }
+
+    fn keep(&mut self, r: Result<(), ViewerError>) {
+        if let (Err(e), None) = (r, &self.error) {
+            self.error = Some(e.to_string());
+        }
+    }
+
+    fn log_geometry(&self, robot: &SimRobot, wall: &WallGeometry) -> Result<(), ViewerError> {
+        let rec = self.rec.stream();
+        let p = robot.params();
+        let f = |x: f64| x as f32;
+        rec.log_static(
+            "world/ground",
+            &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.005]], [[0.5, 0.5, 0.005]])
+                .with_colors([rerun::Color::from_rgb(90, 90, 90)]),
+        )?;
+        let [nx, ny] = wall.normal_in_world;
+        let angle = f(ny.atan2(nx));
+        rec.log_static(
+            "world/wall",
+            &rerun::Boxes3D::from_centers_and_half_sizes(
+                [[
+                    f(wall.point_m[0] - nx * 0.01),
+                    f(wall.point_m[1] - ny * 0.01),
+                    0.15,
+                ]],
+                [[0.01, 0.4, 0.15]],
+            )
+            .with_rotation_axis_angles([rerun::RotationAxisAngle::new(
+                [0.0, 0.0, 1.0],
+                rerun::Angle::from_radians(angle),
+            )])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(200, 120, 60, 160)]),
+        )?;
+        rec.log_static(
+            "world/robot/platform/body",
+            &rerun::Cylinders3D::from_lengths_and_radii([0.01], [f(p.platform_radius_m)])
+                .with_colors([rerun::Color::from_rgb(80, 140, 220)]),
+        )?;
+        let [bx, by] = wall.bumper_centre_in_body_m;
+        rec.log_static(
+            "world/robot/platform/bumper",
+            &rerun::Ellipsoids3D::from_centers_and_radii(
+                [[f(bx), f(by), 0.0]],
+                [f(wall.bumper_radius_m)],
+            )
+            .with_colors([rerun::Color::from_unmultiplied_rgba(80, 140, 220, 60)]),
+        )?;
+        for i in 0..3 {
+            rec.log_static(
+                format!("world/robot/link_{}", i + 1),
+                &rerun::Boxes3D::from_centers_and_half_sizes(
+                    [[f(-(p.d_m - p.p_m) + p.d_m / 2.0), 0.0, 0.0]],
+                    [[f(p.d_m / 2.0), 0.004, f(p.h_m / 2.0)]],
+                )
+                .with_colors([rerun::Color::from_rgb(200, 200, 60)]),
+            )?;
+            let width = match robot.settings().wheel_shape {
+                WheelShape::Ball => 2.0 * p.r_m,
+                WheelShape::Cylinder => SimRobot::wheel_width_m(p),
+            };
+            // rerun's cylinders stand on local +Z; the wheel's axle is its local +Y.
+            rec.log_static(
+                format!("world/robot/wheel_{}/shape", i + 1),
+                &rerun::Transform3D::from_rotation(rerun::RotationAxisAngle::new(
+                    [1.0, 0.0, 0.0],
+                    rerun::Angle::from_degrees(90.0),
+                )),
+            )?;
+            rec.log_static(
+                format!("world/robot/wheel_{}/shape", i + 1),
+                &rerun::Cylinders3D::from_lengths_and_radii([f(width)], [f(p.r_m)])
+                    .with_colors([rerun::Color::from_rgb(40, 40, 40)]),
+            )?;
+        }
+        self.name_plots()
+    }
+
+    /// The plots' display names.
+    fn name_plots(&self) -> Result<(), ViewerError> {
+        for (path, name) in [
+            ("plots/twist/vx_sim", "v_x sim (m/s)"),
+            ("plots/twist/vy_sim", "v_y sim (m/s)"),
+            ("plots/twist/wz_sim", "ω sim (rad/s)"),
+            ("plots/twist/vx_exact", "v_x exact (m/s)"),
+            ("plots/twist/vy_exact", "v_y exact (m/s)"),
+            ("plots/twist/wz_exact", "ω exact (rad/s)"),
+            ("plots/twist_error/vx", "v_x sim − exact (m/s)"),
+            ("plots/twist_error/vy", "v_y sim − exact (m/s)"),
+            ("plots/twist_error/wz", "ω sim − exact (rad/s)"),
+            ("plots/wall_impulse/step", "wall impulse per step (N·s)"),
+            ("plots/wall_impulse/cumulative", "wall impulse summed (N·s)"),
+            ("plots/wall_impulse/exact", "exact model (N·s)"),
+            ("plots/energy/kinetic", "kinetic energy (J)"),
+        ] {
+            self.rec.name_series(path, name)?;
+        }
+        for i in 1..=3 {
+            for (k, sym) in [("eta_dot", "η̇"), ("theta_dot", "θ̇"), ("phi_dot", "φ̇")] {
+                self.rec.name_series(
+                    &format!("plots/joint_rates/chain_{i}/{k}"),
+                    &format!("chain {i} {sym} (rad/s)"),
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    fn log_step(&mut self, robot: &SimRobot, step: &StepRecord) -> Result<(), ViewerError> {
+        self.rec.set_time(step.step, step.time_s);
+        let rec = self.rec.stream();
+        let (platform, links, wheels) = robot.body_poses();
+        rec.log("world/robot/platform", &pose_transform(&platform))?;
+        for i in 0..3 {
+            rec.log(
+                format!("world/robot/link_{}", i + 1),
+                &pose_transform(&links[i]),
+            )?;
+            rec.log(
+                format!("world/robot/wheel_{}", i + 1),
+                &pose_transform(&wheels[i]),
+            )?;
+        }
+        if step.phase == Phase::Settle {
+            return Ok(()); // the plots start when the robot is set rolling
+        }
+        let s = robot.state();
+        let [vx, vy, wz] = s.twist_in_body;
+        self.rec.scalar("plots/twist/vx_sim", vx)?;
+        self.rec.scalar("plots/twist/vy_sim", vy)?;
+        self.rec.scalar("plots/twist/wz_sim", wz)?;
+        for (i, c) in s.chains.iter().enumerate() {
+            self.rec.scalar(
+                &format!("plots/joint_rates/chain_{}/eta_dot", i + 1),
+                c.eta_dot,
+            )?;
+            self.rec.scalar(
+                &format!("plots/joint_rates/chain_{}/theta_dot", i + 1),
+                c.theta_dot,
+            )?;
+            self.rec.scalar(
+                &format!("plots/joint_rates/chain_{}/phi_dot", i + 1),
+                c.phi_dot,
+            )?;
+        }
+        self.rec
+            .scalar("plots/energy/kinetic", robot.kinetic_energy_j())?;
+        self.log_contact(robot, &wheels, &s, step)
+    }
+
+    /// Wheel slip arrows, the wall impulse (plots and arrow), and after the
+    /// impact the exact twist beside the simulated one.
+    fn log_contact(
+        &mut self,
+        robot: &SimRobot,
+        wheels: &[caster_sim::Pose; 3],
+        s: &caster_sim::SimState,
+        step: &StepRecord,
+    ) -> Result<(), ViewerError> {
+        let rec = self.rec.stream();
+        let slips = robot.wheel_slip_m_per_s();
+        for (i, w) in wheels.iter().enumerate() {
+            let o = w.translation;
+            let [sx, sy] = slips[i];
+            rec.log(
+                format!("world/slip/wheel_{}", i + 1),
+                &rerun::Arrows3D::from_vectors([f32s([
+                    sx * SLIP_ARROW_SCALE_S,
+                    sy * SLIP_ARROW_SCALE_S,
+                    0.0,
+                ])])
+                .with_origins([f32s([o.x, o.y, 0.0])]),
+            )?;
+        }
+        let impulse = step.wall_normal_impulse_n_s + step.harness_push_n_s;
+        if step.phase != Phase::Settle {
+            self.cumulative_impulse_n_s += impulse;
+            self.rec.scalar("plots/wall_impulse/step", impulse)?;
+            self.rec
+                .scalar("plots/wall_impulse/cumulative", self.cumulative_impulse_n_s)?;
+        }
+        if let (Some(wall), true) = (&self.wall, impulse > 0.0) {
+            let c = contact_in_world(s, wall);
+            let [nx, ny] = wall.normal_in_world;
+            rec.log(
+                "world/contact/point",
+                &rerun::Points3D::new([f32s(c)]).with_radii([0.004]),
+            )?;
+            let len = impulse * IMPULSE_ARROW_M_PER_N_S;
+            rec.log(
+                "world/contact/impulse_sim",
+                &rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
+                    .with_origins([f32s(c)])
+                    .with_colors([rerun::Color::from_rgb(230, 60, 60)]),
+            )?;
+        }
+        if let (Some(exact), Phase::After) = (self.exact_twist_after, step.phase) {
+            for (k, (sim, ex)) in ["vx", "vy", "wz"]
+                .iter()
+                .zip(s.twist_in_body.iter().zip(exact))
+            {
+                self.rec.scalar(&format!("plots/twist/{k}_exact"), ex)?;
+                self.rec
+                    .scalar(&format!("plots/twist_error/{k}"), sim - ex)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Logged at the time of the impact's end (the last step logged).
+    fn log_verdict(&mut self, robot: &SimRobot, r: &SceneReport) -> Result<(), ViewerError> {
+        let rec = self.rec.stream();
+        if let (Some(exact), Some(wall)) = (&r.analytic, &self.wall) {
+            // The predicted impulse beside the simulated one, at the contact.
+            let c = contact_in_world(&robot.state(), wall);
+            let [nx, ny] = wall.normal_in_world;
+            let len = exact.impulse_n_s * IMPULSE_ARROW_M_PER_N_S;
+            rec.log_static(
+                "world/contact/impulse_exact",
+                &rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
+                    .with_origins([f32s([c[0], c[1], c[2] + 0.01])])
+                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
+                    .with_labels([format!("exact {:.4} N·s", exact.impulse_n_s)]),
+            )?;
+            rec.log_static(
+                "plots/wall_impulse/exact",
+                &rerun::Scalars::single(exact.impulse_n_s),
+            )?;
+        }
+        let pct =
+            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
+        let text = format!(
+            "{} {}: e = {} ({}, bounce by {}); impulse exact {} N·s, sim {} N·s ({} from exact, {} from two-mass); incomplete model {} from exact; twist error {}; e_eff {}{}",
+            r.scene,
+            if r.passed { "PASS" } else { "FAIL" },
+            r.restitution,
+            r.restitution_mode,
+            r.bounce_applied_by,
+            r.analytic
+                .as_ref()
+                .map_or_else(|| "—".to_owned(), |a| format!("{:.5}", a.impulse_n_s)),
+            r.sim
+                .as_ref()
+                .map_or_else(|| "—".to_owned(), |s| format!("{:.5}", s.impulse_n_s)),
+            pct(r.impulse_rel_error),
+            pct(r.two_mass_rel_error),
+            pct(r.incomplete_rel_error),
+            r.twist_rel_error
+                .map_or_else(|| "—".to_owned(), |v| format!("{:.3} %", v * 100.0)),
+            r.sim.as_ref().map_or_else(
+                || "—".to_owned(),
+                |s| format!("{:.4}", s.effective_restitution)
+            ),
+            if r.failures.is_empty() {
+                String::new()
+            } else {
+                format!("; failures: {}", r.failures.join("; "))
+            },
+        );
+        self.rec.text("log/verdict", &text, r.passed)?;
+        Ok(())
+    }
+}
+
+fn contact_in_world(s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
+    let (sn, cs) = s.heading_rad.sin_cos();
+    let [cx, cy] = wall.contact_in_body_m;
+    [
+        s.position_m[0] + cs * cx - sn * cy,
+        s.position_m[1] + sn * cx + cs * cy,
+        s.position_m[2],
+    ]
+}
+
+impl SceneObserver for SceneRecorder {
+    fn setup(&mut self, robot: &RapierMultibody, _scene: &Scene, wall: &WallGeometry) {
+        self.wall = Some(*wall);
+        let r = self.log_geometry(robot.robot(), wall);
+        self.keep(r);
+    }
+
+    fn step(&mut self, robot: &RapierMultibody, step: &StepRecord) {
+        let r = self.log_step(robot.robot(), step);
+        self.keep(r);
+    }
+
+    fn finish(&mut self, robot: &RapierMultibody, report: &SceneReport) {
+        self.exact_twist_after = report.analytic.as_ref().map(|a| a.twist_after);
+        let r = self.log_verdict(robot.robot(), report);
+        self.keep(r);
+    }
+
+    fn extra_time_s(&self) -> f64 {
+        self.extra_time_s
+    }
+}
+
+/// Record one scene into a sink and return its report.
+///
+/// # Errors
+/// [`ViewerError::Rerun`] if the recording fails (the report is still
+/// computed: the scene's verdict never depends on the viewer).
+pub fn record_scene(
+    id: &str,
+    scene: &Scene,
+    sink: &Sink,
+    extra_time_s: f64,
+) -> (SceneReport, Result<(), ViewerError>) {
+    match Recorder::open(id, sink) {
+        Ok(rec) => {
+            let mut observer = SceneRecorder::new(rec, extra_time_s);
+            let report = caster_harness::run_scene_observed(id, scene, &mut observer);
+            (report, observer.close())
+        }
+        Err(e) => (caster_harness::run_scene(id, scene), Err(e)),
+    }
+}
+
+/// The `.rrd` path of a scene inside a folder.
+#[must_use]
+pub fn rrd_path(dir: &Path, scene_id: &str) -> PathBuf {
+    dir.join(format!("{scene_id}.rrd"))
+}
