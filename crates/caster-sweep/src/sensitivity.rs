@@ -6,64 +6,80 @@ use caster_sim::{EngineSettings, RootMode};
 use caster_harness::validation::{ErrorStats, run_scenes, stats};
 use caster_harness::{RestitutionMode, Scene, SceneReport};
 
+/// One engine setting changed (or none).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Change {
+    /// The scenes' own settings.
+    AsStated,
+    /// The impact time step (s).
+    Dt(f64),
+    /// Solver substeps.
+    Substeps(usize),
+    /// Rapier's stabilization iterations.
+    StabilizationIterations(usize),
+    /// Wheel friction coefficient.
+    WheelFriction(f64),
+    /// The root held level or free.
+    Root(RootMode),
+}
+
+impl Change {
+    /// Apply the change to `settings`.
+    pub fn apply(self, settings: &mut EngineSettings) {
+        match self {
+            Self::AsStated => {}
+            Self::Dt(x) => settings.dt_s = x,
+            Self::Substeps(n) => settings.substeps = n,
+            Self::StabilizationIterations(n) => settings.stabilization_iterations = n,
+            Self::WheelFriction(x) => settings.wheel_friction = x,
+            Self::Root(r) => settings.root = r,
+        }
+    }
+
+    /// How the study's table names it.
+    #[must_use]
+    pub fn label(self) -> String {
+        match self {
+            Self::AsStated => "as the scenes state".to_owned(),
+            Self::Dt(x) => format!("dt_s = {x}"),
+            Self::Substeps(n) => format!("substeps = {n}"),
+            Self::StabilizationIterations(n) => format!("stabilization_iterations = {n}"),
+            Self::WheelFriction(x) => format!("wheel_friction = {x}"),
+            Self::Root(RootMode::HeldLevel) => "root (1 = free) = 0".to_owned(),
+            Self::Root(RootMode::Free) => "root (1 = free) = 1".to_owned(),
+        }
+    }
+}
+
 /// One variation of the engine settings.
 #[derive(Debug, Clone)]
 pub struct Variation {
     /// What was changed, e.g. `dt_s = 0.001`.
     pub label: String,
     /// The change.
-    pub apply: fn(&mut EngineSettings, f64),
-    /// The value.
-    pub value: f64,
+    pub change: Change,
+}
+
+impl From<Change> for Variation {
+    fn from(change: Change) -> Self {
+        Self {
+            label: change.label(),
+            change,
+        }
+    }
 }
 
 /// The variations of the study: time step, substeps, stabilization
 /// iterations, wheel friction, root held or free.
 #[must_use]
 pub fn default_variations() -> Vec<Variation> {
-    let mut v = Vec::new();
-    v.push(Variation {
-        label: "as the scenes state".to_owned(),
-        apply: |_, _| {},
-        value: 0.0,
-    });
-    let mut add = |label: &str, apply: fn(&mut EngineSettings, f64), values: &[f64]| {
-        for &value in values {
-            v.push(Variation {
-                label: format!("{label} = {value}"),
-                apply,
-                value,
-            });
-        }
-    };
-    add("dt_s", |s, x| s.dt_s = x, &[1e-3, 2.5e-4, 6.25e-5]);
-    add(
-        "substeps",
-        |s, x| s.substeps = x as usize,
-        &[1.0, 4.0, 16.0],
-    );
-    add(
-        "stabilization_iterations",
-        |s, x| s.stabilization_iterations = x as usize,
-        &[1.0, 4.0, 16.0, 32.0],
-    );
-    add(
-        "wheel_friction",
-        |s, x| s.wheel_friction = x,
-        &[10.0, 100.0, 1000.0, 10000.0],
-    );
-    add(
-        "root (1 = free)",
-        |s, x| {
-            s.root = if x > 0.5 {
-                RootMode::Free
-            } else {
-                RootMode::HeldLevel
-            }
-        },
-        &[0.0, 1.0],
-    );
-    v
+    let mut v = vec![Change::AsStated];
+    v.extend([1e-3, 2.5e-4, 6.25e-5].map(Change::Dt));
+    v.extend([1, 4, 16].map(Change::Substeps));
+    v.extend([1, 4, 16, 32].map(Change::StabilizationIterations));
+    v.extend([10.0, 100.0, 1000.0, 10000.0].map(Change::WheelFriction));
+    v.extend([RootMode::HeldLevel, RootMode::Free].map(Change::Root));
+    v.into_iter().map(Variation::from).collect()
 }
 
 /// One row of the study.
@@ -99,7 +115,7 @@ pub fn study(
                 .iter()
                 .map(|(id, s)| {
                     let mut s = s.clone();
-                    (v.apply)(&mut s.engine, v.value);
+                    v.change.apply(&mut s.engine);
                     (id.clone(), s)
                 })
                 .collect();
