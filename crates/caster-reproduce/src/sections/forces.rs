@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use caster_model::{ModelError, RobotParams};
 use caster_plot::{Plot, Series};
 
-use super::{COLORS, Options, Outputs};
+use super::{COLORS, Options, Outputs, col, csv};
 use crate::{FORCE_MODELS, ForceRow};
 
 /// The forces are sampled every this many seconds of the circle (s).
@@ -31,27 +31,23 @@ pub fn forces(
     o: &mut Outputs,
 ) -> Result<Vec<ForceRow>, ModelError> {
     let forces = crate::forces(params, opts.radius_m, FORCE_SAMPLE_S)?;
-    o.data("forces.csv", csv(&forces));
+    o.data("forces.csv", forces_csv(&forces));
     figures(&forces, o);
     table(&forces, o);
     Ok(forces)
 }
 
 /// One row per sample: the time, then `(F_x, F_y, M_z)` of every model.
-fn csv(forces: &[ForceRow]) -> String {
-    let mut csv = String::from("t_s");
-    for m in FORCE_MODELS {
-        let _ = write!(csv, ",{m}_fx_n,{m}_fy_n,{m}_mz_n_m");
-    }
-    csv.push('\n');
-    for r in forces {
-        let _ = write!(csv, "{}", r.t_s);
-        for f in &r.forces {
-            let _ = write!(csv, ",{},{},{}", f[0], f[1], f[2]);
+fn forces_csv(forces: &[ForceRow]) -> String {
+    let mut columns = vec![col("t_s", |r: &ForceRow| r.t_s)];
+    for (m, model) in FORCE_MODELS.iter().enumerate() {
+        for (c, quantity) in ["fx_n", "fy_n", "mz_n_m"].iter().enumerate() {
+            columns.push(col(format!("{model}_{quantity}"), move |r: &ForceRow| {
+                r.forces[m][c]
+            }));
         }
-        csv.push('\n');
     }
-    csv
+    csv(forces, &columns)
 }
 
 /// Figs. 4–7: forces and moment with and without wheel dynamics.

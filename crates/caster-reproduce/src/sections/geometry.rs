@@ -5,31 +5,24 @@ use std::fmt::Write as _;
 
 use caster_plot::{Plot, Series};
 
-use super::{COLORS, Options, Outputs};
+use super::{COLORS, Options, Outputs, col, csv};
 use crate::GeometryRow;
 
 /// `impulse_geometry.csv`, Figs. 8–11 and their table.
 #[must_use]
 pub fn impulse_geometry(opts: &Options, o: &mut Outputs) -> Vec<GeometryRow> {
     let (geometry, _reports) = crate::impulse_geometry(opts.direction_step_deg, opts.threads);
-    let mut csv = String::from(
-        "phi1_deg,phi2_deg,phi3_deg,direction_deg,exact_n_s,incomplete_n_s,rapier_harness_n_s,rapier_passed\n",
-    );
-    for g in &geometry {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{}",
-            g.phi_deg[0],
-            g.phi_deg[1],
-            g.phi_deg[2],
-            g.direction_deg,
-            g.exact_n_s,
-            g.incomplete_n_s,
-            g.rapier_n_s,
-            g.rapier_passed
-        );
-    }
-    o.data("impulse_geometry.csv", csv);
+    let columns = [
+        col("phi1_deg", |g: &GeometryRow| g.phi_deg[0]),
+        col("phi2_deg", |g: &GeometryRow| g.phi_deg[1]),
+        col("phi3_deg", |g: &GeometryRow| g.phi_deg[2]),
+        col("direction_deg", |g: &GeometryRow| g.direction_deg),
+        col("exact_n_s", |g: &GeometryRow| g.exact_n_s),
+        col("incomplete_n_s", |g: &GeometryRow| g.incomplete_n_s),
+        col("rapier_harness_n_s", |g: &GeometryRow| g.rapier_n_s),
+        col("rapier_passed", |g: &GeometryRow| g.rapier_passed),
+    ];
+    o.data("impulse_geometry.csv", csv(&geometry, &columns));
     let _ = writeln!(
         o.markdown,
         "\n### Impulse geometry (Figs. 8–11; e = 0.8, 1 m/s, every {}°)\n",

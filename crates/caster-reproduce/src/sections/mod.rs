@@ -88,6 +88,35 @@ pub enum ReproduceError {
     Internal(String),
 }
 
+/// One CSV column: its header, and how a row prints its value.
+type CsvColumn<'a, T> = (String, Box<dyn Fn(&T) -> String + 'a>);
+
+/// A column printing a value with `Display` (floats shortest round trip).
+fn col<'a, T, V: std::fmt::Display>(
+    name: impl Into<String>,
+    value: impl Fn(&T) -> V + 'a,
+) -> CsvColumn<'a, T> {
+    (name.into(), Box::new(move |r| value(r).to_string()))
+}
+
+/// `rows` as CSV: the header and every row from the same columns, so a
+/// column cannot be added to one and not the other. No value contains a
+/// comma or a quote (numbers and booleans), so none is quoted.
+fn csv<T>(rows: &[T], columns: &[CsvColumn<'_, T>]) -> String {
+    let mut out = columns
+        .iter()
+        .map(|(name, _)| name.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    out.push('\n');
+    for r in rows {
+        let cells: Vec<String> = columns.iter().map(|(_, value)| value(r)).collect();
+        out += &cells.join(",");
+        out.push('\n');
+    }
+    out
+}
+
 /// Pretty JSON with a final newline.
 fn json<T: serde::Serialize>(value: &T) -> Result<String, ReproduceError> {
     serde_json::to_string_pretty(value)

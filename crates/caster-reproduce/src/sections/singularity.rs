@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use caster_model::RobotParams;
 use caster_plot::heat_map;
 
-use super::{Options, Outputs};
+use super::{Options, Outputs, col, csv};
 use crate::SingularityRow;
 
 /// The φ2 of the heat map's slice (degrees).
@@ -16,24 +16,23 @@ pub const SLICE_PHI2_DEG: f64 = 45.0;
 #[must_use]
 pub fn singularity(params: &RobotParams, opts: &Options, o: &mut Outputs) -> Vec<SingularityRow> {
     let scan = crate::singularity_scan(params, opts.scan_step_deg);
-    let mut csv = String::from(
-        "phi1_deg,phi2_deg,phi3_deg,actuator_condition,jp_condition,noc_vs_eq53_rel,operational_inertia_max\n",
-    );
-    for s in &scan {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{}",
-            s.phi_deg[0],
-            s.phi_deg[1],
-            s.phi_deg[2],
-            s.actuator_condition,
-            s.jp_condition,
+    let columns = [
+        col("phi1_deg", |s: &SingularityRow| s.phi_deg[0]),
+        col("phi2_deg", |s: &SingularityRow| s.phi_deg[1]),
+        col("phi3_deg", |s: &SingularityRow| s.phi_deg[2]),
+        col("actuator_condition", |s: &SingularityRow| {
+            s.actuator_condition
+        }),
+        col("jp_condition", |s: &SingularityRow| s.jp_condition),
+        col("noc_vs_eq53_rel", |s: &SingularityRow| {
             s.noc_vs_eq53_rel
-                .map_or_else(String::new, |v| v.to_string()),
+                .map_or_else(String::new, |v| v.to_string())
+        }),
+        col("operational_inertia_max", |s: &SingularityRow| {
             s.operational_inertia_max
-        );
-    }
-    o.data("singularity.csv", csv);
+        }),
+    ];
+    o.data("singularity.csv", csv(&scan, &columns));
     // A slice through the map at φ2 = 45°, computed at that angle (it need
     // not lie on the scan's grid).
     let slice = crate::singularity_slice(params, opts.scan_step_deg, SLICE_PHI2_DEG);

@@ -7,7 +7,7 @@ use caster_model::RobotParams;
 use caster_plot::{Plot, Series};
 use caster_sim::SimError;
 
-use super::{COLORS, Options, Outputs};
+use super::{COLORS, Options, Outputs, col, csv};
 use crate::TrackRow;
 
 /// The tracking runs are sampled every this many seconds (s).
@@ -24,26 +24,19 @@ pub fn tracking(
 ) -> Result<Vec<TrackRow>, SimError> {
     let settings = caster_sim::EngineSettings::default();
     let rows = crate::tracking(params, &settings, opts.radius_m, TRACK_SAMPLE_S)?;
-    let mut csv = String::from(
-        "t_s,desired_x_m,desired_y_m,desired_beta_rad,exact_x_m,exact_y_m,exact_beta_rad,incomplete_x_m,incomplete_y_m,incomplete_beta_rad\n",
-    );
-    for r in &rows {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{},{},{}",
-            r.t_s,
-            r.desired[0],
-            r.desired[1],
-            r.desired[2],
-            r.exact_ff[0],
-            r.exact_ff[1],
-            r.exact_ff[2],
-            r.incomplete_ff[0],
-            r.incomplete_ff[1],
-            r.incomplete_ff[2]
-        );
-    }
-    o.data("tracking.csv", csv);
+    let columns = [
+        col("t_s", |r: &TrackRow| r.t_s),
+        col("desired_x_m", |r: &TrackRow| r.desired[0]),
+        col("desired_y_m", |r: &TrackRow| r.desired[1]),
+        col("desired_beta_rad", |r: &TrackRow| r.desired[2]),
+        col("exact_x_m", |r: &TrackRow| r.exact_ff[0]),
+        col("exact_y_m", |r: &TrackRow| r.exact_ff[1]),
+        col("exact_beta_rad", |r: &TrackRow| r.exact_ff[2]),
+        col("incomplete_x_m", |r: &TrackRow| r.incomplete_ff[0]),
+        col("incomplete_y_m", |r: &TrackRow| r.incomplete_ff[1]),
+        col("incomplete_beta_rad", |r: &TrackRow| r.incomplete_ff[2]),
+    ];
+    o.data("tracking.csv", csv(&rows, &columns));
     let err = |r: &TrackRow, s: [f64; 3]| (s[0] - r.desired[0]).hypot(s[1] - r.desired[1]);
     let plot = Plot {
         title: "Feed-forward tracking of the circle in Rapier (open loop)".to_owned(),
