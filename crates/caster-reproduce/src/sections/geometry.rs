@@ -79,7 +79,7 @@ fn figure(n: usize, cfg: &[f64; 3], rows: &[&GeometryRow]) -> Plot {
         }
         p
     };
-    let plot = Plot {
+    Plot {
         title: format!(
             "Fig. {}: impulse over directions, φ = ({}°, {}°, {}°)",
             8 + n,
@@ -110,6 +110,5 @@ fn figure(n: usize, cfg: &[f64; 3], rows: &[&GeometryRow]) -> Plot {
             },
         ],
         equal_aspect: true,
-    };
-    plot
+    }
 }
