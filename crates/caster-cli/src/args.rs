@@ -42,7 +42,9 @@ pub fn pair(text: &str) -> Result<[f64; 2], String> {
 }
 
 /// A formulation name.
-pub fn formulation(text: &str) -> Result<Formulation, String> {
+pub fn formulation(
+    text: &str,
+) -> Result<Formulation, caster_model::formulation::UnknownFormulation> {
     text.parse()
 }
 

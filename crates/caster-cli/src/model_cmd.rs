@@ -383,9 +383,11 @@ fn torque(q: &TorqueQuery<'_>, out: &mut dyn Write) -> Result<(), CliError> {
             .map_err(|e| refused(&e))?
             .torque(&r, &a)
     } else {
-        let f: Formulation = name
-            .parse()
-            .map_err(|e: String| CliError::usage(format!("{e}, or noc")))?;
+        let f: Formulation =
+            name.parse()
+                .map_err(|e: caster_model::formulation::UnknownFormulation| {
+                    CliError::usage(format!("{e}, or noc"))
+                })?;
         formulation::actuator_torque(f, &robot, &phi, &r, &a, wheels(*no_wheels))
             .map_err(|e| refused(&e))?
     };

@@ -52,15 +52,18 @@ impl std::fmt::Display for Formulation {
     }
 }
 
+/// A name that is not a [`Formulation`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown formulation `{0}`: expected paper, paper-as-printed or lagrangian")]
+pub struct UnknownFormulation(pub String);
+
 impl std::str::FromStr for Formulation {
-    type Err = String;
+    type Err = UnknownFormulation;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Self::ALL
             .into_iter()
             .find(|f| f.name() == s)
-            .ok_or_else(|| {
-                format!("unknown formulation `{s}`: expected paper, paper-as-printed or lagrangian")
-            })
+            .ok_or_else(|| UnknownFormulation(s.to_owned()))
     }
 }
 
