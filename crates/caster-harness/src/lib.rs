@@ -18,6 +18,8 @@
 //! | [`report`] | what a scene reports |
 //! | [`validation`] | many scenes in parallel and their summary |
 //!
+//! Durations become step counts with [`caster_sim::steps`].
+//!
 //! ```no_run
 //! use caster_harness::{Scene, run_scene};
 //! let scene = Scene::from_file("scenes/fig08-headon-plastic.toml".as_ref())?;
@@ -36,7 +38,6 @@ pub mod report;
 pub mod run;
 pub mod scene;
 pub mod settle;
-pub mod steps;
 pub mod validation;
 
 pub use engine::{BuildSpec, RapierMultibody, Subject};

@@ -26,7 +26,7 @@ use crate::predict::{compare, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
 use crate::settle::{SettleCache, SettleSpec};
-use crate::steps::{steps_in, steps_within};
+use caster_sim::steps::{steps_in, steps_within};
 
 /// Kinetic energy may not grow beyond this factor during a run: more is a
 /// diverging simulation (nothing in a scene adds energy).

@@ -18,7 +18,7 @@ use serde::Serialize;
 use crate::engine::{BuildSpec, Subject};
 use crate::error::RunError;
 use crate::scene::Scene;
-use crate::steps::steps_in;
+use caster_sim::steps::steps_in;
 
 /// Everything settling depends on; serialized, the [`SettleCache`] key.
 #[derive(Debug, Clone, PartialEq, Serialize)]

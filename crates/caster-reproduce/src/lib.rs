@@ -16,6 +16,7 @@ pub use sections::{Options, Outputs, ReproduceError, Reproduction, SLICE_PHI2_DE
 use caster_model::kinematics::{CasterSense, actuator_condition, steering_for_rotation_about};
 use caster_model::noc::{NocModel, jp_condition};
 use caster_model::{Formulation, ModelError, RobotParams, WheelDynamics, formulation, joint_space};
+use caster_sim::steps::steps_in;
 use caster_sim::{EngineSettings, Placement, SimError, SimRobot};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -153,7 +154,7 @@ pub fn forces(
         (Formulation::Paper, WheelDynamics::Ignored),
         (Formulation::Lagrangian, WheelDynamics::Ignored),
     ];
-    let n = (CIRCLE_DURATION_S / step_s).round() as usize;
+    let n = steps_in(CIRCLE_DURATION_S, step_s);
     (0..=n)
         .map(|k| {
             let t = k as f64 * step_s;
@@ -211,8 +212,8 @@ pub fn tracking(
         robot.settle(0.3)?;
         let t0 = robot.time_s();
         let mut samples = Vec::new();
-        let n = (CIRCLE_DURATION_S / settings.dt_s).round() as usize;
-        let every = (sample_s / settings.dt_s).round().max(1.0) as usize;
+        let n = steps_in(CIRCLE_DURATION_S, settings.dt_s);
+        let every = steps_in(sample_s, settings.dt_s).max(1);
         for k in 0..=n {
             let s = robot.state();
             if k % every == 0 {
@@ -254,8 +255,7 @@ pub fn tracking(
         .zip(&runs[1])
         .enumerate()
         .map(|(k, (a, b))| {
-            let t =
-                (k * ((sample_s / settings.dt_s).round().max(1.0) as usize)) as f64 * settings.dt_s;
+            let t = (k as u64 * steps_in(sample_s, settings.dt_s).max(1)) as f64 * settings.dt_s;
             let [bt, _, _] = beta(t);
             TrackRow {
                 t_s: t,

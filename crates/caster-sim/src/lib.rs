@@ -9,6 +9,7 @@
 
 pub mod robot;
 pub mod settings;
+pub mod steps;
 
 pub use robot::{
     ChainState, EngineRecord, PairImpulse, Placement, RAPIER_VERSION, SimError, SimRobot, SimState,

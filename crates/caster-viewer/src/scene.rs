@@ -329,13 +329,8 @@ impl SceneRecorder {
 }
 
 fn contact_in_world(s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
-    let (sn, cs) = s.heading_rad.sin_cos();
-    let [cx, cy] = wall.contact_in_body_m;
-    [
-        s.position_m[0] + cs * cx - sn * cy,
-        s.position_m[1] + sn * cx + cs * cy,
-        s.position_m[2],
-    ]
+    let [cx, cy] = caster_model::planar::rotate(s.heading_rad, wall.contact_in_body_m);
+    [s.position_m[0] + cx, s.position_m[1] + cy, s.position_m[2]]
 }
 
 impl SceneObserver for SceneRecorder {

@@ -137,7 +137,7 @@ impl SimRobot {
     /// As [`SimRobot::step`].
     pub fn run_for(&mut self, duration_s: f64) -> Result<(), SimError> {
         // Whole steps: the count is small and positive by construction.
-        let n = (duration_s / self.settings.dt_s).round().max(0.0) as usize;
+        let n = crate::steps::steps_in(duration_s, self.settings.dt_s);
         for _ in 0..n {
             self.step()?;
         }

@@ -1,4 +1,5 @@
-//! Durations as step counts, written once.
+//! Durations as step counts, written once for every crate that steps
+//! the engine (the scene run, the reproduction, `SimRobot::run_for`).
 
 /// The number of whole steps of `dt_s` that simulate `duration_s` (rounded
 /// to the nearest; 0 for a non-positive or non-finite ratio).
