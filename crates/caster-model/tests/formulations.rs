@@ -174,3 +174,25 @@ fn incomplete_inertia_is_sections5_matrix() {
         assert_eq!(got, platform_inertia(&p));
     }
 }
+
+/// What `caster validate` runs first: every cross-check at Table 1 over the
+/// paper's configurations and the 30° grid agrees within its tolerance, and
+/// counts every case it compared.
+#[test]
+fn every_cross_check_passes_at_table_1() {
+    use caster_model::crosscheck::{AGREEMENT_REL_TOL, configurations, model_checks};
+    let checks = model_checks(&caster_model::RobotParams::default()).unwrap();
+    assert_eq!(checks.len(), 7);
+    let configs = configurations().len();
+    for c in &checks {
+        assert!(
+            c.passed,
+            "{}: {} > {}",
+            c.name, c.worst_rel_diff, AGREEMENT_REL_TOL
+        );
+        assert!(c.cases > 0 && c.worst_rel_diff.is_finite(), "{}", c.name);
+    }
+    // inertia with and without wheels: one case per configuration
+    assert_eq!(checks[0].cases, configs);
+    assert_eq!(checks[1].cases, configs);
+}
