@@ -92,6 +92,33 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         big(r.normal_in_body[0]),
         big(r.normal_in_body[1])
     );
+    predictions(&mut t, r);
+    if let Some(s) = &r.sim {
+        measured(&mut t, s);
+    }
+    // What produced it: every input, as given.
+    if let Some(e) = &r.engine {
+        let _ = writeln!(t, "produced_by:");
+        let _ = writeln!(t, "  rapier: {} ({})", e.rapier, e.float);
+        let value = serde_json::to_value(e).unwrap_or_default();
+        if let Some(map) = value.as_object() {
+            for (k, v) in map {
+                if k != "rapier" && k != "float" {
+                    let _ = writeln!(t, "  {k}: {v}");
+                }
+            }
+        }
+    }
+    let _ = writeln!(
+        t,
+        "robot: {}",
+        serde_json::to_string(&r.robot).unwrap_or_default()
+    );
+    t
+}
+
+/// The errors, the exact and incomplete predictions and the two-mass explanation.
+fn predictions(t: &mut String, r: &SceneReport) {
     let _ = writeln!(t, "errors:");
     let _ = writeln!(t, "  sim_vs_exact: {}", pct(r.impulse_rel_error));
     let _ = writeln!(t, "  sim_vs_two_mass: {}", pct(r.two_mass_rel_error));
@@ -122,66 +149,49 @@ pub fn snapshot_text(r: &SceneReport) -> String {
             rates3(rates[2])
         );
     }
-    if let Some(s) = &r.sim {
-        let _ = writeln!(t, "sim:");
-        let _ = writeln!(t, "  impulse_n_s: {}", big(s.impulse_n_s));
-        let _ = writeln!(t, "  engine_impulse_n_s: {}", big(s.engine_impulse_n_s));
-        let _ = writeln!(t, "  harness_impulse_n_s: {}", big(s.harness_impulse_n_s));
-        let _ = writeln!(
-            t,
-            "  tangential_impulse_n_s: {}",
-            big(s.tangential_impulse_n_s)
-        );
-        let _ = writeln!(t, "  momentum_impulse_n_s: {}", big(s.momentum_impulse_n_s));
-        let _ = writeln!(t, "  impact_steps: {}", s.impact_steps);
-        let _ = writeln!(t, "  phi_before_deg: {}", rates3(s.phi_before_deg));
-        let _ = writeln!(t, "  twist_before: {}", rates3(s.twist_before));
-        let _ = writeln!(t, "  twist_after: {}", rates3(s.twist_after));
-        let _ = writeln!(
-            t,
-            "  chain_rates_before: [{}, {}, {}]",
-            rates3(s.chain_rates_before[0]),
-            rates3(s.chain_rates_before[1]),
-            rates3(s.chain_rates_before[2])
-        );
-        let _ = writeln!(
-            t,
-            "  chain_rates_after: [{}, {}, {}]",
-            rates3(s.chain_rates_after[0]),
-            rates3(s.chain_rates_after[1]),
-            rates3(s.chain_rates_after[2])
-        );
-        let _ = writeln!(
-            t,
-            "  effective_restitution: {}",
-            rate(s.effective_restitution)
-        );
-        let _ = writeln!(t, "  energy_lost_j: {}", big(s.energy_lost_j));
-        let _ = writeln!(
-            t,
-            "  max_slip_during_impact_m_per_s: {}",
-            sig(s.max_slip_during_impact_m_per_s, 3, 1e-9)
-        );
-    }
-    // What produced it: every input, as given.
-    if let Some(e) = &r.engine {
-        let _ = writeln!(t, "produced_by:");
-        let _ = writeln!(t, "  rapier: {} ({})", e.rapier, e.float);
-        let value = serde_json::to_value(e).unwrap_or_default();
-        if let Some(map) = value.as_object() {
-            for (k, v) in map {
-                if k != "rapier" && k != "float" {
-                    let _ = writeln!(t, "  {k}: {v}");
-                }
-            }
-        }
-    }
+}
+
+/// What the engine measured.
+fn measured(t: &mut String, s: &caster_harness::Measured) {
+    let _ = writeln!(t, "sim:");
+    let _ = writeln!(t, "  impulse_n_s: {}", big(s.impulse_n_s));
+    let _ = writeln!(t, "  engine_impulse_n_s: {}", big(s.engine_impulse_n_s));
+    let _ = writeln!(t, "  harness_impulse_n_s: {}", big(s.harness_impulse_n_s));
     let _ = writeln!(
         t,
-        "robot: {}",
-        serde_json::to_string(&r.robot).unwrap_or_default()
+        "  tangential_impulse_n_s: {}",
+        big(s.tangential_impulse_n_s)
     );
-    t
+    let _ = writeln!(t, "  momentum_impulse_n_s: {}", big(s.momentum_impulse_n_s));
+    let _ = writeln!(t, "  impact_steps: {}", s.impact_steps);
+    let _ = writeln!(t, "  phi_before_deg: {}", rates3(s.phi_before_deg));
+    let _ = writeln!(t, "  twist_before: {}", rates3(s.twist_before));
+    let _ = writeln!(t, "  twist_after: {}", rates3(s.twist_after));
+    let _ = writeln!(
+        t,
+        "  chain_rates_before: [{}, {}, {}]",
+        rates3(s.chain_rates_before[0]),
+        rates3(s.chain_rates_before[1]),
+        rates3(s.chain_rates_before[2])
+    );
+    let _ = writeln!(
+        t,
+        "  chain_rates_after: [{}, {}, {}]",
+        rates3(s.chain_rates_after[0]),
+        rates3(s.chain_rates_after[1]),
+        rates3(s.chain_rates_after[2])
+    );
+    let _ = writeln!(
+        t,
+        "  effective_restitution: {}",
+        rate(s.effective_restitution)
+    );
+    let _ = writeln!(t, "  energy_lost_j: {}", big(s.energy_lost_j));
+    let _ = writeln!(
+        t,
+        "  max_slip_during_impact_m_per_s: {}",
+        sig(s.max_slip_during_impact_m_per_s, 3, 1e-9)
+    );
 }
 
 #[cfg(test)]
