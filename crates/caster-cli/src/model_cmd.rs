@@ -38,25 +38,7 @@ enum Query {
         twist: [f64; 3],
     },
     /// Impulse of a wall impact at a contact point (Eqs. 59–62).
-    Impulse {
-        #[command(flatten)]
-        common: Common,
-        /// Platform twist before impact, v_x,v_y,ω at C, body frame.
-        #[arg(long, value_name = "VX,VY,WZ", value_parser = triple, allow_hyphen_values = true)]
-        twist: [f64; 3],
-        /// Unit wall normal, body frame, pointing from the wall into the robot.
-        #[arg(long, value_name = "NX,NY", value_parser = pair, allow_hyphen_values = true)]
-        normal: [f64; 2],
-        /// Contact point on the platform, body frame, from C (m).
-        #[arg(long, value_name = "X,Y", value_parser = pair, allow_hyphen_values = true)]
-        contact: [f64; 2],
-        /// Coefficient of restitution e in [0, 1].
-        #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
-        restitution: f64,
-        /// The model without wheel dynamics (platform only).
-        #[arg(long)]
-        no_wheels: bool,
-    },
+    Impulse(ImpulseArgs),
     /// Operational force (F_x, F_y, M_z) at C, body frame, for a motion (u, u̇) (Eq. 44).
     Force {
         #[command(flatten)]
@@ -72,34 +54,60 @@ enum Query {
         no_wheels: bool,
     },
     /// Actuator torques (τ_θ1, τ_θ2, τ_φ3) for a joint-space motion (Eq. 52; `--formulation noc` adds Eqs. 26–27).
-    Torque {
-        /// Steering angles (φ1, φ2, φ3) in degrees.
-        #[arg(long = "phi-deg", value_name = "A,B,C", value_parser = triple, allow_hyphen_values = true)]
-        phi_deg: [f64; 3],
-        /// Actuator rates θ̇1,θ̇2,φ̇3 (rad/s).
-        #[arg(long, value_name = "R1,R2,R3", value_parser = triple, allow_hyphen_values = true)]
-        rates: [f64; 3],
-        /// Actuator accelerations θ̈1,θ̈2,φ̈3 (rad/s²).
-        #[arg(long, value_name = "A1,A2,A3", value_parser = triple, allow_hyphen_values = true)]
-        accelerations: [f64; 3],
-        /// Robot parameters (TOML).
-        #[arg(long, value_name = "FILE")]
-        params: Option<std::path::PathBuf>,
-        /// `paper` (Eq. 52), `paper-as-printed`, `lagrangian`, or `noc` (Eqs. 26–27).
-        #[arg(long, default_value = "paper")]
-        formulation: String,
-        /// The model without wheel dynamics (platform only).
-        #[arg(long)]
-        no_wheels: bool,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-    },
+    Torque(TorqueArgs),
     /// Conditioning of the actuator set (θ1, θ2, φ3) and of J_p (Eq. 23) here, and the singular φ3 for this φ1, φ2.
     Singularity {
         #[command(flatten)]
         common: Common,
     },
+}
+
+/// The arguments of `caster model impulse`.
+#[derive(Debug, Args)]
+struct ImpulseArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Platform twist before impact, v_x,v_y,ω at C, body frame.
+    #[arg(long, value_name = "VX,VY,WZ", value_parser = triple, allow_hyphen_values = true)]
+    twist: [f64; 3],
+    /// Unit wall normal, body frame, pointing from the wall into the robot.
+    #[arg(long, value_name = "NX,NY", value_parser = pair, allow_hyphen_values = true)]
+    normal: [f64; 2],
+    /// Contact point on the platform, body frame, from C (m).
+    #[arg(long, value_name = "X,Y", value_parser = pair, allow_hyphen_values = true)]
+    contact: [f64; 2],
+    /// Coefficient of restitution e in [0, 1].
+    #[arg(long, default_value_t = 0.8, allow_hyphen_values = true)]
+    restitution: f64,
+    /// The model without wheel dynamics (platform only).
+    #[arg(long)]
+    no_wheels: bool,
+}
+
+/// The arguments of `caster model torque`.
+#[derive(Debug, Args)]
+struct TorqueArgs {
+    /// Steering angles (φ1, φ2, φ3) in degrees.
+    #[arg(long = "phi-deg", value_name = "A,B,C", value_parser = triple, allow_hyphen_values = true)]
+    phi_deg: [f64; 3],
+    /// Actuator rates θ̇1,θ̇2,φ̇3 (rad/s).
+    #[arg(long, value_name = "R1,R2,R3", value_parser = triple, allow_hyphen_values = true)]
+    rates: [f64; 3],
+    /// Actuator accelerations θ̈1,θ̈2,φ̈3 (rad/s²).
+    #[arg(long, value_name = "A1,A2,A3", value_parser = triple, allow_hyphen_values = true)]
+    accelerations: [f64; 3],
+    /// Robot parameters (TOML).
+    #[arg(long, value_name = "FILE")]
+    params: Option<std::path::PathBuf>,
+    /// `paper` (Eq. 52), `paper-as-printed`, `lagrangian`, or `noc` (Eqs. 26–27).
+    #[arg(long, default_value = "paper")]
+    formulation: String,
+    /// The model without wheel dynamics (platform only).
+    #[arg(long)]
+    no_wheels: bool,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
 }
 
 fn refused(e: &ModelError) -> CliError {
@@ -135,78 +143,19 @@ fn header(common: &Common, what: &str) -> String {
     )
 }
 
-/// The arguments of `caster model impulse`.
-#[derive(Debug, Clone, Copy)]
-struct ImpulseQuery<'a> {
-    common: &'a Common,
-    twist: &'a [f64; 3],
-    normal: &'a [f64; 2],
-    contact: &'a [f64; 2],
-    restitution: &'a f64,
-    no_wheels: &'a bool,
-}
-
-/// The arguments of `caster model torque`.
-#[derive(Debug, Clone, Copy)]
-struct TorqueQuery<'a> {
-    phi_deg: &'a [f64; 3],
-    rates: &'a [f64; 3],
-    accelerations: &'a [f64; 3],
-    params: &'a Option<std::path::PathBuf>,
-    name: &'a String,
-    no_wheels: &'a bool,
-    json: &'a bool,
-}
-
 /// Run `caster model …`.
 pub fn run(args: &ModelArgs, out: &mut dyn Write) -> Result<(), CliError> {
     match &args.query {
         Query::Inertia { common, no_wheels } => inertia(common, no_wheels, out),
         Query::Rates { common, twist } => rates(common, twist, out),
-        Query::Impulse {
-            common,
-            twist,
-            normal,
-            contact,
-            restitution,
-            no_wheels,
-        } => impulse(
-            &ImpulseQuery {
-                common,
-                twist,
-                normal,
-                contact,
-                restitution,
-                no_wheels,
-            },
-            out,
-        ),
+        Query::Impulse(q) => impulse(q, out),
         Query::Force {
             common,
             twist,
             twist_rate,
             no_wheels,
         } => force(common, twist, twist_rate, no_wheels, out),
-        Query::Torque {
-            phi_deg,
-            rates,
-            accelerations,
-            params,
-            formulation,
-            no_wheels,
-            json,
-        } => torque(
-            &TorqueQuery {
-                phi_deg,
-                rates,
-                accelerations,
-                params,
-                name: formulation,
-                no_wheels,
-                json,
-            },
-            out,
-        ),
+        Query::Torque(q) => torque(q, out),
         Query::Singularity { common } => singularity(common, out),
     }
 }
@@ -275,15 +224,15 @@ fn rates(common: &Common, twist: &[f64; 3], out: &mut dyn Write) -> Result<(), C
 }
 
 /// `caster model impulse`.
-fn impulse(q: &ImpulseQuery<'_>, out: &mut dyn Write) -> Result<(), CliError> {
-    let ImpulseQuery {
+fn impulse(q: &ImpulseArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let ImpulseArgs {
         common,
         twist,
         normal,
         contact,
         restitution,
         no_wheels,
-    } = *q;
+    } = q;
     let params = common.robot()?;
     let wall = WallContact {
         contact_in_body: Vector2::from(*contact),
@@ -356,16 +305,16 @@ fn force(
 }
 
 /// `caster model torque`.
-fn torque(q: &TorqueQuery<'_>, out: &mut dyn Write) -> Result<(), CliError> {
-    let TorqueQuery {
+fn torque(q: &TorqueArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let TorqueArgs {
         phi_deg,
         rates,
         accelerations,
         params,
-        name,
+        formulation: name,
         no_wheels,
         json,
-    } = *q;
+    } = q;
     let robot = match params {
         None => caster_model::RobotParams::default(),
         Some(p) => caster_model::RobotParams::from_toml_file(p)

@@ -3,7 +3,7 @@
 //! Format: `docs/sweeps.md`.
 
 use caster_harness::scene::{
-    RestitutionMode, RunLimits, Tolerances, finite2, nonnegative, positive,
+    RestitutionMode, RunLimits, Tolerances, default_gap_steps, finite2, nonnegative, positive,
 };
 use caster_model::RobotParams;
 use caster_sim::EngineSettings;
@@ -103,10 +103,6 @@ pub struct SweepWall {
     /// Initial gap in steps of travel (as in scenes).
     #[serde(default = "default_gap_steps", deserialize_with = "positive")]
     pub gap_steps: f64,
-}
-
-fn default_gap_steps() -> f64 {
-    0.25
 }
 
 impl Default for SweepWall {

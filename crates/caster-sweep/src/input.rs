@@ -126,7 +126,7 @@ impl Input {
             Self::WheelFriction => engine.wheel_friction,
             Self::ImpactStep => engine.dt_s,
             Self::Speed => 1.0,
-            Self::Restitution => 0.8,
+            Self::Restitution => caster_harness::scene::DEFAULT_RESTITUTION,
         }
     }
 

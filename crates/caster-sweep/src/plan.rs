@@ -202,6 +202,8 @@ impl SweepPlan {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
+        // A random sample's count needs no axes: checked first, as the
+        // file's own order of mistakes would be met.
         if let Sample::Random { .. } = sweep.sample {
             count_points(&sweep, &[], &at)?;
         }

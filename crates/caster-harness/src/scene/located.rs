@@ -43,15 +43,6 @@ impl SceneError {
             reason: e.to_string(),
         }
     }
-
-    /// The message without the location.
-    #[must_use]
-    pub fn message(&self) -> String {
-        match self {
-            Self::Read { reason, .. } => format!("cannot read: {reason}"),
-            Self::Invalid { message, .. } => message.clone(),
-        }
-    }
 }
 
 /// 1-based (line, column) of a byte offset.

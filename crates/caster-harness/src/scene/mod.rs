@@ -132,12 +132,19 @@ pub struct Wall {
     pub gap_steps: f64,
 }
 
+/// The coefficient of restitution when a scene or sweep leaves it out.
+pub const DEFAULT_RESTITUTION: f64 = 0.8;
+/// The initial gap, in steps of travel, when a scene or sweep leaves it out.
+pub const DEFAULT_GAP_STEPS: f64 = 0.25;
+
 fn default_restitution() -> f64 {
-    0.8
+    DEFAULT_RESTITUTION
 }
 
-fn default_gap_steps() -> f64 {
-    0.25
+/// [`DEFAULT_GAP_STEPS`], for `#[serde(default = …)]`.
+#[must_use]
+pub fn default_gap_steps() -> f64 {
+    DEFAULT_GAP_STEPS
 }
 
 /// What a scene is judged by. Every bound is relative unless its name says
