@@ -92,6 +92,7 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         big(r.normal_in_body[0]),
         big(r.normal_in_body[1])
     );
+    rest(&mut t, r);
     predictions(&mut t, r);
     if let Some(s) = &r.sim {
         measured(&mut t, s);
@@ -115,6 +116,20 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         serde_json::to_string(&r.robot).unwrap_or_default()
     );
     t
+}
+
+/// How the robot came to rest: placed (its wheel loads and drop, to five
+/// digits) or settled (for how long).
+fn rest(t: &mut String, r: &SceneReport) {
+    let _ = writeln!(t, "rest: {}", r.rest.start.name());
+    if let Some(s) = r.rest.settle_s {
+        let _ = writeln!(t, "  settle_s: {s}");
+    }
+    if let Some(p) = &r.rest.placed {
+        let loads: Vec<String> = p.contacts.iter().map(|c| rate(c.normal_force_n)).collect();
+        let _ = writeln!(t, "  wheel_loads_n: [{}]", loads.join(", "));
+        let _ = writeln!(t, "  platform_drop_m: {}", sig(p.platform_drop_m, 5, 1e-12));
+    }
 }
 
 /// The errors, the exact and incomplete predictions and the two-mass explanation.

@@ -272,10 +272,10 @@ impl Finished<'_> {
             outcome.evaluated,
             self.elapsed_s,
             self.threads,
-            if outcome.settle_misses + outcome.settle_hits > 0 {
+            if outcome.rest_misses + outcome.rest_hits > 0 {
                 format!(
-                    "; {} settled robots reused, {} settled",
-                    outcome.settle_hits, outcome.settle_misses
+                    "; {} robots at rest reused, {} brought to rest",
+                    outcome.rest_hits, outcome.rest_misses
                 )
             } else {
                 String::new()

@@ -1,17 +1,19 @@
-//! End-to-end costs (release): one wall scene settled from scratch and from
-//! a shared settled robot, the same engine work without the harness (the
-//! harness's own share is the difference), and every shipped scene (the
-//! sweep benchmarks are `caster-sweep`'s).
+//! End-to-end costs (release): one wall scene placed at rest from scratch
+//! (the default), settled from scratch (the reference) and from a shared
+//! robot at rest; the same engine work without the harness (the harness's
+//! own share is the difference); one engine step at the impact settings
+//! (the floor is the scene's rolling steps times it); and every shipped
+//! scene (the sweep benchmarks are `caster-sweep`'s).
 //!
 //! `cargo bench -p caster-harness --bench harness`
 
 use std::path::Path;
 
 use caster_harness::{
-    RapierMultibody, Scene, SceneObserver, SettleCache, SettleSpec, StepRecord, load_scenes,
+    Phase, RapierMultibody, RestCache, Scene, SceneObserver, Start, StepRecord, load_scenes,
     run_scene, run_scene_cached, run_scene_observed, run_scenes,
 };
-use caster_sim::{CombineRule, EngineSettings, Placement, SimRobot, WallMaterial};
+use caster_sim::{CombineRule, Placement, SimRobot, WallMaterial};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const SCENE: &str = "fig09-oblique30-harness";
@@ -20,26 +22,23 @@ fn root() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
-/// Counts the engine steps of a scene.
+/// Counts the engine steps of a scene once it rolls (settling's excluded).
 #[derive(Default)]
 struct Steps(usize);
 
 impl SceneObserver for Steps {
-    fn step(&mut self, _robot: &RapierMultibody, _step: &StepRecord) {
-        self.0 += 1;
+    fn step(&mut self, _robot: &RapierMultibody, step: &StepRecord) {
+        if step.phase != Phase::Settle {
+            self.0 += 1;
+        }
     }
 }
 
-/// The engine work of a scene without the harness: build, settle, wall,
-/// twist, and as many steps as the scene takes.
-fn engine_only(scene: &Scene, settle_steps: usize, impact_steps: usize) -> f64 {
-    let settle = EngineSettings {
-        dt_s: scene.run.settle_dt_s,
-        ..scene.engine
-    };
-    let mut robot = SimRobot::with_bumper(
+/// The robot of `scene`, built touching the ground at the impact step.
+fn built(scene: &Scene) -> SimRobot {
+    SimRobot::with_bumper(
         &scene.robot,
-        &settle,
+        &scene.engine,
         &Placement {
             position_m: [0.0; 2],
             heading_rad: 0.0,
@@ -47,12 +46,14 @@ fn engine_only(scene: &Scene, settle_steps: usize, impact_steps: usize) -> f64 {
         },
         scene.wall.bumper_offset_m,
     )
-    .expect("valid scene");
-    for _ in 0..settle_steps {
-        robot.step().expect("finite");
-    }
-    robot.stop();
-    robot.set_dt(scene.engine.dt_s).expect("valid dt");
+    .expect("valid scene")
+}
+
+/// The engine work of a placed scene without the harness: build, place at
+/// rest, wall, twist, and as many steps as the scene takes.
+fn engine_only(scene: &Scene, impact_steps: usize) -> f64 {
+    let mut robot = built(scene);
+    robot.place_at_rest().expect("rests");
     let x = robot.state().position_m[0] - robot.bumper_radius_m() - 1e-4;
     let wall = robot.add_wall(
         [x, 0.0],
@@ -81,18 +82,34 @@ fn bench(c: &mut Criterion) {
     let mut steps = Steps::default();
     let report = run_scene_observed(SCENE, &scene, &mut steps);
     assert!(report.passed, "{:?}", report.failures);
-    let settle_steps = usize::try_from(SettleSpec::of(&scene).steps()).expect("a small count");
-    let impact_steps = steps.0 - settle_steps;
+    let impact_steps = steps.0;
+    eprintln!("{SCENE}: {impact_steps} engine steps from rolling to the end of the impact");
+    let mut settled = scene.clone();
+    settled.run.start = Start::Settle;
 
     let mut g = c.benchmark_group("wall_scene");
     g.bench_function("end_to_end", |b| b.iter(|| run_scene(SCENE, &scene)));
-    let cache = SettleCache::new(1);
+    g.bench_function("end_to_end_settled", |b| {
+        b.iter(|| run_scene(SCENE, &settled));
+    });
+    let cache = RestCache::new(1);
     let _ = run_scene_cached(SCENE, &scene, &cache);
-    g.bench_function("from_settled_robot", |b| {
+    g.bench_function("from_robot_at_rest", |b| {
         b.iter(|| run_scene_cached(SCENE, &scene, &cache));
     });
     g.bench_function("engine_only_same_steps", |b| {
-        b.iter(|| engine_only(&scene, settle_steps, impact_steps));
+        b.iter(|| engine_only(&scene, impact_steps));
+    });
+    g.bench_function("build", |b| b.iter(|| built(&scene)));
+    let mut rolling = built(&scene);
+    rolling.place_at_rest().expect("rests");
+    rolling.set_twist(&scene.twist_in_body());
+    g.bench_function("one_rolling_step", |b| {
+        b.iter_batched_ref(
+            || rolling.clone(),
+            |r| r.step().expect("finite"),
+            criterion::BatchSize::SmallInput,
+        );
     });
     g.finish();
 

@@ -1,7 +1,7 @@
 //! The engine boundary: what a scene run needs from a simulated robot.
 //!
-//! The run drives a [`Subject`] (build, settle, place the wall, set it
-//! rolling, step, read state and contact impulses) and never names an
+//! The run drives a [`Subject`] (build, place at rest or settle, place the
+//! wall, set it rolling, step, read state and contact impulses) and never names an
 //! engine. Today's subject is the Rapier multibody of `caster-sim`
 //! ([`RapierMultibody`]); another engine is another implementation of the
 //! trait, not a branch in the run. The state it reports ([`SimState`],
@@ -11,12 +11,12 @@
 use caster_model::RobotParams;
 use caster_sim::ColliderHandle;
 use caster_sim::{
-    CombineRule, EngineRecord, EngineSettings, PairImpulse, Placement, SimError, SimRobot,
-    SimState, WallMaterial,
+    CombineRule, EngineRecord, EngineSettings, PairImpulse, Placement, RestRecord, SimError,
+    SimRobot, SimState, WallMaterial,
 };
 
 /// What a subject needs to be built: the robot, its pose and steering, the
-/// bumper's offset from `C`, and the engine settings in force while it settles.
+/// bumper's offset from `C`, and the engine settings in force while it comes to rest.
 #[derive(Debug, Clone, Copy)]
 pub struct BuildSpec<'a> {
     /// Robot parameters.
@@ -42,6 +42,13 @@ pub trait Subject: Clone + Send + Sync + Sized {
     /// # Errors
     /// The engine diverged (a non-finite state).
     fn step(&mut self) -> Result<(), SimError>;
+    /// Put the robot, built touching the ground, into the engine's resting
+    /// state on its wheels (pose, contact impulses for the next step's warm
+    /// start, every velocity zero), without advancing the clock.
+    ///
+    /// # Errors
+    /// The robot cannot rest where it stands, or the engine diverged.
+    fn place_at_rest(&mut self) -> Result<RestRecord, SimError>;
     /// Stop every body (velocities to zero), keeping the pose.
     fn stop(&mut self);
     /// Change the time step.
@@ -101,6 +108,9 @@ impl Subject for RapierMultibody {
     }
     fn step(&mut self) -> Result<(), SimError> {
         self.robot.step()
+    }
+    fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+        self.robot.place_at_rest()
     }
     fn stop(&mut self) {
         self.robot.stop();

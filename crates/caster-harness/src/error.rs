@@ -10,6 +10,9 @@ pub enum RunError {
     /// The engine refused the robot or its settings.
     #[error("cannot build the robot: {0}")]
     Build(SimError),
+    /// The engine could not place the robot at rest.
+    #[error("while placing the robot at rest: {0}")]
+    Place(SimError),
     /// The engine failed while the robot settled.
     #[error("while settling: {0}")]
     Settle(SimError),

@@ -35,17 +35,19 @@ pub mod error;
 pub mod judge;
 pub mod predict;
 pub mod report;
+pub mod rest;
 pub mod run;
 pub mod scene;
-pub mod settle;
 pub mod validation;
 
 pub use engine::{BuildSpec, RapierMultibody, Subject};
 pub use error::RunError;
-pub use report::{Measured, Phase, Prediction, SceneReport, StepRecord, TwoMass, WallGeometry};
+pub use report::{
+    Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass, WallGeometry,
+};
+pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{
     NoObserver, SceneObserver, run_scene, run_scene_cached, run_scene_observed, run_scene_on,
 };
-pub use scene::{RestitutionMode, Scene, SceneError, scene_files};
-pub use settle::{SettleCache, SettleSpec, settle_key};
+pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
 pub use validation::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};

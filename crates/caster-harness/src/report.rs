@@ -2,10 +2,10 @@
 //! engine did, the errors between them and the verdict.
 
 use caster_model::ImpulseResult;
-use caster_sim::{EngineRecord, SimState};
+use caster_sim::{EngineRecord, RestRecord, SimState};
 use serde::Serialize;
 
-use crate::scene::{RestitutionMode, Scene};
+use crate::scene::{RestitutionMode, Scene, Start};
 
 /// Where the wall and the contact are.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -128,6 +128,20 @@ pub(crate) fn chain_rates_of(s: &SimState) -> [[f64; 3]; 3] {
     s.chains.map(|c| [c.eta_dot, c.theta_dot, c.phi_dot])
 }
 
+/// How the robot came to rest before it was set rolling.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RestReport {
+    /// `place` or `settle` (`run.start`).
+    pub start: Start,
+    /// Settling time (s), when settled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settle_s: Option<f64>,
+    /// What placement computed, when placed: each ground contact's load,
+    /// penetration and projected mass, the platform's drop and tilt.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub placed: Option<RestRecord>,
+}
+
 /// Everything reported for one scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneReport {
@@ -173,6 +187,8 @@ pub struct SceneReport {
     pub normal_in_body: [f64; 2],
     /// Engine parameters in force.
     pub engine: Option<EngineRecord>,
+    /// How the robot came to rest.
+    pub rest: RestReport,
     /// Robot parameters.
     pub robot: caster_model::RobotParams,
 }
@@ -203,6 +219,11 @@ impl SceneReport {
             contact_in_body_m: [0.0; 2],
             normal_in_body: scene.normal_in_body(),
             engine: None,
+            rest: RestReport {
+                start: scene.run.start,
+                settle_s: (scene.run.start == Start::Settle).then(|| scene.run.settle_s()),
+                placed: None,
+            },
             robot: scene.robot,
         }
     }

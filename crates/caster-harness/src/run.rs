@@ -1,7 +1,8 @@
 //! One wall-collision scene, run in the engine and predicted by the model.
 //!
 //! The scene is a pipeline of small parts:
-//! 1. settle ([`SettleSpec`], shared between scenes by [`SettleCache`]);
+//! 1. bring the robot to rest, placed or settled ([`RestSpec`], shared
+//!    between scenes by [`RestCache`]);
 //! 2. place the wall a fraction of a step of travel ahead and set the robot
 //!    rolling in a state consistent with the rolling constraints;
 //! 3. step through the impact, an [`Episode`] state machine deciding when
@@ -24,8 +25,8 @@ use crate::error::RunError;
 use crate::judge::judge;
 use crate::predict::{compare, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
+use crate::rest::{RestCache, RestSpec};
 use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
-use crate::settle::{SettleCache, SettleSpec};
 use caster_sim::steps::{steps_in, steps_within};
 
 /// Kinetic energy may not grow beyond this factor during a run: more is a
@@ -62,7 +63,7 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     run_scene_on::<RapierMultibody>(id, scene, &mut NoObserver)
 }
 
-/// [`run_scene`], telling `observer` about every step (settling included).
+/// [`run_scene`], telling `observer` about every step (settling's included).
 #[must_use]
 pub fn run_scene_observed(
     id: &str,
@@ -79,31 +80,33 @@ pub fn run_scene_on<S: Subject>(
     scene: &Scene,
     observer: &mut dyn SceneObserver<S>,
 ) -> SceneReport {
-    let report = SceneReport::initial(id, scene);
+    let mut report = SceneReport::initial(id, scene);
     let mut step_index: u64 = 0;
-    let settled = SettleSpec::of(scene).settle(&mut |robot: &S| {
+    let at_rest = RestSpec::of(scene).rest(&mut |robot: &S| {
         step_index += 1;
         observer.step(robot, &record(step_index, robot, Phase::Settle, 0.0, 0.0));
     });
-    match settled {
-        Ok(robot) => Run::new(scene, robot, step_index, observer).finish(report),
+    match at_rest {
+        Ok((robot, placed)) => {
+            report.rest.placed = placed;
+            Run::new(scene, robot, step_index, observer).finish(report)
+        }
         Err(why) => report.failed(why),
     }
 }
 
-/// [`run_scene`] from a settled robot out of `cache`: the same report, bit
-/// for bit (a settled copy continues exactly as the original would), without
-/// settling again for every scene that shares a configuration.
+/// [`run_scene`] from a robot at rest out of `cache`: the same report, bit
+/// for bit (a copy continues exactly as the original would), without
+/// coming to rest again for every scene that shares a configuration.
 #[must_use]
-pub fn run_scene_cached<S: Subject>(
-    id: &str,
-    scene: &Scene,
-    cache: &SettleCache<S>,
-) -> SceneReport {
-    let report = SceneReport::initial(id, scene);
-    let spec = SettleSpec::of(scene);
-    match cache.settled(&spec) {
-        Ok(robot) => Run::new(scene, robot, spec.steps(), &mut NoObserver).finish(report),
+pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
+    let mut report = SceneReport::initial(id, scene);
+    let spec = RestSpec::of(scene);
+    match cache.at_rest(&spec) {
+        Ok((robot, placed)) => {
+            report.rest.placed = placed;
+            Run::new(scene, robot, spec.steps(), &mut NoObserver).finish(report)
+        }
         Err(why) => report.failed(why),
     }
 }
@@ -130,7 +133,7 @@ fn normal_in_body(heading_rad: f64, normal_in_world: [f64; 2]) -> [f64; 2] {
     rotate(-heading_rad, normal_in_world)
 }
 
-/// A scene from its settled robot on.
+/// A scene from its robot at rest on.
 struct Run<'a, S: Subject> {
     scene: &'a Scene,
     robot: S,

@@ -6,9 +6,9 @@ use caster_sim::RootMode;
 use serde::Serialize;
 
 use crate::report::SceneReport;
+use crate::rest::RestCache;
 use crate::run::run_scene_cached;
 use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
-use crate::settle::SettleCache;
 
 /// The target for the median impulse error of the plastic and
 /// harness-mode scenes against the exact model (0.1 %). The worst case is
@@ -241,11 +241,11 @@ pub fn scene_id(path: &Path) -> String {
 
 /// Run scenes on `threads` threads; results come back in input order, so the
 /// report does not depend on scheduling (each scene is its own world).
-/// Scenes that share a configuration share one settled robot
-/// ([`SettleCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
+/// Scenes that share a configuration share one robot at rest
+/// ([`RestCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
 #[must_use]
 pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
-    let cache = SettleCache::new(scenes.len());
+    let cache = RestCache::new(scenes.len());
     run_scenes_with(scenes, threads, |id, scene| {
         run_scene_cached(id, scene, &cache)
     })

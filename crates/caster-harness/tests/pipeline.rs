@@ -8,8 +8,9 @@
 use caster_harness::episode::{Action, Episode, Observation, Rules, Snapshot};
 use caster_harness::judge::judge;
 use caster_harness::predict::{Predictions, compare, predict};
+use caster_harness::scene::DEFAULT_SETTLE_S;
 use caster_harness::scene::{RestitutionMode, Scene, Tolerances};
-use caster_harness::{Measured, SettleSpec};
+use caster_harness::{Measured, RestSpec, Start};
 use caster_model::{RobotParams, WallContact};
 use caster_sim::{ChainState, PairImpulse, SimState};
 use nalgebra::{Vector2, Vector3};
@@ -223,28 +224,52 @@ fn the_engine_bounce_is_judged_against_the_two_mass_explanation_only() {
 
 const SCENE: &str = "description = \"t\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nrestitution = 0.8\nrestitution_mode = \"harness\"\n";
 
+/// Whether changing `f` changes the rest key of `base`.
+fn key_moves(base: &Scene, f: &dyn Fn(&mut Scene)) -> bool {
+    let mut s = base.clone();
+    f(&mut s);
+    RestSpec::of(&s).key() != RestSpec::of(base).key()
+}
+
 #[test]
 fn the_settle_key_changes_with_what_settling_reads_and_with_nothing_else() {
-    let base = Scene::from_toml_str(SCENE, "t.toml").unwrap();
-    let key = SettleSpec::of(&base).key();
-    let differs = |f: &dyn Fn(&mut Scene)| {
-        let mut s = base.clone();
-        f(&mut s);
-        SettleSpec::of(&s).key() != key
-    };
+    let mut base = Scene::from_toml_str(SCENE, "t.toml").unwrap();
+    base.run.start = Start::Settle;
+    let differs = |f: &dyn Fn(&mut Scene)| key_moves(&base, f);
     assert!(differs(&|s| s.robot.platform_mass_kg *= 1.01));
     assert!(differs(&|s| s.approach.phi_deg[2] = 46.0));
     assert!(differs(&|s| s.wall.bumper_offset_m[1] = 0.01));
     assert!(differs(&|s| s.engine.stabilization_iterations += 1));
     assert!(differs(&|s| s.engine.wheel_friction = 1.0));
-    assert!(differs(&|s| s.run.settle_dt_s = 5e-4));
-    assert!(differs(&|s| s.run.settle_s = 0.1));
+    assert!(differs(&|s| s.run.settle_dt_s = Some(5e-4)));
+    assert!(differs(&|s| s.run.settle_s = Some(0.1)));
+    assert!(differs(&|s| s.run.start = Start::Place));
     // the impact step is replaced by the settling step while settling
     assert!(!differs(&|s| s.engine.dt_s = 1e-4));
+    assert!(!differs(&|s| s.run.settle_s = Some(DEFAULT_SETTLE_S)));
     assert!(!differs(&|s| s.approach.speed_m_per_s = 2.0));
     assert!(!differs(&|s| s.wall.restitution = 0.5));
     assert!(!differs(&|s| s.wall.incidence_deg = 30.0));
     assert!(!differs(&|s| s.tolerances.impulse_rel = 0.1));
     assert!(!differs(&|s| s.run.time_limit_s = 1.0));
-    assert_eq!(SettleSpec::of(&base).steps(), 300);
+    assert_eq!(RestSpec::of(&base).steps(), 300);
+}
+
+/// A placed robot is placed at the impact step (its warm-start impulses
+/// are per step), so the key moves with it; settling keys do not apply.
+#[test]
+fn the_placement_key_changes_with_what_placement_reads_and_with_nothing_else() {
+    let base = Scene::from_toml_str(SCENE, "t.toml").unwrap();
+    assert_eq!(base.run.start, Start::Place);
+    let differs = |f: &dyn Fn(&mut Scene)| key_moves(&base, f);
+    assert!(differs(&|s| s.robot.r_m *= 1.01));
+    assert!(differs(&|s| s.approach.phi_deg[0] = 46.0));
+    assert!(differs(&|s| s.wall.bumper_offset_m[0] = 0.01));
+    assert!(differs(&|s| s.engine.stabilization_iterations += 1));
+    assert!(differs(&|s| s.engine.dt_s = 1e-4));
+    assert!(!differs(&|s| s.approach.speed_m_per_s = 2.0));
+    assert!(!differs(&|s| s.approach.direction_deg = 10.0));
+    assert!(!differs(&|s| s.wall.incidence_deg = 30.0));
+    assert!(!differs(&|s| s.run.time_limit_s = 1.0));
+    assert_eq!(RestSpec::of(&base).steps(), 0, "placing advances no clock");
 }

@@ -185,25 +185,25 @@ fn the_same_scene_gives_the_same_report_bit_for_bit() {
 /// settled the shared robot.
 #[test]
 fn a_shared_settled_robot_gives_the_same_reports_bit_for_bit() {
-    use caster_harness::{SettleCache, run_scene_cached, settle_key};
+    use caster_harness::{RestCache, rest_key, run_scene_cached};
     let walls = [
         "restitution = 0.8\nrestitution_mode = \"engine\"\nincidence_deg = 20.0\n",
         "restitution = 0.8\nrestitution_mode = \"harness\"\n",
         "restitution = 0.0\nincidence_deg = -35.0\n",
     ];
     let scenes: Vec<Scene> = walls.iter().map(|w| scene(w)).collect();
-    let key = settle_key(&scenes[0]);
+    let key = rest_key(&scenes[0]);
     assert!(
-        scenes.iter().all(|s| settle_key(s) == key),
+        scenes.iter().all(|s| rest_key(s) == key),
         "the three scenes share one settled robot"
     );
     let offcentre = scene("restitution = 0.0\nbumper_offset_m = [0.03, 0.0]\n");
     assert_ne!(
-        settle_key(&offcentre),
+        rest_key(&offcentre),
         key,
         "the bumper offset is part of the key"
     );
-    let cache = SettleCache::new(4);
+    let cache = RestCache::new(4);
     for (i, s) in scenes.iter().chain([&offcentre]).enumerate() {
         let id = format!("s{i}");
         let fresh = serde_json::to_string(&run_scene(&id, s)).unwrap();

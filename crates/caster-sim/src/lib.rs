@@ -12,7 +12,8 @@ pub mod settings;
 pub mod steps;
 
 pub use robot::{
-    ChainState, EngineRecord, PairImpulse, Placement, RAPIER_VERSION, SimError, SimRobot, SimState,
+    ChainState, EngineRecord, PLACE_CYLINDER, PairImpulse, Placement, RAPIER_VERSION,
+    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestRecord, SimError, SimRobot, SimState,
     WallMaterial,
 };
 pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};

@@ -1,4 +1,5 @@
-//! The 10 000-point analytic sweep on one and two threads (release).
+//! The 10 000-point analytic sweep on one and two threads, and the
+//! 288-scene `engine-steering` Rapier sweep on two (release).
 //!
 //! `cargo bench -p caster-sweep --bench sweep`
 
@@ -17,13 +18,20 @@ fn bench(c: &mut Criterion) {
         .expect("shipped sweep");
     let dir = std::env::temp_dir().join(format!("caster-bench-sweep-{}", std::process::id()));
     let cancel = AtomicBool::new(false);
+    let engine = SweepPlan::from_file(&root().join("scenes/sweeps/engine-steering.toml"))
+        .expect("shipped sweep");
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
-    for threads in [1, 2] {
-        g.bench_function(format!("analytic_random_10k_{threads}_threads"), |b| {
+    let runs = [
+        ("analytic_random_10k_1_threads", &plan, 1),
+        ("analytic_random_10k_2_threads", &plan, 2),
+        ("engine_steering_288_2_threads", &engine, 2),
+    ];
+    for (name, plan, threads) in runs {
+        g.bench_function(name, |b| {
             b.iter(|| {
                 let o = run_sweep(
-                    &plan,
+                    plan,
                     &RunOptions {
                         shard: Shard::WHOLE,
                         threads,

@@ -10,7 +10,7 @@ use caster_sim::SimRobot;
 use nalgebra::{Vector2, Vector3};
 
 use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
-use caster_harness::{SettleCache, run_scene_cached};
+use caster_harness::{RestCache, run_scene_cached};
 
 use crate::column::{COLUMN_COUNT, COLUMNS, Column};
 use crate::error::RowError;
@@ -137,9 +137,9 @@ impl Row {
 }
 
 /// Evaluate one point: the analytic comparison always, the engine scene
-/// for `compare = "engine"` (settled robots shared through `cache`).
+/// for `compare = "engine"` (robots at rest shared through `cache`).
 #[must_use]
-pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &SettleCache) -> Row {
+pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &RestCache) -> Row {
     let mut values = [None; COLUMN_COUNT];
     for input in Input::ALL {
         values[input.index()] = Some(input.of(p));

@@ -6,8 +6,8 @@ use caster_sim::EngineSettings;
 use crate::{Axes, AxisSpec, Point};
 
 /// One input of a sweep point. [`Input::ALL`] is the point-numbering order,
-/// outermost first (points that share a settled robot are consecutive, so a
-/// small settle cache serves a whole grid), and the order of the CSV's
+/// outermost first (points that share a robot at rest are consecutive, so a
+/// small rest cache serves a whole grid), and the order of the CSV's
 /// input columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Input {
@@ -82,6 +82,9 @@ impl Input {
 
     /// Whether it changes the settled robot (the steering angles and the
     /// engine settings that settle); the others change only the impact.
+    /// Points are grouped by these. A placed robot also depends on the
+    /// impact step (it is placed at that step), so a sweep over `dt_s`
+    /// places once per value within a group: a placement, not a settle.
     #[must_use]
     pub const fn changes_settling(self) -> bool {
         matches!(

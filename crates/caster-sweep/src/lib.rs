@@ -9,7 +9,7 @@
 //!
 //! Points are numbered; a point's values depend only on the sweep and its
 //! number, never on threads, shards or what ran before, so a sweep split in
-//! shards (whole groups of points that share a settled robot, dealt out in
+//! shards (whole groups of points that share a robot at rest, dealt out in
 //! turn) and merged is the same sweep. The sensitivity study
 //! ([`sensitivity`]) re-runs the shipped scenes under varied engine settings.
 #![warn(missing_docs)]

@@ -202,6 +202,7 @@ impl SweepPlan {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
+        sweep.run.check(&sweep.engine, text, origin)?;
         // A random sample's count needs no axes: checked first, as the
         // file's own order of mistakes would be met.
         if let Sample::Random { .. } = sweep.sample {
@@ -248,7 +249,7 @@ impl SweepPlan {
         ))
     }
 
-    /// Consecutive points that share a settled robot: in a grid, all the
+    /// Consecutive points that share a robot at rest: in a grid, all the
     /// values of the axes that do not change settling (impact step,
     /// direction, incidence, speed, restitution: the innermost five, see
     /// [`Input::changes_settling`]); in a

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use caster_harness::SettleCache;
+use caster_harness::RestCache;
 
 use crate::error::SweepError;
 use crate::eval::csv_header;
@@ -53,10 +53,10 @@ pub struct SweepOutcome {
     pub resumed: u64,
     /// Rows evaluated by this run.
     pub evaluated: u64,
-    /// Engine points that found their settled robot cached / had to settle.
-    pub settle_hits: usize,
-    /// See `settle_hits`.
-    pub settle_misses: usize,
+    /// Engine points that found their robot at rest cached / had to bring one to rest.
+    pub rest_hits: usize,
+    /// See `rest_hits`.
+    pub rest_misses: usize,
 }
 
 fn journal_header(plan: &SweepPlan, shard: Shard) -> String {
@@ -207,14 +207,14 @@ fn resume(
 }
 
 /// A worker: take one group of points at a time (its points share a
-/// settled robot) and send each point not yet done, until the shard is
+/// robot at rest) and send each point not yet done, until the shard is
 /// dealt out or the run is cancelled.
 fn work(
     plan: &SweepPlan,
     opts: &RunOptions<'_>,
     done: &[bool],
     cursor: &AtomicU64,
-    cache: &SettleCache,
+    cache: &RestCache,
     tx: &std::sync::mpsc::Sender<Row>,
 ) {
     let (shard, group) = (opts.shard, plan.group_size());
@@ -297,7 +297,7 @@ pub fn run_sweep(
     let resumed = rows.len() as u64;
     let mut journal = Journal::open(&path, good_len, plan, opts.shard)?;
     // each thread works through one group at a time: one robot per thread
-    let cache = SettleCache::new(2 * opts.threads.max(1) + 2);
+    let cache = RestCache::new(2 * opts.threads.max(1) + 2);
     let cursor = AtomicU64::new(0);
     let (mut evaluated, mut io_error) = (0, None);
     progress(resumed, size, 0);
@@ -331,7 +331,7 @@ pub fn run_sweep(
         shard_size: size,
         resumed,
         evaluated,
-        settle_hits: cache.hits(),
-        settle_misses: cache.misses(),
+        rest_hits: cache.hits(),
+        rest_misses: cache.misses(),
     })
 }

@@ -1,12 +1,12 @@
-//! Shards: whole groups of points that share a settled robot, dealt out in turn.
+//! Shards: whole groups of points that share a robot at rest, dealt out in turn.
 
 use serde::Serialize;
 
 use crate::SweepError;
 
-/// A part of a sweep. Points come in groups that share a settled robot
+/// A part of a sweep. Points come in groups that share a robot at rest
 /// ([`crate::SweepPlan::group_size`] consecutive points); shard `K` of `N` holds the
-/// groups with `group % N == K − 1`, so no settled robot is split between
+/// groups with `group % N == K − 1`, so no robot at rest is split between
 /// shards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Shard {

@@ -9,7 +9,9 @@ use caster_harness::{Scene, run_scene_observed};
 use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene};
 use rerun::log::{Chunk, LogMsg};
 
-const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n[run]\nsettle_s = 0.05\n";
+const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+/// The same scene settled (briefly) instead of placed: recordings of the settling steps.
+const SETTLED: &str = "[run]\nstart = \"settle\"\nsettle_s = 0.05\n";
 
 fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
     msgs.iter()
@@ -103,7 +105,7 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
 
 #[test]
 fn an_rrd_file_decodes_back() {
-    let scene = Scene::from_toml_str(SCENE, "test.toml").unwrap();
+    let scene = Scene::from_toml_str(&format!("{SCENE}{SETTLED}"), "test.toml").unwrap();
     let path = std::env::temp_dir().join(format!("caster-viewer-{}.rrd", std::process::id()));
     let (report, result) = record_scene("rrd-test", &scene, &Sink::File(path.clone()), 0.0);
     result.unwrap();

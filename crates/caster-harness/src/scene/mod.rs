@@ -13,7 +13,10 @@ use caster_sim::EngineSettings;
 use serde::{Deserialize, Serialize};
 
 pub use located::{SceneError, error_at, parse_located};
-pub use values::{finite, finite2, finite3, incidence, nonnegative, positive, unit_interval};
+pub use values::{
+    finite, finite2, finite3, incidence, nonnegative, optional_nonnegative, optional_positive,
+    positive, unit_interval,
+};
 
 /// How the bounce (restitution) is produced in the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -186,31 +189,133 @@ impl Default for Tolerances {
     }
 }
 
-/// Time limits.
+/// How the robot comes to rest on its wheels before it is set rolling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Start {
+    /// Placed directly at the engine's resting state, computed from its
+    /// contact law (`SimRobot::place_at_rest`): the default.
+    #[default]
+    Place,
+    /// Built touching the ground and left to sink onto its wheels for
+    /// `run.settle_s` at `run.settle_dt_s`: the reference placement is
+    /// checked against.
+    Settle,
+}
+
+impl Start {
+    /// The name used in files and reports.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Place => "place",
+            Self::Settle => "settle",
+        }
+    }
+}
+
+/// Settling time when `run.start = "settle"` leaves `run.settle_s` out (s):
+/// about six times the soft ground contact's slow time constant `2ζ/ω`
+/// (53 ms at Rapier's default static contact softness).
+pub const DEFAULT_SETTLE_S: f64 = 0.3;
+
+/// Settling step when `run.start = "settle"` leaves `run.settle_dt_s` out
+/// (s): settling only brings the robot to rest, so it need not use the
+/// scene's (finer) impact step.
+pub const DEFAULT_SETTLE_DT_S: f64 = 1e-3;
+
+/// How the robot comes to rest, and the time limits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunLimits {
-    /// Time the robot rests on the ground before it is set rolling (s).
-    #[serde(deserialize_with = "nonnegative")]
-    pub settle_s: f64,
-    /// Time step while settling (s): settling only brings the robot to rest
-    /// on its wheels, so it need not use the scene's (finer) impact step.
-    #[serde(deserialize_with = "positive")]
-    pub settle_dt_s: f64,
+    /// How the robot comes to rest before it is set rolling.
+    pub start: Start,
+    /// Settling time, only with `start = "settle"` (s; default [`DEFAULT_SETTLE_S`]).
+    #[serde(
+        deserialize_with = "optional_nonnegative",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub settle_s: Option<f64>,
+    /// Settling step, only with `start = "settle"` (s; default [`DEFAULT_SETTLE_DT_S`]).
+    #[serde(
+        deserialize_with = "optional_positive",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub settle_dt_s: Option<f64>,
     /// Simulated time allowed from setting it rolling to the end of the impact (s).
     #[serde(deserialize_with = "positive")]
     pub time_limit_s: f64,
 }
 
 impl Default for RunLimits {
-    /// 0.3 s settles the soft ground contact (the prototype's value); 0.2 s
-    /// is ample for an impact that starts within one step.
+    /// Placed at rest; 0.2 s is ample for an impact that starts within one step.
     fn default() -> Self {
         Self {
-            settle_s: 0.3,
-            settle_dt_s: 1e-3,
+            start: Start::Place,
+            settle_s: None,
+            settle_dt_s: None,
             time_limit_s: 0.2,
         }
+    }
+}
+
+impl RunLimits {
+    /// Settling time in force with `start = "settle"` (s).
+    #[must_use]
+    pub fn settle_s(&self) -> f64 {
+        self.settle_s.unwrap_or(DEFAULT_SETTLE_S)
+    }
+
+    /// Settling step in force with `start = "settle"` (s).
+    #[must_use]
+    pub fn settle_dt_s(&self) -> f64 {
+        self.settle_dt_s.unwrap_or(DEFAULT_SETTLE_DT_S)
+    }
+
+    /// Settling keys are an error unless the robot settles (a scene that
+    /// names a settling time and is placed would silently ignore it), and
+    /// so are cylinder wheels placed at rest (`caster_sim::PLACE_CYLINDER`).
+    ///
+    /// # Errors
+    /// [`SceneError`] at the offending key.
+    pub fn check(
+        &self,
+        engine: &EngineSettings,
+        text: &str,
+        origin: &str,
+    ) -> Result<(), SceneError> {
+        if self.start == Start::Settle {
+            return Ok(());
+        }
+        if engine.wheel_shape == caster_sim::WheelShape::Cylinder {
+            return Err(error_at(
+                text,
+                origin,
+                "engine",
+                "wheel_shape",
+                format!(
+                    "engine.wheel_shape = \"cylinder\": {}",
+                    caster_sim::PLACE_CYLINDER
+                ),
+            ));
+        }
+        for (key, given) in [
+            ("settle_s", self.settle_s.is_some()),
+            ("settle_dt_s", self.settle_dt_s.is_some()),
+        ] {
+            if given {
+                return Err(error_at(
+                    text,
+                    origin,
+                    "run",
+                    key,
+                    format!(
+                        "run.{key} applies only when the robot settles: add run.start = \"settle\", or leave run.{key} out (the robot is placed at rest)"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -285,6 +390,7 @@ impl Scene {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &scene.robot, &scene.engine)?;
+        scene.run.check(&scene.engine, text, origin)?;
         let e = scene.wall.restitution;
         match (e > 0.0, scene.wall.restitution_mode) {
             (true, None) => {

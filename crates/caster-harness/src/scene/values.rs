@@ -107,3 +107,20 @@ pub fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
         )))
     }
 }
+
+/// Deserialize a present number > 0 as `Some` (with `#[serde(default)]`, a
+/// key left out is `None`).
+///
+/// # Errors
+/// As [`positive`].
+pub fn optional_positive<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    positive(d).map(Some)
+}
+
+/// Deserialize a present number >= 0 as `Some` (a key left out is `None`).
+///
+/// # Errors
+/// As [`nonnegative`].
+pub fn optional_nonnegative<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    nonnegative(d).map(Some)
+}

@@ -26,9 +26,11 @@ mod build;
 mod drive;
 mod read;
 mod record;
+mod rest;
 
 pub use drive::WallMaterial;
 pub use record::{EngineRecord, RAPIER_VERSION};
+pub use rest::{PLACE_CYLINDER, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestRecord};
 
 /// Collision group of the ground.
 const GROUND_GROUP: Group = Group::GROUP_1;
@@ -51,6 +53,9 @@ pub enum SimError {
     /// Rapier refused a joint (it would close a loop).
     #[error("rapier refused the multibody joint {0}")]
     Joint(&'static str),
+    /// The robot cannot be placed at rest where it stands.
+    #[error("cannot place the robot at rest: {0}")]
+    Rest(&'static str),
     /// The simulation produced a non-finite number.
     #[error("the simulation diverged at t = {time_s} s: {what} is not finite")]
     Diverged {
