@@ -460,7 +460,29 @@ fn run_prints_a_scene_and_refuses_a_bad_one() {
     );
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v["scene"], "fig08-headon-plastic");
+    assert_eq!(v["rest"]["start"], "place", "placed by default");
+    assert_eq!(v["rest"]["placed"]["contacts"].as_array().unwrap().len(), 3);
     std::fs::remove_file(&json).unwrap();
+    assert!(
+        o.stdout.contains("at rest: placed (wheel loads"),
+        "{}",
+        o.stdout
+    );
+    // the settling reference on request, and a bad value refused
+    let o = caster(&["run", scene, "--start", "settle"]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    assert!(
+        o.stdout.contains("at rest: settled for 0.3 s"),
+        "{}",
+        o.stdout
+    );
+    let o = caster(&["run", scene, "--start", "drop"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("place") && o.stderr.contains("settle"),
+        "{}",
+        o.stderr
+    );
 
     let bad = std::env::temp_dir().join(format!("caster-bad-{}.toml", std::process::id()));
     std::fs::write(

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{Measured, Scene, SceneReport, run_scene, scene_id};
+use caster_harness::{Measured, Scene, SceneReport, Start, run_scene, scene_id};
 use clap::Args;
 
 use crate::CliError;
@@ -16,8 +16,33 @@ pub struct RunArgs {
     /// Also write the scene's report as JSON to this file.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// How the robot comes to rest, overriding the scene's `run.start`:
+    /// `place` (the engine's resting state, computed) or `settle` (the
+    /// reference: 0.3 s of settling, or the scene's `run.settle_s`).
+    #[arg(long, value_enum)]
+    start: Option<StartArg>,
     #[command(flatten)]
     viewer: ViewerArgs,
+}
+
+/// `--start`: how the robot comes to rest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StartArg {
+    /// Placed at the engine's resting state.
+    Place,
+    /// Left to settle (the reference).
+    Settle,
+}
+
+/// `scene` with its `run.start` overridden by `start`, if given.
+#[must_use]
+pub fn with_start(mut scene: Scene, start: Option<StartArg>) -> Scene {
+    match start {
+        Some(StartArg::Place) => scene.run.start = Start::Place,
+        Some(StartArg::Settle) => scene.run.start = Start::Settle,
+        None => {}
+    }
+    scene
 }
 
 /// Where to send a Rerun recording of the run.
@@ -84,6 +109,7 @@ pub fn table(r: &SceneReport) -> String {
         "  restitution e = {}, mode {}: the bounce is applied by {}\n",
         r.restitution, r.restitution_mode, r.bounce_applied_by
     );
+    t += &rest_line(r);
     t += &impulse_lines(r);
     t += &twist_lines(r);
     if let Some(s) = r.sim.as_ref() {
@@ -98,6 +124,26 @@ pub fn table(r: &SceneReport) -> String {
         }
     );
     t
+}
+
+/// How the robot came to rest: its wheel loads and drop when placed.
+fn rest_line(r: &SceneReport) -> String {
+    match (&r.rest.placed, r.rest.settle_s) {
+        (Some(p), _) => {
+            let loads: Vec<String> = p
+                .contacts
+                .iter()
+                .map(|c| format!("{:.3}", c.normal_force_n))
+                .collect();
+            format!(
+                "  at rest: placed (wheel loads {} N, platform {:.3e} m below touching)\n",
+                loads.join(", "),
+                p.platform_drop_m
+            )
+        }
+        (None, Some(s)) => format!("  at rest: settled for {s} s\n"),
+        (None, None) => String::new(),
+    }
 }
 
 /// The impulses: exact, without wheels, two-mass, simulated, and its parts.
@@ -206,6 +252,7 @@ fn after_lines(r: &SceneReport, s: &Measured) -> String {
 /// Run `caster run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scene = Scene::from_file(&args.scene).map_err(CliError::from_scene)?;
+    let scene = with_start(scene, args.start);
     let id = scene_id(&args.scene);
     let report = match args.viewer.sink() {
         None => run_scene(&id, &scene),

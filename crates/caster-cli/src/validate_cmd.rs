@@ -41,6 +41,10 @@ pub struct ValidateArgs {
     /// Also write a Rerun recording of every scene, `<out>/<scene>.rrd`.
     #[arg(long)]
     rrd: bool,
+    /// How every robot comes to rest, overriding each scene's `run.start`:
+    /// `place` or `settle` (the reference placement is checked against).
+    #[arg(long, value_enum)]
+    start: Option<crate::run_cmd::StartArg>,
 }
 
 /// Run `caster validate`.
@@ -104,7 +108,11 @@ fn print_checks(checks: &[Check], out: &mut dyn Write) -> Result<(), CliError> {
 
 /// Every scene of the folder, recorded to `<out>/<scene>.rrd` if asked.
 fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
-    let scenes = load_scenes(&args.dir).map_err(CliError::from_scene)?;
+    let scenes: Vec<_> = load_scenes(&args.dir)
+        .map_err(CliError::from_scene)?
+        .into_iter()
+        .map(|(id, s)| (id, crate::run_cmd::with_start(s, args.start)))
+        .collect();
     if scenes.is_empty() {
         return Err(CliError::usage(format!(
             "no scene files (*.toml) in {}",

@@ -81,6 +81,54 @@ fn bad_scene_files_name_file_line_column_and_key() {
 }
 
 #[test]
+fn the_run_table_says_how_the_robot_comes_to_rest() {
+    use caster_harness::Start;
+    let placed = scene("restitution = 0.0\n");
+    assert_eq!(placed.run.start, Start::Place, "placing is the default");
+    let settled = Scene::from_toml_str(
+        &format!("{BASE}restitution = 0.0\n{ENGINE}[run]\nstart = \"settle\"\nsettle_s = 0.1\n"),
+        "t.toml",
+    )
+    .unwrap();
+    assert_eq!(
+        (settled.run.start, settled.run.settle_s()),
+        (Start::Settle, 0.1)
+    );
+    // a settling key without settling would be silently ignored: refused
+    let e = err(&format!("{BASE}restitution = 0.0\n[run]\nsettle_s = 0.1\n"));
+    assert!(
+        e.starts_with("bad.toml:8:1:")
+            && e.contains("run.settle_s")
+            && e.contains("start = \"settle\""),
+        "{e}"
+    );
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n[run]\nsettle_dt_s = 0.002\n"
+    ));
+    assert!(e.contains("run.settle_dt_s"), "{e}");
+    // an unknown way to come to rest
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n[run]\nstart = \"drop\"\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:8:") && e.contains("place") && e.contains("settle"),
+        "{e}"
+    );
+    // cylinder wheels cannot be placed: the error says to settle them
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n[engine]\nwheel_shape = \"cylinder\"\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:8:1:") && e.contains("engine.wheel_shape") && e.contains("settle"),
+        "{e}"
+    );
+    let ok = format!(
+        "{BASE}restitution = 0.0\n[engine]\nwheel_shape = \"cylinder\"\n[run]\nstart = \"settle\"\n"
+    );
+    assert!(Scene::from_toml_str(&ok, "t.toml").is_ok());
+}
+
+#[test]
 fn every_shipped_scene_parses() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
     let scenes = caster_harness::load_scenes(&dir).unwrap();
@@ -92,8 +140,12 @@ fn every_shipped_scene_parses() {
 }
 
 /// Tolerance for the head-on Fig. 8 plastic impact: the casters roll along
-/// the impact, no wheel needs a lateral impulse, and the measured agreement
-/// is 1e-6 relative; 1e-4 flags any regression in the contact solve.
+/// the impact and no wheel needs a lateral impulse. Measured 4.7e-5
+/// relative: the wheels are set spinning for rolling at radius `r`, the
+/// soft contact rolls them at `r` less its rest depth, and the first step's
+/// friction corrects the difference while the wall pushes (a settled robot
+/// measured 4e-16: its contact lever arms, frozen at the first touch, hide
+/// the difference for that step). 1e-4 flags any regression in the solve.
 const HEAD_ON_PLASTIC_REL: f64 = 1e-4;
 
 #[test]
