@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use caster_harness::{SceneReport, ValidationReport, load_scenes, run_scenes, run_scenes_with};
 use caster_model::RobotParams;
-use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks};
+use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks_on};
 use clap::Args;
 
 use crate::{CliError, create_dir, write_file};
@@ -32,7 +32,7 @@ pub struct ValidateArgs {
     /// Also write the Markdown results table to this file.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
-    /// Worker threads for the scenes (default: all cores).
+    /// Worker threads for the model checks and the scenes (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
     /// Run only the analytic model cross-checks, no scenes.
@@ -47,13 +47,19 @@ pub struct ValidateArgs {
     start: Option<crate::run_cmd::StartArg>,
 }
 
+/// Worker threads: `--threads`, or all cores.
+fn threads(args: &ValidateArgs) -> usize {
+    args.threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+}
+
 /// Run `caster validate`.
 pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let params = match &args.params {
         None => RobotParams::default(),
         Some(p) => RobotParams::from_toml_file(p).map_err(|e| CliError::usage(e.to_string()))?,
     };
-    let checks = model_checks(&params)
+    let checks = model_checks_on(&params, threads(args))
         .map_err(|e| CliError::failed(format!("model check could not run: {e}")))?;
     print_checks(&checks, out)?;
     let model_passed = checks.iter().all(|c| c.passed);
@@ -119,9 +125,7 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
             args.dir.display()
         )));
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let threads = threads(args);
     if !args.rrd {
         return Ok(run_scenes(&scenes, threads));
     }

@@ -68,12 +68,22 @@ impl Worst {
     }
     fn add(&mut self, d: f64) {
         self.cases += 1;
-        // NaN must fail the check, not vanish in a max.
-        self.value = if d.is_nan() || self.value.is_nan() {
-            f64::NAN
-        } else {
-            self.value.max(d)
-        };
+        self.value = worse(self.value, d);
+    }
+    /// Both parts' cases, the worse of their worsts: exact, and the same
+    /// in any order, so splitting the configurations changes nothing.
+    fn merge(&mut self, other: &Self) {
+        self.cases += other.cases;
+        self.value = worse(self.value, other.value);
+    }
+}
+
+/// The larger difference; NaN must fail the check, not vanish in a max.
+fn worse(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
     }
 }
 
@@ -106,6 +116,42 @@ struct Worsts {
     force: Worst,
     torque: Worst,
     noc: Worst,
+}
+
+impl Worsts {
+    fn new() -> Self {
+        Self {
+            inertia: Worst::new(),
+            inertia_no_wheels: Worst::new(),
+            rates: Worst::new(),
+            impulse: Worst::new(),
+            force: Worst::new(),
+            torque: Worst::new(),
+            noc: Worst::new(),
+        }
+    }
+
+    fn merge(&mut self, o: &Self) {
+        self.inertia.merge(&o.inertia);
+        self.inertia_no_wheels.merge(&o.inertia_no_wheels);
+        self.rates.merge(&o.rates);
+        self.impulse.merge(&o.impulse);
+        self.force.merge(&o.force);
+        self.torque.merge(&o.torque);
+        self.noc.merge(&o.noc);
+    }
+
+    /// Every check over `configs` (degrees), in order.
+    fn over(params: &RobotParams, configs: &[[f64; 3]]) -> Result<Self, ModelError> {
+        let mut w = Self::new();
+        for cfg in configs {
+            let phi = crate::deg_to_rad(cfg);
+            check_inertia_rates_force(params, &phi, &mut w)?;
+            check_impulses(params, &phi, &mut w)?;
+            check_joint_space(params, &phi, &mut w)?;
+        }
+        Ok(w)
+    }
 }
 
 /// The twists at which rates and forces are compared (m/s, rad/s).
@@ -202,26 +248,41 @@ fn check_joint_space(
     Ok(())
 }
 
-/// Every cross-check at `params`.
+/// Every cross-check at `params`, on as many threads as there are cores.
 ///
 /// # Errors
 /// A [`ModelError`] if a derivation refuses a configuration it should
 /// accept (the grid avoids the singular sets it knows of).
 pub fn model_checks(params: &RobotParams) -> Result<Vec<Check>, ModelError> {
-    let mut w = Worsts {
-        inertia: Worst::new(),
-        inertia_no_wheels: Worst::new(),
-        rates: Worst::new(),
-        impulse: Worst::new(),
-        force: Worst::new(),
-        torque: Worst::new(),
-        noc: Worst::new(),
-    };
-    for cfg in configurations() {
-        let phi = crate::deg_to_rad(&cfg);
-        check_inertia_rates_force(params, &phi, &mut w)?;
-        check_impulses(params, &phi, &mut w)?;
-        check_joint_space(params, &phi, &mut w)?;
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    model_checks_on(params, threads)
+}
+
+/// [`model_checks`] on `threads` threads, each taking a contiguous part of
+/// the configurations. The result is the same whatever the count (cases
+/// add, worsts are maxima); of several errors, the first configuration's.
+///
+/// # Errors
+/// As [`model_checks`].
+pub fn model_checks_on(params: &RobotParams, threads: usize) -> Result<Vec<Check>, ModelError> {
+    let configs = configurations();
+    let part = configs.len().div_ceil(threads.max(1));
+    let parts: Vec<Result<Worsts, ModelError>> = std::thread::scope(|s| {
+        let handles: Vec<_> = configs
+            .chunks(part)
+            .map(|chunk| s.spawn(move || Worsts::over(params, chunk)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .collect()
+    });
+    let mut w = Worsts::new();
+    for p in parts {
+        w.merge(&p?);
     }
     let check = |name, compared, w: Worst| Check {
         name,
@@ -271,6 +332,19 @@ mod tests {
         );
         assert_eq!(c[crate::PAPER_CONFIGURATIONS_DEG.len()], [0.0, 0.0, 0.0]);
         assert_eq!(c.last(), Some(&[330.0, 330.0, 330.0]));
+    }
+
+    #[test]
+    fn the_checks_are_the_same_on_any_number_of_threads() {
+        let p = RobotParams::default();
+        let one = model_checks_on(&p, 1).unwrap();
+        for threads in [2, 3, 7] {
+            assert_eq!(
+                model_checks_on(&p, threads).unwrap(),
+                one,
+                "{threads} threads"
+            );
+        }
     }
 
     #[test]
