@@ -287,7 +287,7 @@ impl SimRobot {
     }
 
     /// Solve the rest equations for the point forces and the support
-    /// displacement; check the other coordinates are balanced.
+    /// displacement, and say how far the other coordinates are from balance.
     fn solve_rest(&self, points: &[Point], support: &[usize]) -> Result<Rest, SimError> {
         let mass = self.mass_matrix();
         let inv = mass
