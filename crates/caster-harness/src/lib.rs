@@ -10,7 +10,7 @@
 //! |---|---|
 //! | [`scene`] | the scene file, parsed and checked, errors located at file:line:column |
 //! | [`engine`] | the engine boundary: the [`Subject`] trait the run drives, and the Rapier multibody |
-//! | [`settle`] | the settling specification (its serialized form is the cache key) and the cache |
+//! | [`rest`] | how the robot comes to rest, placed or settled (the specification's serialized form is the cache key) and the cache |
 //! | [`episode`] | the impact episode as a state machine (approaching, in contact, pushed, done) |
 //! | [`predict`] | pure: the model's predictions, the measurement, the errors |
 //! | [`judge`] | pure: the verdict |
