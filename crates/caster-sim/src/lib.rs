@@ -13,8 +13,8 @@ pub mod steps;
 
 pub use robot::{
     ChainState, EngineRecord, PLACE_CYLINDER, PairImpulse, Placement, RAPIER_VERSION,
-    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestRecord, SimError, SimRobot, SimState,
-    WallMaterial,
+    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord, SimError,
+    SimRobot, SimState, WallMaterial,
 };
 pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};
 

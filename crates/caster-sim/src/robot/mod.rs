@@ -30,7 +30,9 @@ mod rest;
 
 pub use drive::WallMaterial;
 pub use record::{EngineRecord, RAPIER_VERSION};
-pub use rest::{PLACE_CYLINDER, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestRecord};
+pub use rest::{
+    PLACE_CYLINDER, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
+};
 
 /// Collision group of the ground.
 const GROUND_GROUP: Group = Group::GROUP_1;
@@ -55,7 +57,7 @@ pub enum SimError {
     Joint(&'static str),
     /// The robot cannot be placed at rest where it stands.
     #[error("cannot place the robot at rest: {0}")]
-    Rest(&'static str),
+    Rest(RestFailure),
     /// The simulation produced a non-finite number.
     #[error("the simulation diverged at t = {time_s} s: {what} is not finite")]
     Diverged {

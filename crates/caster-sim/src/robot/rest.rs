@@ -63,6 +63,26 @@ pub const REST_WARM_START_STEPS: usize = 4;
 /// them.
 pub const PLACE_CYLINDER: &str = "placement models ball wheels; a cylinder's line contact is not modelled: let the robot settle instead (run.start = \"settle\")";
 
+/// Why a robot cannot be placed at rest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum RestFailure {
+    /// Cylinder wheels: their line contact is not modelled ([`PLACE_CYLINDER`]).
+    #[error("{PLACE_CYLINDER}")]
+    CylinderWheels,
+    /// The engine's generalized mass matrix cannot be inverted.
+    #[error("the mass matrix is singular")]
+    SingularMass,
+    /// The rest equations have no unique solution (e.g. collinear wheels).
+    #[error("the wheels cannot support the robot (singular support)")]
+    SingularSupport,
+    /// A wheel's load came out negative or not a number.
+    #[error("a wheel would have to pull on the ground")]
+    WheelPulls,
+    /// Gravity does work on a coordinate the wheels cannot balance.
+    #[error("the weight is not balanced by the wheels alone")]
+    Unbalanced,
+}
+
 /// One ground contact point at rest.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RestContact {
@@ -121,7 +141,7 @@ impl SimRobot {
     /// or a step's error.
     pub fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
         if self.settings.wheel_shape == WheelShape::Cylinder {
-            return Err(SimError::Rest(PLACE_CYLINDER));
+            return Err(SimError::Rest(RestFailure::CylinderWheels));
         }
         let points = self.ground_points();
         let support = self.support_dofs();
@@ -130,9 +150,7 @@ impl SimRobot {
         // coordinates; the tilt of a free root brings lever arms of order
         // 1e-4 that ground friction carries, so only this first solve is checked.
         if rest.unbalanced_n.is_nan() || rest.unbalanced_n > REST_BALANCE_TOL {
-            return Err(SimError::Rest(
-                "the weight is not balanced by the wheels alone",
-            ));
+            return Err(SimError::Rest(RestFailure::Unbalanced));
         }
         self.move_support(&support, &rest.dq)?;
         let record = self.rest_record(&points, &rest);
@@ -293,7 +311,7 @@ impl SimRobot {
         let inv = mass
             .clone()
             .try_inverse()
-            .ok_or(SimError::Rest("the mass matrix is singular"))?;
+            .ok_or(SimError::Rest(RestFailure::SingularMass))?;
         let (k, s) = (points.len(), support.len());
         let mut a = DMatrix::zeros(k + s, k + s);
         let mut rhs = DVector::zeros(k + s);
@@ -313,12 +331,13 @@ impl SimRobot {
         for (j, &dof) in support.iter().enumerate() {
             rhs[k + j] = -gravity[dof];
         }
-        let x = a.lu().solve(&rhs).ok_or(SimError::Rest(
-            "the wheels cannot support the robot (singular support)",
-        ))?;
+        let x = a
+            .lu()
+            .solve(&rhs)
+            .ok_or(SimError::Rest(RestFailure::SingularSupport))?;
         let forces: Vec<f64> = (0..k).map(|i| x[i]).collect();
         if forces.iter().any(|f| f.is_nan() || *f <= 0.0) {
-            return Err(SimError::Rest("a wheel would have to pull on the ground"));
+            return Err(SimError::Rest(RestFailure::WheelPulls));
         }
         let mut residual = gravity;
         for (p, f) in points.iter().zip(&forces) {
