@@ -125,11 +125,7 @@ impl SimRobot {
 
     fn finish_build(&mut self) -> Result<(), SimError> {
         // Mass properties are zero until the first step unless recomputed.
-        for h in [self.platform]
-            .into_iter()
-            .chain(self.links)
-            .chain(self.wheels)
-        {
+        for h in self.bodies() {
             let colliders = &self.world.colliders;
             if let Some(rb) = self.world.bodies.get_mut(h) {
                 rb.recompute_mass_properties_from_colliders(colliders);

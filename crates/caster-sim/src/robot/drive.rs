@@ -83,11 +83,7 @@ impl SimRobot {
         let _ = links;
         pairs.push((self.links[2], -Vector::Z * t3));
         pairs.push((self.platform, Vector::Z * t3));
-        for h in [self.platform]
-            .into_iter()
-            .chain(self.links)
-            .chain(self.wheels)
-        {
+        for h in self.bodies() {
             if let Some(rb) = self.world.bodies.get_mut(h) {
                 rb.reset_torques(true);
             }

@@ -227,6 +227,13 @@ impl SimRobot {
             .ok_or(SimError::Joint("body is not in the multibody"))
     }
 
+    /// The seven bodies: platform, links, wheels (the build order).
+    fn bodies(&self) -> [RigidBodyHandle; 7] {
+        let [l1, l2, l3] = self.links;
+        let [w1, w2, w3] = self.wheels;
+        [self.platform, l1, l2, l3, w1, w2, w3]
+    }
+
     fn multibody_mut_of(
         set: &mut MultibodyJointSet,
         body: RigidBodyHandle,

@@ -69,10 +69,8 @@ impl SimRobot {
     /// velocities and its stored mass properties.
     #[must_use]
     pub fn kinetic_energy_j(&self) -> f64 {
-        [self.platform]
+        self.bodies()
             .into_iter()
-            .chain(self.links)
-            .chain(self.wheels)
             .map(|h| {
                 let rb = &self.world.bodies[h];
                 let mp = &rb.mass_properties().local_mprops;

@@ -239,11 +239,7 @@ impl SimRobot {
         let (mb, _) = self.multibody();
         let n = mb.ndofs();
         let mut m = DMatrix::zeros(n, n);
-        for h in [self.platform]
-            .into_iter()
-            .chain(self.links)
-            .chain(self.wheels)
-        {
+        for h in self.bodies() {
             let rb = &self.world.bodies[h];
             let mp = &rb.mass_properties().local_mprops;
             let frame = self.body_pose(h).rotation * mp.principal_inertia_local_frame;
@@ -274,11 +270,7 @@ impl SimRobot {
         let (mb, _) = self.multibody();
         let g = self.world.gravity;
         let mut q = DVector::zeros(mb.ndofs());
-        for h in [self.platform]
-            .into_iter()
-            .chain(self.links)
-            .chain(self.wheels)
-        {
+        for h in self.bodies() {
             let weight = g * self.world.bodies[h].mass();
             let id = Self::link_id(&self.world.multibody_joints, h).expect("robot body");
             let jac = mb.body_jacobian(id);
