@@ -7,6 +7,10 @@ use caster_sim::SimError;
 /// A scene that ended without a complete measurement.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
+    /// The scene asks for more work than its budget allows (a scene built
+    /// in code: a file beyond it is refused where it is read).
+    #[error("not run: {0}")]
+    OverBudget(crate::scene::budget::OverBudget),
     /// The engine refused the robot or its settings.
     #[error("cannot build the robot: {0}")]
     Build(SimError),

@@ -26,6 +26,7 @@ use crate::judge::judge;
 use crate::predict::{compare, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
+use crate::scene::budget::Work;
 use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
 use caster_sim::steps::{steps_in, steps_within};
 
@@ -81,6 +82,9 @@ pub fn run_scene_on<S: Subject>(
     observer: &mut dyn SceneObserver<S>,
 ) -> SceneReport {
     let mut report = SceneReport::initial(id, scene);
+    if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
+        return report.failed(RunError::OverBudget(over));
+    }
     let mut step_index: u64 = 0;
     let at_rest = RestSpec::of(scene).rest(&mut |robot: &S| {
         step_index += 1;
@@ -101,6 +105,9 @@ pub fn run_scene_on<S: Subject>(
 #[must_use]
 pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
     let mut report = SceneReport::initial(id, scene);
+    if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
+        return report.failed(RunError::OverBudget(over));
+    }
     let spec = RestSpec::of(scene);
     match cache.at_rest(&spec) {
         Ok((robot, placed)) => {

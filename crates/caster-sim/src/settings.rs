@@ -107,6 +107,14 @@ impl Default for EngineSettings {
     }
 }
 
+/// The largest time step accepted (s): 50 times the default, far coarser
+/// than any contact this robot's wheels resolve.
+pub const MAX_DT_S: f64 = 0.05;
+/// The most substeps per step.
+pub const MAX_SUBSTEPS: usize = 256;
+/// The most PGS or stabilization iterations per substep.
+pub const MAX_SOLVER_ITERATIONS: usize = 64;
+
 /// A setting out of range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("engine setting `{field}` = {value}: expected {expected}")]
@@ -132,24 +140,24 @@ impl EngineSettings {
                 expected,
             })
         };
-        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 0.05) {
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= MAX_DT_S) {
             return err("dt_s", self.dt_s.to_string(), "a time step in (0, 0.05] s");
         }
-        if !(1..=256).contains(&self.substeps) {
+        if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return err(
                 "substeps",
                 self.substeps.to_string(),
                 "an integer in 1..=256",
             );
         }
-        if !(1..=64).contains(&self.stabilization_iterations) {
+        if !(1..=MAX_SOLVER_ITERATIONS).contains(&self.stabilization_iterations) {
             return err(
                 "stabilization_iterations",
                 self.stabilization_iterations.to_string(),
                 "an integer in 1..=64",
             );
         }
-        if !(1..=64).contains(&self.pgs_iterations) {
+        if !(1..=MAX_SOLVER_ITERATIONS).contains(&self.pgs_iterations) {
             return err(
                 "pgs_iterations",
                 self.pgs_iterations.to_string(),

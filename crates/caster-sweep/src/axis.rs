@@ -30,6 +30,18 @@ impl Axis {
         }
     }
 
+    /// The smallest and largest value a point can take.
+    #[must_use]
+    pub fn extent(&self) -> (f64, f64) {
+        match self {
+            Self::Values(v) => (
+                v.iter().copied().fold(f64::INFINITY, f64::min),
+                v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ),
+            Self::Uniform { from, to } => (*from, *to),
+        }
+    }
+
     /// Number of heat-map bins.
     #[must_use]
     pub fn bins(&self) -> usize {

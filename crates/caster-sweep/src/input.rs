@@ -146,12 +146,19 @@ impl Input {
                 v.is_finite() && v.abs() < 80.0,
                 "an incidence in (-80, 80) degrees",
             ),
-            Self::Speed | Self::ImpactStep => (v.is_finite() && v > 0.0, "numbers > 0"),
+            Self::Speed => (v.is_finite() && v > 0.0, "numbers > 0"),
+            Self::ImpactStep => (
+                v > 0.0 && v <= caster_sim::settings::MAX_DT_S,
+                "time steps in (0, 0.05] s",
+            ),
             Self::Restitution => ((0.0..=1.0).contains(&v), "numbers in [0, 1]"),
             Self::WheelFriction => (v.is_finite() && v >= 0.0, "numbers >= 0"),
             Self::StabilizationIterations => (
-                v.is_finite() && v >= 1.0 && v.fract() == 0.0 && v <= 1e4,
-                "whole numbers from 1 to 10000",
+                v.is_finite()
+                    && v >= 1.0
+                    && v.fract() == 0.0
+                    && v <= caster_sim::settings::MAX_SOLVER_ITERATIONS as f64,
+                "whole numbers from 1 to 64",
             ),
         };
         if ok { Ok(()) } else { Err(expected) }
@@ -196,7 +203,7 @@ impl Input {
     pub fn set_in(self, settings: EngineSettings, v: f64) -> EngineSettings {
         let mut s = settings;
         match self {
-            // checked whole and in 1..=10000 before it is used
+            // checked whole and in 1..=MAX_SOLVER_ITERATIONS before it is used
             Self::StabilizationIterations => s.stabilization_iterations = v as usize,
             Self::WheelFriction => s.wheel_friction = v,
             Self::ImpactStep => s.dt_s = v,

@@ -182,12 +182,44 @@ fn count_points(sweep: &Sweep, axes: &[Axis], at: &At<'_>) -> Result<u64, SceneE
                     "axes",
                     "",
                     format!(
-                        "the grid has {n} points: expected at most {MAX_POINTS} (split it into several sweeps)"
+                        "axes: the grid has {n} points: expected at most {MAX_POINTS} (split it into several sweeps)"
                     ),
                 ));
             }
             Ok(n)
         }
+    }
+}
+
+/// Every point within the scene work budget: the most expensive point the
+/// axes reach (the base settings were checked with `[run]` as a scene's),
+/// located at the `[axes]` table.
+fn check_sweep_work(sweep: &Sweep, axes: &[Axis], at: &At<'_>) -> Result<(), SceneError> {
+    let worst = worst_engine(&sweep.engine, axes);
+    match caster_harness::scene::budget::Work::of(&sweep.run, &worst).check() {
+        Ok(()) => Ok(()),
+        Err(over) => Err(at(
+            "axes",
+            "",
+            format!(
+                "the most expensive point (dt_s = {}, stabilization_iterations = {}) exceeds the scene work budget: {over}",
+                worst.dt_s, worst.stabilization_iterations
+            ),
+        )),
+    }
+}
+
+/// The engine settings of the sweep's most expensive point: the finest
+/// impact step and the most stabilization iterations its axes reach (the
+/// other inputs do not change the work of a point).
+fn worst_engine(engine: &EngineSettings, axes: &[Axis]) -> EngineSettings {
+    let axis = |i: Input| axes[i.index()].extent();
+    let most = axis(Input::StabilizationIterations).1;
+    EngineSettings {
+        dt_s: axis(Input::ImpactStep).0,
+        // checked whole and in 1..=MAX_SOLVER_ITERATIONS: the cast is exact
+        stabilization_iterations: most as usize,
+        ..*engine
     }
 }
 
@@ -213,6 +245,7 @@ impl SweepPlan {
             check_engine_sweep(&sweep, &axes, &at)?;
         }
         let total = count_points(&sweep, &axes, &at)?;
+        check_sweep_work(&sweep, &axes, &at)?;
         Ok(Self {
             name: name.to_owned(),
             sweep,
@@ -342,7 +375,7 @@ impl SweepPlan {
         Point {
             index,
             phi_deg: [at(Input::Phi1), at(Input::Phi2), at(Input::Phi3)],
-            // checked whole and in 1..=10000 when the file was read
+            // checked whole and in 1..=MAX_SOLVER_ITERATIONS when the file was read
             stabilization_iterations: at(Input::StabilizationIterations).floor() as usize,
             wheel_friction: at(Input::WheelFriction),
             dt_s: at(Input::ImpactStep),

@@ -40,7 +40,11 @@ impl SceneError {
         Self::Read {
             path: path.display().to_string(),
             folder,
-            reason: e.to_string(),
+            reason: if e.kind() == std::io::ErrorKind::InvalidData {
+                "not UTF-8 text: expected a TOML file".to_owned()
+            } else {
+                e.to_string()
+            },
         }
     }
 }
@@ -97,6 +101,16 @@ fn key_span(table: &DeTable<'_>, path: &[&str]) -> Option<Range<usize>> {
     }
 }
 
+/// The key a "duplicate key" parse error points at, as written (the
+/// document does not parse, so no table can name it).
+fn duplicate_key(text: &str, message: &str, span: &Range<usize>) -> Option<String> {
+    if !message.starts_with("duplicate key") {
+        return None;
+    }
+    let written = text.get(span.clone())?.trim();
+    (!written.is_empty()).then(|| written.to_owned())
+}
+
 /// Parse TOML into `T`, locating any error at the file, line, column and key.
 ///
 /// # Errors
@@ -106,13 +120,22 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
     origin: &str,
 ) -> Result<T, SceneError> {
     toml::from_str(text).map_err(|e| {
-        let offset = e.span().map_or(0, |s| s.start);
+        let span = e.span();
+        let offset = span.as_ref().map_or(0, |s| s.start);
         let (line, column) = line_col(text, offset);
         let message = e.message().trim().to_owned();
-        let key = DeTable::parse(text)
-            .ok()
-            .and_then(|t| key_path_at(t.get_ref(), offset))
-            .map(|p| p.join("."));
+        // no span, an empty one at the start (what toml gives for a
+        // top-level field left out) or one over the whole document: the
+        // error is the document's, not its first key's
+        let whole =
+            |s: &Range<usize>| s.start == 0 && (s.end == 0 || s.end >= text.trim_end().len());
+        let key = span.as_ref().filter(|s| !whole(s)).and_then(|s| {
+            DeTable::parse(text)
+                .ok()
+                .and_then(|t| key_path_at(t.get_ref(), offset))
+                .map(|p| p.join("."))
+                .or_else(|| duplicate_key(text, &message, s))
+        });
         let message = match key {
             Some(key) if !message.contains(&key) => format!("`{key}`: {message}"),
             _ => message,
@@ -204,6 +227,32 @@ mod tests {
             text.starts_with("f.toml:1:") && text.contains("a.b"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn a_top_level_field_left_out_is_not_blamed_on_the_first_key() {
+        #[derive(Debug, serde::Deserialize)]
+        #[expect(dead_code)]
+        struct Two {
+            first: f64,
+            second: f64,
+        }
+        let text = "first = 1.0\n\n[other]\nx = 1\n";
+        let e = toml::from_str::<Two>(text).unwrap_err();
+        let err = parse_located::<Two>(text, "f.toml").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "f.toml:1:1: missing field `second`",
+            "span {:?}",
+            e.span()
+        );
+    }
+
+    #[test]
+    fn a_key_set_twice_is_named() {
+        let text = "[a]\nx = 1\nx = 2\n";
+        let err = parse_located::<toml::Table>(text, "f.toml").unwrap_err();
+        assert_eq!(err.to_string(), "f.toml:3:1: `x`: duplicate key");
     }
 
     #[test]

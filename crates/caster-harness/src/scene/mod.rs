@@ -2,6 +2,7 @@
 //! id. A scene states the setup and the tolerances it is judged by; it never
 //! holds expected numbers (those are computed). Format: `docs/scenes.md`.
 
+pub mod budget;
 mod located;
 mod values;
 
@@ -272,13 +273,56 @@ impl RunLimits {
         self.settle_dt_s.unwrap_or(DEFAULT_SETTLE_DT_S)
     }
 
-    /// Settling keys are an error unless the robot settles (a scene that
-    /// names a settling time and is placed would silently ignore it), and
-    /// so are cylinder wheels placed at rest (`caster_sim::PLACE_CYLINDER`).
+    /// The run limits checked against the engine settings: settling time
+    /// and time limit within their bounds ([`budget::MAX_SETTLE_S`],
+    /// [`budget::MAX_TIME_LIMIT_S`]), settling keys only when the robot
+    /// settles (a placed scene would silently ignore them), cylinder wheels
+    /// never placed (`caster_sim::PLACE_CYLINDER`), and the scene's worst
+    /// case within its work budget ([`budget::Work::check`]).
     ///
     /// # Errors
     /// [`SceneError`] at the offending key.
     pub fn check(
+        &self,
+        engine: &EngineSettings,
+        text: &str,
+        origin: &str,
+    ) -> Result<(), SceneError> {
+        self.check_bounds(text, origin)?;
+        self.check_start(engine, text, origin)?;
+        self.check_work(engine, text, origin)
+    }
+
+    fn check_bounds(&self, text: &str, origin: &str) -> Result<(), SceneError> {
+        for (key, value, max) in [
+            ("settle_s", self.settle_s, budget::MAX_SETTLE_S),
+            (
+                "settle_dt_s",
+                self.settle_dt_s,
+                caster_sim::settings::MAX_DT_S,
+            ),
+            (
+                "time_limit_s",
+                Some(self.time_limit_s),
+                budget::MAX_TIME_LIMIT_S,
+            ),
+        ] {
+            if let Some(v) = value
+                && v > max
+            {
+                return Err(error_at(
+                    text,
+                    origin,
+                    "run",
+                    key,
+                    format!("run.{key} = {v}: expected at most {max} s"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_start(
         &self,
         engine: &EngineSettings,
         text: &str,
@@ -316,6 +360,37 @@ impl RunLimits {
             }
         }
         Ok(())
+    }
+
+    /// The worst case of these limits with `engine` within the work
+    /// budget, the error at the key that sets the most work.
+    ///
+    /// # Errors
+    /// [`SceneError`] at `run.time_limit_s`, `run.settle_s` or `engine.substeps`.
+    pub fn check_work(
+        &self,
+        engine: &EngineSettings,
+        text: &str,
+        origin: &str,
+    ) -> Result<(), SceneError> {
+        let work = budget::Work::of(self, engine);
+        let Err(over) = work.check() else {
+            return Ok(());
+        };
+        let (table, key) = match over {
+            budget::OverBudget::Steps { settle, impact, .. } if settle > impact => {
+                ("run", "settle_s")
+            }
+            budget::OverBudget::Steps { .. } => ("run", "time_limit_s"),
+            budget::OverBudget::Iterations { .. } => ("engine", "substeps"),
+        };
+        Err(error_at(
+            text,
+            origin,
+            table,
+            key,
+            format!("the scene's work budget is exceeded: {over}"),
+        ))
     }
 }
 
