@@ -60,8 +60,24 @@ fn guarded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static
 
 /// Values a retyped key may take: other types, non-finite, huge, negative.
 const VALUES: &[&str] = &[
-    "\"text\"", "true", "[]", "[1, 2]", "{}", "{ x = 1 }", "nan", "inf", "-inf", "1e308",
-    "-1e308", "0", "-1", "1e-320", "99999999999999999999", "1979-05-27", "0x10", "''",
+    "\"text\"",
+    "true",
+    "[]",
+    "[1, 2]",
+    "{}",
+    "{ x = 1 }",
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "0",
+    "-1",
+    "1e-320",
+    "99999999999999999999",
+    "1979-05-27",
+    "0x10",
+    "''",
 ];
 
 #[derive(Debug, Clone)]
@@ -80,13 +96,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         (any::<usize>(), 0..VALUES.len()).prop_map(|(l, v)| Mutation::Retype(l, v)),
         (
             any::<usize>(),
-            prop_oneof![
-                Just(0.0),
-                Just(-1.0),
-                Just(1e9),
-                Just(1e-9),
-                -1e3..1e3f64
-            ]
+            prop_oneof![Just(0.0), Just(-1.0), Just(1e9), Just(1e-9), -1e3..1e3f64]
         )
             .prop_map(|(l, k)| Mutation::ScaleNumber(l, k)),
         any::<usize>().prop_map(Mutation::Truncate),
@@ -137,11 +147,13 @@ fn mutate(text: &str, mutations: &[Mutation]) -> String {
 /// A scene text: refused cleanly, or valid and within its budget.
 fn check_scene(text: String) {
     let what = format!("scene {text:?}");
-    guarded(&what, move || match Scene::from_toml_str(&text, "fuzz.toml") {
-        Ok(scene) => {
-            Work::of(&scene.run, &scene.engine).check().unwrap();
+    guarded(&what, move || {
+        match Scene::from_toml_str(&text, "fuzz.toml") {
+            Ok(scene) => {
+                Work::of(&scene.run, &scene.engine).check().unwrap();
+            }
+            Err(e) => assert!(e.to_string().starts_with("fuzz.toml"), "{e}"),
         }
-        Err(e) => assert!(e.to_string().starts_with("fuzz.toml"), "{e}"),
     });
 }
 
@@ -149,16 +161,18 @@ fn check_scene(text: String) {
 /// scenes valid scene files in their own right.
 fn check_sweep(text: String) {
     let what = format!("sweep {text:?}");
-    guarded(&what, move || match SweepPlan::from_toml_str(&text, "fuzz.toml", "fuzz") {
-        Ok(plan) => {
-            assert!(plan.total >= 1 && plan.total <= MAX_POINTS);
-            for i in [0, plan.total - 1] {
-                let toml = plan.scene_toml(&plan.point(i)).unwrap();
-                let scene = Scene::from_toml_str(&toml, "point.toml");
-                assert!(scene.is_ok(), "point {i}: {scene:?}\n{toml}");
+    guarded(&what, move || {
+        match SweepPlan::from_toml_str(&text, "fuzz.toml", "fuzz") {
+            Ok(plan) => {
+                assert!(plan.total >= 1 && plan.total <= MAX_POINTS);
+                for i in [0, plan.total - 1] {
+                    let toml = plan.scene_toml(&plan.point(i)).unwrap();
+                    let scene = Scene::from_toml_str(&toml, "point.toml");
+                    assert!(scene.is_ok(), "point {i}: {scene:?}\n{toml}");
+                }
             }
+            Err(e) => assert!(e.to_string().starts_with("fuzz.toml"), "{e}"),
         }
-        Err(e) => assert!(e.to_string().starts_with("fuzz.toml"), "{e}"),
     });
 }
 
@@ -198,13 +212,59 @@ proptest! {
 /// The command line's vocabulary: every cheap subcommand (no scene runs),
 /// its flags, and values of every kind.
 const WORDS: &[&str] = &[
-    "model", "inertia", "rates", "impulse", "force", "torque", "singularity", "sweep", "scene",
-    "merge", "run", "help", "--help", "--version", "--phi-deg", "--twist", "--normal",
-    "--contact", "--restitution", "--formulation", "--json", "--no-wheels", "--point",
-    "--params", "--rates", "--accels", "--twist-rate", "--start", "0", "-1", "1e400", "nan",
-    "0,0,0", "60,135,315", "1,0", "-1,0", "0.5", "1,2", "a,b,c", "paper", "lagrangian",
-    "noc", "paper-as-printed", "settle", "place", "", "--", "-", "=", "--phi-deg=1,2,3",
-    "--restitution=-0.5", "18446744073709551616", "/nonexistent/file.toml",
+    "model",
+    "inertia",
+    "rates",
+    "impulse",
+    "force",
+    "torque",
+    "singularity",
+    "sweep",
+    "scene",
+    "merge",
+    "run",
+    "help",
+    "--help",
+    "--version",
+    "--phi-deg",
+    "--twist",
+    "--normal",
+    "--contact",
+    "--restitution",
+    "--formulation",
+    "--json",
+    "--no-wheels",
+    "--point",
+    "--params",
+    "--rates",
+    "--accels",
+    "--twist-rate",
+    "--start",
+    "0",
+    "-1",
+    "1e400",
+    "nan",
+    "0,0,0",
+    "60,135,315",
+    "1,0",
+    "-1,0",
+    "0.5",
+    "1,2",
+    "a,b,c",
+    "paper",
+    "lagrangian",
+    "noc",
+    "paper-as-printed",
+    "settle",
+    "place",
+    "",
+    "--",
+    "-",
+    "=",
+    "--phi-deg=1,2,3",
+    "--restitution=-0.5",
+    "18446744073709551616",
+    "/nonexistent/file.toml",
 ];
 
 fn argv() -> impl Strategy<Value = Vec<String>> {

@@ -10,10 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Engine points, 10 × 10 configurations × 2 incidences = 200 points in 100
-/// settled groups: a second or two, long enough to be interrupted after the
-/// journal's first flush (at most 250 ms in).
-const SLOW: &str = "description = \"interrupt me\"\ncompare = \"engine\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 324, steps = 10 }\nphi2_deg = { from = 0, to = 324, steps = 10 }\nincidence_deg = { values = [0, 30] }\n[wall]\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+/// Engine points, 24 × 24 configurations × 4 incidences = 2 304 points in
+/// 576 groups: 0.5 s with robots placed at rest (measured; 200 points took
+/// 78 ms, measured), long enough to be interrupted after the journal's
+/// first flush (at most 250 ms in).
+const SLOW: &str = "description = \"interrupt me\"\ncompare = \"engine\"\n[sample]\nkind = \"grid\"\n[axes]\nphi1_deg = { from = 0, to = 345, steps = 24 }\nphi2_deg = { from = 0, to = 345, steps = 24 }\nincidence_deg = { values = [0, 15, 30, 45] }\n[wall]\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 
 /// A sweep's analytic error is evaluated at the nominal state, the scene's
 /// at the state Rapier measures just before contact (steering angles and
@@ -117,7 +118,7 @@ fn ctrl_c_keeps_finished_points_and_the_same_command_resumes() {
         "{stderr}"
     );
     let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 2;
-    assert!((4..200).contains(&kept), "{kept} points kept");
+    assert!((4..2304).contains(&kept), "{kept} points kept");
 
     let o = caster(&args);
     let stdout = String::from_utf8_lossy(&o.stdout);
@@ -147,6 +148,141 @@ fn ctrl_c_keeps_finished_points_and_the_same_command_resumes() {
     ]);
     assert_eq!(o.status.code(), Some(0));
     same_outputs(&out, &fresh);
+}
+
+/// Wait until the journal holds the header and `rows` rows.
+fn wait_for_rows(journal: &Path, rows: usize) {
+    let start = Instant::now();
+    while std::fs::read_to_string(journal).map_or(0, |t| t.lines().count()) < 2 + rows {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no points journaled"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// The uninterrupted run of `sweep` into `dir/fresh`.
+fn fresh_run(dir: &Path, sweep: &str) -> PathBuf {
+    let fresh = dir.join("fresh");
+    let fresh_s = fresh.display().to_string();
+    let o = caster(&[
+        "sweep",
+        sweep,
+        "--out",
+        &fresh_s,
+        "--threads",
+        "2",
+        "--no-rrd",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    fresh
+}
+
+/// A hard kill (SIGKILL: no handler runs, the buffer is lost) at any
+/// moment, and a row cut in half as a kill during a write leaves it: the
+/// same command resumes to the uninterrupted result, the half row dropped.
+#[test]
+fn a_hard_kill_mid_write_resumes_to_the_uninterrupted_result() {
+    let dir = tmp("sigkill");
+    let sweep = write_sweep(&dir, "slow", SLOW);
+    let out = dir.join("out");
+    let out_s = out.display().to_string();
+    let args = [
+        "sweep",
+        sweep.as_str(),
+        "--out",
+        out_s.as_str(),
+        "--threads",
+        "2",
+        "--no-rrd",
+    ];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_caster"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let journal = out.join("progress.csv");
+    wait_for_rows(&journal, 4);
+    child.kill().unwrap(); // SIGKILL on Unix
+    let status = child.wait().unwrap();
+    assert_eq!(
+        std::os::unix::process::ExitStatusExt::signal(&status),
+        Some(9)
+    );
+    // the last complete row again, cut in half with no line end
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let complete = &text[..=text.rfind('\n').unwrap()];
+    let last = complete.trim_end().lines().last().unwrap();
+    let torn = format!("{complete}{}", &last[..last.len() / 2]);
+    std::fs::write(&journal, &torn).unwrap();
+    let kept = complete.lines().count() - 2;
+
+    let o = caster(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
+    same_outputs(&out, &fresh_run(&dir, &sweep));
+}
+
+/// A full disk, as the file-size limit makes one (`ulimit -f`, SIGXFSZ
+/// ignored: a write past it fails with EFBIG after a short write, as
+/// ENOSPC does): the sweep fails with exit 3 naming the journal, the
+/// journal ends in a row cut short, and a run with room resumes to the
+/// uninterrupted result without reading that row as data.
+#[test]
+fn a_write_error_mid_journal_fails_cleanly_and_resumes() {
+    let dir = tmp("diskfull");
+    let sweep = write_sweep(&dir, "slow", SLOW);
+    let out = dir.join("out");
+    let out_s = out.display().to_string();
+    let args = [
+        "sweep",
+        sweep.as_str(),
+        "--out",
+        out_s.as_str(),
+        "--threads",
+        "2",
+        "--no-rrd",
+    ];
+    // 8 blocks of 512 bytes: the headers and a few rows
+    let o = Command::new("sh")
+        .args([
+            "-c",
+            "trap '' XFSZ; ulimit -f 8; exec \"$0\" \"$@\"",
+            env!("CARGO_BIN_EXE_caster"),
+        ])
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{stderr}");
+    assert!(
+        stderr.contains("progress.csv") && stderr.contains("cannot write the journal"),
+        "{stderr}"
+    );
+    let journal = std::fs::read_to_string(out.join("progress.csv")).unwrap();
+    assert_eq!(journal.len(), 8 * 512, "the journal fills the limit");
+    assert!(!journal.ends_with('\n'), "the last row is cut short");
+    let kept = journal.lines().count() - 3;
+    assert!(kept >= 1, "{journal}");
+
+    let o = caster(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
+    same_outputs(&out, &fresh_run(&dir, &sweep));
 }
 
 #[test]
