@@ -55,15 +55,37 @@ pub struct RunSweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
-    /// Run only part K of N (whole groups of points that share a settled robot, dealt out in turn); merge the parts with `caster sweep merge`.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<Shard>,
+    /// Run only part K of N (whole groups of points that share a robot at rest, dealt out in turn); merge the parts with `caster sweep merge`. `auto`: the part a Slurm job array task or a Kubernetes indexed Job is (docs/sweeps.md).
+    #[arg(long, value_name = "K/N|auto")]
+    shard: Option<ShardArg>,
     /// Discard the journal of an earlier, interrupted run instead of resuming it.
     #[arg(long)]
     fresh: bool,
     /// Do not write the Rerun recording `sweep.rrd`.
     #[arg(long)]
     no_rrd: bool,
+}
+
+/// `--shard`: a part given as K/N, or `auto` (read from the scheduler's
+/// environment when the sweep starts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShardArg {
+    /// Part K of N.
+    Fixed(Shard),
+    /// The part the scheduler's array task is ([`Shard::from_scheduler`]).
+    Auto,
+}
+
+impl std::str::FromStr for ShardArg {
+    type Err = caster_sweep::SweepError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s == "auto" {
+            Ok(Self::Auto)
+        } else {
+            s.parse().map(Self::Fixed)
+        }
+    }
 }
 
 /// `caster sweep merge`.
@@ -188,7 +210,12 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         return Err(CliError::usage("no sweep file given"));
     };
     let plan = load(path)?;
-    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let shard = match args.shard {
+        None => Shard::WHOLE,
+        Some(ShardArg::Fixed(s)) => s,
+        Some(ShardArg::Auto) => Shard::from_scheduler(|name| std::env::var(name).ok())
+            .map_err(|e| CliError::usage(e.to_string()))?,
+    };
     let dir = output_dir(args, &plan, shard);
     let threads = args
         .threads
