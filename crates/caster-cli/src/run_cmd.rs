@@ -254,21 +254,27 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scene = Scene::from_file(&args.scene).map_err(CliError::from_scene)?;
     let scene = with_start(scene, args.start);
     let id = scene_id(&args.scene);
-    let report = match args.viewer.sink() {
-        None => run_scene(&id, &scene),
-        Some(sink) => {
-            let (report, recorded) =
-                caster_viewer::record_scene(&id, &scene, &sink, RECORD_AFTER_IMPACT_S);
-            if let Err(e) = recorded {
-                return Err(CliError::io(format!(
-                    "the recording failed: {e} (the scene ran: {})",
-                    if report.passed { "pass" } else { "fail" }
-                )));
-            }
-            report
-        }
+    // The scene runs and its report is written whatever happens to the
+    // recording; a recording that fails is said last, with exit code 3.
+    let (report, recorded) = match args.viewer.sink() {
+        None => (run_scene(&id, &scene), Ok(())),
+        Some(sink) => caster_viewer::record_scene(&id, &scene, &sink, RECORD_AFTER_IMPACT_S),
     };
     write!(out, "{}", table(&report))?;
+    if let Some(path) = &args.json {
+        crate::write_file(path, &crate::to_json(&report)?)?;
+    }
+    if let Err(e) = recorded {
+        return Err(CliError::io(format!(
+            "no recording: {e} (the scene ran: {}{})",
+            if report.passed { "pass" } else { "fail" },
+            if args.json.is_some() {
+                "; its report is written"
+            } else {
+                ""
+            }
+        )));
+    }
     if let Some(p) = &args.viewer.rrd {
         writeln!(
             out,
@@ -276,9 +282,6 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             p.display(),
             p.display()
         )?;
-    }
-    if let Some(path) = &args.json {
-        crate::write_file(path, &crate::to_json(&report)?)?;
     }
     if report.passed {
         Ok(())

@@ -51,6 +51,79 @@ pub enum ViewerError {
     /// Rerun refused to open the sink or to log.
     #[error("rerun: {0}")]
     Rerun(String),
+    /// `--spawn` without a `rerun` executable on `PATH`.
+    #[error(
+        "cannot start a Rerun viewer: no `rerun` on PATH (install it with `pip install rerun-sdk==0.36.3`, or write a file with --rrd)"
+    )]
+    NoRerun,
+    /// `--connect` where no viewer listens.
+    #[error(
+        "no Rerun viewer listens at {url}: {reason} (start one with `rerun`, or write a file with --rrd)"
+    )]
+    NoViewer {
+        /// The address tried.
+        url: String,
+        /// Why it could not be reached.
+        reason: String,
+    },
+    /// The viewer stopped taking data before the recording was delivered.
+    #[error("the viewer did not take the recording within {seconds} s: {reason}")]
+    Undelivered {
+        /// The flush timeout (s).
+        seconds: u64,
+        /// Rerun's reason.
+        reason: String,
+    },
+}
+
+/// How long a viewer may take to connect when `--connect` checks it is
+/// there before anything is recorded.
+pub const CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// How long the end of a recording may take to reach its sink: a viewer
+/// that takes more has stopped reading (a local one takes milliseconds).
+pub const FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// The URL `--connect` uses when none is given.
+pub const DEFAULT_CONNECT_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
+
+/// Whether a viewer listens at `url` (`rerun+http://HOST:PORT/…`): a TCP
+/// connection within [`CONNECT_TIMEOUT`].
+///
+/// # Errors
+/// [`ViewerError::NoViewer`] naming the address and the reason.
+pub fn check_viewer(url: &str) -> Result<(), ViewerError> {
+    use std::net::ToSocketAddrs;
+    let no = |reason: String| ViewerError::NoViewer {
+        url: url.to_owned(),
+        reason,
+    };
+    let rest = url.split_once("://").map_or(url, |(_, r)| r);
+    let host_port = rest.split('/').next().unwrap_or(rest);
+    let addrs = host_port
+        .to_socket_addrs()
+        .map_err(|e| no(format!("not an address ({e})")))?;
+    let mut last = String::from("no address");
+    for addr in addrs {
+        match std::net::TcpStream::connect_timeout(&addr, CONNECT_TIMEOUT) {
+            Ok(_) => return Ok(()),
+            Err(e) => last = e.to_string(),
+        }
+    }
+    Err(no(last))
+}
+
+/// Whether an executable `name` is on `PATH`.
+fn on_path(name: &str) -> bool {
+    std::env::var_os("PATH").is_some_and(|paths| {
+        std::env::split_paths(&paths).any(|dir| {
+            let p = dir.join(name);
+            p.is_file()
+                && std::fs::metadata(&p).is_ok_and(|m| {
+                    std::os::unix::fs::PermissionsExt::mode(&m.permissions()) & 0o111 != 0
+                })
+        })
+    })
 }
 
 impl From<rerun::RecordingStreamError> for ViewerError {
@@ -100,6 +173,22 @@ pub fn default_blueprint() -> Blueprint {
 #[derive(Debug)]
 pub struct Recorder {
     rec: rerun::RecordingStream,
+    /// Set when a flush timed out: the sink is stuck (a viewer that stopped
+    /// reading), and rerun's own drop would wait for it for ever.
+    abandoned: std::cell::Cell<bool>,
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        if self.abandoned.get() {
+            // Rerun's drop flushes without a time limit: leave the stuck
+            // stream's threads to end with the process rather than hang.
+            std::mem::forget(std::mem::replace(
+                &mut self.rec,
+                rerun::RecordingStream::disabled(),
+            ));
+        }
+    }
 }
 
 impl Recorder {
@@ -119,11 +208,15 @@ impl Recorder {
         let builder = Self::builder(name).with_blueprint(blueprint);
         let rec = match sink {
             Sink::File(path) => builder.save(path)?,
-            Sink::Connect(None) => builder.connect_grpc()?,
-            Sink::Connect(Some(url)) => builder.connect_grpc_opts(url.clone())?,
+            Sink::Connect(url) => {
+                let url = url.as_deref().unwrap_or(DEFAULT_CONNECT_URL);
+                check_viewer(url)?;
+                builder.connect_grpc_opts(url)?
+            }
+            Sink::Spawn if !on_path("rerun") => return Err(ViewerError::NoRerun),
             Sink::Spawn => builder.spawn()?,
         };
-        Self::init(rec)
+        Self::init(rec, name)
     }
 
     /// Open a recording into memory (for tests); the storage holds the messages.
@@ -134,20 +227,25 @@ impl Recorder {
         let (rec, storage) = Self::builder(name)
             .with_blueprint(default_blueprint())
             .memory()?;
-        Ok((Self::init(rec)?, storage))
+        Ok((Self::init(rec, name)?, storage))
     }
 
     fn builder(name: &str) -> rerun::RecordingStreamBuilder {
         // A recording id derived from the name: the same run gives the same id.
-        rerun::RecordingStreamBuilder::new(APP_ID)
-            .recording_id(format!("{APP_ID}/{name}"))
-            .recording_name(name)
+        rerun::RecordingStreamBuilder::new(APP_ID).recording_id(format!("{APP_ID}/{name}"))
     }
 
-    fn init(rec: rerun::RecordingStream) -> Result<Self, ViewerError> {
+    fn init(rec: rerun::RecordingStream, name: &str) -> Result<Self, ViewerError> {
         rec.set_log_time_enabled(false); // no wall-clock timeline: recordings depend on the run only
+        // A set recording id turns off rerun's properties chunk (its name and
+        // wall-clock start time), so the viewer listed every recording as
+        // `<unknown>`: send the name alone.
+        rec.send_recording_name(name)?;
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        Ok(Self { rec })
+        Ok(Self {
+            rec,
+            abandoned: std::cell::Cell::new(false),
+        })
     }
 
     /// The underlying stream, for logging anything the helpers do not cover.
@@ -214,14 +312,19 @@ impl Recorder {
         Ok(())
     }
 
-    /// Flush everything to the sink.
+    /// Flush everything to the sink, waiting at most [`FLUSH_TIMEOUT`].
     ///
     /// # Errors
-    /// [`ViewerError::Rerun`] if the sink fails.
+    /// [`ViewerError::Undelivered`] if the sink fails or does not take it
+    /// in time (the stream is then abandoned, not waited for).
     pub fn flush(&self) -> Result<(), ViewerError> {
-        self.rec
-            .flush_blocking()
-            .map_err(|e| ViewerError::Rerun(e.to_string()))
+        self.rec.flush_with_timeout(FLUSH_TIMEOUT).map_err(|e| {
+            self.abandoned.set(true);
+            ViewerError::Undelivered {
+                seconds: FLUSH_TIMEOUT.as_secs(),
+                reason: e.to_string(),
+            }
+        })
     }
 }
 

@@ -117,6 +117,17 @@ fn an_rrd_file_decodes_back() {
         paths.contains("/world/robot/platform") && paths.contains("/log/verdict"),
         "{paths:?}"
     );
+    // the recording's name, which the viewer lists it by
+    let names: Vec<String> = chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/__properties")
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Name>("RecordingInfo:name".into())
+                .flat_map(|n| n.iter().map(ToString::to_string).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(names, ["rrd-test"]);
     // the default blueprint travels inside the file
     assert!(
         msgs.iter()
