@@ -41,6 +41,43 @@ pub struct Observation {
     pub contact_normal_velocity_m_per_s: f64,
 }
 
+impl Observation {
+    /// The first reading that is not a finite number, by name: a scene
+    /// that reads one stops there (a NaN compares false, and would keep an
+    /// impact from ever ending or a check from ever failing).
+    #[must_use]
+    pub fn non_finite(&self) -> Option<&'static str> {
+        let s = &self.now.state;
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let chains: Vec<f64> = s
+            .chains
+            .iter()
+            .flat_map(|c| [c.phi_rad, c.eta_dot, c.theta_dot, c.phi_dot])
+            .collect();
+        let slip: Vec<f64> = self.wheel_slip_m_per_s.iter().flatten().copied().collect();
+        [
+            ("kinetic energy", finite(&[self.now.kinetic_energy_j])),
+            ("platform twist", finite(&s.twist_in_body)),
+            (
+                "platform pose",
+                finite(&s.position_m) && s.heading_rad.is_finite(),
+            ),
+            ("joint state", finite(&chains)),
+            (
+                "wall impulse",
+                finite(&[self.wall.normal_n_s, self.wall.tangential_n_s]),
+            ),
+            ("wheel slip", finite(&slip)),
+            (
+                "contact velocity",
+                self.contact_normal_velocity_m_per_s.is_finite(),
+            ),
+        ]
+        .into_iter()
+        .find_map(|(name, ok)| (!ok).then_some(name))
+    }
+}
+
 /// Sums over the steps of the episode.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sums {

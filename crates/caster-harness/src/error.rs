@@ -26,13 +26,21 @@ pub enum RunError {
     /// The engine failed during the approach or the impact.
     #[error("{0}")]
     Step(SimError),
-    /// Kinetic energy grew (nothing in a scene adds energy) or stopped being finite.
+    /// Kinetic energy grew (nothing in a scene adds energy).
     #[error("the simulation diverged: kinetic energy grew from {start_j} J to {now_j} J")]
     EnergyGrowth {
         /// At the start of the approach (J).
         start_j: f64,
         /// Now (J).
         now_j: f64,
+    },
+    /// The engine reported a reading that is not a finite number.
+    #[error("the simulation diverged: the engine's {reading} is not a finite number at {time_s} s")]
+    NonFinite {
+        /// Which reading ([`crate::episode::Observation::non_finite`]).
+        reading: &'static str,
+        /// Simulated time (s).
+        time_s: f64,
     },
     /// The time limit ran out before the impact ended.
     #[error("no complete impact within the time limit of {limit_s} s (impact {}started)", if *.started { "" } else { "never " })]

@@ -251,8 +251,14 @@ impl<'a, S: Subject> Run<'a, S> {
         for _ in 0..steps_within(scene.run.time_limit_s, scene.engine.dt_s) {
             self.robot.step().map_err(RunError::Step)?;
             let o = self.observe(wall);
+            if let Some(reading) = o.non_finite() {
+                return Err(RunError::NonFinite {
+                    reading,
+                    time_s: o.now.state.time_s,
+                });
+            }
             let now_j = o.now.kinetic_energy_j;
-            if !now_j.is_finite() || now_j > start_j * ENERGY_GROWTH_LIMIT {
+            if now_j > start_j * ENERGY_GROWTH_LIMIT {
                 return Err(RunError::EnergyGrowth { start_j, now_j });
             }
             let phase = if episode.is_approach(o.wall.normal_n_s) {
