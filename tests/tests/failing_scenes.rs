@@ -64,6 +64,7 @@ fn scenes_that_go_wrong_fail_with_their_reason_and_the_others_are_untouched() {
     std::fs::copy(&good, scenes.join("d-good.toml")).unwrap();
 
     let out = dir.join("out");
+    let junit = dir.join("junit.xml");
     let (code, stderr) = caster(&[
         "validate",
         scenes.to_str().unwrap(),
@@ -71,6 +72,8 @@ fn scenes_that_go_wrong_fail_with_their_reason_and_the_others_are_untouched() {
         out.to_str().unwrap(),
         "--threads",
         "2",
+        "--junit",
+        junit.to_str().unwrap(),
     ]);
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("3 of 4 scenes failed"), "{stderr}");
@@ -100,4 +103,78 @@ fn scenes_that_go_wrong_fail_with_their_reason_and_the_others_are_untouched() {
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(reports[3], report(&alone));
     assert_eq!(reports[3]["passed"], true);
+
+    junit_lists_every_check_and_scene(&std::fs::read_to_string(&junit).unwrap(), reports);
+}
+
+/// The JUnit file, read with an XML parser: a test case per model check,
+/// per scene and for the median target; the three bad scenes fail with
+/// their reasons (measured and allowed values in the message); the suite
+/// names the engine and the subject.
+fn junit_lists_every_check_and_scene(xml: &str, reports: &[Value]) {
+    let doc = roxmltree::Document::parse(xml).unwrap();
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "testsuites");
+    let suites: Vec<_> = root
+        .children()
+        .filter(roxmltree::Node::is_element)
+        .collect();
+    let names: Vec<_> = suites
+        .iter()
+        .map(|s| s.attribute("name").unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["model cross-checks", "wall-collision scenes", "summary"]
+    );
+    fn cases<'a, 'i>(s: &roxmltree::Node<'a, 'i>) -> Vec<roxmltree::Node<'a, 'i>> {
+        s.children().filter(|n| n.has_tag_name("testcase")).collect()
+    }
+    let checks =
+        caster_model::crosscheck::model_checks(&caster_model::RobotParams::default()).unwrap();
+    assert_eq!(cases(&suites[0]).len(), checks.len());
+    let scene_cases = cases(&suites[1]);
+    assert_eq!(scene_cases.len(), reports.len());
+    assert_eq!(suites[1].attribute("failures"), Some("3"));
+    let property = |n: &roxmltree::Node<'_, '_>, key: &str| {
+        n.descendants()
+            .find(|p| p.has_tag_name("property") && p.attribute("name") == Some(key))
+            .and_then(|p| p.attribute("value").map(str::to_owned))
+    };
+    assert_eq!(
+        property(&suites[1], "subject").as_deref(),
+        Some("rapier-multibody")
+    );
+    assert!(
+        property(&suites[1], "engine")
+            .unwrap()
+            .starts_with("rapier3d-f64 ")
+    );
+    for ((name, _, reason), case) in bad_scenes().iter().zip(&scene_cases) {
+        assert_eq!(case.attribute("name"), Some(*name));
+        let failure = case.children().find(|n| n.has_tag_name("failure")).unwrap();
+        assert!(
+            failure.attribute("message").unwrap().contains(reason),
+            "{name}"
+        );
+    }
+    // the coarse step's failure says what was measured and what was allowed
+    let coarse = scene_cases[1]
+        .children()
+        .find(|n| n.has_tag_name("failure"))
+        .unwrap();
+    let text = coarse.text().unwrap();
+    assert!(
+        text.contains("N·s is") && text.contains("tolerance 0.5 %"),
+        "{text}"
+    );
+    let good = &scene_cases[3];
+    assert!(good.children().all(|n| !n.has_tag_name("failure")));
+    assert_eq!(
+        property(good, "impulse_rel_error")
+            .unwrap()
+            .parse::<f64>()
+            .unwrap(),
+        reports[3]["impulse_rel_error"].as_f64().unwrap()
+    );
 }

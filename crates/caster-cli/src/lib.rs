@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 mod args;
+mod junit;
 mod model_cmd;
 mod reproduce_cmd;
 mod run_cmd;

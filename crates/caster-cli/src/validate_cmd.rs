@@ -41,6 +41,10 @@ pub struct ValidateArgs {
     /// Also write a Rerun recording of every scene, `<out>/<scene>.rrd`.
     #[arg(long)]
     rrd: bool,
+    /// Also write the results as JUnit XML to this file (one test case per
+    /// model check and per scene), for CI systems to show.
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
     /// How every robot comes to rest, overriding each scene's `run.start`:
     /// `place` or `settle` (the reference placement is checked against).
     #[arg(long, value_enum)]
@@ -77,6 +81,10 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         )?;
         write!(out, "{}", r.to_markdown())?;
         write_reports(args, &checks, model_passed, r, out)?;
+    }
+    if let Some(path) = &args.junit {
+        write_file(path, &crate::junit::junit(&checks, report.as_ref()))?;
+        writeln!(out, "JUnit: {}", path.display())?;
     }
     verdict(&checks, report.as_ref(), out)
 }

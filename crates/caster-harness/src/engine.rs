@@ -32,6 +32,9 @@ pub struct BuildSpec<'a> {
 /// A simulated robot the scene run can drive. Reads must not change the
 /// simulation: a run that reads more often gives the same report.
 pub trait Subject: Clone + Send + Sync + Sized {
+    /// The subject's name in reports and JUnit files (`rapier-multibody`).
+    const NAME: &'static str;
+
     /// Build the robot at rest, as `spec` says.
     ///
     /// # Errors
@@ -97,6 +100,8 @@ impl RapierMultibody {
 }
 
 impl Subject for RapierMultibody {
+    const NAME: &'static str = "rapier-multibody";
+
     fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
         let robot = SimRobot::with_bumper(
             spec.robot,

@@ -147,6 +147,10 @@ pub struct RestReport {
 pub struct SceneReport {
     /// The scene id (file stem).
     pub scene: String,
+    /// The engine under test ([`crate::Subject::NAME`]).
+    pub subject: &'static str,
+    /// What the scene is judged by (its `[tolerances]`).
+    pub tolerances: crate::scene::Tolerances,
     /// The scene's description.
     pub description: String,
     /// Whether every check passed.
@@ -194,12 +198,15 @@ pub struct SceneReport {
 }
 
 impl SceneReport {
-    /// The report before anything has run: the scene's setup, no results.
+    /// The report before anything has run on `subject`: the scene's setup,
+    /// no results.
     #[must_use]
-    pub fn initial(id: &str, scene: &Scene) -> Self {
+    pub fn initial(id: &str, scene: &Scene, subject: &'static str) -> Self {
         let mode = scene.mode();
         Self {
             scene: id.to_owned(),
+            subject,
+            tolerances: scene.tolerances,
             description: scene.description.clone(),
             passed: false,
             failures: Vec::new(),

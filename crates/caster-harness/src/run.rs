@@ -81,7 +81,7 @@ pub fn run_scene_on<S: Subject>(
     scene: &Scene,
     observer: &mut dyn SceneObserver<S>,
 ) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene);
+    let mut report = SceneReport::initial(id, scene, S::NAME);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }
@@ -104,7 +104,7 @@ pub fn run_scene_on<S: Subject>(
 /// coming to rest again for every scene that shares a configuration.
 #[must_use]
 pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene);
+    let mut report = SceneReport::initial(id, scene, S::NAME);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }

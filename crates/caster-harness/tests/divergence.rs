@@ -33,6 +33,8 @@ impl<const FAULT: u8> Faulty<FAULT> {
 }
 
 impl<const FAULT: u8> Subject for Faulty<FAULT> {
+    const NAME: &'static str = "faulty-rapier-multibody";
+
     fn build(spec: &caster_harness::BuildSpec<'_>) -> Result<Self, SimError> {
         Ok(Self {
             inner: RapierMultibody::build(spec)?,

@@ -1,0 +1,226 @@
+//! `caster validate --junit FILE`: the run as JUnit XML, the format CI
+//! systems (GitLab, Jenkins, GitHub's test reporters) show per test. One
+//! suite for the model cross-checks (a test case per check), one for the
+//! wall-collision scenes (a test case per scene), one for the summary's
+//! median target. A failure's message is its first reason and its body
+//! every reason, each with the measured and the allowed value; properties
+//! carry the engine, the subject and each scene's errors and tolerances.
+//! No timings: the file is deterministic, like every report.
+
+use std::fmt::Write as _;
+
+use caster_harness::validation::MEDIAN_IMPULSE_REL_TARGET;
+use caster_harness::{SceneReport, ValidationReport};
+use caster_model::crosscheck::Check;
+
+/// One test case.
+struct Case {
+    name: String,
+    classname: &'static str,
+    properties: Vec<(String, String)>,
+    /// Why it failed: the first line is the message.
+    failure: Option<Vec<String>>,
+}
+
+/// XML 1.0 text or attribute content: the five entities escaped, and the
+/// control characters XML cannot hold replaced.
+fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\t' | '\n' | '\r' => out.push(c),
+            c if (c as u32) < 0x20 => out.push('\u{FFFD}'),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn number(x: Option<f64>) -> String {
+    x.map_or_else(|| "none".to_owned(), |v| format!("{v:e}"))
+}
+
+fn check_case(c: &Check) -> Case {
+    Case {
+        name: c.name.to_owned(),
+        classname: "caster.model",
+        properties: vec![
+            ("compared".to_owned(), c.compared.to_owned()),
+            ("cases".to_owned(), c.cases.to_string()),
+            (
+                "worst_rel_diff".to_owned(),
+                format!("{:e}", c.worst_rel_diff),
+            ),
+            ("tolerance".to_owned(), format!("{:e}", c.tolerance)),
+        ],
+        failure: (!c.passed).then(|| {
+            vec![format!(
+                "worst relative difference {:e} exceeds the tolerance {:e} over {} cases ({})",
+                c.worst_rel_diff, c.tolerance, c.cases, c.compared
+            )]
+        }),
+    }
+}
+
+fn scene_case(r: &SceneReport) -> Case {
+    let t = &r.tolerances;
+    let properties = [
+        ("restitution_mode", r.restitution_mode.name().to_owned()),
+        ("bounce_applied_by", r.bounce_applied_by.to_owned()),
+        ("impulse_rel_error", number(r.impulse_rel_error)),
+        ("impulse_rel_tolerance", format!("{:e}", t.impulse_rel)),
+        ("twist_rel_error", number(r.twist_rel_error)),
+        ("twist_rel_tolerance", format!("{:e}", t.twist_rel)),
+        ("momentum_rel_error", number(r.momentum_rel_error)),
+        ("momentum_rel_tolerance", format!("{:e}", t.momentum_rel)),
+        (
+            "restitution_abs_tolerance",
+            format!("{:e}", t.restitution_abs),
+        ),
+    ];
+    Case {
+        name: r.scene.clone(),
+        classname: "caster.scenes",
+        properties: properties
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect(),
+        failure: (!r.passed).then(|| {
+            if r.failures.is_empty() {
+                vec!["failed without a reason (a bug: every failure names one)".to_owned()]
+            } else {
+                r.failures.clone()
+            }
+        }),
+    }
+}
+
+fn median_case(report: &ValidationReport) -> Case {
+    let s = &report.summary;
+    let median = s.exact_impulse.as_ref().map(|e| e.median_abs);
+    Case {
+        name: "median impulse error, plastic and harness scenes held level".to_owned(),
+        classname: "caster.summary",
+        properties: vec![
+            ("median_abs".to_owned(), number(median)),
+            (
+                "target".to_owned(),
+                format!("{MEDIAN_IMPULSE_REL_TARGET:e}"),
+            ),
+        ],
+        failure: (!s.exact_impulse_median_ok).then(|| {
+            vec![format!(
+                "median |impulse error| {} exceeds the target {MEDIAN_IMPULSE_REL_TARGET:e}",
+                number(median)
+            )]
+        }),
+    }
+}
+
+fn suite(xml: &mut String, name: &str, properties: &[(String, String)], cases: &[Case]) {
+    let failures = cases.iter().filter(|c| c.failure.is_some()).count();
+    let _ = writeln!(
+        xml,
+        "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"0\" skipped=\"0\">",
+        escape(name),
+        cases.len()
+    );
+    write_properties(xml, "    ", properties);
+    for c in cases {
+        let _ = write!(
+            xml,
+            "    <testcase name=\"{}\" classname=\"{}\"",
+            escape(&c.name),
+            c.classname
+        );
+        xml.push_str(">\n");
+        write_properties(xml, "      ", &c.properties);
+        if let Some(why) = &c.failure {
+            let _ = writeln!(
+                xml,
+                "      <failure message=\"{}\" type=\"{}\">{}</failure>",
+                escape(&why[0]),
+                c.classname,
+                escape(&why.join("\n"))
+            );
+        }
+        xml.push_str("    </testcase>\n");
+    }
+    xml.push_str("  </testsuite>\n");
+}
+
+fn write_properties(xml: &mut String, indent: &str, properties: &[(String, String)]) {
+    if properties.is_empty() {
+        return;
+    }
+    let _ = writeln!(xml, "{indent}<properties>");
+    for (k, v) in properties {
+        let _ = writeln!(
+            xml,
+            "{indent}  <property name=\"{}\" value=\"{}\"/>",
+            escape(k),
+            escape(v)
+        );
+    }
+    let _ = writeln!(xml, "{indent}</properties>");
+}
+
+/// The run as JUnit XML: the model checks, and the scenes and the summary
+/// when they ran (`report` is `None` with `--model-only`).
+#[must_use]
+pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let check_cases: Vec<Case> = checks.iter().map(check_case).collect();
+    let scene_cases: Vec<Case> = report
+        .map(|r| r.scenes.iter().map(scene_case).collect())
+        .unwrap_or_default();
+    let summary_cases: Vec<Case> = report.map(median_case).into_iter().collect();
+    let all = [&check_cases, &scene_cases, &summary_cases];
+    let tests: usize = all.iter().map(|c| c.len()).sum();
+    let failures: usize = all
+        .iter()
+        .flat_map(|c| c.iter())
+        .filter(|c| c.failure.is_some())
+        .count();
+    let _ = writeln!(
+        xml,
+        "<testsuites name=\"caster validate\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\">"
+    );
+    let version = vec![("caster".to_owned(), env!("CARGO_PKG_VERSION").to_owned())];
+    suite(&mut xml, "model cross-checks", &version, &check_cases);
+    if let Some(r) = report {
+        let mut engine = version.clone();
+        engine.push((
+            "engine".to_owned(),
+            format!("rapier3d-f64 {}", caster_sim::RAPIER_VERSION),
+        ));
+        let mut subjects: Vec<&str> = r.scenes.iter().map(|s| s.subject).collect();
+        subjects.sort_unstable();
+        subjects.dedup();
+        engine.push(("subject".to_owned(), subjects.join(",")));
+        suite(&mut xml, "wall-collision scenes", &engine, &scene_cases);
+        suite(&mut xml, "summary", &version, &summary_cases);
+    }
+    xml.push_str("</testsuites>\n");
+    xml
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_and_attributes_are_escaped_and_control_characters_replaced() {
+        assert_eq!(
+            escape("a<b & \"c\" 'd'>"),
+            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;"
+        );
+        assert_eq!(escape("x\u{1}y\tz"), "x\u{FFFD}y\tz");
+        assert_eq!(escape("ω·%"), "ω·%");
+    }
+}
