@@ -128,7 +128,9 @@ fn junit_lists_every_check_and_scene(xml: &str, reports: &[Value]) {
         ["model cross-checks", "wall-collision scenes", "summary"]
     );
     fn cases<'a, 'i>(s: &roxmltree::Node<'a, 'i>) -> Vec<roxmltree::Node<'a, 'i>> {
-        s.children().filter(|n| n.has_tag_name("testcase")).collect()
+        s.children()
+            .filter(|n| n.has_tag_name("testcase"))
+            .collect()
     }
     let checks =
         caster_model::crosscheck::model_checks(&caster_model::RobotParams::default()).unwrap();

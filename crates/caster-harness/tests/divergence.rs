@@ -131,8 +131,10 @@ fn failed_with(r: &SceneReport, reason: &str) {
 #[test]
 fn the_unfaulted_wrapper_changes_nothing() {
     let a = run_scene("s", &shipped());
-    let b = run_scene_on::<Faulty<{ u8::MAX }>>("s", &shipped(), &mut NoObserver);
+    let mut b = run_scene_on::<Faulty<{ u8::MAX }>>("s", &shipped(), &mut NoObserver);
     assert!(a.passed);
+    assert_eq!(b.subject, "faulty-rapier-multibody");
+    b.subject = a.subject;
     assert_eq!(
         serde_json::to_string(&a).unwrap(),
         serde_json::to_string(&b).unwrap()

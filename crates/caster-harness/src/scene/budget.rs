@@ -30,8 +30,9 @@ pub const MAX_TIME_LIMIT_S: f64 = 10.0;
 pub const MAX_SCENE_STEPS: u64 = 100_000;
 
 /// Upper bound on the solver iterations of one scene (about a minute on
-/// the reference machine; a default scene's worst case is 4 000, the finest
-/// shipped sensitivity point's about 10⁵).
+/// the reference machine; a default scene's worst case is 4 000, the most
+/// expensive sensitivity variation's 217 600: 3 200 steps of 62.5 µs × 4
+/// substeps × (1 + 16) iterations).
 pub const MAX_SCENE_ITERATIONS: u64 = 20_000_000;
 
 /// The most a scene can cost: its worst case, the whole time limit.
