@@ -633,3 +633,51 @@ fn reproduce_writes_data_figures_and_the_numbers_table() {
     assert_eq!(caster(&["reproduce", "--radius", "-1"]).code, 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--threads 0` would be a run with no worker: every command that takes
+/// it refuses it (and anything not a whole number) before doing any work.
+#[test]
+fn zero_threads_is_refused_by_every_command_that_takes_threads() {
+    let sweep = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/sweeps/engine-steering.toml"
+    );
+    for cmd in [
+        vec!["validate", "--model-only"],
+        vec!["sensitivity"],
+        vec!["reproduce", "--no-tracking"],
+        vec!["sweep", sweep],
+    ] {
+        for bad in ["0", "-1", "two"] {
+            let flag = format!("--threads={bad}");
+            let mut args = cmd.clone();
+            args.push(&flag);
+            let o = caster(&args);
+            assert_eq!(o.code, 2, "caster {args:?}: {}", o.stderr);
+            assert!(
+                o.stderr.contains("--threads"),
+                "caster {args:?}: {}",
+                o.stderr
+            );
+            assert!(
+                o.stdout.is_empty(),
+                "caster {args:?} did work: {}",
+                o.stdout
+            );
+        }
+    }
+}
+
+/// The singularity scan holds (360/step)³ rows: a step below
+/// `MIN_SCAN_STEP_DEG` is refused before any work (1° would be 4.7e7 rows).
+#[test]
+fn a_scan_too_fine_to_hold_is_refused() {
+    let o = caster(&["reproduce", "--no-tracking", "--scan-step-deg", "1"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("--scan-step-deg 1: expected at least 5"),
+        "{}",
+        o.stderr
+    );
+    assert!(o.stdout.is_empty());
+}

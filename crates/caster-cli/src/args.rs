@@ -109,3 +109,23 @@ mod tests {
         assert!(pair("1,2,3").unwrap_err().contains("expected 2"));
     }
 }
+
+/// `--threads N`: a whole number of worker threads, at least 1.
+///
+/// # Errors
+/// The message clap prints.
+pub fn thread_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("expected at least 1 worker thread, got 0".to_owned()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!(
+            "expected a whole number of worker threads, got `{text}`"
+        )),
+    }
+}
+
+/// The worker threads in force: `--threads`, or every core.
+#[must_use]
+pub fn threads_or_all(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+}

@@ -37,7 +37,7 @@ pub struct ReproduceArgs {
     #[arg(long)]
     no_tracking: bool,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
 }
 
@@ -48,9 +48,7 @@ pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), CliError> {
         direction_step_deg: args.direction_step_deg,
         scan_step_deg: args.scan_step_deg,
         tracking: !args.no_tracking,
-        threads: args
-            .threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)),
+        threads: crate::args::threads_or_all(args.threads),
     };
     let rp = reproduce(&RobotParams::default(), &opts).map_err(|e| match e {
         ReproduceError::Options(m) => CliError::usage(m),

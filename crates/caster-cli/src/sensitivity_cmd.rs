@@ -18,16 +18,14 @@ pub struct SensitivityArgs {
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
 }
 
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scenes = caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let threads = crate::args::threads_or_all(args.threads);
     let rows = caster_sweep::sensitivity::study(
         &scenes,
         &caster_sweep::sensitivity::default_variations(),

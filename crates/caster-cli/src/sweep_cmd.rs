@@ -53,7 +53,7 @@ pub struct RunSweepArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
     /// Run only part K of N (whole groups of points that share a robot at rest, dealt out in turn); merge the parts with `caster sweep merge`. `auto`: the part a Slurm job array task or a Kubernetes indexed Job is (docs/sweeps.md).
     #[arg(long, value_name = "K/N|auto")]
@@ -217,12 +217,7 @@ fn run_one(args: &RunSweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             .map_err(|e| CliError::usage(e.to_string()))?,
     };
     let dir = output_dir(args, &plan, shard);
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    if threads == 0 {
-        return Err(CliError::usage("--threads 0: expected at least 1"));
-    }
+    let threads = crate::args::threads_or_all(args.threads);
     stop_on_interrupt();
     let start = Instant::now();
     let bar = progress_bar(&plan, shard);

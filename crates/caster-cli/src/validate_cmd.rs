@@ -33,7 +33,7 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
     /// Worker threads for the model checks and the scenes (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
     /// Run only the analytic model cross-checks, no scenes.
     #[arg(long)]
@@ -53,8 +53,7 @@ pub struct ValidateArgs {
 
 /// Worker threads: `--threads`, or all cores.
 fn threads(args: &ValidateArgs) -> usize {
-    args.threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+    crate::args::threads_or_all(args.threads)
 }
 
 /// Run `caster validate`.

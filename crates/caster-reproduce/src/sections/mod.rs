@@ -18,6 +18,11 @@ use crate::{Circle, ForceRow, GeometryRow, SingularityRow, TrackRow};
 /// Line colours of the figures.
 const COLORS: [&str; 5] = ["#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd"];
 
+/// The finest singularity-scan step (degrees): the scan is a cube of
+/// `(360 / step)³` configurations held in memory, 373 248 at 5° (46 656 at
+/// the default 10°); 1° would be 4.7 × 10⁷ rows, gigabytes.
+pub const MIN_SCAN_STEP_DEG: u32 = 5;
+
 /// What to reproduce.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -141,6 +146,12 @@ impl Options {
             return Err(ReproduceError::Options(
                 "--direction-step-deg and --scan-step-deg must divide 360".to_owned(),
             ));
+        }
+        if self.scan_step_deg < MIN_SCAN_STEP_DEG {
+            return Err(ReproduceError::Options(format!(
+                "--scan-step-deg {}: expected at least {MIN_SCAN_STEP_DEG} (the scan holds (360/step)³ configurations)",
+                self.scan_step_deg
+            )));
         }
         Ok(())
     }
