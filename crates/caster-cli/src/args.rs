@@ -91,25 +91,6 @@ pub fn wheels(no_wheels: bool) -> WheelDynamics {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn parses_negative_and_spaced_numbers() {
-        assert_eq!(triple("-1, 0,2.5e-1").unwrap(), [-1.0, 0.0, 0.25]);
-        assert_eq!(pair("0,-1").unwrap(), [0.0, -1.0]);
-    }
-
-    #[test]
-    fn rejects_wrong_counts_and_non_numbers() {
-        assert!(triple("1,2").unwrap_err().contains("expected 3"));
-        assert!(triple("1,x,2").unwrap_err().contains("`x` is not a number"));
-        assert!(triple("1,inf,2").unwrap_err().contains("finite"));
-        assert!(pair("1,2,3").unwrap_err().contains("expected 2"));
-    }
-}
-
 /// `--threads N`: a whole number of worker threads, at least 1.
 ///
 /// # Errors
@@ -128,4 +109,23 @@ pub fn thread_count(text: &str) -> Result<usize, String> {
 #[must_use]
 pub fn threads_or_all(threads: Option<usize>) -> usize {
     threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_negative_and_spaced_numbers() {
+        assert_eq!(triple("-1, 0,2.5e-1").unwrap(), [-1.0, 0.0, 0.25]);
+        assert_eq!(pair("0,-1").unwrap(), [0.0, -1.0]);
+    }
+
+    #[test]
+    fn rejects_wrong_counts_and_non_numbers() {
+        assert!(triple("1,2").unwrap_err().contains("expected 3"));
+        assert!(triple("1,x,2").unwrap_err().contains("`x` is not a number"));
+        assert!(triple("1,inf,2").unwrap_err().contains("finite"));
+        assert!(pair("1,2,3").unwrap_err().contains("expected 2"));
+    }
 }

@@ -118,6 +118,7 @@ fn load(path: &Path) -> Result<SweepPlan, CliError> {
 
 fn record(
     plan: &SweepPlan,
+    shard: Shard,
     rows: &[caster_sweep::Row],
     dir: &Path,
     summary: &str,
@@ -125,6 +126,7 @@ fn record(
     let path = dir.join("sweep.rrd");
     caster_viewer::record_sweep(
         plan,
+        shard,
         rows,
         summary,
         &caster_viewer::Sink::File(path.clone()),
@@ -307,7 +309,7 @@ impl Finished<'_> {
             writeln!(out, "  {}", f.display())?;
         }
         if !args.no_rrd {
-            let rrd = record(plan, &outcome.rows, self.dir, &line)?;
+            let rrd = record(plan, self.shard, &outcome.rows, self.dir, &line)?;
             writeln!(out, "  {}", rrd.display())?;
         }
         Ok(())
@@ -329,7 +331,7 @@ fn merge(args: &MergeArgs, out: &mut dyn Write) -> Result<(), CliError> {
         writeln!(out, "  {}", f.display())?;
     }
     if !args.no_rrd {
-        let rrd = record(&plan, &rows, &args.out, &line)?;
+        let rrd = record(&plan, Shard::WHOLE, &rows, &args.out, &line)?;
         writeln!(out, "  {}", rrd.display())?;
     }
     Ok(())

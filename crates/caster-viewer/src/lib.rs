@@ -30,7 +30,7 @@ mod scene;
 mod sweep;
 pub use reproduction::record_reproduction;
 pub use scene::{SceneRecorder, record_scene, rrd_path};
-pub use sweep::{record_sweep, sweep_blueprint};
+pub use sweep::{record_sweep, sweep_blueprint, sweep_recording_name};
 
 use std::path::PathBuf;
 
@@ -113,6 +113,21 @@ pub fn check_viewer(url: &str) -> Result<(), ViewerError> {
     Err(no(last))
 }
 
+/// The recording id of run `run` recorded as `name`: the name and the
+/// run's fingerprint (FNV-1a of everything it depends on), so that the same
+/// run gets the same id and different runs different ids.
+#[must_use]
+pub fn recording_id(name: &str, run: &str) -> String {
+    format!(
+        "{APP_ID}/{name}/{}",
+        caster_sweep::fingerprint(&format!(
+            "{run}\ncaster {}\nrapier {}",
+            env!("CARGO_PKG_VERSION"),
+            caster_sim::RAPIER_VERSION
+        ))
+    )
+}
+
 /// Whether an executable `name` is on `PATH`.
 fn on_path(name: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|paths| {
@@ -192,20 +207,30 @@ impl Drop for Recorder {
 }
 
 impl Recorder {
-    /// Open a recording named `name` into `sink`, with the default blueprint.
+    /// Open a recording named `name` into `sink`, with the default
+    /// blueprint. `run` is everything the recorded run depends on (the
+    /// scene as run, the sweep's fingerprint and shard): its fingerprint is
+    /// part of the recording id, so the same run always gets the same id
+    /// and two different runs of one scene never merge in the viewer.
     ///
     /// # Errors
     /// [`ViewerError::Rerun`] if the sink cannot be opened.
-    pub fn open(name: &str, sink: &Sink) -> Result<Self, ViewerError> {
-        Self::open_with(name, sink, default_blueprint())
+    pub fn open(name: &str, run: &str, sink: &Sink) -> Result<Self, ViewerError> {
+        Self::open_with(name, run, sink, default_blueprint())
     }
 
     /// [`Recorder::open`] with another layout.
     ///
     /// # Errors
-    /// [`ViewerError::Rerun`] if the sink cannot be opened.
-    pub fn open_with(name: &str, sink: &Sink, blueprint: Blueprint) -> Result<Self, ViewerError> {
-        let builder = Self::builder(name).with_blueprint(blueprint);
+    /// [`ViewerError::Rerun`] if the sink cannot be opened, [`ViewerError::NoRerun`]
+    /// or [`ViewerError::NoViewer`] if the viewer is not there.
+    pub fn open_with(
+        name: &str,
+        run: &str,
+        sink: &Sink,
+        blueprint: Blueprint,
+    ) -> Result<Self, ViewerError> {
+        let builder = Self::builder(name, run).with_blueprint(blueprint);
         let rec = match sink {
             Sink::File(path) => builder.save(path)?,
             Sink::Connect(url) => {
@@ -224,15 +249,14 @@ impl Recorder {
     /// # Errors
     /// [`ViewerError::Rerun`] if rerun refuses.
     pub fn in_memory(name: &str) -> Result<(Self, rerun::sink::MemorySinkStorage), ViewerError> {
-        let (rec, storage) = Self::builder(name)
+        let (rec, storage) = Self::builder(name, "")
             .with_blueprint(default_blueprint())
             .memory()?;
         Ok((Self::init(rec, name)?, storage))
     }
 
-    fn builder(name: &str) -> rerun::RecordingStreamBuilder {
-        // A recording id derived from the name: the same run gives the same id.
-        rerun::RecordingStreamBuilder::new(APP_ID).recording_id(format!("{APP_ID}/{name}"))
+    fn builder(name: &str, run: &str) -> rerun::RecordingStreamBuilder {
+        rerun::RecordingStreamBuilder::new(APP_ID).recording_id(recording_id(name, run))
     }
 
     fn init(rec: rerun::RecordingStream, name: &str) -> Result<Self, ViewerError> {

@@ -10,7 +10,7 @@ use crate::{Recorder, Sink, ViewerError};
 /// # Errors
 /// [`ViewerError::Rerun`] if the recording cannot be made.
 pub fn record_reproduction(rp: &Reproduction, sink: &Sink) -> Result<(), ViewerError> {
-    let rec = Recorder::open("reproduce", sink)?;
+    let rec = Recorder::open("reproduce", "", sink)?;
     for model in FORCE_MODELS {
         for comp in ["fx", "fy", "mz"] {
             rec.name_series(

@@ -367,7 +367,8 @@ pub fn record_scene(
     sink: &Sink,
     extra_time_s: f64,
 ) -> (SceneReport, Result<(), ViewerError>) {
-    match Recorder::open(id, sink) {
+    // the scene as run (its Debug form: floats shortest round-trip)
+    match Recorder::open(id, &format!("{scene:?}"), sink) {
         Ok(rec) => {
             let mut observer = SceneRecorder::new(rec, extra_time_s);
             let report = caster_harness::run_scene_observed(id, scene, &mut observer);

@@ -10,7 +10,7 @@
 //! | `log/summary` | the summary line |
 
 use caster_plot::viridis_rgb;
-use caster_sweep::{Column, Input, Row, SweepPlan, mapped_metrics};
+use caster_sweep::{Column, Input, Row, Shard, SweepPlan, mapped_metrics};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
@@ -40,17 +40,38 @@ pub fn sweep_blueprint() -> Blueprint {
     .with_time_panel(TimePanel::new().with_timeline(POINT))
 }
 
-/// Record the sweep's `rows` into `sink`; `summary` goes to the text log.
+/// The recording name of `shard` of a sweep: `sweep-<name>`, and
+/// `sweep-<name>-shard-K-of-N` for a part, so the parts open side by side.
+#[must_use]
+pub fn sweep_recording_name(plan: &SweepPlan, shard: Shard) -> String {
+    if shard == Shard::WHOLE {
+        format!("sweep-{}", plan.name)
+    } else {
+        format!(
+            "sweep-{}-shard-{}-of-{}",
+            plan.name, shard.number, shard.count
+        )
+    }
+}
+
+/// Record the `rows` of `shard` of a sweep into `sink`; `summary` goes to
+/// the text log.
 ///
 /// # Errors
 /// [`ViewerError::Rerun`] if the recording fails.
 pub fn record_sweep(
     plan: &SweepPlan,
+    shard: Shard,
     rows: &[Row],
     summary: &str,
     sink: &Sink,
 ) -> Result<(), ViewerError> {
-    let rec = Recorder::open_with(&format!("sweep-{}", plan.name), sink, sweep_blueprint())?;
+    let rec = Recorder::open_with(
+        &sweep_recording_name(plan, shard),
+        &format!("{} {shard}", plan.fingerprint()),
+        sink,
+        sweep_blueprint(),
+    )?;
     let stream = rec.stream();
     // f32 is display precision only
     let f = |x: f64| (x * MAP_UNITS_PER_DEG) as f32;

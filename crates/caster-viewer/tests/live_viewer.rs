@@ -11,13 +11,15 @@
 
 use std::collections::BTreeSet;
 use std::net::{Ipv4Addr, TcpListener, TcpStream};
-use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use caster_harness::Scene;
 use caster_viewer::{Sink, record_scene};
-use rerun::log::{Chunk, LogMsg};
+use rerun::log::Chunk;
+
+mod common;
+use common::{chunks, decode, recording_names, scalars};
 
 const SCENE: &str = "description = \"live viewer test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 
@@ -42,55 +44,14 @@ fn free_port() -> u16 {
     l.local_addr().unwrap().port()
 }
 
-fn decode(path: &Path) -> Vec<LogMsg> {
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
-        .unwrap()
-        .map(Result::unwrap)
-        .collect()
-}
-
-fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
-    msgs.iter()
-        .filter_map(|m| match m {
-            LogMsg::ArrowMsg(store, arrow) if store.is_recording() => {
-                Some(Chunk::from_arrow_msg(arrow).unwrap())
-            }
-            _ => None,
-        })
-        .collect()
-}
-
 fn paths(chunks: &[Chunk]) -> BTreeSet<String> {
     chunks.iter().map(|c| c.entity_path().to_string()).collect()
 }
 
 fn wall_impulses(chunks: &[Chunk]) -> Vec<f64> {
-    let mut v: Vec<f64> = chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == "/plots/wall_impulse/step")
-        .flat_map(|c| {
-            c.iter_component::<rerun::components::Scalar>("Scalars:scalars".into())
-                .flat_map(|vals| vals.iter().map(|s| s.0.0).collect::<Vec<_>>())
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let mut v = scalars(chunks, "plots/wall_impulse/step");
     v.sort_by(f64::total_cmp);
     v
-}
-
-/// The names in the recording's properties (`RecordingInfo:name`), which
-/// the viewer lists the recording by.
-fn recording_names(chunks: &[Chunk]) -> Vec<String> {
-    chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == "/__properties")
-        .flat_map(|c| {
-            c.iter_component::<rerun::components::Name>("RecordingInfo:name".into())
-                .flat_map(|names| names.iter().map(|n| n.to_string()).collect::<Vec<_>>())
-                .collect::<Vec<_>>()
-        })
-        .collect()
 }
 
 #[test]

@@ -9,40 +9,24 @@ use caster_harness::{Scene, run_scene_observed};
 use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene};
 use rerun::log::{Chunk, LogMsg};
 
+mod common;
+use common::{chunks, decode, recording_names, scalars};
+
 const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 /// The same scene settled (briefly) instead of placed: recordings of the settling steps.
 const SETTLED: &str = "[run]\nstart = \"settle\"\nsettle_s = 0.05\n";
 
-fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
-    msgs.iter()
-        .filter_map(|m| match m {
-            LogMsg::ArrowMsg(store, arrow) if store.is_recording() => {
-                Some(Chunk::from_arrow_msg(arrow).unwrap())
-            }
-            _ => None,
-        })
-        .collect()
-}
-
-/// Every message of an `.rrd` file.
-fn decode(path: &std::path::Path) -> Vec<LogMsg> {
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
-        .unwrap()
-        .map(Result::unwrap)
-        .collect()
-}
-
-fn scalars(chunks: &[Chunk], path: &str) -> Vec<f64> {
-    chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == format!("/{path}"))
-        .flat_map(|c| {
-            c.iter_component::<rerun::components::Scalar>("Scalars:scalars".into())
-                .flat_map(|vals| vals.iter().map(|s| s.0.0).collect::<Vec<_>>())
-                .collect::<Vec<_>>()
-        })
-        .collect()
+/// A recording id is the run's own: the same run, the same id (a file
+/// recorded twice opens as one recording); another run of the same scene
+/// (another setting), another id (two files open side by side).
+#[test]
+fn a_recording_id_is_the_same_for_the_same_run_and_differs_between_runs() {
+    let scene = Scene::from_toml_str(SCENE, "test.toml").unwrap();
+    let settled = Scene::from_toml_str(&format!("{SCENE}{SETTLED}"), "test.toml").unwrap();
+    let id = |s: &Scene| caster_viewer::recording_id("s", &format!("{s:?}"));
+    assert_eq!(id(&scene), id(&scene.clone()));
+    assert_ne!(id(&scene), id(&settled));
+    assert!(id(&scene).starts_with("caster-validate/s/"));
 }
 
 #[test]
@@ -118,16 +102,7 @@ fn an_rrd_file_decodes_back() {
         "{paths:?}"
     );
     // the recording's name, which the viewer lists it by
-    let names: Vec<String> = chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == "/__properties")
-        .flat_map(|c| {
-            c.iter_component::<rerun::components::Name>("RecordingInfo:name".into())
-                .flat_map(|n| n.iter().map(ToString::to_string).collect::<Vec<_>>())
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    assert_eq!(names, ["rrd-test"]);
+    assert_eq!(recording_names(&chunks), ["rrd-test"]);
     // the default blueprint travels inside the file
     assert!(
         msgs.iter()
@@ -164,9 +139,25 @@ fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
     .unwrap()
     .rows;
     let path = dir.join("sweep.rrd");
-    caster_viewer::record_sweep(&plan, &rows, "summary", &Sink::File(path.clone())).unwrap();
+    caster_viewer::record_sweep(
+        &plan,
+        Shard::WHOLE,
+        &rows,
+        "summary",
+        &Sink::File(path.clone()),
+    )
+    .unwrap();
     let msgs = decode(&path);
     let chunks = chunks(&msgs);
+    assert_eq!(recording_names(&chunks), ["sweep-rec-test"]);
+    let part = Shard {
+        number: 2,
+        count: 3,
+    };
+    assert_eq!(
+        caster_viewer::sweep_recording_name(&plan, part),
+        "sweep-rec-test-shard-2-of-3"
+    );
     let map: Vec<&Chunk> = chunks
         .iter()
         .filter(|c| c.entity_path().to_string() == "/map/incomplete_rel_error")

@@ -1,0 +1,52 @@
+//! Reading recordings back, shared by the viewer's test files.
+#![allow(dead_code)] // each test file uses a different part
+
+use rerun::log::{Chunk, LogMsg};
+
+/// Every message of an `.rrd` file.
+pub fn decode(path: &std::path::Path) -> Vec<LogMsg> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(Result::unwrap)
+        .collect()
+}
+
+/// The recording's (not the blueprint's) chunks.
+pub fn chunks(msgs: &[LogMsg]) -> Vec<Chunk> {
+    msgs.iter()
+        .filter_map(|m| match m {
+            LogMsg::ArrowMsg(store, arrow) if store.is_recording() => {
+                Some(Chunk::from_arrow_msg(arrow).unwrap())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// The values of the scalar series at entity `path`.
+pub fn scalars(chunks: &[Chunk], path: &str) -> Vec<f64> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == format!("/{path}"))
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Scalar>("Scalars:scalars".into())
+                .flat_map(|vals| vals.iter().map(|s| s.0.0).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The names in the recording's properties (`RecordingInfo:name`), which
+/// the viewer lists the recording by.
+pub fn recording_names(chunks: &[Chunk]) -> Vec<String> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/__properties")
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Name>("RecordingInfo:name".into())
+                .flat_map(|n| n.iter().map(ToString::to_string).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
