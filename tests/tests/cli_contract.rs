@@ -8,25 +8,7 @@ use caster_model::{Formulation, RobotParams, WallContact, WheelDynamics, formula
 use nalgebra::{Vector2, Vector3};
 use serde_json::Value;
 
-struct Output {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn caster(args: &[&str]) -> Output {
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = caster_cli::run(
-        std::iter::once("caster").chain(args.iter().copied()),
-        &mut out,
-        &mut err,
-    );
-    Output {
-        code,
-        stdout: String::from_utf8(out).unwrap(),
-        stderr: String::from_utf8(err).unwrap(),
-    }
-}
+use caster_tests::caster;
 
 fn json(args: &[&str]) -> Value {
     let o = caster(args);

@@ -306,13 +306,8 @@ proptest! {
         let args = with_files(args, file);
         let what = format!("caster {args:?}");
         let (code, stderr) = guarded(&what, move || {
-            let (mut out, mut err) = (Vec::new(), Vec::new());
-            let code = caster_cli::run(
-                std::iter::once("caster".to_owned()).chain(args),
-                &mut out,
-                &mut err,
-            );
-            (code, String::from_utf8(err).unwrap())
+            let o = caster_tests::caster(&args);
+            (o.code, o.stderr)
         });
         prop_assert!([0, 1, 2, 3].contains(&code), "{what}: exit {code}");
         prop_assert!(code == 0 || !stderr.trim().is_empty(), "{what}: exit {code} with nothing said");

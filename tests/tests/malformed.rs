@@ -44,13 +44,8 @@ fn corpus() -> PathBuf {
 }
 
 fn caster(args: &[&str]) -> (i32, String) {
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = caster_cli::run(
-        std::iter::once("caster").chain(args.iter().copied()),
-        &mut out,
-        &mut err,
-    );
-    (code, String::from_utf8(err).unwrap())
+    let o = caster_tests::caster(args);
+    (o.code, o.stderr)
 }
 
 fn cases() -> Vec<Case> {

@@ -70,41 +70,90 @@ fn same_outputs(a: &Path, b: &Path) {
     }
 }
 
+/// The slow sweep of [`SLOW`] in its own folder, and its command line.
+struct SlowSweep {
+    dir: PathBuf,
+    sweep: String,
+    out: PathBuf,
+}
+
+impl SlowSweep {
+    fn new(name: &str) -> Self {
+        let dir = tmp(name);
+        let sweep = write_sweep(&dir, "slow", SLOW);
+        let out = dir.join("out");
+        Self { dir, sweep, out }
+    }
+
+    fn args(&self) -> Vec<String> {
+        [
+            "sweep",
+            &self.sweep,
+            "--out",
+            &self.out.display().to_string(),
+            "--threads",
+            "2",
+            "--no-rrd",
+        ]
+        .map(str::to_owned)
+        .to_vec()
+    }
+
+    fn journal(&self) -> PathBuf {
+        self.out.join("progress.csv")
+    }
+
+    /// Start it in the background and wait for `rows` finished points.
+    fn start_and_wait(&self, rows: usize) -> std::process::Child {
+        let child = Command::new(env!("CARGO_BIN_EXE_caster"))
+            .args(self.args())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while std::fs::read_to_string(self.journal()).map_or(0, |t| t.lines().count()) < 2 + rows {
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "no points journaled"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        child
+    }
+
+    /// The same command again resumes `kept` points, prints no progress off
+    /// a terminal, and writes what an uninterrupted run writes (into
+    /// `dir/fresh`), byte for byte.
+    fn resumes_to_the_uninterrupted_result(&self, kept: usize) {
+        let args = self.args();
+        let o = caster(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr),
+        );
+        assert_eq!(o.status.code(), Some(0), "{stderr}");
+        assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
+        assert!(stderr.is_empty(), "no progress off a terminal: {stderr}");
+        let fresh = self.dir.join("fresh").display().to_string();
+        let o = caster(&[
+            "sweep",
+            &self.sweep,
+            "--out",
+            &fresh,
+            "--threads",
+            "2",
+            "--no-rrd",
+        ]);
+        assert_eq!(o.status.code(), Some(0));
+        same_outputs(&self.out, Path::new(&fresh));
+    }
+}
+
 #[test]
 fn ctrl_c_keeps_finished_points_and_the_same_command_resumes() {
-    let dir = tmp("interrupt");
-    let sweep = write_sweep(&dir, "slow", SLOW);
-    let out = dir.join("out");
-    let out_s = out.display().to_string();
-    let args = [
-        "sweep",
-        sweep.as_str(),
-        "--out",
-        out_s.as_str(),
-        "--threads",
-        "2",
-        "--no-rrd",
-    ];
-    let child = Command::new(env!("CARGO_BIN_EXE_caster"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // wait for a few finished points in the journal, then Ctrl-C
-    let journal = out.join("progress.csv");
-    let start = Instant::now();
-    loop {
-        let lines = std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count());
-        if lines >= 2 + 4 {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "no points journaled"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let slow = SlowSweep::new("interrupt");
+    let child = slow.start_and_wait(4);
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -117,66 +166,13 @@ fn ctrl_c_keeps_finished_points_and_the_same_command_resumes() {
         stderr.contains("interrupted") && stderr.contains("resume"),
         "{stderr}"
     );
-    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 2;
+    let kept = std::fs::read_to_string(slow.journal())
+        .unwrap()
+        .lines()
+        .count()
+        - 2;
     assert!((4..2304).contains(&kept), "{kept} points kept");
-
-    let o = caster(&args);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
-    assert!(
-        o.stderr.is_empty(),
-        "no progress off a terminal: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-
-    let fresh = dir.join("fresh");
-    let fresh_s = fresh.display().to_string();
-    let o = caster(&[
-        "sweep",
-        &sweep,
-        "--out",
-        &fresh_s,
-        "--threads",
-        "2",
-        "--no-rrd",
-    ]);
-    assert_eq!(o.status.code(), Some(0));
-    same_outputs(&out, &fresh);
-}
-
-/// Wait until the journal holds the header and `rows` rows.
-fn wait_for_rows(journal: &Path, rows: usize) {
-    let start = Instant::now();
-    while std::fs::read_to_string(journal).map_or(0, |t| t.lines().count()) < 2 + rows {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "no points journaled"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-/// The uninterrupted run of `sweep` into `dir/fresh`.
-fn fresh_run(dir: &Path, sweep: &str) -> PathBuf {
-    let fresh = dir.join("fresh");
-    let fresh_s = fresh.display().to_string();
-    let o = caster(&[
-        "sweep",
-        sweep,
-        "--out",
-        &fresh_s,
-        "--threads",
-        "2",
-        "--no-rrd",
-    ]);
-    assert_eq!(o.status.code(), Some(0));
-    fresh
+    slow.resumes_to_the_uninterrupted_result(kept);
 }
 
 /// A hard kill (SIGKILL: no handler runs, the buffer is lost) at any
@@ -184,27 +180,8 @@ fn fresh_run(dir: &Path, sweep: &str) -> PathBuf {
 /// same command resumes to the uninterrupted result, the half row dropped.
 #[test]
 fn a_hard_kill_mid_write_resumes_to_the_uninterrupted_result() {
-    let dir = tmp("sigkill");
-    let sweep = write_sweep(&dir, "slow", SLOW);
-    let out = dir.join("out");
-    let out_s = out.display().to_string();
-    let args = [
-        "sweep",
-        sweep.as_str(),
-        "--out",
-        out_s.as_str(),
-        "--threads",
-        "2",
-        "--no-rrd",
-    ];
-    let mut child = Command::new(env!("CARGO_BIN_EXE_caster"))
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let journal = out.join("progress.csv");
-    wait_for_rows(&journal, 4);
+    let slow = SlowSweep::new("sigkill");
+    let mut child = slow.start_and_wait(4);
     child.kill().unwrap(); // SIGKILL on Unix
     let status = child.wait().unwrap();
     assert_eq!(
@@ -212,23 +189,15 @@ fn a_hard_kill_mid_write_resumes_to_the_uninterrupted_result() {
         Some(9)
     );
     // the last complete row again, cut in half with no line end
-    let text = std::fs::read_to_string(&journal).unwrap();
+    let text = std::fs::read_to_string(slow.journal()).unwrap();
     let complete = &text[..=text.rfind('\n').unwrap()];
     let last = complete.trim_end().lines().last().unwrap();
-    let torn = format!("{complete}{}", &last[..last.len() / 2]);
-    std::fs::write(&journal, &torn).unwrap();
-    let kept = complete.lines().count() - 2;
-
-    let o = caster(&args);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
-    same_outputs(&out, &fresh_run(&dir, &sweep));
+    std::fs::write(
+        slow.journal(),
+        format!("{complete}{}", &last[..last.len() / 2]),
+    )
+    .unwrap();
+    slow.resumes_to_the_uninterrupted_result(complete.lines().count() - 2);
 }
 
 /// A full disk, as the file-size limit makes one (`ulimit -f`, SIGXFSZ
@@ -238,19 +207,7 @@ fn a_hard_kill_mid_write_resumes_to_the_uninterrupted_result() {
 /// uninterrupted result without reading that row as data.
 #[test]
 fn a_write_error_mid_journal_fails_cleanly_and_resumes() {
-    let dir = tmp("diskfull");
-    let sweep = write_sweep(&dir, "slow", SLOW);
-    let out = dir.join("out");
-    let out_s = out.display().to_string();
-    let args = [
-        "sweep",
-        sweep.as_str(),
-        "--out",
-        out_s.as_str(),
-        "--threads",
-        "2",
-        "--no-rrd",
-    ];
+    let slow = SlowSweep::new("diskfull");
     // 8 blocks of 512 bytes: the headers and a few rows
     let o = Command::new("sh")
         .args([
@@ -258,7 +215,7 @@ fn a_write_error_mid_journal_fails_cleanly_and_resumes() {
             "trap '' XFSZ; ulimit -f 8; exec \"$0\" \"$@\"",
             env!("CARGO_BIN_EXE_caster"),
         ])
-        .args(args)
+        .args(slow.args())
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -267,22 +224,12 @@ fn a_write_error_mid_journal_fails_cleanly_and_resumes() {
         stderr.contains("progress.csv") && stderr.contains("cannot write the journal"),
         "{stderr}"
     );
-    let journal = std::fs::read_to_string(out.join("progress.csv")).unwrap();
+    let journal = std::fs::read_to_string(slow.journal()).unwrap();
     assert_eq!(journal.len(), 8 * 512, "the journal fills the limit");
     assert!(!journal.ends_with('\n'), "the last row is cut short");
     let kept = journal.lines().count() - 3;
     assert!(kept >= 1, "{journal}");
-
-    let o = caster(&args);
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(stdout.contains(&format!("{kept} resumed")), "{stdout}");
-    same_outputs(&out, &fresh_run(&dir, &sweep));
+    slow.resumes_to_the_uninterrupted_result(kept);
 }
 
 #[test]
