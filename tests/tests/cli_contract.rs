@@ -2,7 +2,6 @@
 //! library computes, in the documented JSON shapes, accept negative values in
 //! both `--flag v` and `--flag=v` forms, and refuse bad input with exit code 2
 //! and a message naming what was wrong.
-#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::{Formulation, RobotParams, WallContact, WheelDynamics, formulation};
 use nalgebra::{Vector2, Vector3};
