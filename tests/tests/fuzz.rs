@@ -18,8 +18,16 @@ use caster_sweep::{MAX_POINTS, SweepPlan};
 use proptest::prelude::*;
 
 /// Cases per property in CI: each parse takes well under a millisecond,
-/// each command-line case a few (the whole file runs in seconds).
+/// each command-line case a few (the whole file runs in seconds). A longer
+/// run: `CASTER_FUZZ_CASES=100000 cargo test -p caster-tests --test fuzz`.
 const FUZZ_CASES: u32 = 512;
+
+fn cases() -> u32 {
+    std::env::var("CASTER_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(FUZZ_CASES)
+}
 
 /// A case still running after this is a hang (a parse takes microseconds;
 /// the slowest command drawn, a model query in the dev profile, milliseconds).
@@ -177,7 +185,7 @@ fn check_sweep(text: String) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(FUZZ_CASES))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn a_mutated_scene_is_refused_cleanly_or_valid(
@@ -299,7 +307,7 @@ fn with_files(mut args: Vec<String>, file: usize) -> Vec<String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(FUZZ_CASES))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn any_argument_list_exits_with_a_documented_code(args in argv(), file in any::<usize>()) {
