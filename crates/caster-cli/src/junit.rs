@@ -132,13 +132,12 @@ fn suite(xml: &mut String, name: &str, properties: &[(String, String)], cases: &
     );
     write_properties(xml, "    ", properties);
     for c in cases {
-        let _ = write!(
+        let _ = writeln!(
             xml,
-            "    <testcase name=\"{}\" classname=\"{}\"",
+            "    <testcase name=\"{}\" classname=\"{}\">",
             escape(&c.name),
             c.classname
         );
-        xml.push_str(">\n");
         write_properties(xml, "      ", &c.properties);
         if let Some(why) = &c.failure {
             let _ = writeln!(

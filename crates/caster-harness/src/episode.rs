@@ -49,25 +49,29 @@ impl Observation {
     pub fn non_finite(&self) -> Option<&'static str> {
         let s = &self.now.state;
         let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
-        let chains: Vec<f64> = s
+        let chains = s
             .chains
             .iter()
-            .flat_map(|c| [c.phi_rad, c.eta_dot, c.theta_dot, c.phi_dot])
-            .collect();
-        let slip: Vec<f64> = self.wheel_slip_m_per_s.iter().flatten().copied().collect();
+            .all(|c| finite(&[c.phi_rad, c.eta_dot, c.theta_dot, c.phi_dot]));
         [
             ("kinetic energy", finite(&[self.now.kinetic_energy_j])),
-            ("platform twist", finite(&s.twist_in_body)),
+            (
+                "platform twist",
+                finite(&s.twist_in_body) && s.vertical_velocity_m_per_s.is_finite(),
+            ),
             (
                 "platform pose",
                 finite(&s.position_m) && s.heading_rad.is_finite(),
             ),
-            ("joint state", finite(&chains)),
+            ("joint state", chains),
             (
                 "wall impulse",
                 finite(&[self.wall.normal_n_s, self.wall.tangential_n_s]),
             ),
-            ("wheel slip", finite(&slip)),
+            (
+                "wheel slip",
+                self.wheel_slip_m_per_s.iter().all(|w| finite(w)),
+            ),
             (
                 "contact velocity",
                 self.contact_normal_velocity_m_per_s.is_finite(),
