@@ -63,17 +63,23 @@ impl Shard {
     /// # Errors
     /// [`SweepError::Input`] naming the variable that is missing or wrong.
     pub fn from_scheduler(var: impl Fn(&str) -> Option<String>) -> Result<Self, SweepError> {
-        let number = |name: &str| -> Result<Option<u64>, SweepError> {
-            var(name)
-                .map(|v| {
-                    v.trim().parse::<u64>().map_err(|_| {
-                        SweepError::Input(format!(
-                            "--shard auto: {name} = `{v}`: expected a whole number >= 0"
-                        ))
-                    })
-                })
-                .transpose()
-        };
+        let number = |name: &str| whole(name, var(name));
+        if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+            return Self::from_slurm_array(id, &number);
+        }
+        if let Some(index) = number("JOB_COMPLETION_INDEX")? {
+            return Self::from_completion_index(index, number("CASTER_SHARD_COUNT")?);
+        }
+        Err(SweepError::Input(format!(
+            "--shard auto: no scheduler array in the environment: expected {SCHEDULER_VARIABLES}"
+        )))
+    }
+
+    /// Task `id` of a Slurm job array with step 1.
+    fn from_slurm_array(
+        id: u64,
+        number: &dyn Fn(&str) -> Result<Option<u64>, SweepError>,
+    ) -> Result<Self, SweepError> {
         let need = |name: &str| {
             number(name)?.ok_or_else(|| {
                 SweepError::Input(format!(
@@ -81,42 +87,52 @@ impl Shard {
                 ))
             })
         };
-        if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
-            let (min, max, count) = (
-                need("SLURM_ARRAY_TASK_MIN")?,
-                need("SLURM_ARRAY_TASK_MAX")?,
-                need("SLURM_ARRAY_TASK_COUNT")?,
-            );
-            if count == 0 || max < min || max - min + 1 != count || !(min..=max).contains(&id) {
-                return Err(SweepError::Input(format!(
-                    "--shard auto: the job array {min}-{max} with {count} tasks (task {id}) is not a range with step 1: submit it as --array=1-N"
-                )));
-            }
-            return Ok(Self {
-                number: id - min + 1,
-                count,
-            });
+        let (min, max, count) = (
+            need("SLURM_ARRAY_TASK_MIN")?,
+            need("SLURM_ARRAY_TASK_MAX")?,
+            need("SLURM_ARRAY_TASK_COUNT")?,
+        );
+        if count == 0 || max < min || max - min + 1 != count || !(min..=max).contains(&id) {
+            return Err(SweepError::Input(format!(
+                "--shard auto: the job array {min}-{max} with {count} tasks (task {id}) is not a range with step 1: submit it as --array=1-N"
+            )));
         }
-        if let Some(index) = number("JOB_COMPLETION_INDEX")? {
-            let count = number("CASTER_SHARD_COUNT")?.ok_or_else(|| {
-                SweepError::Input(
-                    "--shard auto: JOB_COMPLETION_INDEX is set but CASTER_SHARD_COUNT is not: set it to the Job's spec.completions".to_owned(),
-                )
-            })?;
-            if index >= count {
-                return Err(SweepError::Input(format!(
-                    "--shard auto: JOB_COMPLETION_INDEX = {index} is not below CASTER_SHARD_COUNT = {count}"
-                )));
-            }
-            return Ok(Self {
-                number: index + 1,
-                count,
-            });
-        }
-        Err(SweepError::Input(format!(
-            "--shard auto: no scheduler array in the environment: expected {SCHEDULER_VARIABLES}"
-        )))
+        Ok(Self {
+            number: id - min + 1,
+            count,
+        })
     }
+
+    /// Completion `index` (0-based) of a Kubernetes indexed Job of `count`.
+    fn from_completion_index(index: u64, count: Option<u64>) -> Result<Self, SweepError> {
+        let count = count.ok_or_else(|| {
+            SweepError::Input(
+                "--shard auto: JOB_COMPLETION_INDEX is set but CASTER_SHARD_COUNT is not: set it to the Job's spec.completions".to_owned(),
+            )
+        })?;
+        if index >= count {
+            return Err(SweepError::Input(format!(
+                "--shard auto: JOB_COMPLETION_INDEX = {index} is not below CASTER_SHARD_COUNT = {count}"
+            )));
+        }
+        Ok(Self {
+            number: index + 1,
+            count,
+        })
+    }
+}
+
+/// An environment variable's value as a whole number, if it is set.
+fn whole(name: &str, value: Option<String>) -> Result<Option<u64>, SweepError> {
+    value
+        .map(|v| {
+            v.trim().parse::<u64>().map_err(|_| {
+                SweepError::Input(format!(
+                    "--shard auto: {name} = `{v}`: expected a whole number >= 0"
+                ))
+            })
+        })
+        .transpose()
 }
 
 impl std::fmt::Display for Shard {

@@ -142,7 +142,7 @@ mod tests {
     }
 
     #[test]
-    fn the_longest_settle_at_the_coarsest_settling_step_fits() {
+    fn the_longest_settle_and_time_limit_fit_at_the_default_steps() {
         let run = RunLimits {
             start: Start::Settle,
             settle_s: Some(MAX_SETTLE_S),
