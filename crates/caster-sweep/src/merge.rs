@@ -98,6 +98,12 @@ fn read_shard(dir: &Path) -> Result<ShardOutput, SweepError> {
             r.point
         )));
     }
+    if let Some(why) = rows.iter().find_map(|r| plan.foreign_row(r)) {
+        return Err(SweepError::Input(format!(
+            "{}: {why}",
+            dir.join("points.csv").display()
+        )));
+    }
     Ok(ShardOutput {
         plan,
         fingerprint: fp.to_owned(),

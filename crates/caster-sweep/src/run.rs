@@ -120,6 +120,12 @@ fn read_journal(
                         row.point
                     )));
                 }
+                if let Some(why) = plan.foreign_row(&row) {
+                    return Err(SweepError::Input(format!(
+                        "{}:{n}: {why} (run with --fresh to discard the journal)",
+                        path.display()
+                    )));
+                }
                 rows.push(row);
             }
         }

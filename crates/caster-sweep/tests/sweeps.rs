@@ -380,6 +380,76 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
     assert!(e.contains("split into") || e.contains("twice"), "{e}");
 }
 
+/// A row whose inputs are not its point's (a `points.csv` or a journal
+/// edited or damaged: one field turned to `nan`, a number changed) is
+/// refused, naming the file, the point and the input; never merged or
+/// resumed as data.
+#[test]
+fn a_damaged_row_is_refused_by_merge_and_resume() {
+    let p = plan(GRID);
+    let dirs: Vec<PathBuf> = (1..=2).map(|k| tmp(&format!("damaged{k}"))).collect();
+    for (k, d) in (1..=2).zip(&dirs) {
+        let shard = Shard {
+            number: k,
+            count: 2,
+        };
+        let rows = run(&p, d, shard, 1);
+        write_outputs(d, &p, shard, &rows).unwrap();
+    }
+    // the second row's phi1_deg (the field after the point number)
+    let damage = |text: &str, with: &str| {
+        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+        let row = lines
+            .iter()
+            .position(|l| l.starts_with(|c: char| c.is_ascii_digit()))
+            .unwrap()
+            + 1;
+        let mut fields: Vec<&str> = lines[row].split(',').collect();
+        fields[1] = with;
+        lines[row] = fields.join(",");
+        lines.join("\n") + "\n"
+    };
+    let csv = dirs[0].join("points.csv");
+    let clean = std::fs::read_to_string(&csv).unwrap();
+    for with in ["nan", "12.5"] {
+        std::fs::write(&csv, damage(&clean, with)).unwrap();
+        let e = merge_outputs(&tmp("damaged-merge"), &dirs).unwrap_err();
+        assert!(e.is_input());
+        let e = e.to_string();
+        assert!(
+            e.contains("points.csv") && e.contains("phi1_deg") && e.contains("changed"),
+            "{e}"
+        );
+    }
+    std::fs::write(&csv, &clean).unwrap();
+    assert!(merge_outputs(&tmp("clean-merge"), &dirs).is_ok());
+
+    let journal = dirs[0].join(JOURNAL_FILE);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    std::fs::write(&journal, damage(&text, "nan")).unwrap();
+    let cancel = AtomicBool::new(false);
+    let e = run_sweep(
+        &p,
+        &RunOptions {
+            shard: Shard {
+                number: 1,
+                count: 2,
+            },
+            threads: 1,
+            out_dir: &dirs[0],
+            fresh: false,
+            cancel: &cancel,
+        },
+        &mut |_, _, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains(JOURNAL_FILE) && e.contains("phi1_deg") && e.contains("--fresh"),
+        "{e}"
+    );
+}
+
 #[test]
 fn an_engine_point_is_the_scene_caster_run_runs() {
     let p = plan(ENGINE);
