@@ -155,6 +155,9 @@ fn predictions(t: &mut String, r: &SceneReport) {
         let _ = writeln!(t, "  free_mass_kg: {}", big(m.free_mass_kg));
         let _ = writeln!(t, "  impulse_n_s: {}", big(m.impulse_n_s));
     }
+    if let Some(s) = &r.spatial {
+        spatial(t, s, r.spatial_rel_error);
+    }
     if let Some(rates) = &r.analytic_chain_rates_after {
         let _ = writeln!(
             t,
@@ -164,6 +167,32 @@ fn predictions(t: &mut String, r: &SceneReport) {
             rates3(rates[2])
         );
     }
+}
+
+/// The spatial model's prediction (free root): law, impulses, each wheel's
+/// fate, the velocity after.
+fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: Option<f64>) {
+    let i = &s.impact;
+    let _ = writeln!(t, "spatial:");
+    let _ = writeln!(t, "  law: {}", serde_json::to_string(&s.law).unwrap_or_default());
+    let _ = writeln!(t, "  sim_vs_spatial: {}", pct(err));
+    let _ = writeln!(t, "  wall_impulse_n_s: {}", big(i.wall_impulse_n_s));
+    let _ = writeln!(t, "  modes: {}", i.modes.join(" → "));
+    for (k, w) in i.wheels.iter().enumerate() {
+        let _ = writeln!(
+            t,
+            "  wheel_{}: normal {} tangential [{}, {}] lifted {} slipped {}",
+            k + 1,
+            big(w.normal_n_s),
+            big(w.tangential_n_s[0]),
+            big(w.tangential_n_s[1]),
+            w.lifted,
+            w.slipped
+        );
+    }
+    let _ = writeln!(t, "  twist_after: {}", rates3(i.twist_after));
+    let _ = writeln!(t, "  roll_pitch_heave_after: {}", rates3(i.roll_pitch_heave_after));
+    let _ = writeln!(t, "  energy_lost_j: {}", big(i.energy_lost_j));
 }
 
 /// What the engine measured.

@@ -56,4 +56,7 @@ pub enum RunError {
     /// The free (wheels-sliding) effective mass could not be computed.
     #[error("cannot compute the free effective mass: {0}")]
     FreeMass(ModelError),
+    /// The spatial model (free root) has no single answer for this impact.
+    #[error("spatial model: {0}")]
+    Spatial(caster_model::spatial::SpatialError),
 }

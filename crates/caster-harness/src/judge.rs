@@ -12,13 +12,15 @@ fn within(x: f64, tol: f64) -> bool {
 }
 
 /// The impulse's reference: the two-mass explanation when the engine
-/// bounces, the exact model otherwise.
+/// bounces, otherwise the spatial model for a free root and the exact
+/// (planar) model for a held-level one.
 fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'static str) {
-    match mode {
-        RestitutionMode::Engine => (predicted.two_mass.impulse_n_s, "the two-mass explanation"),
-        RestitutionMode::Harness | RestitutionMode::Plastic => {
-            (predicted.exact.impulse_n_s, "the exact model")
+    match (mode, &predicted.spatial) {
+        (RestitutionMode::Engine, _) => {
+            (predicted.two_mass.impulse_n_s, "the two-mass explanation")
         }
+        (_, Some(spatial)) => (spatial.impact.wall_impulse_n_s, "the spatial model"),
+        (_, None) => (predicted.exact.impulse_n_s, "the exact model"),
     }
 }
 
@@ -46,12 +48,16 @@ pub fn judge(
     if mode != RestitutionMode::Engine {
         if !within(errors.twist_rel, tol.twist_rel) {
             failures.push(format!(
-                "post-impact twist is {:.4} % of |v_C⁻| from the exact model's (ω scaled by the bumper radius); tolerance {} %",
+                "post-impact twist is {:.4} % of |v_C⁻| from the {} model's (ω scaled by the bumper radius); tolerance {} %",
                 errors.twist_rel * 100.0,
+                if predicted.spatial.is_some() { "spatial" } else { "exact" },
                 tol.twist_rel * 100.0
             ));
         }
-        if !within(errors.momentum_rel, tol.momentum_rel) {
+        // The momentum check reads the planar [I_uu] with the wheels rolling:
+        // for a free root the ground also takes horizontal impulses and
+        // wheels lift, so it does not apply (docs/spatial.md).
+        if predicted.spatial.is_none() && !within(errors.momentum_rel, tol.momentum_rel) {
             failures.push(format!(
                 "the measured momentum change implies {:.6} N·s, {:+.4} % from the summed contact impulse; tolerance {} %",
                 measured.momentum_impulse_n_s,

@@ -29,6 +29,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod spatial;
 pub mod engine;
 pub mod episode;
 pub mod error;

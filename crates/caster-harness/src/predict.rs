@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 use crate::episode::Impact;
 use crate::error::RunError;
 use crate::report::{Measured, TwoMass, chain_rates_of};
+use crate::spatial::SpatialPrediction;
 
 /// The model's answers for one impact.
 #[derive(Debug, Clone)]
@@ -24,6 +25,9 @@ pub struct Predictions {
     pub two_mass: TwoMass,
     /// The joint rates after impact the exact model implies (Eqs. 13–15).
     pub chain_rates_after: [[f64; 3]; 3],
+    /// The spatial model, for a free root: then the reference for the
+    /// impulse (harness and plastic bounces) and the twist.
+    pub spatial: Option<SpatialPrediction>,
 }
 
 /// The model at the configuration `phi_rad` and twist `twist_in_body`
@@ -69,6 +73,7 @@ pub fn predict(
         incomplete,
         two_mass,
         chain_rates_after,
+        spatial: None,
     })
 }
 
@@ -109,10 +114,13 @@ pub struct Errors {
     pub incomplete_rel: f64,
     /// `(J_sim − J_two_mass)/J_two_mass`.
     pub two_mass_rel: f64,
-    /// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` against the exact model.
+    /// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` against the exact model (the
+    /// spatial model for a free root).
     pub twist_rel: f64,
     /// `(J_momentum − J_sim)/J_sim`.
     pub momentum_rel: f64,
+    /// `(J_sim − J_spatial)/J_spatial`, for a free root.
+    pub spatial_rel: Option<f64>,
 }
 
 /// `(a − b)/b`.
@@ -127,12 +135,21 @@ pub fn compare(measured: &Measured, predicted: &Predictions, bumper_radius_m: f6
     let total = measured.impulse_n_s;
     let exact = &predicted.exact;
     let u_pre = Vector3::from(measured.twist_before);
-    let dtw = Vector3::from(measured.twist_after) - Vector3::from(exact.twist_after);
+    // The twist's reference: the spatial model's for a free root.
+    let twist_after = predicted
+        .spatial
+        .as_ref()
+        .map_or(exact.twist_after, |s| s.impact.twist_after);
+    let dtw = Vector3::from(measured.twist_after) - Vector3::from(twist_after);
     Errors {
         impulse_rel: rel(total, exact.impulse_n_s),
         incomplete_rel: rel(predicted.incomplete.impulse_n_s, exact.impulse_n_s),
         two_mass_rel: rel(total, predicted.two_mass.impulse_n_s),
         twist_rel: Vector3::new(dtw.x, dtw.y, dtw.z * bumper_radius_m).norm() / u_pre.xy().norm(),
         momentum_rel: rel(measured.momentum_impulse_n_s, total),
+        spatial_rel: predicted
+            .spatial
+            .as_ref()
+            .map(|s| rel(total, s.impact.wall_impulse_n_s)),
     }
 }

@@ -185,6 +185,12 @@ pub struct SceneReport {
     pub twist_rel_error: Option<f64>,
     /// `(J_momentum − J_sim)/J_sim`.
     pub momentum_rel_error: Option<f64>,
+    /// The spatial model's prediction (free root only; `docs/spatial.md`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spatial: Option<crate::spatial::SpatialPrediction>,
+    /// `(J_sim − J_spatial)/J_spatial` (free root only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spatial_rel_error: Option<f64>,
     /// Contact point, body frame, from C (m) and wall normal, body frame.
     pub contact_in_body_m: [f64; 2],
     /// Wall normal (from the wall into the robot), body frame.
@@ -223,6 +229,8 @@ impl SceneReport {
             two_mass_rel_error: None,
             twist_rel_error: None,
             momentum_rel_error: None,
+            spatial: None,
+            spatial_rel_error: None,
             contact_in_body_m: [0.0; 2],
             normal_in_body: scene.normal_in_body(),
             engine: None,

@@ -16,7 +16,7 @@
 
 use caster_model::WallContact;
 use caster_model::planar::rotate;
-use caster_sim::{CombineRule, WallMaterial};
+use caster_sim::{CombineRule, RootMode, WallMaterial};
 use nalgebra::{Vector2, Vector3};
 
 use crate::engine::{RapierMultibody, Subject};
@@ -24,6 +24,7 @@ use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::RunError;
 use crate::judge::judge;
 use crate::predict::{compare, measure, predict};
+use crate::spatial::predict_spatial;
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
@@ -334,10 +335,16 @@ impl<'a, S: Subject> Run<'a, S> {
         };
         let phi_pre = pre.chains.map(|c| c.phi_rad);
         let u_pre = Vector3::from(pre.twist_in_body);
-        let predicted = match predict(&scene.robot, &phi_pre, &u_pre, &contact) {
+        let mut predicted = match predict(&scene.robot, &phi_pre, &u_pre, &contact) {
             Ok(p) => p,
             Err(why) => return report.failed(why),
         };
+        if scene.engine.root == RootMode::Free {
+            match predict_spatial(&scene.robot, &scene.engine, &phi_pre, &u_pre, &contact) {
+                Ok(s) => predicted.spatial = Some(s),
+                Err(why) => return report.failed(why),
+            }
+        }
         let measured = measure(&scene.robot, impact, &contact);
         let errors = compare(&measured, &predicted, wall.bumper_radius_m);
         let failures = judge(
@@ -357,6 +364,8 @@ impl<'a, S: Subject> Run<'a, S> {
         report.incomplete = Some(Prediction::from(&predicted.incomplete));
         report.analytic_chain_rates_after = Some(predicted.chain_rates_after);
         report.two_mass = Some(predicted.two_mass);
+        report.spatial_rel_error = errors.spatial_rel;
+        report.spatial = predicted.spatial;
         report.sim = Some(measured);
         report.passed = failures.is_empty();
         report.failures = failures;

@@ -22,6 +22,7 @@
 //! | [`lagrangian`] | none: the independent check |
 //! | [`crosscheck`] | the paper's formulation against the independent check, over a grid |
 //! | [`planar`] | planar rotations shared by every crate |
+//! | [`spatial`] | none: the spatial impact (free root, unilateral wheels, Coulomb friction) |
 //!
 //! ```
 //! use caster_model::{RobotParams, WheelDynamics, operational::operational_inertia};
@@ -49,6 +50,7 @@ pub mod noc;
 pub mod operational;
 pub mod params;
 pub mod planar;
+pub mod spatial;
 
 pub use error::ModelError;
 pub use formulation::Formulation;

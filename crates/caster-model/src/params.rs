@@ -51,6 +51,12 @@ pub struct RobotParams {
     /// Offset-link inertia tensor about its centre of mass, principal axes
     /// `[along the link, across the link, vertical]` (kg·m²). Table 1.
     pub link_inertia_kg_m2: [f64; 3],
+    /// Height above the ground of the bumper's wall contact (m). Used by the
+    /// spatial impact model and the simulated bumper; unused by the planar
+    /// model. Left out: the platform height `r + h`, where the bumper's
+    /// centre sits (see [`RobotParams::bumper_contact_height_m`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bumper_height_m: Option<f64>,
 }
 
 impl Default for RobotParams {
@@ -71,6 +77,7 @@ impl Default for RobotParams {
             platform_mass_kg: 5.0,
             wheel_inertia_kg_m2: [0.7813e-4, 1.5625e-4, 0.7813e-4],
             link_inertia_kg_m2: [8.438e-6, 11.042e-6, 2.604e-6],
+            bumper_height_m: None,
         }
     }
 }
@@ -129,6 +136,29 @@ impl RobotParams {
     #[must_use]
     pub fn platform_inertia_vertical_kg_m2(&self) -> f64 {
         0.5 * self.platform_mass_kg * self.platform_radius_m * self.platform_radius_m
+    }
+
+    /// Platform roll and pitch inertia about `C` when nothing else is given:
+    /// that of a uniform disc of radius `R`, `¼ m_pl R²` (the paper gives
+    /// none; the simulation's `platform_roll_pitch_inertia_kg_m2` setting
+    /// overrides it, and the spatial model takes the same value).
+    #[must_use]
+    pub fn platform_inertia_roll_pitch_kg_m2(&self) -> f64 {
+        0.25 * self.platform_mass_kg * self.platform_radius_m * self.platform_radius_m
+    }
+
+    /// The height of the platform centre `C` (the steering joints) above the
+    /// ground, `r + h` (m).
+    #[must_use]
+    pub fn platform_height_m(&self) -> f64 {
+        self.r_m + self.h_m
+    }
+
+    /// The bumper's contact height above the ground (m):
+    /// [`RobotParams::bumper_height_m`], or the platform height `r + h`.
+    #[must_use]
+    pub fn bumper_contact_height_m(&self) -> f64 {
+        self.bumper_height_m.unwrap_or_else(|| self.platform_height_m())
     }
 
     /// Steering-axis position `A_i` in the body frame (m), chain `i` in `0..3`,
@@ -203,6 +233,9 @@ impl RobotParams {
         }
         for (k, v) in self.link_inertia_kg_m2.iter().enumerate() {
             positive(&format!("link_inertia_kg_m2[{k}]"), *v)?;
+        }
+        if let Some(height) = self.bumper_height_m {
+            positive("bumper_height_m", height)?;
         }
         Ok(())
     }

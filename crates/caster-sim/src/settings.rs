@@ -41,6 +41,15 @@ pub enum CombineRule {
 }
 
 impl CombineRule {
+    /// The coefficient of two colliders that both carry `x`.
+    #[must_use]
+    pub fn of_equal(self, x: f64) -> f64 {
+        match self {
+            Self::Average | Self::Min | Self::Max => x,
+            Self::Multiply => x * x,
+        }
+    }
+
     pub(crate) fn to_rapier(self) -> rapier3d_f64::prelude::CoefficientCombineRule {
         use rapier3d_f64::prelude::CoefficientCombineRule as C;
         match self {
@@ -128,6 +137,13 @@ pub struct SettingsError {
 }
 
 impl EngineSettings {
+    /// The friction coefficient of a wheel on the ground: both carry
+    /// `wheel_friction`, combined by `friction_combine`.
+    #[must_use]
+    pub fn ground_friction(&self) -> f64 {
+        self.friction_combine.of_equal(self.wheel_friction)
+    }
+
     /// Check every field.
     ///
     /// # Errors

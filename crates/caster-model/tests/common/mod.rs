@@ -78,6 +78,7 @@ pub fn params() -> impl Strategy<Value = RobotParams> {
                     t.link_inertia_kg_m2[1] * il.1,
                     t.link_inertia_kg_m2[2] * il.2,
                 ],
+                bumper_height_m: None,
             }
         })
 }

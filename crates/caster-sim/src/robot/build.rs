@@ -8,7 +8,7 @@ impl SimRobot {
     /// Platform centre height above the ground: the steering-joint height `r + h` (m).
     #[must_use]
     pub fn platform_height_m(params: &RobotParams) -> f64 {
-        params.r_m + params.h_m
+        params.platform_height_m()
     }
 
     /// The bumper radius: the farthest any wheel or link can reach from the
@@ -75,7 +75,11 @@ impl SimRobot {
             &mut world,
             platform,
             bumper_radius_m,
-            bumper_centre_in_body_m,
+            [
+                bumper_centre_in_body_m[0],
+                bumper_centre_in_body_m[1],
+                params.bumper_contact_height_m() - Self::platform_height_m(params),
+            ],
         );
         if settings.root == RootMode::HeldLevel {
             hold_level(
@@ -212,7 +216,7 @@ fn insert_platform(
     let m_pl = params.platform_mass_kg;
     let i_rp = settings
         .platform_roll_pitch_inertia_kg_m2
-        .unwrap_or(0.25 * m_pl * params.platform_radius_m * params.platform_radius_m);
+        .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2());
     let platform = world.insert_body(
         RigidBodyBuilder::dynamic()
             .pose(world_from_platform)
@@ -226,16 +230,17 @@ fn insert_platform(
     (platform, world_from_platform)
 }
 
-/// The massless ball bumper on the platform, touching only walls.
+/// The massless ball bumper on the platform, touching only walls; its centre
+/// (and so its contact with a vertical wall) at the bumper height.
 fn insert_bumper(
     world: &mut PhysicsWorld,
     platform: RigidBodyHandle,
     radius_m: f64,
-    centre_in_body_m: [f64; 2],
+    centre_in_body_m: [f64; 3],
 ) -> ColliderHandle {
     world.insert_collider(
         ColliderBuilder::ball(radius_m)
-            .translation(v3(centre_in_body_m[0], centre_in_body_m[1], 0.0))
+            .translation(v3(centre_in_body_m[0], centre_in_body_m[1], centre_in_body_m[2]))
             .density(0.0)
             .friction(0.0)
             .friction_combine_rule(CoefficientCombineRule::Min)

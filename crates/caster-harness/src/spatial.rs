@@ -1,0 +1,66 @@
+//! The spatial reference for a free root (`caster_model::spatial`): the
+//! prediction a free-root scene is judged by, with every number needed to
+//! recompute it.
+
+use caster_model::spatial::{
+    self, FrictionLaw, Root, SpatialGeometry, SpatialImpact, SpatialModel, SpatialWallContact,
+};
+use caster_model::{RobotParams, WallContact};
+use caster_sim::EngineSettings;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::error::RunError;
+
+/// The spatial model's prediction and its inputs.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpatialPrediction {
+    /// The ground friction coefficient the engine combines for a wheel on
+    /// the ground (its `wheel_friction` under its combine rule), and the law.
+    pub law: FrictionLaw,
+    /// Platform roll and pitch inertia used (kg·m²).
+    pub platform_roll_pitch_inertia_kg_m2: f64,
+    /// Bumper contact point, body frame from `C` (m), `z` up.
+    pub contact_point_in_body_m: [f64; 3],
+    /// Each wheel's ground contact point, body frame from `C` (m).
+    pub wheel_contact_points_in_body_m: [[f64; 3]; 3],
+    /// What the model gives: impulses, modes, the 12-velocity before and after.
+    #[serde(flatten)]
+    pub impact: SpatialImpact,
+}
+
+/// The spatial prediction at the state just before contact (planar twist
+/// `u_pre`, rolling), with the engine's friction and roll/pitch inertia.
+///
+/// # Errors
+/// [`RunError::Spatial`] if the spatial model refuses or the rigid impact
+/// has no single solution.
+pub fn predict_spatial(
+    params: &RobotParams,
+    settings: &EngineSettings,
+    phi_rad: &[f64; 3],
+    u_pre: &Vector3<f64>,
+    contact: &WallContact,
+) -> Result<SpatialPrediction, RunError> {
+    let geometry = SpatialGeometry {
+        platform_roll_pitch_inertia_kg_m2: settings
+            .platform_roll_pitch_inertia_kg_m2
+            .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
+    };
+    let model = SpatialModel::new(params, &geometry, phi_rad).map_err(|e| RunError::Spatial(e.into()))?;
+    let nu = model
+        .rolling_velocity(u_pre)
+        .map_err(|e| RunError::Spatial(e.into()))?;
+    let contact3 = SpatialWallContact::at_bumper_height(params, contact);
+    let law = FrictionLaw::Coulomb {
+        mu: settings.ground_friction(),
+    };
+    let impact = spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
+    Ok(SpatialPrediction {
+        law,
+        platform_roll_pitch_inertia_kg_m2: geometry.platform_roll_pitch_inertia_kg_m2,
+        contact_point_in_body_m: contact3.point_in_body.into(),
+        wheel_contact_points_in_body_m: std::array::from_fn(|i| model.wheel_contact_point(i).into()),
+        impact,
+    })
+}

@@ -1,0 +1,515 @@
+//! Law 2, Coulomb friction, by Darboux–Keller integration over the wall's
+//! normal impulse `Λ`.
+//!
+//! In contact space the rows are the wall's normal, each wheel's
+//! (`x`, `y`, `z`) and, for a held-level root, the hold's roll, pitch and
+//! heave (a held-level root's wheels take no impulse: see [`Root::HeldLevel`]).
+//! Their velocities `c = Rν` change with the impulses `P` as `dc = K dP`,
+//! `K = R M⁻¹ Rᵀ`. `Λ` grows monotonically, so it is the time-like variable:
+//! at each `Λ` every wheel on the ground is in one of three modes, and the
+//! rates `dP/dΛ` follow from that mode by a linear solve:
+//! * **stick**: `dc_t = 0`, `dc_n = 0`, consistent when `dP_n ≥ 0` and
+//!   `|dP_t| ≤ μ dP_n`;
+//! * **slip** along `ŝ`: `dP_t = −μ dP_n ŝ`, `dc_n = 0`, consistent when
+//!   `dP_n ≥ 0` and the slip grows along `ŝ`; `ŝ = c_t/|c_t|` while sliding;
+//!   a wheel at rest starts to slip only where sticking would leave its
+//!   cone, along the direction the friction it would need opposes;
+//! * **lift**: `dP = 0`, consistent when `dc_n ≥ 0`.
+//!
+//! A wheel off the ground (`c_n > 0`) has no contact. All `3^k` modes of the
+//! `k` wheels on the ground are tried at every step; if more than one gives
+//! different rates, or none is consistent, the impact has no single rigid
+//! solution and the error says where. Compression ends where the wall's
+//! normal velocity reaches zero (at `Λ_c`), restitution at `(1+e)Λ_c`
+//! (Poisson). Steps are Heun's (second order) inside one mode and are cut at
+//! the events (end of compression, a sliding wheel coming to rest, a lifted
+//! wheel landing); the step count is [`STEPS_PER_PHASE`].
+
+use nalgebra::{DMatrix, DVector, Vector2, Vector3};
+
+use super::{
+    FrictionLaw, ImpactParts, Root, Row, SpatialError, SpatialImpact, SpatialModel,
+    SpatialWallContact, Velocity, mode_name, prepare,
+};
+use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
+use crate::kinematics::CHAINS;
+
+/// Integration steps over the compression phase (the restitution phase takes
+/// `e` times as many). The tests show the wall impulse converged to < 1e-7
+/// relative at this count (halving the step changes it by less).
+pub const STEPS_PER_PHASE: usize = 4000;
+
+/// A contact velocity counts as zero below this fraction of the approach
+/// speed: on the ground (`c_n`), at rest (`|c_t|`).
+pub const VELOCITY_ZERO_TOLERANCE: f64 = 1e-9;
+
+/// Rates (impulse per unit wall impulse) within this of a bound count as on
+/// it: a wheel's normal rate `≥ −tol`, stick's `|dP_t| ≤ μ dP_n + tol`.
+pub const RATE_TOLERANCE: f64 = 1e-10;
+
+/// Two modes' rates within this (max-norm, per unit wall impulse) are the
+/// same solution (a mode on the boundary of two).
+pub const SAME_RATE_TOLERANCE: f64 = 1e-8;
+
+
+const WALL: usize = 0;
+
+fn tx(i: usize) -> usize {
+    1 + 3 * i
+}
+fn ty(i: usize) -> usize {
+    2 + 3 * i
+}
+fn nz(i: usize) -> usize {
+    3 + 3 * i
+}
+
+/// A wheel's mode at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    Lift,
+    Stick,
+    Slip,
+}
+
+impl Mode {
+    fn letter(self) -> char {
+        match self {
+            Self::Lift => 'L',
+            Self::Stick => 'R',
+            Self::Slip => 'S',
+        }
+    }
+}
+
+/// The contact-space problem.
+struct Problem {
+    k: DMatrix<f64>,
+    rows: usize,
+    mu: f64,
+    held: bool,
+    v_zero: f64,
+}
+
+/// Rates in one mode.
+#[derive(Debug, Clone)]
+struct Rates {
+    modes: [Mode; CHAINS],
+    dp: DVector<f64>,
+    dc: DVector<f64>,
+}
+
+impl Problem {
+    fn new(model: &SpatialModel, wall: &Row, root: Root, mu: f64, v_zero: f64) -> Self {
+        let mut rows: Vec<Row> = vec![*wall];
+        for i in 0..CHAINS {
+            let j = model.wheel_contact_jacobian(i);
+            rows.extend((0..3).map(|r| j.fixed_rows::<1>(r).into_owned()));
+        }
+        let held = root == Root::HeldLevel;
+        if held {
+            rows.extend(SpatialModel::held_level_rows());
+        }
+        let minv: Vec<Velocity> = rows.iter().map(|r| model.solve(&r.transpose())).collect();
+        let n = rows.len();
+        let k = DMatrix::from_fn(n, n, |a, b| (rows[a] * minv[b])[0]);
+        Self {
+            k,
+            rows: n,
+            mu,
+            held,
+            v_zero,
+        }
+    }
+
+    /// Whether wheel `i` touches the ground and can take an impulse. Held
+    /// level, no wheel can: the hold and the heave row take the vertical.
+    fn on_ground(&self, c: &DVector<f64>, i: usize) -> bool {
+        !self.held && c[nz(i)] <= self.v_zero
+    }
+
+    fn sliding_direction(&self, c: &DVector<f64>, i: usize) -> Option<Vector2<f64>> {
+        let t = Vector2::new(c[tx(i)], c[ty(i)]);
+        (t.norm() > self.v_zero).then(|| t.normalize())
+    }
+
+    /// Solve the rates for `modes`, with slip directions `dirs` (one per
+    /// slipping wheel, in chain order). `None` if singular.
+    fn solve(&self, modes: &[Mode; CHAINS], dirs: &[Vector2<f64>; CHAINS], mu: f64) -> Option<Rates> {
+        let mut columns: Vec<DVector<f64>> = Vec::new();
+        let mut held_rows: Vec<usize> = Vec::new();
+        let unit = |r: usize| {
+            let mut e = DVector::zeros(self.rows);
+            e[r] = 1.0;
+            e
+        };
+        for i in 0..CHAINS {
+            match modes[i] {
+                Mode::Lift => {}
+                Mode::Stick => {
+                    for r in [tx(i), ty(i), nz(i)] {
+                        columns.push(unit(r));
+                        held_rows.push(r);
+                    }
+                }
+                Mode::Slip => {
+                    let mut col = unit(nz(i));
+                    col[tx(i)] = -mu * dirs[i].x;
+                    col[ty(i)] = -mu * dirs[i].y;
+                    columns.push(col);
+                    held_rows.push(nz(i));
+                }
+            }
+        }
+        if self.held {
+            for r in [self.rows - 3, self.rows - 2, self.rows - 1] {
+                columns.push(unit(r));
+                held_rows.push(r);
+            }
+        }
+        let mut dp = unit(WALL);
+        if !columns.is_empty() {
+            let b = DMatrix::from_columns(&columns);
+            let kb = &self.k * &b;
+            let m = DMatrix::from_fn(held_rows.len(), columns.len(), |a, j| kb[(held_rows[a], j)]);
+            let rhs = DVector::from_fn(held_rows.len(), |a, _| -self.k[(held_rows[a], WALL)]);
+            let x = m.lu().solve(&rhs)?;
+            dp += b * x;
+        }
+        let dc = &self.k * &dp;
+        Some(Rates {
+            modes: *modes,
+            dp,
+            dc,
+        })
+    }
+
+    /// Whether `rates` satisfy every wheel's mode conditions (a wheel
+    /// starting to slip, `onset`, must also slip faster along `ŝ`; one
+    /// already sliding may slow down, until it stops: an event).
+    fn consistent(
+        &self,
+        rates: &Rates,
+        dirs: &[Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+        grounded: &[bool; CHAINS],
+    ) -> bool {
+        (0..CHAINS).all(|i| {
+            let (dp, dc) = (&rates.dp, &rates.dc);
+            match rates.modes[i] {
+                // A wheel in the air may fall back: it lands (an event).
+                Mode::Lift => !grounded[i] || dc[nz(i)] >= -RATE_TOLERANCE,
+                Mode::Stick => {
+                    let t = dp[tx(i)].hypot(dp[ty(i)]);
+                    dp[nz(i)] >= -RATE_TOLERANCE && t <= self.mu * dp[nz(i)] + RATE_TOLERANCE
+                }
+                Mode::Slip => {
+                    let along = dc[tx(i)] * dirs[i].x + dc[ty(i)] * dirs[i].y;
+                    dp[nz(i)] >= -RATE_TOLERANCE && (!onset[i] || along >= -RATE_TOLERANCE)
+                }
+            }
+        })
+    }
+
+    /// Solve `modes` at `c`: sliding wheels slip along their velocity; a wheel
+    /// starting to slip along the direction its slip then grows in.
+    fn rates_in(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Option<Rates> {
+        let mut dirs = [Vector2::zeros(); CHAINS];
+        let mut onset = [false; CHAINS];
+        for i in 0..CHAINS {
+            if modes[i] == Mode::Slip {
+                match self.sliding_direction(c, i) {
+                    Some(d) => dirs[i] = d,
+                    None => onset[i] = true,
+                }
+            }
+        }
+        if onset.iter().any(|o| *o) {
+            self.onset_directions(modes, &mut dirs, &onset)?;
+        }
+        let rates = self.solve(modes, &dirs, self.mu)?;
+        let grounded = std::array::from_fn(|i| self.on_ground(c, i));
+        self.consistent(&rates, &dirs, &onset, &grounded)
+            .then_some(rates)
+    }
+
+    /// The directions of the wheels starting to slip, from the same mode
+    /// with those wheels sticking: a wheel starts to slip only if sticking
+    /// would need more friction than its cone holds, and then slips the way
+    /// the friction it would need points against, `ŝ = −dP_t/|dP_t|`, the
+    /// friction saturating on the cone in the direction it would act. (The
+    /// exact onset direction, `ŝ ∥ dc_t`, may not exist as a fixed direction;
+    /// this one governs only the first step, after which the slip's own
+    /// velocity sets `ŝ`: an error of the order of one step.)
+    fn onset_directions(
+        &self,
+        modes: &[Mode; CHAINS],
+        dirs: &mut [Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+    ) -> Option<()> {
+        let mut sticking = *modes;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            sticking[i] = Mode::Stick;
+        }
+        let stick = self.solve(&sticking, dirs, self.mu)?;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            let t = Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]);
+            if t.norm() <= self.mu * stick.dp[nz(i)] + RATE_TOLERANCE {
+                return None;
+            }
+            dirs[i] = -t.try_normalize(0.0)?;
+        }
+        Some(())
+    }
+
+    /// Every consistent mode at `c`, deduplicated by their rates.
+    fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
+        // A wheel in the air can only fly; one sliding can only go on
+        // sliding or lift; one at rest can also stick.
+        let choices: [Vec<Mode>; CHAINS] = std::array::from_fn(|i| {
+            match (self.on_ground(c, i), self.sliding_direction(c, i)) {
+                (false, _) => vec![Mode::Lift],
+                (true, Some(_)) => vec![Mode::Slip, Mode::Lift],
+                (true, None) => vec![Mode::Stick, Mode::Slip, Mode::Lift],
+            }
+        });
+        let mut found: Vec<Rates> = Vec::new();
+        for &a in &choices[0] {
+            for &b in &choices[1] {
+                for &d in &choices[2] {
+                    let modes = [a, b, d];
+                    if let Some(r) = self.rates_in(c, &modes)
+                        && !found
+                            .iter()
+                            .any(|f| (&f.dp - &r.dp).amax() < SAME_RATE_TOLERANCE)
+                    {
+                        found.push(r);
+                    }
+                }
+            }
+        }
+        found
+    }
+}
+
+/// Where the integration is: the contact velocities, the impulses so far,
+/// the mode and what it has met.
+struct Integration<'a> {
+    problem: &'a Problem,
+    c: DVector<f64>,
+    p: DVector<f64>,
+    current: Option<[Mode; CHAINS]>,
+    modes: Vec<String>,
+    slipped: [bool; CHAINS],
+}
+
+/// What cut a step short.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Event {
+    None,
+    CompressionEnds,
+    StopsSliding(usize),
+    Lands(usize),
+}
+
+impl Integration<'_> {
+    fn wall_impulse(&self) -> f64 {
+        self.p[WALL]
+    }
+
+    /// The rates at the current state: the current mode while it stays
+    /// consistent, otherwise the one consistent mode of all (or an error).
+    fn rates(&mut self) -> Result<Rates, SpatialError> {
+        if let Some(modes) = self.current
+            && let Some(r) = self.problem.rates_in(&self.c, &modes)
+        {
+            return Ok(r);
+        }
+        let at = || format!(" at wall impulse {:.6e} N·s", self.p[WALL]);
+        let mut found = self.problem.consistent_modes(&self.c);
+        match found.len() {
+            0 => Err(SpatialError::NoSolution { at: at() }),
+            1 => {
+                let r = found.remove(0);
+                self.current = Some(r.modes);
+                let name = mode_name(r.modes.map(Mode::letter));
+                if self.modes.last() != Some(&name) {
+                    self.modes.push(name);
+                }
+                Ok(r)
+            }
+            _ => Err(SpatialError::NotUnique {
+                modes: found
+                    .iter()
+                    .map(|r| format!("{}{}", mode_name(r.modes.map(Mode::letter)), at()))
+                    .collect(),
+            }),
+        }
+    }
+
+    /// The longest step up to `h` before an event, and the event.
+    fn cut(&self, rates: &Rates, h: f64, compressing: bool) -> (f64, Event) {
+        let (c, dc) = (&self.c, &rates.dc);
+        let mut best = (h, Event::None);
+        let mut consider = |at: f64, event: Event| {
+            if at < best.0 {
+                best = (at.max(0.0), event);
+            }
+        };
+        if compressing && dc[WALL] > 0.0 {
+            consider(-c[WALL] / dc[WALL], Event::CompressionEnds);
+        }
+        for i in 0..CHAINS {
+            if let Some(s) = self.problem.sliding_direction(c, i)
+                && rates.modes[i] == Mode::Slip
+            {
+                let s0 = c[tx(i)] * s.x + c[ty(i)] * s.y;
+                let ds = dc[tx(i)] * s.x + dc[ty(i)] * s.y;
+                if ds < 0.0 {
+                    consider(-s0 / ds, Event::StopsSliding(i));
+                }
+            }
+            if c[nz(i)] > self.problem.v_zero && !self.problem.held && dc[nz(i)] < 0.0 {
+                consider(-c[nz(i)] / dc[nz(i)], Event::Lands(i));
+            }
+        }
+        best
+    }
+
+    /// One Heun step of at most `h`; returns the event that ended it.
+    fn step(&mut self, h: f64, compressing: bool) -> Result<Event, SpatialError> {
+        let first = self.rates()?;
+        let (h, event) = self.cut(&first, h, compressing);
+        let predicted = &self.c + &first.dc * h;
+        let dp = match self.problem.rates_in(&predicted, &first.modes) {
+            Some(second) if event == Event::None => (&first.dp + &second.dp) * 0.5,
+            _ => first.dp.clone(),
+        };
+        for i in 0..CHAINS {
+            self.slipped[i] |= first.modes[i] == Mode::Slip;
+        }
+        self.c += &self.problem.k * &dp * h;
+        self.p += dp * h;
+        match event {
+            Event::None => {}
+            Event::CompressionEnds => self.c[WALL] = 0.0,
+            Event::StopsSliding(i) => {
+                self.c[tx(i)] = 0.0;
+                self.c[ty(i)] = 0.0;
+                self.current = None;
+            }
+            Event::Lands(i) => {
+                self.c[nz(i)] = 0.0;
+                self.current = None;
+            }
+        }
+        Ok(event)
+    }
+}
+
+/// The impact under Coulomb friction with coefficient `mu`.
+///
+/// # Errors
+/// As [`super::impact`], and [`ModelError::InvalidInput`] for a μ that is
+/// negative or not finite.
+pub fn impact(
+    model: &SpatialModel,
+    nu_before: &Velocity,
+    contact: &SpatialWallContact,
+    root: Root,
+    mu: f64,
+) -> Result<SpatialImpact, SpatialError> {
+    impact_with_steps(model, nu_before, contact, root, mu, STEPS_PER_PHASE)
+}
+
+/// [`impact`] with `steps` integration steps over the compression phase
+/// instead of [`STEPS_PER_PHASE`] (the convergence test's knob).
+///
+/// # Errors
+/// As [`impact`]; [`ModelError::InvalidInput`] for `steps = 0`.
+pub fn impact_with_steps(
+    model: &SpatialModel,
+    nu_before: &Velocity,
+    contact: &SpatialWallContact,
+    root: Root,
+    mu: f64,
+    steps_per_phase: usize,
+) -> Result<SpatialImpact, SpatialError> {
+    if steps_per_phase == 0 {
+        return Err(ModelError::InvalidInput {
+            name: "steps_per_phase",
+            expected: "at least one step".to_owned(),
+        }
+        .into());
+    }
+    if !(mu.is_finite() && mu >= 0.0) {
+        return Err(ModelError::InvalidInput {
+            name: "mu",
+            expected: format!("a finite friction coefficient >= 0, got {mu}"),
+        }
+        .into());
+    }
+    let (wall, v_n) = prepare(model, nu_before, contact)?;
+    let problem = Problem::new(model, &wall, root, mu, VELOCITY_ZERO_TOLERANCE * v_n.abs());
+    let mut c = DVector::zeros(problem.rows);
+    c[WALL] = v_n;
+    let mut run = Integration {
+        problem: &problem,
+        c,
+        p: DVector::zeros(problem.rows),
+        current: None,
+        modes: Vec::new(),
+        slipped: [false; CHAINS],
+    };
+    // The smallest effective mass at the wall is the unconstrained robot's,
+    // 1/K_ww: compression lasts at least this impulse.
+    let free_mass = 1.0 / problem.k[(WALL, WALL)];
+    if !free_mass.is_finite() {
+        return Err(ModelError::Singular {
+            what: "the wall's effective mass",
+            condition: f64::INFINITY,
+            limit: SINGULAR_CONDITION_LIMIT,
+        }
+        .into());
+    }
+    let h = v_n.abs() * free_mass / steps_per_phase as f64;
+    let limit = 1000 * steps_per_phase;
+    let mut steps = 0;
+    while run.c[WALL] < 0.0 {
+        steps += 1;
+        if steps > limit || run.step(h, true)? == Event::CompressionEnds {
+            break;
+        }
+    }
+    let compression = run.wall_impulse();
+    let target = (1.0 + contact.restitution) * compression;
+    while run.wall_impulse() < target && steps <= limit {
+        steps += 1;
+        run.step(h.min(target - run.wall_impulse()), false)?;
+    }
+    if steps > limit {
+        return Err(SpatialError::NoSolution {
+            at: format!(": the integration did not end in {limit} steps"),
+        });
+    }
+    let p = &run.p;
+    let wheel_impulses = std::array::from_fn(|i| Vector3::new(p[tx(i)], p[ty(i)], p[nz(i)]));
+    let hold_impulses = if problem.held {
+        [p[problem.rows - 3], p[problem.rows - 2], p[problem.rows - 1]]
+    } else {
+        [0.0; 3]
+    };
+    Ok(SpatialImpact::new(ImpactParts {
+        model,
+        law: FrictionLaw::Coulomb { mu },
+        root,
+        nu_before: *nu_before,
+        wall_row: wall,
+        wall_impulse: p[WALL],
+        compression,
+        wheel_impulses,
+        hold_impulses,
+        slipped: run.slipped,
+        modes: run.modes,
+    }))
+}

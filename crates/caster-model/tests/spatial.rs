@@ -1,0 +1,302 @@
+//! The spatial impact model against what it must reduce to and the laws it
+//! must keep: the held-level planar impulse (Eq. 62 and the Lagrangian),
+//! the wheels-sliding mass at μ = 0, rolling held at μ → ∞, momentum
+//! balance, no energy gained, the friction cone, and convergence of the
+//! Darboux–Keller integration.
+
+use caster_model::lagrangian::LagrangianModel;
+use caster_model::spatial::{
+    self, FrictionLaw, Root, SpatialError, SpatialGeometry, SpatialImpact, SpatialModel,
+    SpatialWallContact, Velocity, coulomb,
+};
+use caster_model::{
+    PAPER_CONFIGURATIONS_DEG, RobotParams, WallContact, WheelDynamics, deg_to_rad, impulse,
+};
+use nalgebra::{Vector2, Vector3};
+
+/// Held level, rolling held is the planar problem solved another way (a
+/// 12×12 KKT system instead of `[I_uu]`): only rounding separates them.
+const REDUCTION_REL: f64 = 1e-12;
+/// μ = 0 held level: constant rates, so the integration is exact up to
+/// rounding accumulated over a few thousand steps.
+const FREE_MASS_REL: f64 = 1e-10;
+/// μ = 1e6 against rolling held: the cone is 1e6 wide, but the lifting
+/// wheel's onset and the integration leave an error of the order of a step.
+const LARGE_MU_REL: f64 = 1e-6;
+/// Momentum balance holds to rounding for any law.
+const MOMENTUM_REL: f64 = 1e-10;
+/// Halving the step changes the Coulomb impulse by less than this.
+const CONVERGENCE_REL: f64 = 1e-6;
+
+/// The approach cases: `(twist, contact point (x, y), normal)`: head-on
+/// through `C`, oblique, and off-centre (spinning the robot).
+fn cases() -> Vec<(Vector3<f64>, Vector2<f64>, Vector2<f64>)> {
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    vec![
+        (Vector3::new(1.0, 0.0, 0.0), Vector2::new(0.3, 0.0), Vector2::new(-1.0, 0.0)),
+        (Vector3::new(0.0, 1.0, 0.0), Vector2::new(0.0, 0.3), Vector2::new(0.0, -1.0)),
+        (Vector3::new(s, s, 0.0), Vector2::new(0.15, 0.26), Vector2::new(-0.5, -0.866_025_403_784_438_6)),
+        (Vector3::new(0.8, -0.2, 0.5), Vector2::new(0.28, 0.1), Vector2::new(-1.0, 0.0)),
+    ]
+}
+
+fn model(phi_deg: &[f64; 3]) -> SpatialModel {
+    let params = RobotParams::default();
+    SpatialModel::new(&params, &SpatialGeometry::of(&params), &deg_to_rad(phi_deg)).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+fn run(
+    m: &SpatialModel,
+    twist: &Vector3<f64>,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+    e: f64,
+    root: Root,
+    law: FrictionLaw,
+) -> SpatialImpact {
+    let nu = m.rolling_velocity(twist).unwrap();
+    let contact = SpatialWallContact {
+        point_in_body: Vector3::new(point.x, point.y, 0.0),
+        normal_in_body: *normal,
+        restitution: e,
+    };
+    spatial::impact(m, &nu, &contact, root, law).unwrap()
+}
+
+#[test]
+fn rolling_energy_is_the_planar_one() {
+    let params = RobotParams::default();
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        let u = Vector3::new(0.7, -0.4, 1.3);
+        let nu = m.rolling_velocity(&u).unwrap();
+        let i_uu = caster_model::operational::operational_inertia(
+            &params,
+            &deg_to_rad(&phi),
+            WheelDynamics::Included,
+        );
+        let planar = 0.5 * u.dot(&(i_uu * u));
+        assert!(
+            rel(m.kinetic_energy_j(&nu), planar) < REDUCTION_REL,
+            "{phi:?}: ½νᵀMν = {} vs ½uᵀ[I_uu]u = {planar}",
+            m.kinetic_energy_j(&nu)
+        );
+        let wheels = m.wheel_contact_velocities(&nu);
+        assert!(wheels.iter().all(|v| v.norm() < 1e-14), "{wheels:?}");
+    }
+}
+
+#[test]
+fn held_level_rolling_reduces_to_eq_62_and_the_lagrangian() {
+    let params = RobotParams::default();
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        let phi_rad = deg_to_rad(&phi);
+        let lagrangian = LagrangianModel::new(&params, WheelDynamics::Included);
+        let q = LagrangianModel::coordinates(&phi_rad, [0.0; 3]);
+        for (u, point, normal) in cases() {
+            for e in [0.0, 0.8, 1.0] {
+                let s = run(&m, &u, &point, &normal, e, Root::HeldLevel, FrictionLaw::RollingHeld);
+                let contact = WallContact {
+                    contact_in_body: point,
+                    normal_in_body: normal,
+                    restitution: e,
+                };
+                let paper =
+                    impulse::impulse(&params, &phi_rad, &u, &contact, WheelDynamics::Included)
+                        .unwrap();
+                let lag = lagrangian.impulse(&q, &u, &contact).unwrap();
+                for (name, j) in [("Eq. 62", paper.impulse_n_s), ("Lagrangian", lag.impulse_n_s)] {
+                    assert!(
+                        rel(s.wall_impulse_n_s, j) < REDUCTION_REL,
+                        "{phi:?} {u:?} e {e}: spatial {} vs {name} {j}",
+                        s.wall_impulse_n_s
+                    );
+                }
+                let dt = (Vector3::from(s.twist_after) - Vector3::from(paper.twist_after)).amax();
+                assert!(dt < REDUCTION_REL * u.amax().max(1.0), "{phi:?}: twist off by {dt}");
+                assert!(s.roll_pitch_heave_after.iter().all(|x| x.abs() < 1e-12));
+                assert_eq!(s.modes, vec!["RRR".to_owned()]);
+            }
+        }
+    }
+}
+
+#[test]
+fn held_level_coulomb_slides_with_the_two_mass_free_mass() {
+    // Held level nothing moves vertically, the ground takes no impulse and
+    // so no friction: the wheels slide, whatever μ.
+    let params = RobotParams::default();
+    let lagrangian = LagrangianModel::new(&params, WheelDynamics::Included);
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        let q = LagrangianModel::coordinates(&deg_to_rad(&phi), [0.0; 3]);
+        for (u, point, normal) in cases() {
+            let contact = WallContact {
+                contact_in_body: point,
+                normal_in_body: normal,
+                restitution: 0.8,
+            };
+            let free = lagrangian.free_effective_mass(&q, &contact).unwrap();
+            let v_n = contact.wrench_direction().dot(&u);
+            for mu in [0.0, 1.0] {
+                let s = run(&m, &u, &point, &normal, 0.8, Root::HeldLevel, FrictionLaw::Coulomb { mu });
+                let expected = -1.8 * v_n * free;
+                assert!(
+                    rel(s.wall_impulse_n_s, expected) < FREE_MASS_REL,
+                    "{phi:?} μ {mu}: {} vs (1+e)|v_n| m_free = {expected}",
+                    s.wall_impulse_n_s
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
+    let mut no_solution = 0;
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        for (u, point, normal) in cases() {
+            let nu = m.rolling_velocity(&u).unwrap();
+            let contact = SpatialWallContact {
+                point_in_body: Vector3::new(point.x, point.y, 0.0),
+                normal_in_body: normal,
+                restitution: 0.8,
+            };
+            let large = run(&m, &u, &point, &normal, 0.8, Root::Free, FrictionLaw::Coulomb { mu: 1e6 });
+            momentum_balances(&m, &large, &point, &normal);
+            match spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::RollingHeld) {
+                Ok(rolling) => {
+                    assert!(
+                        rel(large.wall_impulse_n_s, rolling.wall_impulse_n_s) < LARGE_MU_REL,
+                        "{phi:?} {u:?}: μ = 1e6 {} vs rolling held {}",
+                        large.wall_impulse_n_s,
+                        rolling.wall_impulse_n_s
+                    );
+                    momentum_balances(&m, &rolling, &point, &normal);
+                }
+                // Rolling held has no consistent mode here (a wheel that
+                // stays would pull, one that lifts would sink): the μ → ∞
+                // limit keeps that wheel on the ground without load, sliding.
+                Err(SpatialError::NoSolution { .. }) => {
+                    no_solution += 1;
+                    let grazing = large.wheels.iter().any(|w| {
+                        w.slipped && !w.lifted && w.normal_n_s < 1e-3 * large.wall_impulse_n_s
+                    });
+                    assert!(grazing, "{phi:?} {u:?}: {:?}", large.wheels);
+                }
+                Err(other) => panic!("{phi:?} {u:?}: {other}"),
+            }
+        }
+    }
+    // Measured: one of the 16 cases (Fig. 11, off-centre with yaw).
+    assert!(no_solution <= 1, "{no_solution} cases without a rolling-held solution");
+}
+
+/// `Δ(Σ m v) = Σ J` and `Δ(Σ r × m v + I ω) = Σ q × J` about `C`.
+fn momentum_balances(m: &SpatialModel, s: &SpatialImpact, point: &Vector2<f64>, normal: &Vector2<f64>) {
+    let (l0, a0) = m.momentum(&Velocity::from(s.velocity_before));
+    let (l1, a1) = m.momentum(&Velocity::from(s.velocity_after));
+    let wall = Vector3::new(normal.x, normal.y, 0.0) * s.wall_impulse_n_s;
+    let q_wall = Vector3::new(point.x, point.y, 0.0);
+    let (mut force, mut moment) = (wall, q_wall.cross(&wall));
+    for (i, w) in s.wheels.iter().enumerate() {
+        let p = Vector3::new(w.tangential_n_s[0], w.tangential_n_s[1], w.normal_n_s);
+        force += p;
+        moment += m.wheel_contact_point(i).cross(&p);
+    }
+    let scale = s.wall_impulse_n_s;
+    assert!(((l1 - l0) - force).amax() < MOMENTUM_REL * scale, "linear: {:?} vs {force:?}", l1 - l0);
+    assert!(((a1 - a0) - moment).amax() < MOMENTUM_REL * scale, "angular: {:?} vs {moment:?}", a1 - a0);
+}
+
+#[test]
+fn coulomb_keeps_the_cone_gains_no_energy_and_balances_momentum() {
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        for (u, point, normal) in cases() {
+            for mu in [0.0, 0.3, 0.6, 1.0, 1.5] {
+                for e in [0.0, 0.5, 1.0] {
+                    let s = run(&m, &u, &point, &normal, e, Root::Free, FrictionLaw::Coulomb { mu });
+                    let before = m.kinetic_energy_j(&Velocity::from(s.velocity_before));
+                    assert!(
+                        s.energy_lost_j >= -1e-9 * before,
+                        "{phi:?} μ {mu} e {e}: energy gained {}",
+                        -s.energy_lost_j
+                    );
+                    for w in &s.wheels {
+                        let t = w.tangential_n_s[0].hypot(w.tangential_n_s[1]);
+                        assert!(w.normal_n_s >= -1e-12, "pulling wheel {w:?}");
+                        assert!(t <= mu * w.normal_n_s * (1.0 + 1e-9) + 1e-12, "outside the cone {w:?}");
+                        assert!(w.contact_velocity_after_m_per_s[2] >= -1e-9, "into the ground {w:?}");
+                    }
+                    momentum_balances(&m, &s, &point, &normal);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn darboux_keller_integration_has_converged() {
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        for (u, point, normal) in cases() {
+            let nu = m.rolling_velocity(&u).unwrap();
+            let contact = SpatialWallContact {
+                point_in_body: Vector3::new(point.x, point.y, 0.0),
+                normal_in_body: normal,
+                restitution: 0.8,
+            };
+            for mu in [0.3, 1.0] {
+                let at = |steps| {
+                    coulomb::impact_with_steps(&m, &nu, &contact, Root::Free, mu, steps)
+                        .unwrap()
+                        .wall_impulse_n_s
+                };
+                let (coarse, fine) = (at(coulomb::STEPS_PER_PHASE), at(2 * coulomb::STEPS_PER_PHASE));
+                assert!(rel(coarse, fine) < CONVERGENCE_REL, "{phi:?} μ {mu}: {coarse} vs {fine}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_free_root_lifts_the_wall_side_wheel_at_bumper_height() {
+    // Fig. 8 head-on along +y: the wall impulse at C's height above the
+    // wheels pitches the nose up and chain 3 (at +y) leaves the ground.
+    let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
+    let (u, point, normal) = cases()[1];
+    let s = run(&m, &u, &point, &normal, 0.8, Root::Free, FrictionLaw::RollingHeld);
+    assert_eq!(s.modes, vec!["RRL".to_owned()]);
+    assert!(s.wheels[2].lifted && !s.wheels[0].lifted && !s.wheels[1].lifted);
+    assert!(s.roll_pitch_heave_after[0] > 0.0, "nose up: roll rate about x > 0");
+}
+
+#[test]
+fn bad_inputs_are_refused() {
+    let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
+    let (u, point, normal) = cases()[0];
+    let contact = SpatialWallContact {
+        point_in_body: Vector3::new(point.x, point.y, 0.0),
+        normal_in_body: normal,
+        restitution: 0.8,
+    };
+    let nu = m.rolling_velocity(&u).unwrap();
+    for mu in [-0.1, f64::NAN, f64::INFINITY] {
+        let err = spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::Coulomb { mu }).unwrap_err();
+        assert!(err.to_string().contains("mu"), "{err}");
+    }
+    let mut sliding = nu;
+    sliding[spatial::spin(0)] += 1.0;
+    let err = spatial::impact(&m, &sliding, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
+    assert!(matches!(err, SpatialError::NotRolling { wheel: 1, .. }), "{err}");
+    let away = m.rolling_velocity(&(-u)).unwrap();
+    let err = spatial::impact(&m, &away, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
+    assert!(err.to_string().contains("not approaching"), "{err}");
+}
