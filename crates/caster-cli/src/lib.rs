@@ -14,6 +14,7 @@
 mod args;
 mod junit;
 mod model_cmd;
+mod model_spatial;
 mod reproduce_cmd;
 mod run_cmd;
 mod sensitivity_cmd;

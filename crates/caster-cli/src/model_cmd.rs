@@ -82,6 +82,8 @@ struct ImpulseArgs {
     /// The model without wheel dynamics (platform only).
     #[arg(long)]
     no_wheels: bool,
+    #[command(flatten)]
+    spatial: crate::model_spatial::SpatialArgs,
 }
 
 /// The arguments of `caster model torque`.
@@ -117,7 +119,7 @@ fn refused(e: &ModelError) -> CliError {
     }
 }
 
-fn emit(
+pub(crate) fn emit(
     out: &mut dyn Write,
     json: bool,
     value: &serde_json::Value,
@@ -135,7 +137,7 @@ fn emit(
     Ok(())
 }
 
-fn header(common: &Common, what: &str) -> String {
+pub(crate) fn header(common: &Common, what: &str) -> String {
     let [a, b, c] = common.phi_deg;
     format!(
         "{what} at φ = ({a}°, {b}°, {c}°), formulation {}\n",
@@ -232,6 +234,7 @@ fn impulse(q: &ImpulseArgs, out: &mut dyn Write) -> Result<(), CliError> {
         contact,
         restitution,
         no_wheels,
+        spatial,
     } = q;
     let params = common.robot()?;
     let wall = WallContact {
@@ -239,6 +242,14 @@ fn impulse(q: &ImpulseArgs, out: &mut dyn Write) -> Result<(), CliError> {
         normal_in_body: Vector2::from(*normal),
         restitution: *restitution,
     };
+    if spatial.spatial {
+        if *no_wheels || common.formulation != Formulation::Paper {
+            return Err(CliError::usage(
+                "--spatial is its own model: it takes neither --no-wheels nor --formulation",
+            ));
+        }
+        return crate::model_spatial::impulse(common, spatial, &params, twist, &wall, out);
+    }
     let r = formulation::impulse(
         common.formulation,
         &params,

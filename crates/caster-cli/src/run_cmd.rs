@@ -111,6 +111,7 @@ pub fn table(r: &SceneReport) -> String {
     );
     t += &rest_line(r);
     t += &impulse_lines(r);
+    t += &spatial_lines(r);
     t += &twist_lines(r);
     if let Some(s) = r.sim.as_ref() {
         t += &after_lines(r, s);
@@ -194,6 +195,38 @@ fn impulse_lines(r: &SceneReport) -> String {
         );
     }
     t
+}
+
+/// The spatial model's prediction for a free root: the reference there.
+fn spatial_lines(r: &SceneReport) -> String {
+    let Some(s) = &r.spatial else {
+        return String::new();
+    };
+    let i = &s.impact;
+    let law = match i.law {
+        caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
+        caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
+    };
+    let fates: Vec<&str> = i
+        .wheels
+        .iter()
+        .map(|w| match (w.lifted, w.slipped) {
+            (true, _) => "lifts",
+            (false, true) => "slips",
+            (false, false) => "rolls",
+        })
+        .collect();
+    format!(
+        "  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {} ({})\n  {:<44} {}\n",
+        format!("impulse, spatial model, {law} (N·s)"),
+        i.wall_impulse_n_s,
+        p(r.spatial_rel_error),
+        "  wheels 1, 2, 3",
+        fates.join(", "),
+        i.modes.join(" → "),
+        "twist after, spatial model",
+        v3(Some(i.twist_after))
+    )
 }
 
 /// The twist after impact, exact and simulated.

@@ -34,6 +34,34 @@ impl SimRobot {
         self.world.wake_up(self.platform, true);
     }
 
+    /// Set all 12 generalized velocities of a free root, in the spatial
+    /// model's coordinates ([`SimRobot::spatial_velocity`]): any motion,
+    /// pitch, roll and heave included, consistent with the ground or not.
+    ///
+    /// # Errors
+    /// [`SimError::Joint`] with the root held level (it has no roll, pitch).
+    pub fn set_spatial_velocity(&mut self, nu: &[f64; 12]) -> Result<(), SimError> {
+        if self.settings.root == RootMode::HeldLevel {
+            return Err(SimError::Joint("a held-level root has no roll or pitch velocity"));
+        }
+        let to_world = self.platform_pose().rotation;
+        let v = to_world * Vector::new(nu[0], nu[1], nu[2]);
+        let w = to_world * Vector::new(nu[3], nu[4], nu[5]);
+        let dofs = self.dofs;
+        let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)?;
+        let mut gv = mb.generalized_velocity_mut();
+        let p = dofs.platform;
+        for (k, x) in [v.x, v.y, v.z, w.x, w.y, w.z].into_iter().enumerate() {
+            gv[p + k] = x;
+        }
+        for i in 0..CHAINS {
+            gv[dofs.steer[i]] = nu[6 + i];
+            gv[dofs.spin[i]] = nu[9 + i];
+        }
+        self.world.wake_up(self.platform, true);
+        Ok(())
+    }
+
     /// Apply an impulse (N·s, world frame) at a world point of the platform,
     /// spread over the next step as a constant force, so that the step's
     /// contact solve (ground friction included) responds to it. The force is

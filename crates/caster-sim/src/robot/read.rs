@@ -46,6 +46,34 @@ impl SimRobot {
         }
     }
 
+    /// The 12 generalized velocities in the spatial model's coordinates
+    /// (`caster_model::spatial`): the velocity of `C` and the platform's
+    /// angular velocity in the platform's body frame, then the steering
+    /// rates and the wheel spins, read from the multibody. With the root
+    /// held level the angular velocity has only its yaw.
+    #[must_use]
+    pub fn spatial_velocity(&self) -> [f64; 12] {
+        let (mb, _) = self.multibody();
+        let gv = mb.generalized_velocity();
+        let p = self.dofs.platform;
+        let (v_world, w_world) = if self.settings.root == RootMode::HeldLevel {
+            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
+        } else {
+            (
+                v3(gv[p], gv[p + 1], gv[p + 2]),
+                v3(gv[p + 3], gv[p + 4], gv[p + 5]),
+            )
+        };
+        let to_body = self.platform_pose().rotation.inverse();
+        let (v, w) = (to_body * v_world, to_body * w_world);
+        let mut nu = [v.x, v.y, v.z, w.x, w.y, w.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for i in 0..CHAINS {
+            nu[6 + i] = gv[self.dofs.steer[i]];
+            nu[9 + i] = gv[self.dofs.spin[i]];
+        }
+        nu
+    }
+
     /// Linear (of the centre of mass) and angular velocity of a robot body,
     /// world frame, from the multibody's own body Jacobian and generalized
     /// velocities (never from the possibly stale `RigidBody` velocities).
