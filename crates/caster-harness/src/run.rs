@@ -340,7 +340,7 @@ impl<'a, S: Subject> Run<'a, S> {
             Err(why) => return report.failed(why),
         };
         if scene.engine.root == RootMode::Free {
-            match predict_spatial(&scene.robot, &scene.engine, &phi_pre, &u_pre, &contact) {
+            match predict_spatial(&scene.robot, &scene.engine, pre, &contact) {
                 Ok(s) => predicted.spatial = Some(s),
                 Err(why) => return report.failed(why),
             }

@@ -6,7 +6,7 @@ use caster_model::spatial::{
     self, FrictionLaw, Root, SpatialGeometry, SpatialImpact, SpatialModel, SpatialWallContact,
 };
 use caster_model::{RobotParams, WallContact};
-use caster_sim::EngineSettings;
+use caster_sim::{EngineSettings, SimState};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -24,13 +24,18 @@ pub struct SpatialPrediction {
     pub contact_point_in_body_m: [f64; 3],
     /// Each wheel's ground contact point, body frame from `C` (m).
     pub wheel_contact_points_in_body_m: [[f64; 3]; 3],
+    /// The engine's own 12-velocity just before contact (the model's
+    /// `velocity_before` is the rolling velocity of its planar twist; the
+    /// difference is the engine's residual heave, tilt and slip).
+    pub engine_velocity_before: [f64; 12],
     /// What the model gives: impulses, modes, the 12-velocity before and after.
     #[serde(flatten)]
     pub impact: SpatialImpact,
 }
 
-/// The spatial prediction at the state just before contact (planar twist
-/// `u_pre`, rolling), with the engine's friction and roll/pitch inertia.
+/// The spatial prediction at the engine's state just before contact `pre`
+/// (its steering angles, and the rolling velocity of its planar twist),
+/// with the engine's friction and roll/pitch inertia.
 ///
 /// # Errors
 /// [`RunError::Spatial`] if the spatial model refuses or the rigid impact
@@ -38,10 +43,11 @@ pub struct SpatialPrediction {
 pub fn predict_spatial(
     params: &RobotParams,
     settings: &EngineSettings,
-    phi_rad: &[f64; 3],
-    u_pre: &Vector3<f64>,
+    pre: &SimState,
     contact: &WallContact,
 ) -> Result<SpatialPrediction, RunError> {
+    let phi_rad = &pre.chains.map(|c| c.phi_rad);
+    let u_pre = &Vector3::from(pre.twist_in_body);
     let geometry = SpatialGeometry {
         platform_roll_pitch_inertia_kg_m2: settings
             .platform_roll_pitch_inertia_kg_m2
@@ -61,6 +67,7 @@ pub fn predict_spatial(
         platform_roll_pitch_inertia_kg_m2: geometry.platform_roll_pitch_inertia_kg_m2,
         contact_point_in_body_m: contact3.point_in_body.into(),
         wheel_contact_points_in_body_m: std::array::from_fn(|i| model.wheel_contact_point(i).into()),
+        engine_velocity_before: pre.spatial_velocity,
         impact,
     })
 }

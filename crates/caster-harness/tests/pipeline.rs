@@ -31,6 +31,7 @@ fn snapshot(time_s: f64, v: f64) -> Snapshot {
             twist_in_body: [v, 0.0, 0.0],
             vertical_velocity_m_per_s: 0.0,
             chains: [chain; 3],
+            spatial_velocity: [0.0; 12],
         },
         kinetic_energy_j: 0.5 * v * v,
     }

@@ -1,6 +1,7 @@
 //! Cost of the analytic model's hot quantities (release): the operational
 //! inertia and one wall impulse, for the paper's closed form and for the
-//! independent Lagrangian model, plus the orthogonal complement.
+//! independent Lagrangian model, plus the orthogonal complement, and the
+//! spatial impact (model, rolling held, Coulomb).
 //!
 //! `cargo bench -p caster-model --bench model`
 
@@ -65,6 +66,47 @@ fn bench(c: &mut Criterion) {
     g.bench_function("noc_model", |b| {
         b.iter(|| NocModel::new(black_box(&params), black_box(&phi)))
     });
+    g.finish();
+    spatial(c, &params, &phi, &u, &contact);
+}
+
+/// The spatial impact: building the 12×12 model, rolling held (2³ modes,
+/// closed form) and Coulomb (Darboux–Keller integration) at μ = 0.3 and 1.
+fn spatial(
+    c: &mut Criterion,
+    params: &RobotParams,
+    phi: &[f64; 3],
+    u: &Vector3<f64>,
+    contact: &WallContact,
+) {
+    use caster_model::spatial::{
+        self, FrictionLaw, Root, SpatialGeometry, SpatialModel, SpatialWallContact,
+    };
+    let mut g = c.benchmark_group("spatial");
+    let geometry = SpatialGeometry::of(params);
+    g.bench_function("model", |b| {
+        b.iter(|| SpatialModel::new(black_box(params), black_box(&geometry), black_box(phi)))
+    });
+    let model = SpatialModel::new(params, &geometry, phi).expect("valid parameters");
+    let nu = model.rolling_velocity(u).expect("a chain can roll");
+    let wall = SpatialWallContact::at_bumper_height(params, contact);
+    for (name, law) in [
+        ("rolling_held", FrictionLaw::RollingHeld),
+        ("coulomb_mu_0.3", FrictionLaw::Coulomb { mu: 0.3 }),
+        ("coulomb_mu_1", FrictionLaw::Coulomb { mu: 1.0 }),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                spatial::impact(
+                    black_box(&model),
+                    black_box(&nu),
+                    black_box(&wall),
+                    Root::Free,
+                    law,
+                )
+            })
+        });
+    }
     g.finish();
 }
 

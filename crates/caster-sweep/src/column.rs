@@ -36,10 +36,21 @@ pub enum Column {
     SimTwist,
     /// The engine's effective restitution.
     SimRestitution,
+    /// The spatial model's wall impulse (N·s), free root only.
+    SpatialImpulse,
+    /// The exact (planar) model vs the spatial one, relative: how far the
+    /// paper's impulse is off for a free robot.
+    ExactVsSpatialRel,
+    /// How many wheels the spatial model lifts off the ground.
+    SpatialLifted,
+    /// How many wheels slip at some instant of the spatial impact.
+    SpatialSlipped,
+    /// The engine vs the spatial model, relative (free root).
+    SimVsSpatialRel,
 }
 
 /// The results, in CSV order after the inputs.
-const RESULTS: [Column; 13] = [
+const RESULTS: [Column; 18] = [
     Column::ActuatorCondition,
     Column::ExactImpulse,
     Column::ExactMass,
@@ -53,6 +64,11 @@ const RESULTS: [Column; 13] = [
     Column::TwoMassRel,
     Column::SimTwist,
     Column::SimRestitution,
+    Column::SpatialImpulse,
+    Column::ExactVsSpatialRel,
+    Column::SpatialLifted,
+    Column::SpatialSlipped,
+    Column::SimVsSpatialRel,
 ];
 
 /// Number of numeric columns.
@@ -94,19 +110,24 @@ impl Column {
     pub const fn index(self) -> usize {
         match self {
             Self::Input(i) => i.index(),
-            Self::ActuatorCondition => 10,
-            Self::ExactImpulse => 11,
-            Self::ExactMass => 12,
-            Self::ExactEnergy => 13,
-            Self::IncompleteImpulse => 14,
-            Self::IncompleteRel => 15,
-            Self::IncompleteTwist => 16,
-            Self::LagrangianRel => 17,
-            Self::SimImpulse => 18,
-            Self::SimRel => 19,
-            Self::TwoMassRel => 20,
-            Self::SimTwist => 21,
-            Self::SimRestitution => 22,
+            Self::ActuatorCondition => 11,
+            Self::ExactImpulse => 12,
+            Self::ExactMass => 13,
+            Self::ExactEnergy => 14,
+            Self::IncompleteImpulse => 15,
+            Self::IncompleteRel => 16,
+            Self::IncompleteTwist => 17,
+            Self::LagrangianRel => 18,
+            Self::SimImpulse => 19,
+            Self::SimRel => 20,
+            Self::TwoMassRel => 21,
+            Self::SimTwist => 22,
+            Self::SimRestitution => 23,
+            Self::SpatialImpulse => 24,
+            Self::ExactVsSpatialRel => 25,
+            Self::SpatialLifted => 26,
+            Self::SpatialSlipped => 27,
+            Self::SimVsSpatialRel => 28,
         }
     }
 
@@ -128,6 +149,11 @@ impl Column {
             Self::TwoMassRel => "two_mass_rel_error",
             Self::SimTwist => "sim_twist_rel_error",
             Self::SimRestitution => "sim_effective_restitution",
+            Self::SpatialImpulse => "spatial_impulse_n_s",
+            Self::ExactVsSpatialRel => "exact_vs_spatial_rel_error",
+            Self::SpatialLifted => "spatial_lifted_wheels",
+            Self::SpatialSlipped => "spatial_slipped_wheels",
+            Self::SimVsSpatialRel => "sim_vs_spatial_rel_error",
         }
     }
 

@@ -6,7 +6,10 @@ use caster_model::kinematics::actuator_condition;
 use caster_model::lagrangian::LagrangianModel;
 use caster_model::operational::operational_inertia;
 use caster_model::{WallContact, WheelDynamics};
-use caster_sim::SimRobot;
+use caster_model::spatial::{
+    self, FrictionLaw, Root, SpatialError, SpatialGeometry, SpatialModel, SpatialWallContact,
+};
+use caster_sim::{RootMode, SimRobot};
 use nalgebra::{Vector2, Vector3};
 
 use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
@@ -166,6 +169,7 @@ pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &RestCache) -> Row {
                 v[Column::TwoMassRel.index()] = report.two_mass_rel_error;
                 v[Column::SimTwist.index()] = report.twist_rel_error;
                 v[Column::SimRestitution.index()] = Some(sim.effective_restitution);
+                v[Column::SimVsSpatialRel.index()] = report.spatial_rel_error;
                 if !report.passed {
                     row.status = Status::Failed;
                     row.note = one_line(&report.failures.join("; "));
@@ -193,7 +197,8 @@ fn analytic(
     p: &Point,
     v: &mut [Option<f64>; COLUMN_COUNT],
 ) -> Result<(), String> {
-    let params = &plan.sweep.robot;
+    let robot = plan.robot_at(p);
+    let params = &robot;
     let phi = caster_model::deg_to_rad(&p.phi_deg);
     let travel = Vector2::from(travel_in_body(p.direction_deg));
     let normal = normal_in_body(p.direction_deg, p.incidence_deg);
@@ -235,5 +240,46 @@ fn analytic(
     v[Column::IncompleteRel.index()] = Some(rel(incomplete.impulse_n_s));
     v[Column::IncompleteTwist.index()] = Some(twist_err);
     v[Column::LagrangianRel.index()] = Some(rel(lagrangian.impulse_n_s));
+    if plan.sweep.engine.root == RootMode::Free {
+        spatial(plan, p, &u, &contact, exact.impulse_n_s, v)?;
+    }
+    Ok(())
+}
+
+/// The spatial model for a free root (`docs/spatial.md`): its impulse with
+/// the point's friction, how far the planar one is from it, and how many
+/// wheels lift and slip.
+fn spatial(
+    plan: &SweepPlan,
+    p: &Point,
+    u: &Vector3<f64>,
+    contact: &WallContact,
+    exact_n_s: f64,
+    v: &mut [Option<f64>; COLUMN_COUNT],
+) -> Result<(), String> {
+    let engine = plan.engine_at(p);
+    let geometry = SpatialGeometry {
+        platform_roll_pitch_inertia_kg_m2: engine
+            .platform_roll_pitch_inertia_kg_m2
+            .unwrap_or_else(|| plan.robot_at(p).platform_inertia_roll_pitch_kg_m2()),
+    };
+    let robot = plan.robot_at(p);
+    let phi = caster_model::deg_to_rad(&p.phi_deg);
+    let refused = |e: SpatialError| format!("the spatial model refused the point: {e}");
+    let model = SpatialModel::new(&robot, &geometry, &phi).map_err(|e| refused(e.into()))?;
+    let nu = model.rolling_velocity(u).map_err(|e| refused(e.into()))?;
+    let wall = SpatialWallContact::at_bumper_height(&robot, contact);
+    let law = FrictionLaw::Coulomb {
+        mu: engine.ground_friction(),
+    };
+    let r = spatial::impact(&model, &nu, &wall, Root::Free, law).map_err(refused)?;
+    let count = |f: fn(&caster_model::spatial::WheelImpulse) -> bool| {
+        Some(r.wheels.iter().filter(|w| f(w)).count() as f64)
+    };
+    v[Column::SpatialImpulse.index()] = Some(r.wall_impulse_n_s);
+    v[Column::ExactVsSpatialRel.index()] =
+        Some((exact_n_s - r.wall_impulse_n_s) / r.wall_impulse_n_s);
+    v[Column::SpatialLifted.index()] = count(|w| w.lifted);
+    v[Column::SpatialSlipped.index()] = count(|w| w.slipped);
     Ok(())
 }

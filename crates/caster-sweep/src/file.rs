@@ -83,8 +83,11 @@ pub struct Axes {
     pub dt_s: Option<AxisSpec>,
     /// Rapier's stabilization iterations (an integer); `compare = "engine"` only.
     pub stabilization_iterations: Option<AxisSpec>,
-    /// Wheel friction coefficient; `compare = "engine"` only.
+    /// Wheel friction coefficient; `compare = "engine"`, or with a free
+    /// root (`[engine] root = "free"`, the spatial model's μ).
     pub wheel_friction: Option<AxisSpec>,
+    /// The bumper's contact height above the ground (m).
+    pub bumper_height_m: Option<AxisSpec>,
 }
 
 /// The wall's setup shared by every point (incidence and restitution are axes).

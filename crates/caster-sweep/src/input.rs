@@ -1,9 +1,14 @@
 //! The inputs a sweep can vary, as one fixed set: each with its name in
 //! files and CSV columns, its default, its domain and what it changes.
 
+use caster_model::RobotParams;
 use caster_sim::EngineSettings;
 
 use crate::{Axes, AxisSpec, Point};
+
+/// The highest bumper a sweep may put on the robot (m): far above any
+/// bumper of a 7 cm tall robot, still a finite, checked domain.
+pub const MAX_BUMPER_HEIGHT_M: f64 = 1.0;
 
 /// One input of a sweep point. [`Input::ALL`] is the point-numbering order,
 /// outermost first (points that share a robot at rest are consecutive, so a
@@ -31,11 +36,13 @@ pub enum Input {
     Speed,
     /// Coefficient of restitution `e`.
     Restitution,
+    /// The bumper's contact height above the ground (m).
+    BumperHeight,
 }
 
 impl Input {
     /// Every input, outermost first.
-    pub const ALL: [Self; 10] = [
+    pub const ALL: [Self; 11] = [
         Self::Phi1,
         Self::Phi2,
         Self::Phi3,
@@ -46,6 +53,7 @@ impl Input {
         Self::Incidence,
         Self::Speed,
         Self::Restitution,
+        Self::BumperHeight,
     ];
 
     /// Its position in [`Input::ALL`] (and among the CSV's columns).
@@ -68,6 +76,7 @@ impl Input {
             Self::Incidence => "incidence_deg",
             Self::Speed => "speed_m_per_s",
             Self::Restitution => "restitution",
+            Self::BumperHeight => "bumper_height_m",
         }
     }
 
@@ -120,9 +129,10 @@ impl Input {
     }
 
     /// Its value when the sweep file leaves it out: steering angles and
-    /// direction 0°, head-on, 1 m/s, e = 0.8, the `[engine]` table's settings.
+    /// direction 0°, head-on, 1 m/s, e = 0.8, the `[engine]` table's
+    /// settings, the robot's bumper height.
     #[must_use]
-    pub fn default_in(self, engine: &EngineSettings) -> f64 {
+    pub fn default_in(self, engine: &EngineSettings, robot: &RobotParams) -> f64 {
         match self {
             Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction | Self::Incidence => 0.0,
             Self::StabilizationIterations => engine.stabilization_iterations as f64,
@@ -130,6 +140,7 @@ impl Input {
             Self::ImpactStep => engine.dt_s,
             Self::Speed => 1.0,
             Self::Restitution => caster_harness::scene::DEFAULT_RESTITUTION,
+            Self::BumperHeight => robot.bumper_contact_height_m(),
         }
     }
 
@@ -152,6 +163,10 @@ impl Input {
                 "time steps in (0, 0.05] s",
             ),
             Self::Restitution => ((0.0..=1.0).contains(&v), "numbers in [0, 1]"),
+            Self::BumperHeight => (
+                v.is_finite() && v > 0.0 && v <= MAX_BUMPER_HEIGHT_M,
+                "heights in (0, 1] m",
+            ),
             Self::WheelFriction => (v.is_finite() && v >= 0.0, "numbers >= 0"),
             Self::StabilizationIterations => (
                 v.is_finite()
@@ -178,6 +193,7 @@ impl Input {
             Self::Incidence => axes.incidence_deg.as_ref(),
             Self::Speed => axes.speed_m_per_s.as_ref(),
             Self::Restitution => axes.restitution.as_ref(),
+            Self::BumperHeight => axes.bumper_height_m.as_ref(),
         }
     }
 
@@ -195,6 +211,7 @@ impl Input {
             Self::Incidence => p.incidence_deg,
             Self::Speed => p.speed_m_per_s,
             Self::Restitution => p.restitution,
+            Self::BumperHeight => p.bumper_height_m,
         }
     }
 

@@ -29,14 +29,25 @@ pub fn summarized_metrics(plan: &SweepPlan) -> Vec<Column> {
         Column::IncompleteTwist,
         Column::LagrangianRel,
     ];
+    if free_root(plan) {
+        m.push(Column::ExactVsSpatialRel);
+    }
     if plan.sweep.compare == Compare::Engine {
         m.push(Column::SimRel);
         if engine_bounces(plan) {
             m.push(Column::TwoMassRel);
         }
         m.push(Column::SimTwist);
+        if free_root(plan) {
+            m.push(Column::SimVsSpatialRel);
+        }
     }
     m
+}
+
+/// A free root: the spatial model's columns are computed.
+fn free_root(plan: &SweepPlan) -> bool {
+    plan.sweep.engine.root == caster_sim::RootMode::Free
 }
 
 fn engine_bounces(plan: &SweepPlan) -> bool {
@@ -47,10 +58,16 @@ fn engine_bounces(plan: &SweepPlan) -> bool {
 #[must_use]
 pub fn mapped_metrics(plan: &SweepPlan) -> Vec<Column> {
     let mut m = vec![Column::IncompleteRel];
+    if free_root(plan) {
+        m.extend([Column::ExactVsSpatialRel, Column::SpatialLifted]);
+    }
     if plan.sweep.compare == Compare::Engine {
         m.push(Column::SimRel);
         if engine_bounces(plan) {
             m.push(Column::TwoMassRel);
+        }
+        if free_root(plan) {
+            m.push(Column::SimVsSpatialRel);
         }
     }
     m

@@ -5,7 +5,8 @@ use caster_harness::scene::{
     Approach, RestitutionMode, Scene, SceneError, Wall, check_robot_and_engine, error_at,
     parse_located,
 };
-use caster_sim::EngineSettings;
+use caster_model::RobotParams;
+use caster_sim::{EngineSettings, RootMode};
 
 use crate::point::SplitMix64;
 use crate::{
@@ -106,7 +107,14 @@ fn resolve_axes(sweep: &Sweep, at: &At<'_>) -> Result<Vec<Axis>, SceneError> {
     for input in Input::ALL {
         let spec = input.spec(&sweep.axes);
         let name = input.name();
-        if input.is_engine_setting() && spec.is_some() && sweep.compare == Compare::Analytic {
+        // μ also sets the spatial model's friction, which a free root's
+        // analytic comparison computes.
+        let spatial_mu = input == Input::WheelFriction && sweep.engine.root == RootMode::Free;
+        if input.is_engine_setting()
+            && spec.is_some()
+            && sweep.compare == Compare::Analytic
+            && !spatial_mu
+        {
             return Err(at(
                 "axes",
                 name,
@@ -118,7 +126,7 @@ fn resolve_axes(sweep: &Sweep, at: &At<'_>) -> Result<Vec<Axis>, SceneError> {
         axes.push(resolve(
             input,
             spec,
-            input.default_in(&sweep.engine),
+            input.default_in(&sweep.engine, &sweep.robot),
             grid,
             at,
         )?);
@@ -386,6 +394,7 @@ impl SweepPlan {
             incidence_deg: at(Input::Incidence),
             speed_m_per_s: at(Input::Speed),
             restitution: at(Input::Restitution),
+            bumper_height_m: at(Input::BumperHeight),
         }
     }
 
@@ -397,6 +406,21 @@ impl SweepPlan {
             stabilization_iterations: p.stabilization_iterations,
             wheel_friction: p.wheel_friction,
             ..self.sweep.engine
+        }
+    }
+
+    /// The robot at a point: the sweep's, with the point's bumper height
+    /// (left as the sweep file gives it where the point has its default).
+    #[must_use]
+    pub fn robot_at(&self, p: &Point) -> RobotParams {
+        let robot = self.sweep.robot;
+        if p.bumper_height_m == robot.bumper_contact_height_m() {
+            robot
+        } else {
+            RobotParams {
+                bumper_height_m: Some(p.bumper_height_m),
+                ..robot
+            }
         }
     }
 
@@ -422,7 +446,7 @@ impl SweepPlan {
                 p.speed_m_per_s,
                 p.restitution
             ),
-            robot: s.robot,
+            robot: self.robot_at(p),
             approach: Approach {
                 phi_deg: p.phi_deg,
                 speed_m_per_s: p.speed_m_per_s,

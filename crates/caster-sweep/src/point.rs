@@ -23,6 +23,8 @@ pub struct Point {
     pub speed_m_per_s: f64,
     /// Coefficient of restitution.
     pub restitution: f64,
+    /// The bumper's contact height above the ground (m).
+    pub bumper_height_m: f64,
 }
 
 /// `splitmix64`: a tiny, well-mixed generator, enough for sampling and

@@ -17,13 +17,16 @@
 //! * **lift**: `dP = 0`, consistent when `dc_n ≥ 0`.
 //!
 //! A wheel off the ground (`c_n > 0`) has no contact. All `3^k` modes of the
-//! `k` wheels on the ground are tried at every step; if more than one gives
+//! `k` wheels on the ground are tried at the start, after every event and
+//! wherever the current mode stops being consistent; if more than one gives
 //! different rates, or none is consistent, the impact has no single rigid
 //! solution and the error says where. Compression ends where the wall's
 //! normal velocity reaches zero (at `Λ_c`), restitution at `(1+e)Λ_c`
 //! (Poisson). Steps are Heun's (second order) inside one mode and are cut at
 //! the events (end of compression, a sliding wheel coming to rest, a lifted
-//! wheel landing); the step count is [`STEPS_PER_PHASE`].
+//! wheel landing); [`STEPS_PER_PHASE`] sets their length while a wheel
+//! slips. With no wheel slipping the rates are constant until the next
+//! event, and one step reaches it exactly.
 
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 
@@ -34,9 +37,10 @@ use super::{
 use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::kinematics::CHAINS;
 
-/// Integration steps over the compression phase (the restitution phase takes
-/// `e` times as many). The tests show the wall impulse converged to < 1e-7
-/// relative at this count (halving the step changes it by less).
+/// Integration steps over the compression phase while a wheel slips (the
+/// step is the unconstrained robot's compression impulse over this count).
+/// Halving the step changes the wall impulse by less than 1e-6 relative
+/// (`tests/spatial.rs`).
 pub const STEPS_PER_PHASE: usize = 4000;
 
 /// A contact velocity counts as zero below this fraction of the approach
@@ -296,6 +300,8 @@ impl Problem {
 /// the mode and what it has met.
 struct Integration<'a> {
     problem: &'a Problem,
+    /// The nominal step, for a constant-rate step with no event ahead.
+    fallback_step: f64,
     c: DVector<f64>,
     p: DVector<f64>,
     current: Option<[Mode; CHAINS]>,
@@ -351,6 +357,11 @@ impl Integration<'_> {
     fn cut(&self, rates: &Rates, h: f64, compressing: bool) -> (f64, Event) {
         let (c, dc) = (&self.c, &rates.dc);
         let mut best = (h, Event::None);
+        // A compression that never ends with constant rates is impossible
+        // (the wall's effective mass is positive); keep the step finite.
+        if !best.0.is_finite() && !(compressing && dc[WALL] > 0.0) {
+            best.0 = self.fallback_step;
+        }
         let mut consider = |at: f64, event: Event| {
             if at < best.0 {
                 best = (at.max(0.0), event);
@@ -376,10 +387,13 @@ impl Integration<'_> {
         best
     }
 
-    /// One Heun step of at most `h`; returns the event that ended it.
-    fn step(&mut self, h: f64, compressing: bool) -> Result<Event, SpatialError> {
+    /// One Heun step of at most `h` (or, with no wheel slipping, of at most
+    /// `remaining`: the rates then stay constant until an event, so one
+    /// step is exact); returns the event that ended it.
+    fn step(&mut self, h: f64, remaining: f64, compressing: bool) -> Result<Event, SpatialError> {
         let first = self.rates()?;
-        let (h, event) = self.cut(&first, h, compressing);
+        let constant = !first.modes.contains(&Mode::Slip);
+        let (h, event) = self.cut(&first, if constant { remaining } else { h }, compressing);
         let predicted = &self.c + &first.dc * h;
         let dp = match self.problem.rates_in(&predicted, &first.modes) {
             Some(second) if event == Event::None => (&first.dp + &second.dp) * 0.5,
@@ -451,16 +465,6 @@ pub fn impact_with_steps(
     }
     let (wall, v_n) = prepare(model, nu_before, contact)?;
     let problem = Problem::new(model, &wall, root, mu, VELOCITY_ZERO_TOLERANCE * v_n.abs());
-    let mut c = DVector::zeros(problem.rows);
-    c[WALL] = v_n;
-    let mut run = Integration {
-        problem: &problem,
-        c,
-        p: DVector::zeros(problem.rows),
-        current: None,
-        modes: Vec::new(),
-        slipped: [false; CHAINS],
-    };
     // The smallest effective mass at the wall is the unconstrained robot's,
     // 1/K_ww: compression lasts at least this impulse.
     let free_mass = 1.0 / problem.k[(WALL, WALL)];
@@ -473,11 +477,22 @@ pub fn impact_with_steps(
         .into());
     }
     let h = v_n.abs() * free_mass / steps_per_phase as f64;
+    let mut c = DVector::zeros(problem.rows);
+    c[WALL] = v_n;
+    let mut run = Integration {
+        problem: &problem,
+        fallback_step: h,
+        c,
+        p: DVector::zeros(problem.rows),
+        current: None,
+        modes: Vec::new(),
+        slipped: [false; CHAINS],
+    };
     let limit = 1000 * steps_per_phase;
     let mut steps = 0;
     while run.c[WALL] < 0.0 {
         steps += 1;
-        if steps > limit || run.step(h, true)? == Event::CompressionEnds {
+        if steps > limit || run.step(h, f64::INFINITY, true)? == Event::CompressionEnds {
             break;
         }
     }
@@ -485,7 +500,8 @@ pub fn impact_with_steps(
     let target = (1.0 + contact.restitution) * compression;
     while run.wall_impulse() < target && steps <= limit {
         steps += 1;
-        run.step(h.min(target - run.wall_impulse()), false)?;
+        let remaining = target - run.wall_impulse();
+        run.step(h.min(remaining), remaining, false)?;
     }
     if steps > limit {
         return Err(SpatialError::NoSolution {

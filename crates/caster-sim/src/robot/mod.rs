@@ -116,6 +116,9 @@ pub struct SimState {
     pub vertical_velocity_m_per_s: f64,
     /// Each chain.
     pub chains: [ChainState; CHAINS],
+    /// All 12 generalized velocities in the spatial model's coordinates
+    /// ([`SimRobot::spatial_velocity`]).
+    pub spatial_velocity: [f64; 12],
 }
 
 /// Normal and tangential impulse of one step between two colliders.

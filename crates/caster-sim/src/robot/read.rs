@@ -43,6 +43,7 @@ impl SimRobot {
             twist_in_body: twist,
             vertical_velocity_m_per_s: v_world.z,
             chains,
+            spatial_velocity: self.spatial_velocity(),
         }
     }
 
