@@ -113,11 +113,7 @@ fn table(r: &SpatialImpact) -> String {
         r.modes.join(" → ")
     );
     for (i, w) in r.wheels.iter().enumerate() {
-        let fate = match (w.lifted, w.slipped) {
-            (true, _) => "lifts",
-            (false, true) => "slips",
-            (false, false) => "rolls",
-        };
+        let fate = w.fate();
         t += &format!(
             "  wheel {}          normal {:.8} N·s, tangential ({:.8}, {:.8}) N·s, {fate}\n",
             i + 1,

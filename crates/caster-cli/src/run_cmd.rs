@@ -210,11 +210,7 @@ fn spatial_lines(r: &SceneReport) -> String {
     let fates: Vec<&str> = i
         .wheels
         .iter()
-        .map(|w| match (w.lifted, w.slipped) {
-            (true, _) => "lifts",
-            (false, true) => "slips",
-            (false, false) => "rolls",
-        })
+        .map(|w| w.fate())
         .collect();
     format!(
         "  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {} ({})\n  {:<44} {}\n",

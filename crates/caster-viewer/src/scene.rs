@@ -15,6 +15,10 @@ use crate::{Recorder, Sink, ViewerError, f32s};
 const SLIP_ARROW_SCALE_S: f64 = 1.0;
 /// Impulse arrows: metres per N·s.
 const IMPULSE_ARROW_M_PER_N_S: f64 = 0.02;
+/// Ground impulses per step are the weight times the step (≈ 5 mN·s at
+/// 0.25 ms) outside the impact: their arrows are drawn this many times
+/// longer than the wall's, so the wheels' static loads show too.
+const MIN_STEP_FOR_ARROWS: f64 = 0.01;
 
 fn pose_transform(pose: &caster_sim::Pose) -> rerun::Transform3D {
     let t = pose.translation;
@@ -211,7 +215,42 @@ impl SceneRecorder {
         }
         self.rec
             .scalar("plots/energy/kinetic", robot.kinetic_energy_j())?;
+        self.log_ground(robot, &wheels)?;
         self.log_contact(robot, &wheels, &s, step)
+    }
+
+    /// Each wheel's ground impulse this step (normal and tangential plots, an
+    /// arrow at its contact) and its clearance above the ground, so that a
+    /// lifted wheel shows as a clearance above zero and no impulse.
+    fn log_ground(
+        &mut self,
+        robot: &SimRobot,
+        wheels: &[caster_sim::Pose; 3],
+    ) -> Result<(), ViewerError> {
+        let r = robot.params().r_m;
+        for (i, w) in wheels.iter().enumerate() {
+            let k = i + 1;
+            let contact = robot.pair_impulse(robot.wheel_colliders[i], robot.ground);
+            self.rec
+                .scalar(&format!("plots/ground_impulse/wheel_{k}/normal"), contact.normal_n_s)?;
+            self.rec.scalar(
+                &format!("plots/ground_impulse/wheel_{k}/tangential"),
+                contact.tangential_n_s,
+            )?;
+            self.rec.scalar(
+                &format!("plots/wheel_clearance_m/wheel_{k}"),
+                w.translation.z - r,
+            )?;
+            let [nx, ny, nz] = contact.normal_on_first_in_world;
+            let len = IMPULSE_ARROW_M_PER_N_S / MIN_STEP_FOR_ARROWS;
+            self.rec.stream().log(
+                format!("world/ground_impulse/wheel_{k}"),
+                &rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, nz * len])])
+                    .with_origins([f32s([w.translation.x, w.translation.y, 0.0])])
+                    .with_colors([rerun::Color::from_rgb(70, 120, 230)]),
+            )?;
+        }
+        Ok(())
     }
 
     /// Wheel slip arrows, the wall impulse (plots and arrow), and after the
@@ -293,6 +332,9 @@ impl SceneRecorder {
                 &rerun::Scalars::single(exact.impulse_n_s),
             )?;
         }
+        if let Some(s) = &r.spatial {
+            self.log_spatial(robot, s, r.spatial_rel_error)?;
+        }
         let pct =
             |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
         let text = format!(
@@ -324,6 +366,63 @@ impl SceneRecorder {
             },
         );
         self.rec.text("log/verdict", &text, r.passed)?;
+        Ok(())
+    }
+}
+
+impl SceneRecorder {
+    /// The spatial model's prediction (free root): its wall impulse beside
+    /// the others, each wheel's predicted ground impulse as an arrow at its
+    /// wheel (none for a wheel it lifts), and a line saying which wheels
+    /// lift and slip.
+    fn log_spatial(
+        &mut self,
+        robot: &SimRobot,
+        s: &caster_harness::spatial::SpatialPrediction,
+        rel: Option<f64>,
+    ) -> Result<(), ViewerError> {
+        let i = &s.impact;
+        self.rec.stream().log_static(
+            "plots/wall_impulse/spatial",
+            &rerun::Scalars::single(i.wall_impulse_n_s),
+        )?;
+        let (_, _, wheels) = robot.body_poses();
+        // Body frame at impact to world: the platform is level then.
+        let heading = robot.state().heading_rad;
+        for (k, (w, pose)) in i.wheels.iter().zip(wheels).enumerate() {
+            let [tx, ty] = caster_model::planar::rotate(heading, w.tangential_n_s);
+            let p = [tx, ty, w.normal_n_s];
+            let len = IMPULSE_ARROW_M_PER_N_S;
+            let fate = w.fate();
+            self.rec.stream().log_static(
+                format!("world/ground_impulse_spatial/wheel_{}", k + 1),
+                &rerun::Arrows3D::from_vectors([f32s([p[0] * len, p[1] * len, p[2] * len])])
+                    .with_origins([f32s([pose.translation.x, pose.translation.y, 0.0])])
+                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
+                    .with_labels([format!("wheel {}: {fate}, {:.4} N·s", k + 1, w.normal_n_s)]),
+            )?;
+        }
+        let fates: Vec<String> = i
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(k, w)| {
+                let fate = w.fate();
+                format!("wheel {} {fate}", k + 1)
+            })
+            .collect();
+        let law = match s.law {
+            caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
+            caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
+        };
+        let text = format!(
+            "spatial model ({law}): wall impulse {:.5} N·s, sim {} from it; modes {}; {}",
+            i.wall_impulse_n_s,
+            rel.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0)),
+            i.modes.join(" → "),
+            fates.join(", ")
+        );
+        self.rec.text("log/spatial", &text, true)?;
         Ok(())
     }
 }

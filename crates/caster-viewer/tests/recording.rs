@@ -13,6 +13,13 @@ mod common;
 use common::{chunks, decode, recording_names, scalars};
 
 const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
+/// A wheel the spatial model lifts rises (after the impact) by more than
+/// this in the recording; one it keeps on the ground by less than
+/// [`STAYS_M`] (the contacts' softness): each a tenth of, or ten times, what
+/// the free-root test below measures.
+const LIFTED_M: f64 = 3e-4;
+/// See [`LIFTED_M`].
+const STAYS_M: f64 = 3e-5;
 /// The same scene settled (briefly) instead of placed: recordings of the settling steps.
 const SETTLED: &str = "[run]\nstart = \"settle\"\nsettle_s = 0.05\n";
 
@@ -85,6 +92,56 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
     // and the predicted impulse is logged beside it
     let exact = scalars(&chunks, "plots/wall_impulse/exact");
     assert_eq!(exact, vec![report.analytic.as_ref().unwrap().impulse_n_s]);
+}
+
+/// A free root on real friction: the recording holds each wheel's ground
+/// impulse and clearance, the spatial model's prediction beside the engine's
+/// (its wall impulse, each wheel's predicted ground impulse) and the wheel
+/// it lifts: the recorded clearance of the lifted wheel rises after the
+/// impact while a wheel that stays keeps touching.
+#[test]
+fn a_free_root_recording_shows_the_ground_impulses_and_the_lifted_wheel() {
+    let text = SCENE
+        .replace("wheel_friction = 1000.0", "wheel_friction = 0.6\nroot = \"free\"")
+        .replace("phi_deg = [45, 45, 45]", "phi_deg = [0, 0, 0]\ndirection_deg = 90.0")
+        .replace("incidence_deg = 30.0", "incidence_deg = 0.0");
+    let scene = Scene::from_toml_str(&text, "free.toml").unwrap();
+    let (rec, storage) = Recorder::in_memory("free-root-test").unwrap();
+    let mut observer = SceneRecorder::new(rec, 0.05);
+    let report = run_scene_observed("free-root-test", &scene, &mut observer);
+    observer.close().unwrap();
+    assert!(report.passed, "{:?}", report.failures);
+    let spatial = report.spatial.as_ref().unwrap();
+    let chunks = chunks(&storage.take());
+    let paths: BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+    for p in [
+        "/plots/ground_impulse/wheel_1/normal",
+        "/plots/ground_impulse/wheel_3/tangential",
+        "/plots/wheel_clearance_m/wheel_3",
+        "/world/ground_impulse/wheel_2",
+        "/world/ground_impulse_spatial/wheel_3",
+        "/plots/wall_impulse/spatial",
+        "/log/spatial",
+    ] {
+        assert!(paths.contains(p), "missing {p}; have {paths:?}");
+    }
+    assert_eq!(
+        scalars(&chunks, "plots/wall_impulse/spatial"),
+        vec![spatial.impact.wall_impulse_n_s]
+    );
+    // Fig. 8 head-on along y: the model lifts chain 3, the wall-side wheel,
+    // and keeps chains 1 and 2 on the ground.
+    let lifted: Vec<bool> = spatial.impact.wheels.iter().map(|w| w.lifted).collect();
+    assert_eq!(lifted, vec![false, false, true]);
+    let rises = |k: usize| {
+        let c = scalars(&chunks, &format!("plots/wheel_clearance_m/wheel_{k}"));
+        c.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x)) - c[0]
+    };
+    // Measured: wheel 3 rises 0.77 mm at most, wheels 1 and 2 under 3 µm.
+    assert!(rises(3) > LIFTED_M, "wheel 3 rises {} m", rises(3));
+    for k in [1, 2] {
+        assert!(rises(k) < STAYS_M, "wheel {k} rises {} m", rises(k));
+    }
 }
 
 #[test]

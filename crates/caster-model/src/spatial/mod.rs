@@ -319,6 +319,18 @@ pub struct WheelImpulse {
     pub contact_velocity_after_m_per_s: [f64; 3],
 }
 
+impl WheelImpulse {
+    /// The wheel's fate in words: `lifts`, `slips` or `rolls`.
+    #[must_use]
+    pub fn fate(&self) -> &'static str {
+        match (self.lifted, self.slipped) {
+            (true, _) => "lifts",
+            (false, true) => "slips",
+            (false, false) => "rolls",
+        }
+    }
+}
+
 /// What a spatial impact does.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SpatialImpact {
