@@ -193,6 +193,13 @@ fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: 
     let _ = writeln!(t, "  twist_after: {}", rates3(i.twist_after));
     let _ = writeln!(t, "  roll_pitch_heave_after: {}", rates3(i.roll_pitch_heave_after));
     let _ = writeln!(t, "  energy_lost_j: {}", big(i.energy_lost_j));
+    let _ = writeln!(
+        t,
+        "  two_mass: compression {} free_flying_mass_kg {} impulse {}",
+        big(s.two_mass.compression_n_s),
+        big(s.two_mass.free_flying_mass_kg),
+        big(s.two_mass.impulse_n_s)
+    );
 }
 
 /// What the engine measured.

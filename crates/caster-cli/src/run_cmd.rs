@@ -212,11 +212,16 @@ fn spatial_lines(r: &SceneReport) -> String {
         .iter()
         .map(|w| w.fate())
         .collect();
+    let two_mass = &s.two_mass;
+    let bounce = r.sim.as_ref().map(|m| (m.impulse_n_s - two_mass.impulse_n_s) / two_mass.impulse_n_s);
     format!(
-        "  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {} ({})\n  {:<44} {}\n",
+        "  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {} ({})\n  {:<44} {}\n",
         format!("impulse, spatial model, {law} (N·s)"),
         i.wall_impulse_n_s,
         p(r.spatial_rel_error),
+        "impulse, spatial two-mass explanation (N·s)",
+        two_mass.impulse_n_s,
+        p(bounce),
         "  wheels 1, 2, 3",
         fates.join(", "),
         i.modes.join(" → "),

@@ -11,12 +11,16 @@ fn within(x: f64, tol: f64) -> bool {
     x.abs() <= tol
 }
 
-/// The impulse's reference: the two-mass explanation when the engine
-/// bounces, otherwise the spatial model for a free root and the exact
-/// (planar) model for a held-level one.
+/// The impulse's reference: for a held-level root the two-mass explanation
+/// when the engine bounces and the exact (planar) model otherwise; for a
+/// free root the spatial model's two-mass explanation and the spatial model.
 fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'static str) {
     match (mode, &predicted.spatial) {
-        (RestitutionMode::Engine, _) => {
+        (RestitutionMode::Engine, Some(spatial)) => (
+            spatial.two_mass.impulse_n_s,
+            "the spatial two-mass explanation",
+        ),
+        (RestitutionMode::Engine, None) => {
             (predicted.two_mass.impulse_n_s, "the two-mass explanation")
         }
         (_, Some(spatial)) => (spatial.impact.wall_impulse_n_s, "the spatial model"),

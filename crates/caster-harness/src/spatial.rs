@@ -28,9 +28,28 @@ pub struct SpatialPrediction {
     /// `velocity_before` is the rolling velocity of its planar twist; the
     /// difference is the engine's residual heave, tilt and slip).
     pub engine_velocity_before: [f64; 12],
+    /// The two-mass explanation of the engine's own restitution for a free
+    /// root: the spatial compression, then the bounce with the robot's
+    /// free-flying mass.
+    pub two_mass: SpatialTwoMass,
     /// What the model gives: impulses, modes, the 12-velocity before and after.
     #[serde(flatten)]
     pub impact: SpatialImpact,
+}
+
+/// `J = Λ_c + e |v_n| m_ff`: the spatial model's compression impulse `Λ_c`,
+/// then a bounce that sees no ground contact (`m_ff`, the robot's
+/// free-flying effective mass at the wall). Measured on
+/// `freeroot-fig11-headon-engine`: Rapier's restitution bounce implies
+/// 6.1356 kg, `m_ff` is 6.1366 kg.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SpatialTwoMass {
+    /// The spatial compression impulse `Λ_c` (N·s).
+    pub compression_n_s: f64,
+    /// The free-flying effective mass at the wall `m_ff` (kg).
+    pub free_flying_mass_kg: f64,
+    /// `Λ_c + e |v_n| m_ff` (N·s).
+    pub impulse_n_s: f64,
 }
 
 /// The spatial prediction at the engine's state just before contact `pre`
@@ -62,12 +81,20 @@ pub fn predict_spatial(
         mu: settings.ground_friction(),
     };
     let impact = spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
+    let free_flying_mass_kg = model.free_flying_mass_kg(&contact3);
+    let two_mass = SpatialTwoMass {
+        compression_n_s: impact.compression_impulse_n_s,
+        free_flying_mass_kg,
+        impulse_n_s: impact.compression_impulse_n_s
+            + contact.restitution * impact.normal_velocity_before_m_per_s.abs() * free_flying_mass_kg,
+    };
     Ok(SpatialPrediction {
         law,
         platform_roll_pitch_inertia_kg_m2: geometry.platform_roll_pitch_inertia_kg_m2,
         contact_point_in_body_m: contact3.point_in_body.into(),
         wheel_contact_points_in_body_m: std::array::from_fn(|i| model.wheel_contact_point(i).into()),
         engine_velocity_before: pre.spatial_velocity,
+        two_mass,
         impact,
     })
 }

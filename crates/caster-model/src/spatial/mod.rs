@@ -245,6 +245,15 @@ impl SpatialModel {
         n.transpose() * bodies::platform_point(&contact.point_in_body)
     }
 
+    /// The wall's effective mass with no ground contact at all (the robot
+    /// in the air, its joints free), `1/(w M⁻¹ wᵀ)` (kg): the mass Rapier's
+    /// restitution pass bounces (`docs/spatial.md`).
+    #[must_use]
+    pub fn free_flying_mass_kg(&self, contact: &SpatialWallContact) -> f64 {
+        let w = self.wall_row(contact);
+        1.0 / (w * self.solve(&w.transpose()))[0]
+    }
+
     /// The rows a held-level root on its wheels holds at zero: roll and
     /// pitch rates (the hold) and heave (the wheels on the ground, whose three
     /// normal rows are then all `v_z`: one row, not three).
