@@ -174,7 +174,11 @@ fn predictions(t: &mut String, r: &SceneReport) {
 fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: Option<f64>) {
     let i = &s.impact;
     let _ = writeln!(t, "spatial:");
-    let _ = writeln!(t, "  law: {}", serde_json::to_string(&s.law).unwrap_or_default());
+    let _ = writeln!(
+        t,
+        "  law: {}",
+        serde_json::to_string(&s.law).unwrap_or_default()
+    );
     let _ = writeln!(t, "  sim_vs_spatial: {}", pct(err));
     let _ = writeln!(t, "  wall_impulse_n_s: {}", big(i.wall_impulse_n_s));
     let _ = writeln!(t, "  modes: {}", i.modes.join(" → "));
@@ -191,7 +195,11 @@ fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: 
         );
     }
     let _ = writeln!(t, "  twist_after: {}", rates3(i.twist_after));
-    let _ = writeln!(t, "  roll_pitch_heave_after: {}", rates3(i.roll_pitch_heave_after));
+    let _ = writeln!(
+        t,
+        "  roll_pitch_heave_after: {}",
+        rates3(i.roll_pitch_heave_after)
+    );
     let _ = writeln!(t, "  energy_lost_j: {}", big(i.energy_lost_j));
     let _ = writeln!(
         t,

@@ -668,10 +668,26 @@ fn a_scan_too_fine_to_hold_is_refused() {
 /// contact, and a spatial option without `--spatial` is bad usage.
 #[test]
 fn spatial_impulse_json_is_the_library_answer() {
-    use caster_model::spatial::{self, FrictionLaw, Root, SpatialGeometry, SpatialModel, SpatialWallContact};
+    use caster_model::spatial::{
+        self, FrictionLaw, Root, SpatialGeometry, SpatialModel, SpatialWallContact,
+    };
     let args = [
-        "model", "impulse", "--spatial", "--phi-deg", "0,0,0", "--twist", "0,1,0", "--normal",
-        "0,-1", "--contact", "0,0.3", "--mu", "0.6", "--bumper-height", "0.05", "--json",
+        "model",
+        "impulse",
+        "--spatial",
+        "--phi-deg",
+        "0,0,0",
+        "--twist",
+        "0,1,0",
+        "--normal",
+        "0,-1",
+        "--contact",
+        "0,0.3",
+        "--mu",
+        "0.6",
+        "--bumper-height",
+        "0.05",
+        "--json",
     ];
     let v = json(&args);
     let params = RobotParams {
@@ -679,7 +695,9 @@ fn spatial_impulse_json_is_the_library_answer() {
         ..RobotParams::default()
     };
     let model = SpatialModel::new(&params, &SpatialGeometry::of(&params), &[0.0; 3]).unwrap();
-    let nu = model.rolling_velocity(&Vector3::new(0.0, 1.0, 0.0)).unwrap();
+    let nu = model
+        .rolling_velocity(&Vector3::new(0.0, 1.0, 0.0))
+        .unwrap();
     let contact = SpatialWallContact::at_bumper_height(
         &params,
         &WallContact {
@@ -688,20 +706,51 @@ fn spatial_impulse_json_is_the_library_answer() {
             restitution: 0.8,
         },
     );
-    let r = spatial::impact(&model, &nu, &contact, Root::Free, FrictionLaw::Coulomb { mu: 0.6 }).unwrap();
+    let r = spatial::impact(
+        &model,
+        &nu,
+        &contact,
+        Root::Free,
+        FrictionLaw::Coulomb { mu: 0.6 },
+    )
+    .unwrap();
     assert_eq!(num(&v["impact"]["wall_impulse_n_s"]), r.wall_impulse_n_s);
     assert_eq!(num(&v["impact"]["law"]["mu"]), 0.6);
-    assert_eq!(num(&v["inputs"]["contact_point_in_body_m"][2]), contact.point_in_body.z);
+    assert_eq!(
+        num(&v["inputs"]["contact_point_in_body_m"][2]),
+        contact.point_in_body.z
+    );
     assert!((contact.point_in_body.z + 0.02).abs() < 1e-15);
     assert_eq!(v["impact"]["wheels"].as_array().map(Vec::len), Some(3));
     let o = caster(&[
-        "model", "impulse", "--phi-deg", "0,0,0", "--twist", "0,1,0", "--normal", "0,-1",
-        "--contact", "0,0.3", "--mu", "0.6",
+        "model",
+        "impulse",
+        "--phi-deg",
+        "0,0,0",
+        "--twist",
+        "0,1,0",
+        "--normal",
+        "0,-1",
+        "--contact",
+        "0,0.3",
+        "--mu",
+        "0.6",
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     let o = caster(&[
-        "model", "impulse", "--spatial", "--phi-deg", "0,0,0", "--twist", "0,1,0", "--normal",
-        "0,-1", "--contact", "0,0.3", "--mu", "-1",
+        "model",
+        "impulse",
+        "--spatial",
+        "--phi-deg",
+        "0,0,0",
+        "--twist",
+        "0,1,0",
+        "--normal",
+        "0,-1",
+        "--contact",
+        "0,0.3",
+        "--mu",
+        "-1",
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("mu"), "{}", o.stderr);

@@ -100,11 +100,27 @@ fn scene_case(r: &SceneReport) -> Case {
     }
 }
 
-fn median_case(report: &ValidationReport) -> Case {
+/// The median targets: held level against the exact model, free root
+/// against the spatial model.
+fn median_cases(report: &ValidationReport) -> Vec<Case> {
     let s = &report.summary;
-    let median = s.exact_impulse.as_ref().map(|e| e.median_abs);
+    vec![
+        median_case(
+            "median impulse error, plastic and harness scenes held level",
+            s.exact_impulse.as_ref().map(|e| e.median_abs),
+            s.exact_impulse_median_ok,
+        ),
+        median_case(
+            "median impulse error against the spatial model, plastic and harness scenes with a free root",
+            s.free_root_spatial_impulse.as_ref().map(|e| e.median_abs),
+            s.free_root_spatial_median_ok,
+        ),
+    ]
+}
+
+fn median_case(name: &str, median: Option<f64>, ok: bool) -> Case {
     Case {
-        name: "median impulse error, plastic and harness scenes held level".to_owned(),
+        name: name.to_owned(),
         classname: "caster.summary",
         properties: vec![
             ("median_abs".to_owned(), number(median)),
@@ -113,7 +129,7 @@ fn median_case(report: &ValidationReport) -> Case {
                 format!("{MEDIAN_IMPULSE_REL_TARGET:e}"),
             ),
         ],
-        failure: (!s.exact_impulse_median_ok).then(|| {
+        failure: (!ok).then(|| {
             vec![format!(
                 "median |impulse error| {} exceeds the target {MEDIAN_IMPULSE_REL_TARGET:e}",
                 number(median)
@@ -178,7 +194,7 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
     let scene_cases: Vec<Case> = report
         .map(|r| r.scenes.iter().map(scene_case).collect())
         .unwrap_or_default();
-    let summary_cases: Vec<Case> = report.map(median_case).into_iter().collect();
+    let summary_cases: Vec<Case> = report.map(median_cases).unwrap_or_default();
     let all = [&check_cases, &scene_cases, &summary_cases];
     let tests: usize = all.iter().map(|c| c.len()).sum();
     let failures: usize = all

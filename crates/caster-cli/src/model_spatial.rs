@@ -27,10 +27,20 @@ pub struct SpatialArgs {
     #[arg(long, requires = "spatial", allow_hyphen_values = true)]
     pub mu: Option<f64>,
     /// The bumper's contact height above the ground (m); default the platform height r + h.
-    #[arg(long = "bumper-height", value_name = "M", requires = "spatial", allow_hyphen_values = true)]
+    #[arg(
+        long = "bumper-height",
+        value_name = "M",
+        requires = "spatial",
+        allow_hyphen_values = true
+    )]
     pub bumper_height: Option<f64>,
     /// Platform roll and pitch inertia (kg·m²); default ¼ m_pl R².
-    #[arg(long = "roll-pitch-inertia", value_name = "KG_M2", requires = "spatial", allow_hyphen_values = true)]
+    #[arg(
+        long = "roll-pitch-inertia",
+        value_name = "KG_M2",
+        requires = "spatial",
+        allow_hyphen_values = true
+    )]
     pub roll_pitch_inertia: Option<f64>,
     /// Hold the root level (roll, pitch and heave held), as the simulation's held root.
     #[arg(long = "held-level", requires = "spatial")]
@@ -65,13 +75,15 @@ pub fn impulse(
             .roll_pitch_inertia
             .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
     };
-    let model = SpatialModel::new(&params, &geometry, &common.phi_rad())
-        .map_err(|e| refused(&e.into()))?;
+    let model =
+        SpatialModel::new(&params, &geometry, &common.phi_rad()).map_err(|e| refused(&e.into()))?;
     let nu = model
         .rolling_velocity(&Vector3::from(*twist))
         .map_err(|e| refused(&e.into()))?;
     let contact = SpatialWallContact::at_bumper_height(&params, wall);
-    let law = args.mu.map_or(FrictionLaw::RollingHeld, |mu| FrictionLaw::Coulomb { mu });
+    let law = args
+        .mu
+        .map_or(FrictionLaw::RollingHeld, |mu| FrictionLaw::Coulomb { mu });
     let root = if args.held_level {
         Root::HeldLevel
     } else {

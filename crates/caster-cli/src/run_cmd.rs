@@ -207,13 +207,12 @@ fn spatial_lines(r: &SceneReport) -> String {
         caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
         caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
     };
-    let fates: Vec<&str> = i
-        .wheels
-        .iter()
-        .map(|w| w.fate())
-        .collect();
+    let fates: Vec<&str> = i.wheels.iter().map(|w| w.fate()).collect();
     let two_mass = &s.two_mass;
-    let bounce = r.sim.as_ref().map(|m| (m.impulse_n_s - two_mass.impulse_n_s) / two_mass.impulse_n_s);
+    let bounce = r
+        .sim
+        .as_ref()
+        .map(|m| (m.impulse_n_s - two_mass.impulse_n_s) / two_mass.impulse_n_s);
     format!(
         "  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {:>14.6}  (simulated {} from it)\n  {:<44} {} ({})\n  {:<44} {}\n",
         format!("impulse, spatial model, {law} (N·s)"),

@@ -219,6 +219,12 @@ fn verdict(
                     .to_owned(),
             );
         }
+        if !r.summary.free_root_spatial_median_ok {
+            why.push(
+                "the median impulse error of the free-root plastic and harness scenes against the spatial model exceeds 0.1 %"
+                    .to_owned(),
+            );
+        }
     }
     if why.is_empty() {
         writeln!(out, "All checks passed.")?;

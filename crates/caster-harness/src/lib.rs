@@ -29,7 +29,6 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod spatial;
 pub mod engine;
 pub mod episode;
 pub mod error;
@@ -39,6 +38,7 @@ pub mod report;
 pub mod rest;
 pub mod run;
 pub mod scene;
+pub mod spatial;
 pub mod validation;
 
 pub use engine::{BuildSpec, RapierMultibody, Subject};

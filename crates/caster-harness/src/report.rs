@@ -243,6 +243,32 @@ impl SceneReport {
         }
     }
 
+    /// The simulated impulse against the scene's own reference for a plastic
+    /// or harness bounce: the spatial model for a free root, the exact
+    /// (planar) model otherwise.
+    #[must_use]
+    pub fn reference_rel_error(&self) -> Option<f64> {
+        if self.spatial.is_some() {
+            self.spatial_rel_error
+        } else {
+            self.impulse_rel_error
+        }
+    }
+
+    /// The simulated impulse against the two-mass explanation of the
+    /// engine's own bounce: the spatial one for a free root, the planar one
+    /// otherwise.
+    #[must_use]
+    pub fn two_mass_reference_rel_error(&self) -> Option<f64> {
+        match (&self.spatial, &self.sim) {
+            (Some(s), Some(sim)) => {
+                Some((sim.impulse_n_s - s.two_mass.impulse_n_s) / s.two_mass.impulse_n_s)
+            }
+            (Some(_), None) => None,
+            (None, _) => self.two_mass_rel_error,
+        }
+    }
+
     /// The report as failed for `why`.
     #[must_use]
     pub fn failed(mut self, why: impl std::fmt::Display) -> Self {

@@ -24,11 +24,11 @@ use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::RunError;
 use crate::judge::judge;
 use crate::predict::{compare, measure, predict};
-use crate::spatial::predict_spatial;
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
 use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
+use crate::spatial::predict_spatial;
 use caster_sim::steps::{steps_in, steps_within};
 
 /// Kinetic energy may not grow beyond this factor during a run: more is a

@@ -72,7 +72,8 @@ pub fn predict_spatial(
             .platform_roll_pitch_inertia_kg_m2
             .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
     };
-    let model = SpatialModel::new(params, &geometry, phi_rad).map_err(|e| RunError::Spatial(e.into()))?;
+    let model =
+        SpatialModel::new(params, &geometry, phi_rad).map_err(|e| RunError::Spatial(e.into()))?;
     let nu = model
         .rolling_velocity(u_pre)
         .map_err(|e| RunError::Spatial(e.into()))?;
@@ -80,19 +81,24 @@ pub fn predict_spatial(
     let law = FrictionLaw::Coulomb {
         mu: settings.ground_friction(),
     };
-    let impact = spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
+    let impact =
+        spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
     let free_flying_mass_kg = model.free_flying_mass_kg(&contact3);
     let two_mass = SpatialTwoMass {
         compression_n_s: impact.compression_impulse_n_s,
         free_flying_mass_kg,
         impulse_n_s: impact.compression_impulse_n_s
-            + contact.restitution * impact.normal_velocity_before_m_per_s.abs() * free_flying_mass_kg,
+            + contact.restitution
+                * impact.normal_velocity_before_m_per_s.abs()
+                * free_flying_mass_kg,
     };
     Ok(SpatialPrediction {
         law,
         platform_roll_pitch_inertia_kg_m2: geometry.platform_roll_pitch_inertia_kg_m2,
         contact_point_in_body_m: contact3.point_in_body.into(),
-        wheel_contact_points_in_body_m: std::array::from_fn(|i| model.wheel_contact_point(i).into()),
+        wheel_contact_points_in_body_m: std::array::from_fn(|i| {
+            model.wheel_contact_point(i).into()
+        }),
         engine_velocity_before: pre.spatial_velocity,
         two_mass,
         impact,

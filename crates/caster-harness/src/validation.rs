@@ -74,6 +74,17 @@ pub struct Summary {
     pub incomplete_vs_exact: Option<ErrorStats>,
     /// Plastic and harness-mode scenes, root held level: post-impact twist error.
     pub twist: Option<ErrorStats>,
+    /// Plastic and harness-mode scenes with a free root: simulated vs the
+    /// spatial model's impulse, their reference (`docs/spatial.md`).
+    pub free_root_spatial_impulse: Option<ErrorStats>,
+    /// Whether their median meets [`MEDIAN_IMPULSE_REL_TARGET`] too.
+    pub free_root_spatial_median_ok: bool,
+    /// Plastic and harness-mode scenes with a free root: post-impact twist
+    /// error against the spatial model.
+    pub free_root_spatial_twist: Option<ErrorStats>,
+    /// Engine-mode scenes with a free root: simulated vs the spatial
+    /// two-mass explanation.
+    pub free_root_engine_vs_spatial_two_mass: Option<ErrorStats>,
 }
 
 /// Every scene's report and the summary.
@@ -99,6 +110,14 @@ impl ValidationReport {
         let free_exact =
             |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && !held(r);
         let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && held(r);
+        let free_engine =
+            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && !held(r);
+        let free_root_spatial_impulse = stats(
+            scenes
+                .iter()
+                .filter(free_exact)
+                .filter_map(|r| r.spatial_rel_error.map(|e| (r.scene.as_str(), e))),
+        );
         let exact_impulse = stats(
             scenes
                 .iter()
@@ -141,14 +160,33 @@ impl ValidationReport {
                     .filter(judged_exact)
                     .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
+            free_root_spatial_median_ok: free_root_spatial_impulse
+                .as_ref()
+                .is_none_or(|s| s.median_abs <= MEDIAN_IMPULSE_REL_TARGET),
+            free_root_spatial_impulse,
+            free_root_spatial_twist: stats(
+                scenes
+                    .iter()
+                    .filter(free_exact)
+                    .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
+            ),
+            free_root_engine_vs_spatial_two_mass: stats(
+                scenes.iter().filter(free_engine).filter_map(|r| {
+                    r.two_mass_reference_rel_error()
+                        .map(|e| (r.scene.as_str(), e))
+                }),
+            ),
         };
         Self { summary, scenes }
     }
 
-    /// Every scene passed and the median target is met.
+    /// Every scene passed and the median targets are met (held level
+    /// against the exact model, free root against the spatial model).
     #[must_use]
     pub fn passed(&self) -> bool {
-        self.summary.passed == self.summary.scenes && self.summary.exact_impulse_median_ok
+        self.summary.passed == self.summary.scenes
+            && self.summary.exact_impulse_median_ok
+            && self.summary.free_root_spatial_median_ok
     }
 
     /// A Markdown table of every scene and the summary.
@@ -210,7 +248,19 @@ impl ValidationReport {
             &s.engine_vs_two_mass,
         );
         md += &line(
-            "free root, plastic + harness: sim vs exact impulse",
+            "free root, plastic + harness: sim vs spatial impulse",
+            &s.free_root_spatial_impulse,
+        );
+        md += &line(
+            "free root, plastic + harness: post-impact twist vs spatial",
+            &s.free_root_spatial_twist,
+        );
+        md += &line(
+            "free root, engine: sim vs spatial two-mass explanation",
+            &s.free_root_engine_vs_spatial_two_mass,
+        );
+        md += &line(
+            "free root, plastic + harness: sim vs exact (planar) impulse",
             &s.free_root_exact_impulse,
         );
         md += &line("incomplete model vs exact impulse", &s.incomplete_vs_exact);

@@ -158,7 +158,8 @@ impl RobotParams {
     /// [`RobotParams::bumper_height_m`], or the platform height `r + h`.
     #[must_use]
     pub fn bumper_contact_height_m(&self) -> f64 {
-        self.bumper_height_m.unwrap_or_else(|| self.platform_height_m())
+        self.bumper_height_m
+            .unwrap_or_else(|| self.platform_height_m())
     }
 
     /// Steering-axis position `A_i` in the body frame (m), chain `i` in `0..3`,

@@ -3,6 +3,7 @@
 //! the wheels-sliding mass at μ = 0, rolling held at μ → ∞, momentum
 //! balance, no energy gained, the friction cone, and convergence of the
 //! Darboux–Keller integration.
+#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::lagrangian::LagrangianModel;
 use caster_model::spatial::{
@@ -33,10 +34,26 @@ const CONVERGENCE_REL: f64 = 1e-6;
 fn cases() -> Vec<(Vector3<f64>, Vector2<f64>, Vector2<f64>)> {
     let s = std::f64::consts::FRAC_1_SQRT_2;
     vec![
-        (Vector3::new(1.0, 0.0, 0.0), Vector2::new(0.3, 0.0), Vector2::new(-1.0, 0.0)),
-        (Vector3::new(0.0, 1.0, 0.0), Vector2::new(0.0, 0.3), Vector2::new(0.0, -1.0)),
-        (Vector3::new(s, s, 0.0), Vector2::new(0.15, 0.26), Vector2::new(-0.5, -0.866_025_403_784_438_6)),
-        (Vector3::new(0.8, -0.2, 0.5), Vector2::new(0.28, 0.1), Vector2::new(-1.0, 0.0)),
+        (
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector2::new(0.3, 0.0),
+            Vector2::new(-1.0, 0.0),
+        ),
+        (
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector2::new(0.0, 0.3),
+            Vector2::new(0.0, -1.0),
+        ),
+        (
+            Vector3::new(s, s, 0.0),
+            Vector2::new(0.15, 0.26),
+            Vector2::new(-0.5, -0.866_025_403_784_438_6),
+        ),
+        (
+            Vector3::new(0.8, -0.2, 0.5),
+            Vector2::new(0.28, 0.1),
+            Vector2::new(-1.0, 0.0),
+        ),
     ]
 }
 
@@ -100,7 +117,15 @@ fn held_level_rolling_reduces_to_eq_62_and_the_lagrangian() {
         let q = LagrangianModel::coordinates(&phi_rad, [0.0; 3]);
         for (u, point, normal) in cases() {
             for e in [0.0, 0.8, 1.0] {
-                let s = run(&m, &u, &point, &normal, e, Root::HeldLevel, FrictionLaw::RollingHeld);
+                let s = run(
+                    &m,
+                    &u,
+                    &point,
+                    &normal,
+                    e,
+                    Root::HeldLevel,
+                    FrictionLaw::RollingHeld,
+                );
                 let contact = WallContact {
                     contact_in_body: point,
                     normal_in_body: normal,
@@ -110,7 +135,10 @@ fn held_level_rolling_reduces_to_eq_62_and_the_lagrangian() {
                     impulse::impulse(&params, &phi_rad, &u, &contact, WheelDynamics::Included)
                         .unwrap();
                 let lag = lagrangian.impulse(&q, &u, &contact).unwrap();
-                for (name, j) in [("Eq. 62", paper.impulse_n_s), ("Lagrangian", lag.impulse_n_s)] {
+                for (name, j) in [
+                    ("Eq. 62", paper.impulse_n_s),
+                    ("Lagrangian", lag.impulse_n_s),
+                ] {
                     assert!(
                         rel(s.wall_impulse_n_s, j) < REDUCTION_REL,
                         "{phi:?} {u:?} e {e}: spatial {} vs {name} {j}",
@@ -118,7 +146,10 @@ fn held_level_rolling_reduces_to_eq_62_and_the_lagrangian() {
                     );
                 }
                 let dt = (Vector3::from(s.twist_after) - Vector3::from(paper.twist_after)).amax();
-                assert!(dt < REDUCTION_REL * u.amax().max(1.0), "{phi:?}: twist off by {dt}");
+                assert!(
+                    dt < REDUCTION_REL * u.amax().max(1.0),
+                    "{phi:?}: twist off by {dt}"
+                );
                 assert!(s.roll_pitch_heave_after.iter().all(|x| x.abs() < 1e-12));
                 assert_eq!(s.modes, vec!["RRR".to_owned()]);
             }
@@ -144,7 +175,15 @@ fn held_level_coulomb_slides_with_the_two_mass_free_mass() {
             let free = lagrangian.free_effective_mass(&q, &contact).unwrap();
             let v_n = contact.wrench_direction().dot(&u);
             for mu in [0.0, 1.0] {
-                let s = run(&m, &u, &point, &normal, 0.8, Root::HeldLevel, FrictionLaw::Coulomb { mu });
+                let s = run(
+                    &m,
+                    &u,
+                    &point,
+                    &normal,
+                    0.8,
+                    Root::HeldLevel,
+                    FrictionLaw::Coulomb { mu },
+                );
                 let expected = -1.8 * v_n * free;
                 assert!(
                     rel(s.wall_impulse_n_s, expected) < FREE_MASS_REL,
@@ -168,7 +207,15 @@ fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
                 normal_in_body: normal,
                 restitution: 0.8,
             };
-            let large = run(&m, &u, &point, &normal, 0.8, Root::Free, FrictionLaw::Coulomb { mu: 1e6 });
+            let large = run(
+                &m,
+                &u,
+                &point,
+                &normal,
+                0.8,
+                Root::Free,
+                FrictionLaw::Coulomb { mu: 1e6 },
+            );
             momentum_balances(&m, &large, &point, &normal);
             match spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::RollingHeld) {
                 Ok(rolling) => {
@@ -195,11 +242,19 @@ fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
         }
     }
     // Measured: one of the 16 cases (Fig. 11, off-centre with yaw).
-    assert!(no_solution <= 1, "{no_solution} cases without a rolling-held solution");
+    assert!(
+        no_solution <= 1,
+        "{no_solution} cases without a rolling-held solution"
+    );
 }
 
 /// `Δ(Σ m v) = Σ J` and `Δ(Σ r × m v + I ω) = Σ q × J` about `C`.
-fn momentum_balances(m: &SpatialModel, s: &SpatialImpact, point: &Vector2<f64>, normal: &Vector2<f64>) {
+fn momentum_balances(
+    m: &SpatialModel,
+    s: &SpatialImpact,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+) {
     let (l0, a0) = m.momentum(&Velocity::from(s.velocity_before));
     let (l1, a1) = m.momentum(&Velocity::from(s.velocity_after));
     let wall = Vector3::new(normal.x, normal.y, 0.0) * s.wall_impulse_n_s;
@@ -211,8 +266,16 @@ fn momentum_balances(m: &SpatialModel, s: &SpatialImpact, point: &Vector2<f64>, 
         moment += m.wheel_contact_point(i).cross(&p);
     }
     let scale = s.wall_impulse_n_s;
-    assert!(((l1 - l0) - force).amax() < MOMENTUM_REL * scale, "linear: {:?} vs {force:?}", l1 - l0);
-    assert!(((a1 - a0) - moment).amax() < MOMENTUM_REL * scale, "angular: {:?} vs {moment:?}", a1 - a0);
+    assert!(
+        ((l1 - l0) - force).amax() < MOMENTUM_REL * scale,
+        "linear: {:?} vs {force:?}",
+        l1 - l0
+    );
+    assert!(
+        ((a1 - a0) - moment).amax() < MOMENTUM_REL * scale,
+        "angular: {:?} vs {moment:?}",
+        a1 - a0
+    );
 }
 
 #[test]
@@ -222,7 +285,15 @@ fn coulomb_keeps_the_cone_gains_no_energy_and_balances_momentum() {
         for (u, point, normal) in cases() {
             for mu in [0.0, 0.3, 0.6, 1.0, 1.5] {
                 for e in [0.0, 0.5, 1.0] {
-                    let s = run(&m, &u, &point, &normal, e, Root::Free, FrictionLaw::Coulomb { mu });
+                    let s = run(
+                        &m,
+                        &u,
+                        &point,
+                        &normal,
+                        e,
+                        Root::Free,
+                        FrictionLaw::Coulomb { mu },
+                    );
                     let before = m.kinetic_energy_j(&Velocity::from(s.velocity_before));
                     assert!(
                         s.energy_lost_j >= -1e-9 * before,
@@ -232,8 +303,14 @@ fn coulomb_keeps_the_cone_gains_no_energy_and_balances_momentum() {
                     for w in &s.wheels {
                         let t = w.tangential_n_s[0].hypot(w.tangential_n_s[1]);
                         assert!(w.normal_n_s >= -1e-12, "pulling wheel {w:?}");
-                        assert!(t <= mu * w.normal_n_s * (1.0 + 1e-9) + 1e-12, "outside the cone {w:?}");
-                        assert!(w.contact_velocity_after_m_per_s[2] >= -1e-9, "into the ground {w:?}");
+                        assert!(
+                            t <= mu * w.normal_n_s * (1.0 + 1e-9) + 1e-12,
+                            "outside the cone {w:?}"
+                        );
+                        assert!(
+                            w.contact_velocity_after_m_per_s[2] >= -1e-9,
+                            "into the ground {w:?}"
+                        );
                     }
                     momentum_balances(&m, &s, &point, &normal);
                 }
@@ -259,8 +336,14 @@ fn darboux_keller_integration_has_converged() {
                         .unwrap()
                         .wall_impulse_n_s
                 };
-                let (coarse, fine) = (at(coulomb::STEPS_PER_PHASE), at(2 * coulomb::STEPS_PER_PHASE));
-                assert!(rel(coarse, fine) < CONVERGENCE_REL, "{phi:?} μ {mu}: {coarse} vs {fine}");
+                let (coarse, fine) = (
+                    at(coulomb::STEPS_PER_PHASE),
+                    at(2 * coulomb::STEPS_PER_PHASE),
+                );
+                assert!(
+                    rel(coarse, fine) < CONVERGENCE_REL,
+                    "{phi:?} μ {mu}: {coarse} vs {fine}"
+                );
             }
         }
     }
@@ -272,10 +355,21 @@ fn a_free_root_lifts_the_wall_side_wheel_at_bumper_height() {
     // wheels pitches the nose up and chain 3 (at +y) leaves the ground.
     let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
     let (u, point, normal) = cases()[1];
-    let s = run(&m, &u, &point, &normal, 0.8, Root::Free, FrictionLaw::RollingHeld);
+    let s = run(
+        &m,
+        &u,
+        &point,
+        &normal,
+        0.8,
+        Root::Free,
+        FrictionLaw::RollingHeld,
+    );
     assert_eq!(s.modes, vec!["RRL".to_owned()]);
     assert!(s.wheels[2].lifted && !s.wheels[0].lifted && !s.wheels[1].lifted);
-    assert!(s.roll_pitch_heave_after[0] > 0.0, "nose up: roll rate about x > 0");
+    assert!(
+        s.roll_pitch_heave_after[0] > 0.0,
+        "nose up: roll rate about x > 0"
+    );
 }
 
 #[test]
@@ -289,14 +383,20 @@ fn bad_inputs_are_refused() {
     };
     let nu = m.rolling_velocity(&u).unwrap();
     for mu in [-0.1, f64::NAN, f64::INFINITY] {
-        let err = spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::Coulomb { mu }).unwrap_err();
+        let err = spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::Coulomb { mu })
+            .unwrap_err();
         assert!(err.to_string().contains("mu"), "{err}");
     }
     let mut sliding = nu;
     sliding[spatial::spin(0)] += 1.0;
-    let err = spatial::impact(&m, &sliding, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
-    assert!(matches!(err, SpatialError::NotRolling { wheel: 1, .. }), "{err}");
+    let err =
+        spatial::impact(&m, &sliding, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
+    assert!(
+        matches!(err, SpatialError::NotRolling { wheel: 1, .. }),
+        "{err}"
+    );
     let away = m.rolling_velocity(&(-u)).unwrap();
-    let err = spatial::impact(&m, &away, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
+    let err =
+        spatial::impact(&m, &away, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
     assert!(err.to_string().contains("not approaching"), "{err}");
 }

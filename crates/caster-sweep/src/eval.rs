@@ -5,10 +5,10 @@ use caster_model::impulse::impulse_for_inertia;
 use caster_model::kinematics::actuator_condition;
 use caster_model::lagrangian::LagrangianModel;
 use caster_model::operational::operational_inertia;
-use caster_model::{WallContact, WheelDynamics};
 use caster_model::spatial::{
     self, FrictionLaw, Root, SpatialError, SpatialGeometry, SpatialModel, SpatialWallContact,
 };
+use caster_model::{WallContact, WheelDynamics};
 use caster_sim::{RootMode, SimRobot};
 use nalgebra::{Vector2, Vector3};
 

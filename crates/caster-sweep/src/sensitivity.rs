@@ -91,11 +91,12 @@ pub struct SensitivityRow {
     pub passed: usize,
     /// Scenes run.
     pub scenes: usize,
-    /// Plastic + harness impulse vs exact.
+    /// Plastic + harness impulse vs each scene's reference (the exact model,
+    /// the spatial model for a free root).
     pub exact_impulse: Option<ErrorStats>,
     /// Plastic + harness post-impact twist.
     pub twist: Option<ErrorStats>,
-    /// Engine mode vs the two-mass explanation.
+    /// Engine mode vs the two-mass explanation (the spatial one for a free root).
     pub engine_vs_two_mass: Option<ErrorStats>,
     /// Engine mode vs exact.
     pub engine_gap: Option<ErrorStats>,
@@ -135,9 +136,9 @@ pub fn study(
                 label: v.label.clone(),
                 passed: reports.iter().filter(|r| r.passed).count(),
                 scenes: reports.len(),
-                exact_impulse: of(|r| r.impulse_rel_error, &exact),
+                exact_impulse: of(SceneReport::reference_rel_error, &exact),
                 twist: of(|r| r.twist_rel_error, &exact),
-                engine_vs_two_mass: of(|r| r.two_mass_rel_error, &engine),
+                engine_vs_two_mass: of(SceneReport::two_mass_reference_rel_error, &engine),
                 engine_gap: of(|r| r.impulse_rel_error, &engine),
             }
         })
@@ -154,7 +155,7 @@ pub fn to_markdown(rows: &[SensitivityRow]) -> String {
         )
     };
     let mut md = String::from(
-        "| variation | passed | plastic+harness impulse vs exact, median / worst (%) | post-impact twist (%) | engine vs two-mass (%) | engine vs exact (%) |\n|---|---|---|---|---|---|\n",
+        "| variation | passed | plastic+harness impulse vs reference (exact; spatial for a free root), median / worst (%) | post-impact twist vs reference (%) | engine vs two-mass (spatial for a free root) (%) | engine vs exact (%) |\n|---|---|---|---|---|---|\n",
     );
     for r in rows {
         md += &format!(

@@ -231,8 +231,10 @@ impl SceneRecorder {
         for (i, w) in wheels.iter().enumerate() {
             let k = i + 1;
             let contact = robot.pair_impulse(robot.wheel_colliders[i], robot.ground);
-            self.rec
-                .scalar(&format!("plots/ground_impulse/wheel_{k}/normal"), contact.normal_n_s)?;
+            self.rec.scalar(
+                &format!("plots/ground_impulse/wheel_{k}/normal"),
+                contact.normal_n_s,
+            )?;
             self.rec.scalar(
                 &format!("plots/ground_impulse/wheel_{k}/tangential"),
                 contact.tangential_n_s,

@@ -102,8 +102,14 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
 #[test]
 fn a_free_root_recording_shows_the_ground_impulses_and_the_lifted_wheel() {
     let text = SCENE
-        .replace("wheel_friction = 1000.0", "wheel_friction = 0.6\nroot = \"free\"")
-        .replace("phi_deg = [45, 45, 45]", "phi_deg = [0, 0, 0]\ndirection_deg = 90.0")
+        .replace(
+            "wheel_friction = 1000.0",
+            "wheel_friction = 0.6\nroot = \"free\"",
+        )
+        .replace(
+            "phi_deg = [45, 45, 45]",
+            "phi_deg = [0, 0, 0]\ndirection_deg = 90.0",
+        )
         .replace("incidence_deg = 30.0", "incidence_deg = 0.0");
     let scene = Scene::from_toml_str(&text, "free.toml").unwrap();
     let (rec, storage) = Recorder::in_memory("free-root-test").unwrap();

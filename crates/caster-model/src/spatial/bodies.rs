@@ -98,7 +98,8 @@ impl ChainGeometry {
         let along = Vector3::new(c, -s, 0.0);
         let axle = Vector3::z().cross(&along);
         let wheel_centre = axis + along * params.d_m - Vector3::z() * params.h_m;
-        let link_centre = axis + along * (params.d_m - params.p_m) - Vector3::z() * (params.h_m / 2.0);
+        let link_centre =
+            axis + along * (params.d_m - params.p_m) - Vector3::z() * (params.h_m / 2.0);
         let contact = wheel_centre - Vector3::z() * params.r_m;
         Self {
             axis,
@@ -148,9 +149,11 @@ fn angular_jacobian(chain: Option<(&ChainGeometry, usize)>, wheel: bool) -> Jaco
     j.fixed_view_mut::<3, 3>(0, ANGULAR)
         .copy_from(&Matrix3::identity());
     if let Some((geometry, i)) = chain {
-        j.fixed_view_mut::<3, 1>(0, steer(i)).copy_from(&(-Vector3::z()));
+        j.fixed_view_mut::<3, 1>(0, steer(i))
+            .copy_from(&(-Vector3::z()));
         if wheel {
-            j.fixed_view_mut::<3, 1>(0, spin(i)).copy_from(&geometry.axle);
+            j.fixed_view_mut::<3, 1>(0, spin(i))
+                .copy_from(&geometry.axle);
         }
     }
     j

@@ -24,9 +24,10 @@
 //! normal velocity reaches zero (at `Λ_c`), restitution at `(1+e)Λ_c`
 //! (Poisson). Steps are Heun's (second order) inside one mode and are cut at
 //! the events (end of compression, a sliding wheel coming to rest, a lifted
-//! wheel landing); [`STEPS_PER_PHASE`] sets their length while a wheel
-//! slips. With no wheel slipping the rates are constant until the next
-//! event, and one step reaches it exactly.
+//! wheel landing). While a wheel slips the step adapts to how fast the slip
+//! directions turn, from a nominal step set by [`STEPS_PER_PHASE`]; with no
+//! wheel slipping the rates are constant until the next event, and one step
+//! reaches it exactly.
 
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
 
@@ -37,10 +38,12 @@ use super::{
 use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::kinematics::CHAINS;
 
-/// Integration steps over the compression phase while a wheel slips (the
-/// step is the unconstrained robot's compression impulse over this count).
-/// Halving the step changes the wall impulse by less than 1e-6 relative
-/// (`tests/spatial.rs`).
+/// The nominal step is the unconstrained robot's compression impulse over
+/// this count; it is the first slipping step, and its square over the
+/// compression impulse is a slipping step's error budget. Halving the
+/// nominal step changes the wall impulse by less than 1e-6 relative
+/// (`tests/spatial.rs`); against a 16× finer one the paper's configurations
+/// agree to 4e-8.
 pub const STEPS_PER_PHASE: usize = 4000;
 
 /// A contact velocity counts as zero below this fraction of the approach
@@ -54,7 +57,6 @@ pub const RATE_TOLERANCE: f64 = 1e-10;
 /// Two modes' rates within this (max-norm, per unit wall impulse) are the
 /// same solution (a mode on the boundary of two).
 pub const SAME_RATE_TOLERANCE: f64 = 1e-8;
-
 
 const WALL: usize = 0;
 
@@ -139,7 +141,12 @@ impl Problem {
 
     /// Solve the rates for `modes`, with slip directions `dirs` (one per
     /// slipping wheel, in chain order). `None` if singular.
-    fn solve(&self, modes: &[Mode; CHAINS], dirs: &[Vector2<f64>; CHAINS], mu: f64) -> Option<Rates> {
+    fn solve(
+        &self,
+        modes: &[Mode; CHAINS],
+        dirs: &[Vector2<f64>; CHAINS],
+        mu: f64,
+    ) -> Option<Rates> {
         let mut columns: Vec<DVector<f64>> = Vec::new();
         let mut held_rows: Vec<usize> = Vec::new();
         let unit = |r: usize| {
@@ -270,13 +277,14 @@ impl Problem {
     fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
         // A wheel in the air can only fly; one sliding can only go on
         // sliding or lift; one at rest can also stick.
-        let choices: [Vec<Mode>; CHAINS] = std::array::from_fn(|i| {
-            match (self.on_ground(c, i), self.sliding_direction(c, i)) {
-                (false, _) => vec![Mode::Lift],
-                (true, Some(_)) => vec![Mode::Slip, Mode::Lift],
-                (true, None) => vec![Mode::Stick, Mode::Slip, Mode::Lift],
-            }
-        });
+        let choices: [Vec<Mode>; CHAINS] =
+            std::array::from_fn(
+                |i| match (self.on_ground(c, i), self.sliding_direction(c, i)) {
+                    (false, _) => vec![Mode::Lift],
+                    (true, Some(_)) => vec![Mode::Slip, Mode::Lift],
+                    (true, None) => vec![Mode::Stick, Mode::Slip, Mode::Lift],
+                },
+            );
         let mut found: Vec<Rates> = Vec::new();
         for &a in &choices[0] {
             for &b in &choices[1] {
@@ -300,8 +308,13 @@ impl Problem {
 /// the mode and what it has met.
 struct Integration<'a> {
     problem: &'a Problem,
-    /// The nominal step, for a constant-rate step with no event ahead.
+    /// The nominal step `h₀`: the first slipping step, and a constant-rate
+    /// step's length when no event is ahead.
     fallback_step: f64,
+    /// The current slipping step.
+    slip_step: f64,
+    /// The error in the wall impulse a slipping step may make (N·s).
+    local_tolerance: f64,
     c: DVector<f64>,
     p: DVector<f64>,
     current: Option<[Mode; CHAINS]>,
@@ -357,11 +370,6 @@ impl Integration<'_> {
     fn cut(&self, rates: &Rates, h: f64, compressing: bool) -> (f64, Event) {
         let (c, dc) = (&self.c, &rates.dc);
         let mut best = (h, Event::None);
-        // A compression that never ends with constant rates is impossible
-        // (the wall's effective mass is positive); keep the step finite.
-        if !best.0.is_finite() && !(compressing && dc[WALL] > 0.0) {
-            best.0 = self.fallback_step;
-        }
         let mut consider = |at: f64, event: Event| {
             if at < best.0 {
                 best = (at.max(0.0), event);
@@ -384,19 +392,49 @@ impl Integration<'_> {
                 consider(-c[nz(i)] / dc[nz(i)], Event::Lands(i));
             }
         }
+        // A compression that never ends with constant rates is impossible
+        // (the wall's effective mass is positive); keep the step finite.
+        if !best.0.is_finite() {
+            best.0 = self.fallback_step;
+        }
         best
     }
 
-    /// One Heun step of at most `h` (or, with no wheel slipping, of at most
-    /// `remaining`: the rates then stay constant until an event, so one
-    /// step is exact); returns the event that ended it.
-    fn step(&mut self, h: f64, remaining: f64, compressing: bool) -> Result<Event, SpatialError> {
+    /// The next slipping step from this one's error estimate `½ h |Δ rate|`:
+    /// at most twice or half as long, within `[h₀/64, 64 h₀]`.
+    fn adapt(&mut self, h: f64, rate_change: f64) {
+        let error = 0.5 * h * rate_change;
+        let factor = if error > 0.0 {
+            (0.9 * (self.local_tolerance / error).sqrt()).clamp(0.5, 2.0)
+        } else {
+            2.0
+        };
+        self.slip_step = (h * factor).clamp(self.fallback_step / 64.0, self.fallback_step * 64.0);
+    }
+
+    /// One step of at most `remaining` wall impulse; returns the event that
+    /// ended it. With no wheel slipping the rates stay constant until an
+    /// event, so one step to it is exact. While a wheel slips, a Heun step
+    /// whose length follows the slip directions' change: the difference of
+    /// its two rate evaluations estimates the step's error, kept near
+    /// [`Integration::local_tolerance`].
+    fn step(&mut self, remaining: f64, compressing: bool) -> Result<Event, SpatialError> {
         let first = self.rates()?;
         let constant = !first.modes.contains(&Mode::Slip);
-        let (h, event) = self.cut(&first, if constant { remaining } else { h }, compressing);
+        let bound = if constant {
+            remaining
+        } else {
+            self.slip_step.min(remaining)
+        };
+        let (h, event) = self.cut(&first, bound, compressing);
         let predicted = &self.c + &first.dc * h;
         let dp = match self.problem.rates_in(&predicted, &first.modes) {
-            Some(second) if event == Event::None => (&first.dp + &second.dp) * 0.5,
+            Some(second) if event == Event::None => {
+                if !constant {
+                    self.adapt(h, (&second.dp - &first.dp).amax());
+                }
+                (&first.dp + &second.dp) * 0.5
+            }
             _ => first.dp.clone(),
         };
         for i in 0..CHAINS {
@@ -482,6 +520,8 @@ pub fn impact_with_steps(
     let mut run = Integration {
         problem: &problem,
         fallback_step: h,
+        slip_step: h,
+        local_tolerance: h / steps_per_phase as f64,
         c,
         p: DVector::zeros(problem.rows),
         current: None,
@@ -492,7 +532,7 @@ pub fn impact_with_steps(
     let mut steps = 0;
     while run.c[WALL] < 0.0 {
         steps += 1;
-        if steps > limit || run.step(h, f64::INFINITY, true)? == Event::CompressionEnds {
+        if steps > limit || run.step(f64::INFINITY, true)? == Event::CompressionEnds {
             break;
         }
     }
@@ -500,8 +540,7 @@ pub fn impact_with_steps(
     let target = (1.0 + contact.restitution) * compression;
     while run.wall_impulse() < target && steps <= limit {
         steps += 1;
-        let remaining = target - run.wall_impulse();
-        run.step(h.min(remaining), remaining, false)?;
+        run.step(target - run.wall_impulse(), false)?;
     }
     if steps > limit {
         return Err(SpatialError::NoSolution {
@@ -511,7 +550,11 @@ pub fn impact_with_steps(
     let p = &run.p;
     let wheel_impulses = std::array::from_fn(|i| Vector3::new(p[tx(i)], p[ty(i)], p[nz(i)]));
     let hold_impulses = if problem.held {
-        [p[problem.rows - 3], p[problem.rows - 2], p[problem.rows - 1]]
+        [
+            p[problem.rows - 3],
+            p[problem.rows - 2],
+            p[problem.rows - 1],
+        ]
     } else {
         [0.0; 3]
     };

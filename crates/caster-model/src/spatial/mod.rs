@@ -31,9 +31,7 @@ pub mod rolling;
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
 use serde::Serialize;
 
-pub use bodies::{
-    ANGULAR, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer,
-};
+pub use bodies::{ANGULAR, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer};
 
 use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::impulse::WallContact;
@@ -208,7 +206,10 @@ impl SpatialModel {
             (Vector3::zeros(), Vector3::zeros()),
             |(lin, ang), (b, r)| {
                 let p = b.linear * nu * b.mass_kg;
-                (lin + p, ang + r.cross(&p) + b.inertia_kg_m2 * (b.angular * nu))
+                (
+                    lin + p,
+                    ang + r.cross(&p) + b.inertia_kg_m2 * (b.angular * nu),
+                )
             },
         )
     }
@@ -412,8 +413,16 @@ impl SpatialImpact {
             wheels,
             velocity_before: nu_before.into(),
             velocity_after: nu_after.into(),
-            twist_after: [nu_after[LINEAR], nu_after[LINEAR + 1], nu_after[ANGULAR + 2]],
-            roll_pitch_heave_after: [nu_after[ANGULAR], nu_after[ANGULAR + 1], nu_after[LINEAR + 2]],
+            twist_after: [
+                nu_after[LINEAR],
+                nu_after[LINEAR + 1],
+                nu_after[ANGULAR + 2],
+            ],
+            roll_pitch_heave_after: [
+                nu_after[ANGULAR],
+                nu_after[ANGULAR + 1],
+                nu_after[LINEAR + 2],
+            ],
             energy_lost_j: model.kinetic_energy_j(&nu_before) - model.kinetic_energy_j(&nu_after),
             modes,
         }
@@ -543,11 +552,14 @@ fn unit_response(
     let k = rows.len();
     let delassus = DMatrix::from_fn(k, k, |a, b| (rows[a] * minv_a[b])[0]);
     let rhs = DVector::from_fn(k, |a, _| -(rows[a] * minv_w)[0]);
-    let lambda = delassus.cholesky().map(|c| c.solve(&rhs)).ok_or(ModelError::Singular {
-        what: "the contact Delassus matrix A M⁻¹ Aᵀ",
-        condition: f64::INFINITY,
-        limit: SINGULAR_CONDITION_LIMIT,
-    })?;
+    let lambda = delassus
+        .cholesky()
+        .map(|c| c.solve(&rhs))
+        .ok_or(ModelError::Singular {
+            what: "the contact Delassus matrix A M⁻¹ Aᵀ",
+            condition: f64::INFINITY,
+            limit: SINGULAR_CONDITION_LIMIT,
+        })?;
     let dv = minv_a
         .iter()
         .zip(lambda.iter())

@@ -57,7 +57,11 @@ fn try_mode(
     let mut next = 0;
     for i in 0..CHAINS {
         if staying[i] {
-            let normal = if per_wheel == 3 { lambda[next + 2] } else { 0.0 };
+            let normal = if per_wheel == 3 {
+                lambda[next + 2]
+            } else {
+                0.0
+            };
             wheel_impulses[i] = Vector3::new(lambda[next], lambda[next + 1], normal);
             next += per_wheel;
             if wheel_impulses[i].z < -MODE_SIGN_TOLERANCE {

@@ -240,7 +240,11 @@ fn insert_bumper(
 ) -> ColliderHandle {
     world.insert_collider(
         ColliderBuilder::ball(radius_m)
-            .translation(v3(centre_in_body_m[0], centre_in_body_m[1], centre_in_body_m[2]))
+            .translation(v3(
+                centre_in_body_m[0],
+                centre_in_body_m[1],
+                centre_in_body_m[2],
+            ))
             .density(0.0)
             .friction(0.0)
             .friction_combine_rule(CoefficientCombineRule::Min)

@@ -42,7 +42,9 @@ impl SimRobot {
     /// [`SimError::Joint`] with the root held level (it has no roll, pitch).
     pub fn set_spatial_velocity(&mut self, nu: &[f64; 12]) -> Result<(), SimError> {
         if self.settings.root == RootMode::HeldLevel {
-            return Err(SimError::Joint("a held-level root has no roll or pitch velocity"));
+            return Err(SimError::Joint(
+                "a held-level root has no roll or pitch velocity",
+            ));
         }
         let to_world = self.platform_pose().rotation;
         let v = to_world * Vector::new(nu[0], nu[1], nu[2]);
