@@ -77,6 +77,30 @@ pub fn predict(
     })
 }
 
+/// The normal velocity of the platform's material point at the wall
+/// contact, at the bumper's height above `C`: `n·(v_C + ω × P)` from the
+/// state's 12-velocity (body frame). With the root held level (no roll or
+/// pitch) it is the planar `wᵀu`.
+#[must_use]
+pub fn contact_normal_velocity(
+    state: &caster_sim::SimState,
+    contact: &WallContact,
+    bumper_above_c_m: f64,
+) -> f64 {
+    let n = Vector3::new(contact.normal_in_body.x, contact.normal_in_body.y, 0.0);
+    let p = Vector3::new(
+        contact.contact_in_body.x,
+        contact.contact_in_body.y,
+        bumper_above_c_m,
+    );
+    let nu = &state.spatial_velocity;
+    let (v, w) = (
+        Vector3::new(nu[0], nu[1], nu[2]),
+        Vector3::new(nu[3], nu[4], nu[5]),
+    );
+    n.dot(&(v + w.cross(&p)))
+}
+
 /// What the engine did, from the states around the impact and its sums.
 #[must_use]
 pub fn measure(params: &RobotParams, impact: &Impact, contact: &WallContact) -> Measured {
@@ -98,7 +122,11 @@ pub fn measure(params: &RobotParams, impact: &Impact, contact: &WallContact) -> 
         phi_before_deg: phi_pre.map(f64::to_degrees),
         chain_rates_before: chain_rates_of(&pre.state),
         chain_rates_after: chain_rates_of(&post.state),
-        effective_restitution: -w.dot(&u_post) / w.dot(&u_pre),
+        effective_restitution: {
+            let above = params.bumper_contact_height_m() - params.platform_height_m();
+            -contact_normal_velocity(&post.state, contact, above)
+                / contact_normal_velocity(&pre.state, contact, above)
+        },
         energy_lost_j: pre.kinetic_energy_j - post.kinetic_energy_j,
         max_slip_during_impact_m_per_s: sums.max_slip_m_per_s,
         momentum_impulse_n_s: w.dot(&(i_exact * (u_post - u_pre))) / w.norm_squared(),

@@ -23,7 +23,7 @@ use crate::engine::{RapierMultibody, Subject};
 use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::RunError;
 use crate::judge::judge;
-use crate::predict::{compare, measure, predict};
+use crate::predict::{compare, contact_normal_velocity, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
@@ -283,18 +283,36 @@ impl<'a, S: Subject> Run<'a, S> {
         })
     }
 
-    /// What the last step showed.
+    /// What the last step showed. The contact's normal velocity is that of
+    /// the platform's material point at the contact, at the bumper's height:
+    /// `n·(v_C + ω × P)` (body frame), so a free root's roll and pitch count
+    /// (with the root held level it is the planar `wᵀu`).
     fn observe(&self, wall: &WallGeometry) -> Observation {
         let now = snapshot(&self.robot);
-        let n = Vector2::from(normal_in_body(now.state.heading_rad, wall.normal_in_world));
-        let rho = Vector2::from(wall.contact_in_body_m);
-        let w = Vector3::new(n.x, n.y, rho.x * n.y - rho.y * n.x);
+        let contact = WallContact {
+            contact_in_body: Vector2::from(wall.contact_in_body_m),
+            normal_in_body: Vector2::from(normal_in_body(
+                now.state.heading_rad,
+                wall.normal_in_world,
+            )),
+            restitution: self.scene.wall.restitution,
+        };
         Observation {
             now,
             wall: self.robot.wall_impulse(),
             wheel_slip_m_per_s: self.robot.wheel_slip_m_per_s(),
-            contact_normal_velocity_m_per_s: w.dot(&Vector3::from(now.state.twist_in_body)),
+            contact_normal_velocity_m_per_s: contact_normal_velocity(
+                &now.state,
+                &contact,
+                self.bumper_above_c_m(),
+            ),
         }
+    }
+
+    /// The bumper's contact height above `C` (m).
+    fn bumper_above_c_m(&self) -> f64 {
+        let robot = &self.scene.robot;
+        robot.bumper_contact_height_m() - robot.platform_height_m()
     }
 
     /// The harness's bounce: `impulse_n_s` along the wall normal at the contact point.
@@ -307,7 +325,7 @@ impl<'a, S: Subject> Run<'a, S> {
             [
                 s.position_m[0] + c[0],
                 s.position_m[1] + c[1],
-                s.position_m[2],
+                s.position_m[2] + self.bumper_above_c_m(),
             ],
         );
     }

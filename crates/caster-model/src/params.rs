@@ -57,6 +57,13 @@ pub struct RobotParams {
     /// centre sits (see [`RobotParams::bumper_contact_height_m`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bumper_height_m: Option<f64>,
+    /// Height above the ground of the platform's centre of mass (m). The
+    /// planar model never sees it (it moves only horizontally); the spatial
+    /// model and the simulated platform do. Left out: the platform height
+    /// `r + h`, the centre of mass at `C` (see
+    /// [`RobotParams::platform_com_offset_m`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub platform_com_height_m: Option<f64>,
 }
 
 impl Default for RobotParams {
@@ -78,6 +85,7 @@ impl Default for RobotParams {
             wheel_inertia_kg_m2: [0.7813e-4, 1.5625e-4, 0.7813e-4],
             link_inertia_kg_m2: [8.438e-6, 11.042e-6, 2.604e-6],
             bumper_height_m: None,
+            platform_com_height_m: None,
         }
     }
 }
@@ -162,6 +170,14 @@ impl RobotParams {
             .unwrap_or_else(|| self.platform_height_m())
     }
 
+    /// The platform's centre of mass above `C` (m, negative below it):
+    /// [`RobotParams::platform_com_height_m`] minus the platform height, or 0.
+    #[must_use]
+    pub fn platform_com_offset_m(&self) -> f64 {
+        self.platform_com_height_m
+            .map_or(0.0, |z| z - self.platform_height_m())
+    }
+
     /// Steering-axis position `A_i` in the body frame (m), chain `i` in `0..3`,
     /// read off the vectors `A_iC` of Eqs. (4)–(6).
     ///
@@ -237,6 +253,9 @@ impl RobotParams {
         }
         if let Some(height) = self.bumper_height_m {
             positive("bumper_height_m", height)?;
+        }
+        if let Some(height) = self.platform_com_height_m {
+            positive("platform_com_height_m", height)?;
         }
         Ok(())
     }

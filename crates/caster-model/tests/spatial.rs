@@ -58,8 +58,30 @@ fn cases() -> Vec<(Vector3<f64>, Vector2<f64>, Vector2<f64>)> {
 }
 
 fn model(phi_deg: &[f64; 3]) -> SpatialModel {
-    let params = RobotParams::default();
-    SpatialModel::new(&params, &SpatialGeometry::of(&params), &deg_to_rad(phi_deg)).unwrap()
+    model_of(&RobotParams::default(), phi_deg)
+}
+
+fn model_of(params: &RobotParams, phi_deg: &[f64; 3]) -> SpatialModel {
+    SpatialModel::new(params, &SpatialGeometry::of(params), &deg_to_rad(phi_deg)).unwrap()
+}
+
+/// Table 1, and with the bumper and the platform's centre of mass moved
+/// up and down: none of them may change a held-level impact.
+fn robots() -> Vec<RobotParams> {
+    let t = RobotParams::default();
+    vec![
+        t,
+        RobotParams {
+            bumper_height_m: Some(0.02),
+            platform_com_height_m: Some(0.15),
+            ..t
+        },
+        RobotParams {
+            bumper_height_m: Some(0.12),
+            platform_com_height_m: Some(0.03),
+            ..t
+        },
+    ]
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -76,12 +98,24 @@ fn run(
     law: FrictionLaw,
 ) -> SpatialImpact {
     let nu = m.rolling_velocity(twist).unwrap();
-    let contact = SpatialWallContact {
-        point_in_body: Vector3::new(point.x, point.y, 0.0),
-        normal_in_body: *normal,
-        restitution: e,
-    };
-    spatial::impact(m, &nu, &contact, root, law).unwrap()
+    spatial::impact(m, &nu, &contact_at(m, point, normal, e), root, law).unwrap()
+}
+
+/// The wall contact at the robot's bumper height (`C`'s for Table 1).
+fn contact_at(
+    m: &SpatialModel,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+    e: f64,
+) -> SpatialWallContact {
+    SpatialWallContact::at_bumper_height(
+        m.params(),
+        &WallContact {
+            contact_in_body: *point,
+            normal_in_body: *normal,
+            restitution: e,
+        },
+    )
 }
 
 #[test]
@@ -109,9 +143,11 @@ fn rolling_energy_is_the_planar_one() {
 
 #[test]
 fn held_level_rolling_reduces_to_eq_62_and_the_lagrangian() {
-    let params = RobotParams::default();
-    for phi in PAPER_CONFIGURATIONS_DEG {
-        let m = model(&phi);
+    for (params, phi) in robots()
+        .into_iter()
+        .flat_map(|p| PAPER_CONFIGURATIONS_DEG.map(|phi| (p, phi)))
+    {
+        let m = model_of(&params, &phi);
         let phi_rad = deg_to_rad(&phi);
         let lagrangian = LagrangianModel::new(&params, WheelDynamics::Included);
         let q = LagrangianModel::coordinates(&phi_rad, [0.0; 3]);
@@ -202,11 +238,7 @@ fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
         let m = model(&phi);
         for (u, point, normal) in cases() {
             let nu = m.rolling_velocity(&u).unwrap();
-            let contact = SpatialWallContact {
-                point_in_body: Vector3::new(point.x, point.y, 0.0),
-                normal_in_body: normal,
-                restitution: 0.8,
-            };
+            let contact = contact_at(&m, &point, &normal, 0.8);
             let large = run(
                 &m,
                 &u,
@@ -325,11 +357,7 @@ fn darboux_keller_integration_has_converged() {
         let m = model(&phi);
         for (u, point, normal) in cases() {
             let nu = m.rolling_velocity(&u).unwrap();
-            let contact = SpatialWallContact {
-                point_in_body: Vector3::new(point.x, point.y, 0.0),
-                normal_in_body: normal,
-                restitution: 0.8,
-            };
+            let contact = contact_at(&m, &point, &normal, 0.8);
             for mu in [0.3, 1.0] {
                 let at = |steps| {
                     coulomb::impact_with_steps(&m, &nu, &contact, Root::Free, mu, steps)
@@ -347,6 +375,35 @@ fn darboux_keller_integration_has_converged() {
             }
         }
     }
+}
+
+#[test]
+fn the_bumper_and_the_centre_of_mass_heights_decide_which_wheels_lift() {
+    // Fig. 8 head-on along +y at μ = 1: a low bumper tips the robot onto its
+    // front wheel (the rear ones, chains 1 and 2, lift); a high one lifts
+    // the front wheel (chain 3). A high centre of mass acts as a low bumper.
+    let (u, point, normal) = cases()[1];
+    let lifted = |bumper: f64, com: Option<f64>| {
+        let params = RobotParams {
+            bumper_height_m: Some(bumper),
+            platform_com_height_m: com,
+            ..RobotParams::default()
+        };
+        let m = model_of(&params, &PAPER_CONFIGURATIONS_DEG[0]);
+        let s = run(
+            &m,
+            &u,
+            &point,
+            &normal,
+            0.8,
+            Root::Free,
+            FrictionLaw::Coulomb { mu: 1.0 },
+        );
+        s.wheels.map(|w| w.lifted)
+    };
+    assert_eq!(lifted(0.02, None), [true, true, false]);
+    assert_eq!(lifted(0.12, None), [false, false, true]);
+    assert_eq!(lifted(0.07, Some(0.2)), [true, true, false]);
 }
 
 #[test]
@@ -376,11 +433,7 @@ fn a_free_root_lifts_the_wall_side_wheel_at_bumper_height() {
 fn bad_inputs_are_refused() {
     let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
     let (u, point, normal) = cases()[0];
-    let contact = SpatialWallContact {
-        point_in_body: Vector3::new(point.x, point.y, 0.0),
-        normal_in_body: normal,
-        restitution: 0.8,
-    };
+    let contact = contact_at(&m, &point, &normal, 0.8);
     let nu = m.rolling_velocity(&u).unwrap();
     for mu in [-0.1, f64::NAN, f64::INFINITY] {
         let err = spatial::impact(&m, &nu, &contact, Root::Free, FrictionLaw::Coulomb { mu })

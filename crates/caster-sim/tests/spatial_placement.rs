@@ -1,7 +1,8 @@
 //! The free-root engine holds the spatial model's system: at placement, with
 //! any 12-velocity (pitch, roll, heave, steering and spin rates, consistent
 //! with the ground or not), the engine's kinetic energy from its own body
-//! velocities and mass properties is ½νᵀMν of `caster_model::spatial`; the
+//! velocities and mass properties is ½νᵀMν of `caster_model::spatial` (any
+//! platform centre-of-mass height and roll/pitch inertia); the
 //! velocity set is the velocity read; and a rolling velocity from the model
 //! leaves every engine wheel without slip.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
@@ -30,8 +31,16 @@ fn velocities() -> impl Strategy<Value = [f64; 12]> {
     proptest::array::uniform12(-3.0..3.0f64)
 }
 
-fn robot(phi: [f64; 3], heading: f64, roll_pitch: Option<f64>) -> (SimRobot, SpatialModel) {
-    let params = RobotParams::default();
+fn robot(
+    phi: [f64; 3],
+    heading: f64,
+    roll_pitch: Option<f64>,
+    com_height: Option<f64>,
+) -> (SimRobot, SpatialModel) {
+    let params = RobotParams {
+        platform_com_height_m: com_height,
+        ..RobotParams::default()
+    };
     let settings = EngineSettings {
         root: RootMode::Free,
         wheel_shape: WheelShape::Ball,
@@ -62,8 +71,9 @@ proptest! {
         nu in velocities(),
         heading in -3.1..3.1f64,
         roll_pitch in proptest::option::of(0.005..0.1f64),
+        com_height in proptest::option::of(0.01..0.2f64),
     ) {
-        let (mut sim, model) = robot(phi, heading, roll_pitch);
+        let (mut sim, model) = robot(phi, heading, roll_pitch, com_height);
         sim.set_spatial_velocity(&nu).unwrap();
         let read = sim.spatial_velocity();
         for (a, b) in read.iter().zip(&nu) {
@@ -83,7 +93,7 @@ proptest! {
         u in (-2.0..2.0f64, -2.0..2.0f64, -5.0..5.0f64),
         heading in -3.1..3.1f64,
     ) {
-        let (mut sim, model) = robot(phi, heading, None);
+        let (mut sim, model) = robot(phi, heading, None, None);
         let nu = model.rolling_velocity(&Vector3::new(u.0, u.1, u.2)).unwrap();
         sim.set_spatial_velocity(&nu.into()).unwrap();
         for s in sim.wheel_slip_m_per_s() {

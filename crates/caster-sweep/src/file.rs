@@ -88,6 +88,8 @@ pub struct Axes {
     pub wheel_friction: Option<AxisSpec>,
     /// The bumper's contact height above the ground (m).
     pub bumper_height_m: Option<AxisSpec>,
+    /// The platform's centre-of-mass height above the ground (m).
+    pub platform_com_height_m: Option<AxisSpec>,
 }
 
 /// The wall's setup shared by every point (incidence and restitution are axes).

@@ -6,9 +6,10 @@ use caster_sim::EngineSettings;
 
 use crate::{Axes, AxisSpec, Point};
 
-/// The highest bumper a sweep may put on the robot (m): far above any
-/// bumper of a 7 cm tall robot, still a finite, checked domain.
-pub const MAX_BUMPER_HEIGHT_M: f64 = 1.0;
+/// The highest bumper or platform centre of mass a sweep may give the
+/// robot (m): far above any of a 7 cm tall robot, still a finite, checked
+/// domain.
+pub const MAX_HEIGHT_M: f64 = 1.0;
 
 /// One input of a sweep point. [`Input::ALL`] is the point-numbering order,
 /// outermost first (points that share a robot at rest are consecutive, so a
@@ -38,11 +39,13 @@ pub enum Input {
     Restitution,
     /// The bumper's contact height above the ground (m).
     BumperHeight,
+    /// The platform's centre-of-mass height above the ground (m).
+    PlatformComHeight,
 }
 
 impl Input {
     /// Every input, outermost first.
-    pub const ALL: [Self; 11] = [
+    pub const ALL: [Self; 12] = [
         Self::Phi1,
         Self::Phi2,
         Self::Phi3,
@@ -54,6 +57,7 @@ impl Input {
         Self::Speed,
         Self::Restitution,
         Self::BumperHeight,
+        Self::PlatformComHeight,
     ];
 
     /// Its position in [`Input::ALL`] (and among the CSV's columns).
@@ -77,6 +81,7 @@ impl Input {
             Self::Speed => "speed_m_per_s",
             Self::Restitution => "restitution",
             Self::BumperHeight => "bumper_height_m",
+            Self::PlatformComHeight => "platform_com_height_m",
         }
     }
 
@@ -141,6 +146,7 @@ impl Input {
             Self::Speed => 1.0,
             Self::Restitution => caster_harness::scene::DEFAULT_RESTITUTION,
             Self::BumperHeight => robot.bumper_contact_height_m(),
+            Self::PlatformComHeight => robot.platform_height_m() + robot.platform_com_offset_m(),
         }
     }
 
@@ -163,8 +169,8 @@ impl Input {
                 "time steps in (0, 0.05] s",
             ),
             Self::Restitution => ((0.0..=1.0).contains(&v), "numbers in [0, 1]"),
-            Self::BumperHeight => (
-                v.is_finite() && v > 0.0 && v <= MAX_BUMPER_HEIGHT_M,
+            Self::BumperHeight | Self::PlatformComHeight => (
+                v.is_finite() && v > 0.0 && v <= MAX_HEIGHT_M,
                 "heights in (0, 1] m",
             ),
             Self::WheelFriction => (v.is_finite() && v >= 0.0, "numbers >= 0"),
@@ -194,6 +200,7 @@ impl Input {
             Self::Speed => axes.speed_m_per_s.as_ref(),
             Self::Restitution => axes.restitution.as_ref(),
             Self::BumperHeight => axes.bumper_height_m.as_ref(),
+            Self::PlatformComHeight => axes.platform_com_height_m.as_ref(),
         }
     }
 
@@ -212,6 +219,7 @@ impl Input {
             Self::Speed => p.speed_m_per_s,
             Self::Restitution => p.restitution,
             Self::BumperHeight => p.bumper_height_m,
+            Self::PlatformComHeight => p.platform_com_height_m,
         }
     }
 

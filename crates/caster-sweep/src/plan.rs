@@ -395,6 +395,7 @@ impl SweepPlan {
             speed_m_per_s: at(Input::Speed),
             restitution: at(Input::Restitution),
             bumper_height_m: at(Input::BumperHeight),
+            platform_com_height_m: at(Input::PlatformComHeight),
         }
     }
 
@@ -409,18 +410,31 @@ impl SweepPlan {
         }
     }
 
-    /// The robot at a point: the sweep's, with the point's bumper height
-    /// (left as the sweep file gives it where the point has its default).
+    /// The robot at a point: the sweep's, with the point's bumper and
+    /// centre-of-mass heights (each left as the sweep file gives it where
+    /// the point has its default, so the scene is the file's own).
     #[must_use]
     pub fn robot_at(&self, p: &Point) -> RobotParams {
         let robot = self.sweep.robot;
-        if p.bumper_height_m == robot.bumper_contact_height_m() {
-            robot
-        } else {
-            RobotParams {
-                bumper_height_m: Some(p.bumper_height_m),
-                ..robot
+        let own = |value: f64, input: Input, given: Option<f64>| {
+            if value == input.default_in(&self.sweep.engine, &robot) {
+                given
+            } else {
+                Some(value)
             }
+        };
+        RobotParams {
+            bumper_height_m: own(
+                p.bumper_height_m,
+                Input::BumperHeight,
+                robot.bumper_height_m,
+            ),
+            platform_com_height_m: own(
+                p.platform_com_height_m,
+                Input::PlatformComHeight,
+                robot.platform_com_height_m,
+            ),
+            ..robot
         }
     }
 

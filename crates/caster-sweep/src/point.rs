@@ -25,6 +25,8 @@ pub struct Point {
     pub restitution: f64,
     /// The bumper's contact height above the ground (m).
     pub bumper_height_m: f64,
+    /// The platform's centre-of-mass height above the ground (m).
+    pub platform_com_height_m: f64,
 }
 
 /// `splitmix64`: a tiny, well-mixed generator, enough for sampling and

@@ -287,7 +287,7 @@ impl SceneRecorder {
                 .scalar("plots/wall_impulse/cumulative", self.cumulative_impulse_n_s)?;
         }
         if let (Some(wall), true) = (&self.wall, impulse > 0.0) {
-            let c = contact_in_world(s, wall);
+            let c = contact_in_world(robot, s, wall);
             let [nx, ny] = wall.normal_in_world;
             rec.log(
                 "world/contact/point",
@@ -319,7 +319,7 @@ impl SceneRecorder {
         let rec = self.rec.stream();
         if let (Some(exact), Some(wall)) = (&r.analytic, &self.wall) {
             // The predicted impulse beside the simulated one, at the contact.
-            let c = contact_in_world(&robot.state(), wall);
+            let c = contact_in_world(robot, &robot.state(), wall);
             let [nx, ny] = wall.normal_in_world;
             let len = exact.impulse_n_s * IMPULSE_ARROW_M_PER_N_S;
             rec.log_static(
@@ -429,9 +429,16 @@ impl SceneRecorder {
     }
 }
 
-fn contact_in_world(s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
+/// The wall contact in the world, at the bumper's height.
+fn contact_in_world(robot: &SimRobot, s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
     let [cx, cy] = caster_model::planar::rotate(s.heading_rad, wall.contact_in_body_m);
-    [s.position_m[0] + cx, s.position_m[1] + cy, s.position_m[2]]
+    let p = robot.params();
+    let above_c = p.bumper_contact_height_m() - p.platform_height_m();
+    [
+        s.position_m[0] + cx,
+        s.position_m[1] + cy,
+        s.position_m[2] + above_c,
+    ]
 }
 
 impl SceneObserver for SceneRecorder {

@@ -159,6 +159,12 @@ fn angular_jacobian(chain: Option<(&ChainGeometry, usize)>, wheel: bool) -> Jaco
     j
 }
 
+/// The platform's centre of mass (from `C`): on the vertical through `C`,
+/// at [`RobotParams::platform_com_offset_m`].
+pub(crate) fn platform_centre(params: &RobotParams) -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, params.platform_com_offset_m())
+}
+
 /// The seven bodies: platform, then link and wheel of each chain.
 pub(crate) fn bodies(
     params: &RobotParams,
@@ -173,7 +179,7 @@ pub(crate) fn bodies(
             i_rp,
             params.platform_inertia_vertical_kg_m2(),
         )),
-        linear: platform_point(&Vector3::zeros()),
+        linear: platform_point(&platform_centre(params)),
         angular: angular_jacobian(None, false),
     }];
     for (i, chain) in chains.iter().enumerate() {

@@ -216,7 +216,7 @@ impl SpatialModel {
 
     /// The bodies' centres of mass, in the order of [`bodies::bodies`].
     fn body_centres(&self) -> Vec<Vector3<f64>> {
-        let mut out = vec![Vector3::zeros()];
+        let mut out = vec![bodies::platform_centre(&self.params)];
         for c in &self.chains {
             out.push(c.link_centre);
             out.push(c.wheel_centre);

@@ -79,6 +79,7 @@ pub fn params() -> impl Strategy<Value = RobotParams> {
                     t.link_inertia_kg_m2[2] * il.2,
                 ],
                 bumper_height_m: None,
+                platform_com_height_m: None,
             }
         })
 }

@@ -202,8 +202,9 @@ fn insert_ground(world: &mut PhysicsWorld, settings: &EngineSettings) -> Collide
     )
 }
 
-/// The platform at its placement, centre of mass at `C`; its roll and pitch
-/// inertia is the setting's, or that of a uniform disc.
+/// The platform at its placement, centre of mass on the vertical through
+/// `C` at `RobotParams::platform_com_offset_m` (at `C` by default); its
+/// roll and pitch inertia is the setting's, or that of a uniform disc.
 fn insert_platform(
     world: &mut PhysicsWorld,
     params: &RobotParams,
@@ -222,7 +223,7 @@ fn insert_platform(
             .pose(world_from_platform)
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(
-                Vector::ZERO,
+                v3(0.0, 0.0, params.platform_com_offset_m()),
                 m_pl,
                 v3(i_rp, i_rp, params.platform_inertia_vertical_kg_m2()),
             )),

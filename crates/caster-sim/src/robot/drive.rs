@@ -12,8 +12,17 @@ impl SimRobot {
         let rates = caster_model::kinematics::chain_rates(&self.params, &self.phi_rad(), &u);
         let beta = self.heading_rad();
         let (s, c) = beta.sin_cos();
-        let v_world = [c * u.x - s * u.y, s * u.x + c * u.y];
         let held = self.settings.root == RootMode::HeldLevel;
+        // A free root's linear DoFs are its centre of mass's velocity.
+        let com_shift = if held {
+            Vector::ZERO
+        } else {
+            v3(0.0, 0.0, u.z).cross(self.platform_com_from_c_world())
+        };
+        let v_world = [
+            c * u.x - s * u.y + com_shift.x,
+            s * u.x + c * u.y + com_shift.y,
+        ];
         let dofs = self.dofs;
         let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)
             .expect("checked at build");
@@ -47,8 +56,10 @@ impl SimRobot {
             ));
         }
         let to_world = self.platform_pose().rotation;
-        let v = to_world * Vector::new(nu[0], nu[1], nu[2]);
         let w = to_world * Vector::new(nu[3], nu[4], nu[5]);
+        // A free root's linear DoFs are its centre of mass's velocity.
+        let v =
+            to_world * Vector::new(nu[0], nu[1], nu[2]) + w.cross(self.platform_com_from_c_world());
         let dofs = self.dofs;
         let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)?;
         let mut gv = mb.generalized_velocity_mut();

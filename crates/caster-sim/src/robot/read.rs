@@ -4,21 +4,35 @@
 use super::*;
 
 impl SimRobot {
+    /// The velocity of `C` and the platform's angular velocity, world frame,
+    /// from the multibody's generalized velocities: a held-level root's
+    /// linear DoFs are its joint frame's, at `C`; a free root's are its
+    /// centre of mass's (Rapier's root velocity), shifted back to `C`.
+    pub(crate) fn platform_velocity_world(&self) -> (Vector, Vector) {
+        let (mb, _) = self.multibody();
+        let gv = mb.generalized_velocity();
+        let p = self.dofs.platform;
+        if self.settings.root == RootMode::HeldLevel {
+            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
+        } else {
+            let w = v3(gv[p + 3], gv[p + 4], gv[p + 5]);
+            let v_com = v3(gv[p], gv[p + 1], gv[p + 2]);
+            (v_com - w.cross(self.platform_com_from_c_world()), w)
+        }
+    }
+
+    /// The platform's centre of mass from `C`, world frame.
+    pub(crate) fn platform_com_from_c_world(&self) -> Vector {
+        self.platform_pose().rotation * v3(0.0, 0.0, self.params.platform_com_offset_m())
+    }
+
     /// The state, read from the multibody's generalized velocities.
     #[must_use]
     pub fn state(&self) -> SimState {
         let (mb, _) = self.multibody();
         let gv = mb.generalized_velocity();
-        let p = self.dofs.platform;
         let pose = self.platform_pose();
-        let (v_world, w_world) = if self.settings.root == RootMode::HeldLevel {
-            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
-        } else {
-            (
-                v3(gv[p], gv[p + 1], gv[p + 2]),
-                v3(gv[p + 3], gv[p + 4], gv[p + 5]),
-            )
-        };
+        let (v_world, w_world) = self.platform_velocity_world();
         let beta = self.heading_rad();
         let (s, c) = beta.sin_cos();
         let twist = [
@@ -56,15 +70,7 @@ impl SimRobot {
     pub fn spatial_velocity(&self) -> [f64; 12] {
         let (mb, _) = self.multibody();
         let gv = mb.generalized_velocity();
-        let p = self.dofs.platform;
-        let (v_world, w_world) = if self.settings.root == RootMode::HeldLevel {
-            (v3(gv[p], gv[p + 1], gv[p + 2]), v3(0.0, 0.0, gv[p + 3]))
-        } else {
-            (
-                v3(gv[p], gv[p + 1], gv[p + 2]),
-                v3(gv[p + 3], gv[p + 4], gv[p + 5]),
-            )
-        };
+        let (v_world, w_world) = self.platform_velocity_world();
         let to_body = self.platform_pose().rotation.inverse();
         let (v, w) = (to_body * v_world, to_body * w_world);
         let mut nu = [v.x, v.y, v.z, w.x, w.y, w.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
