@@ -1,6 +1,7 @@
 //! The architecture's invariants that a test can see: the independent
-//! Lagrangian model imports nothing of the paper's derivation, and the
-//! analytic crate depends on no physics engine or viewer.
+//! Lagrangian model and the spatial impact model import nothing of the
+//! paper's derivation, and the analytic crate depends on no physics engine
+//! or viewer.
 
 /// What `lagrangian.rs` may import from its own crate: data types, the error
 /// type and a generic linear-algebra helper — no paper formula.
@@ -42,6 +43,55 @@ fn lagrangian_model_imports_no_paper_formula() {
             );
         }
     }
+}
+
+/// What the spatial model may import from the rest of its crate: data types
+/// and the error type. Its mass matrix and Jacobians are its own (from
+/// positions and axes), so that its held-level reduction to Eq. (62) is a
+/// check, not an identity.
+const ALLOWED_IN_SPATIAL: [&str; 4] = [
+    "crate::error::{ModelError, SINGULAR_CONDITION_LIMIT}",
+    "crate::impulse::WallContact",
+    "crate::kinematics::CHAINS",
+    "crate::params::RobotParams",
+];
+
+#[test]
+fn spatial_model_imports_no_paper_formula() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src/spatial");
+    let mut files = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let src = std::fs::read_to_string(&path).unwrap();
+        files += 1;
+        for line in src.lines().map(str::trim) {
+            if let Some(path_used) = line.strip_prefix("use ").and_then(|l| l.strip_suffix(';'))
+                && path_used.starts_with("crate::")
+            {
+                assert!(
+                    ALLOWED_IN_SPATIAL.contains(&path_used),
+                    "{} imports `{path_used}`",
+                    path.display()
+                );
+            }
+            for forbidden in [
+                "crate::bodies",
+                "crate::operational",
+                "crate::kinematics::chain",
+                "crate::noc",
+                "crate::joint_space",
+                "crate::formulation",
+                "crate::lagrangian",
+            ] {
+                assert!(
+                    !line.contains(forbidden) || line.starts_with("///") || line.starts_with("//!"),
+                    "{} uses `{forbidden}`: {line}",
+                    path.display()
+                );
+            }
+        }
+    }
+    assert!(files >= 4, "the spatial model's files are found");
 }
 
 #[test]
