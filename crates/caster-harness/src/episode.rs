@@ -57,7 +57,9 @@ impl Observation {
             ("kinetic energy", finite(&[self.now.kinetic_energy_j])),
             (
                 "platform twist",
-                finite(&s.twist_in_body) && s.vertical_velocity_m_per_s.is_finite(),
+                finite(&s.twist_in_body)
+                    && s.vertical_velocity_m_per_s.is_finite()
+                    && finite(&s.spatial_velocity),
             ),
             (
                 "platform pose",

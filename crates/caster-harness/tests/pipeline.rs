@@ -31,7 +31,8 @@ fn snapshot(time_s: f64, v: f64) -> Snapshot {
             twist_in_body: [v, 0.0, 0.0],
             vertical_velocity_m_per_s: 0.0,
             chains: [chain; 3],
-            spatial_velocity: [0.0; 12],
+            // the same motion in the spatial model's coordinates
+            spatial_velocity: [v, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         },
         kinetic_energy_j: 0.5 * v * v,
     }
@@ -273,4 +274,26 @@ fn the_placement_key_changes_with_what_placement_reads_and_with_nothing_else() {
     assert!(!differs(&|s| s.wall.incidence_deg = 30.0));
     assert!(!differs(&|s| s.run.time_limit_s = 1.0));
     assert_eq!(RestSpec::of(&base).steps(), 0, "placing advances no clock");
+}
+
+/// The contact's normal velocity is the platform point's at the bumper's
+/// height: a pitching robot's bumper 2 cm above `C` moves 4 % faster into
+/// the wall than `C` (ω_y = 2 rad/s × 0.02 m), which the planar `wᵀu` misses;
+/// at `C`'s height they agree.
+#[test]
+fn the_contact_velocity_is_read_at_the_bumper_height() {
+    use caster_harness::predict::contact_normal_velocity;
+    let mut state = snapshot(0.0, 1.0).state;
+    state.spatial_velocity = [1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let contact = WallContact {
+        contact_in_body: Vector2::new(0.3, 0.0),
+        normal_in_body: Vector2::new(-1.0, 0.0),
+        restitution: 0.8,
+    };
+    let planar = contact
+        .wrench_direction()
+        .dot(&Vector3::from(state.twist_in_body));
+    assert_eq!(contact_normal_velocity(&state, &contact, 0.0), planar);
+    let raised = contact_normal_velocity(&state, &contact, 0.02);
+    assert!((raised - (-1.04)).abs() < 1e-15, "{raised}");
 }
