@@ -215,13 +215,16 @@ impl SceneRecorder {
         }
         self.rec
             .scalar("plots/energy/kinetic", robot.kinetic_energy_j())?;
-        self.log_ground(robot, &wheels)?;
+        if matches!(step.phase, Phase::Impact | Phase::After) {
+            self.log_ground(robot, &wheels)?;
+        }
         self.log_contact(robot, &wheels, &s, step)
     }
 
     /// Each wheel's ground impulse this step (normal and tangential plots, an
     /// arrow at its contact) and its clearance above the ground, so that a
-    /// lifted wheel shows as a clearance above zero and no impulse.
+    /// lifted wheel shows as a clearance above zero and no impulse: from the
+    /// impact on (the approach would triple the recording for static loads).
     fn log_ground(
         &mut self,
         robot: &SimRobot,

@@ -11,7 +11,8 @@
 
 use std::collections::BTreeSet;
 use std::net::{Ipv4Addr, TcpListener, TcpStream};
-use std::process::{Command, Stdio};
+use std::os::unix::process::CommandExt;
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use caster_harness::Scene;
@@ -29,6 +30,38 @@ const NAME: &str = "live-viewer-scene";
 /// A server that has not started listening by then will not (it starts in
 /// about a second on the reference machine).
 const SERVER_START_LIMIT: Duration = Duration::from_secs(60);
+
+/// A server that has not saved its file and exited this long after Ctrl-C
+/// will not (it takes well under a second): the test then kills it and
+/// fails, instead of waiting for ever.
+const SERVER_EXIT_LIMIT: Duration = Duration::from_secs(30);
+
+/// `rerun` with Ctrl-C restored: a process started in the background by a
+/// non-interactive shell (a CI job) inherits SIGINT ignored, and so would
+/// the server, which then never stops. Python can reset it before it execs
+/// rerun (a shell cannot: POSIX shells keep a signal ignored on entry).
+const RERUN_WITH_CTRL_C: &str = "import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execvp('rerun', ['rerun'] + sys.argv[1:])";
+
+/// Ctrl-C to the server's whole process group (PyPI's `rerun` is a Python
+/// launcher that ignores SIGINT and runs the real server as its child),
+/// then wait for it to save and exit, at most [`SERVER_EXIT_LIMIT`].
+fn stop(server: &mut Child) {
+    let group = format!("-{}", server.id());
+    let int = Command::new("kill")
+        .args(["-INT", "--", &group])
+        .status()
+        .unwrap();
+    assert!(int.success());
+    let start = Instant::now();
+    while server.try_wait().unwrap().is_none() {
+        if start.elapsed() > SERVER_EXIT_LIMIT {
+            let _ = Command::new("kill").args(["-KILL", "--", &group]).status();
+            let _ = server.wait();
+            panic!("rerun did not exit within {SERVER_EXIT_LIMIT:?} of Ctrl-C");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
 
 fn rerun_on_path() -> bool {
     Command::new("rerun")
@@ -69,11 +102,13 @@ fn a_scene_streamed_to_a_real_rerun_server_arrives_whole_under_its_name() {
     std::fs::create_dir_all(&dir).unwrap();
     let (streamed, file) = (dir.join("streamed.rrd"), dir.join("file.rrd"));
     let port = free_port();
-    let mut server = Command::new("rerun")
+    let mut server = Command::new("python3")
+        .args(["-c", RERUN_WITH_CTRL_C])
         .args(["--serve-grpc", "--port", &port.to_string(), "--save"])
         .arg(&streamed)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
+        .process_group(0)
         .spawn()
         .unwrap();
     let start = Instant::now();
@@ -94,12 +129,7 @@ fn a_scene_streamed_to_a_real_rerun_server_arrives_whole_under_its_name() {
     assert_eq!(report.impulse_rel_error, same.impulse_rel_error);
 
     // Ctrl-C: the server finishes the file it saves and exits
-    let int = Command::new("kill")
-        .args(["-INT", &server.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(int.success());
-    server.wait().unwrap();
+    stop(&mut server);
 
     let (got, want) = (decode(&streamed), decode(&file));
     let (got_chunks, want_chunks) = (chunks(&got), chunks(&want));
