@@ -26,8 +26,9 @@ pub struct SpatialPrediction {
     pub wheel_contact_points_in_body_m: [[f64; 3]; 3],
     /// The engine's own 12-velocity just before contact (the model's
     /// `velocity_before` is the rolling velocity of its planar twist; the
-    /// difference is the engine's residual heave, tilt and slip).
-    pub engine_velocity_before: [f64; 12],
+    /// difference is the engine's residual heave, tilt and slip); `None`
+    /// where no engine ran (an analytic sweep point).
+    pub engine_velocity_before: Option<[f64; 12]>,
     /// The two-mass explanation of the engine's own restitution for a free
     /// root: the spatial compression, then the bounce with the robot's
     /// free-flying mass.
@@ -57,16 +58,40 @@ pub struct SpatialTwoMass {
 /// with the engine's friction and roll/pitch inertia.
 ///
 /// # Errors
-/// [`RunError::Spatial`] if the spatial model refuses or the rigid impact
-/// has no single solution.
+/// As [`predict_at`].
 pub fn predict_spatial(
     params: &RobotParams,
     settings: &EngineSettings,
     pre: &SimState,
     contact: &WallContact,
 ) -> Result<SpatialPrediction, RunError> {
-    let phi_rad = &pre.chains.map(|c| c.phi_rad);
-    let u_pre = &Vector3::from(pre.twist_in_body);
+    let phi_rad = pre.chains.map(|c| c.phi_rad);
+    let mut p = predict_at(
+        params,
+        settings,
+        &phi_rad,
+        &Vector3::from(pre.twist_in_body),
+        contact,
+    )?;
+    p.engine_velocity_before = Some(pre.spatial_velocity);
+    Ok(p)
+}
+
+/// The spatial prediction at steering angles `phi_rad` for the robot
+/// rolling with planar twist `u_pre` (body frame), with the engine
+/// settings' ground friction and roll/pitch inertia: what a scene and a
+/// sweep point are judged by.
+///
+/// # Errors
+/// [`RunError::Spatial`] if the spatial model refuses or the rigid impact
+/// has no single solution.
+pub fn predict_at(
+    params: &RobotParams,
+    settings: &EngineSettings,
+    phi_rad: &[f64; 3],
+    u_pre: &Vector3<f64>,
+    contact: &WallContact,
+) -> Result<SpatialPrediction, RunError> {
     let geometry = SpatialGeometry {
         platform_roll_pitch_inertia_kg_m2: settings
             .platform_roll_pitch_inertia_kg_m2
@@ -99,7 +124,7 @@ pub fn predict_spatial(
         wheel_contact_points_in_body_m: std::array::from_fn(|i| {
             model.wheel_contact_point(i).into()
         }),
-        engine_velocity_before: pre.spatial_velocity,
+        engine_velocity_before: None,
         two_mass,
         impact,
     })

@@ -49,8 +49,9 @@ fn lagrangian_model_imports_no_paper_formula() {
 /// and the error type. Its mass matrix and Jacobians are its own (from
 /// positions and axes), so that its held-level reduction to Eq. (62) is a
 /// check, not an identity.
-const ALLOWED_IN_SPATIAL: [&str; 4] = [
+const ALLOWED_IN_SPATIAL: [&str; 5] = [
     "crate::error::{ModelError, SINGULAR_CONDITION_LIMIT}",
+    "crate::error::ModelError",
     "crate::impulse::WallContact",
     "crate::kinematics::CHAINS",
     "crate::params::RobotParams",

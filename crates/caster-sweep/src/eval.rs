@@ -5,14 +5,12 @@ use caster_model::impulse::impulse_for_inertia;
 use caster_model::kinematics::actuator_condition;
 use caster_model::lagrangian::LagrangianModel;
 use caster_model::operational::operational_inertia;
-use caster_model::spatial::{
-    self, FrictionLaw, Root, SpatialError, SpatialGeometry, SpatialModel, SpatialWallContact,
-};
 use caster_model::{WallContact, WheelDynamics};
 use caster_sim::{RootMode, SimRobot};
 use nalgebra::{Vector2, Vector3};
 
 use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
+use caster_harness::spatial::predict_at;
 use caster_harness::{RestCache, run_scene_cached};
 
 use crate::column::{COLUMN_COUNT, COLUMNS, Column};
@@ -257,22 +255,10 @@ fn spatial(
     exact_n_s: f64,
     v: &mut [Option<f64>; COLUMN_COUNT],
 ) -> Result<(), String> {
-    let engine = plan.engine_at(p);
-    let geometry = SpatialGeometry {
-        platform_roll_pitch_inertia_kg_m2: engine
-            .platform_roll_pitch_inertia_kg_m2
-            .unwrap_or_else(|| plan.robot_at(p).platform_inertia_roll_pitch_kg_m2()),
-    };
-    let robot = plan.robot_at(p);
     let phi = caster_model::deg_to_rad(&p.phi_deg);
-    let refused = |e: SpatialError| format!("the spatial model refused the point: {e}");
-    let model = SpatialModel::new(&robot, &geometry, &phi).map_err(|e| refused(e.into()))?;
-    let nu = model.rolling_velocity(u).map_err(|e| refused(e.into()))?;
-    let wall = SpatialWallContact::at_bumper_height(&robot, contact);
-    let law = FrictionLaw::Coulomb {
-        mu: engine.ground_friction(),
-    };
-    let r = spatial::impact(&model, &nu, &wall, Root::Free, law).map_err(refused)?;
+    let prediction = predict_at(&plan.robot_at(p), &plan.engine_at(p), &phi, u, contact)
+        .map_err(|e| format!("the point is refused: {e}"))?;
+    let r = &prediction.impact;
     let count = |f: fn(&caster_model::spatial::WheelImpulse) -> bool| {
         Some(r.wheels.iter().filter(|w| f(w)).count() as f64)
     };

@@ -26,12 +26,17 @@
 
 pub mod bodies;
 pub mod coulomb;
+mod outcome;
+mod rates;
 pub mod rolling;
 
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
 use serde::Serialize;
 
 pub use bodies::{ANGULAR, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer};
+pub use outcome::{LIFT_VELOCITY_TOLERANCE, SpatialError, SpatialImpact, WheelImpulse};
+
+use outcome::ImpactParts;
 
 use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::impulse::WallContact;
@@ -313,171 +318,6 @@ impl SpatialModel {
 /// impact. The reference's input is built from a planar twist
 /// ([`SpatialModel::rolling_velocity`]), whose residual is rounding (~1e-16).
 pub const ROLLING_INPUT_TOLERANCE: f64 = 1e-9;
-
-/// One wheel's part in the impact.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct WheelImpulse {
-    /// Normal ground impulse on the wheel, upwards (N·s, ≥ 0).
-    pub normal_n_s: f64,
-    /// Tangential ground impulse on the wheel, body frame `(x, y)` (N·s).
-    pub tangential_n_s: [f64; 2],
-    /// Whether the wheel leaves the ground (separation velocity > 0 after).
-    pub lifted: bool,
-    /// Whether the wheel slid on the ground at some instant of the impact.
-    pub slipped: bool,
-    /// Contact velocity after the impact, body frame `(x, y, z)` (m/s).
-    pub contact_velocity_after_m_per_s: [f64; 3],
-}
-
-impl WheelImpulse {
-    /// The wheel's fate in words: `lifts`, `slips` or `rolls`.
-    #[must_use]
-    pub fn fate(&self) -> &'static str {
-        match (self.lifted, self.slipped) {
-            (true, _) => "lifts",
-            (false, true) => "slips",
-            (false, false) => "rolls",
-        }
-    }
-}
-
-/// What a spatial impact does.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SpatialImpact {
-    /// The friction law solved.
-    pub law: FrictionLaw,
-    /// The root.
-    pub root: Root,
-    /// Wall impulse along its normal (N·s).
-    pub wall_impulse_n_s: f64,
-    /// Wall impulse at the end of compression (N·s); the restitution phase
-    /// adds `e` times it.
-    pub compression_impulse_n_s: f64,
-    /// Normal velocity of the bumper's contact point before the impact (m/s, < 0).
-    pub normal_velocity_before_m_per_s: f64,
-    /// Each wheel's ground impulse and fate.
-    pub wheels: [WheelImpulse; CHAINS],
-    /// The 12-velocity before, `(v_C, ω, φ̇, ψ̇)` in the body frame.
-    pub velocity_before: [f64; NV],
-    /// The 12-velocity after.
-    pub velocity_after: [f64; NV],
-    /// Planar twist after `(v_x, v_y, ω_z)`, body frame.
-    pub twist_after: [f64; 3],
-    /// Roll, pitch rates after (rad/s) and heave (vertical velocity of `C`, m/s).
-    pub roll_pitch_heave_after: [f64; 3],
-    /// Kinetic energy lost, `T⁻ − T⁺` (J).
-    pub energy_lost_j: f64,
-    /// Contact modes met during the impact, in order, e.g. `"RRR"`, `"LSS"`:
-    /// per wheel `R` rolling (sticking), `S` slipping, `L` lifted.
-    pub modes: Vec<String>,
-}
-
-impl SpatialImpact {
-    /// Assemble from the velocity jump and the impulses.
-    fn new(parts: ImpactParts<'_>) -> Self {
-        let ImpactParts {
-            model,
-            law,
-            root,
-            nu_before,
-            wall_row,
-            wall_impulse,
-            compression,
-            wheel_impulses,
-            hold_impulses,
-            slipped,
-            modes,
-        } = parts;
-        let mut generalized = wall_row.transpose() * wall_impulse;
-        for (i, p) in wheel_impulses.iter().enumerate() {
-            generalized += model.wheel_contact_jacobian(i).transpose() * p;
-        }
-        for (row, p) in SpatialModel::held_level_rows().iter().zip(hold_impulses) {
-            generalized += row.transpose() * p;
-        }
-        let nu_after = nu_before + model.solve(&generalized);
-        let after = model.wheel_contact_velocities(&nu_after);
-        let wheels = std::array::from_fn(|i| WheelImpulse {
-            normal_n_s: wheel_impulses[i].z,
-            tangential_n_s: [wheel_impulses[i].x, wheel_impulses[i].y],
-            lifted: after[i].z > LIFT_VELOCITY_TOLERANCE * (wall_row * nu_before)[0].abs(),
-            slipped: slipped[i],
-            contact_velocity_after_m_per_s: after[i].into(),
-        });
-        Self {
-            law,
-            root,
-            wall_impulse_n_s: wall_impulse,
-            compression_impulse_n_s: compression,
-            normal_velocity_before_m_per_s: (wall_row * nu_before)[0],
-            wheels,
-            velocity_before: nu_before.into(),
-            velocity_after: nu_after.into(),
-            twist_after: [
-                nu_after[LINEAR],
-                nu_after[LINEAR + 1],
-                nu_after[ANGULAR + 2],
-            ],
-            roll_pitch_heave_after: [
-                nu_after[ANGULAR],
-                nu_after[ANGULAR + 1],
-                nu_after[LINEAR + 2],
-            ],
-            energy_lost_j: model.kinetic_energy_j(&nu_before) - model.kinetic_energy_j(&nu_after),
-            modes,
-        }
-    }
-}
-
-/// A wheel counts as lifted when it leaves the ground faster than this
-/// fraction of the approach speed; below it the separation is rounding.
-pub const LIFT_VELOCITY_TOLERANCE: f64 = 1e-9;
-
-struct ImpactParts<'a> {
-    model: &'a SpatialModel,
-    law: FrictionLaw,
-    root: Root,
-    nu_before: Velocity,
-    wall_row: Row,
-    wall_impulse: f64,
-    compression: f64,
-    wheel_impulses: [Vector3<f64>; CHAINS],
-    /// The hold's roll, pitch and heave impulses (zero for a free root).
-    hold_impulses: [f64; 3],
-    slipped: [bool; CHAINS],
-    modes: Vec<String>,
-}
-
-/// Why a spatial impact has no single answer, or no impact at all.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SpatialError {
-    /// The inputs are wrong (a model error: bad contact, not approaching…).
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// The robot is not rolling on the ground before the impact.
-    #[error(
-        "the velocity before the impact does not roll on the ground: wheel {wheel} moves at {speed_m_per_s:.3e} m/s at its contact"
-    )]
-    NotRolling {
-        /// The first wheel off (1-based).
-        wheel: usize,
-        /// Its contact speed.
-        speed_m_per_s: f64,
-    },
-    /// More than one contact mode is consistent and they disagree: the rigid
-    /// impact problem has several solutions (non-uniqueness).
-    #[error("the rigid impact has several solutions: contact modes {modes:?} are all consistent")]
-    NotUnique {
-        /// The consistent modes.
-        modes: Vec<String>,
-    },
-    /// No contact mode is consistent (a Painlevé-type inconsistency).
-    #[error("the rigid impact has no solution: no contact mode is consistent{at}")]
-    NoSolution {
-        /// Where in the impact, if not at its start.
-        at: String,
-    },
-}
 
 /// Check the inputs shared by both laws and return the wall row and its
 /// normal velocity.
