@@ -65,6 +65,7 @@ fn rates3(v: [f64; 3]) -> String {
 pub fn snapshot_text(r: &SceneReport) -> String {
     let mut t = String::new();
     let _ = writeln!(t, "scene: {}", r.scene);
+    let _ = writeln!(t, "subject: {}", r.subject);
     let _ = writeln!(t, "description: {}", r.description);
     let _ = writeln!(
         t,

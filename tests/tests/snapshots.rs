@@ -1,5 +1,6 @@
-//! Every scene's report, rounded to the digits stated in
-//! `caster_harness::snapshot`, is kept under `snapshots/<scene>.snap`: a
+//! Every scene's report on every subject, rounded to the digits stated in
+//! `caster_harness::snapshot`, is kept under `snapshots/<scene>.snap` (the
+//! multibody's) and `snapshots/<scene>@<subject>.snap` (the others'): a
 //! change to the model, the engine version or an engine setting that moves
 //! any number shows as a snapshot difference. The scene's own tolerances
 //! stay hard assertions beside it. A snapshot file that no scene (or the
@@ -7,7 +8,8 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use caster_harness::{load_scenes, run_scenes};
+use caster_harness::validation::scene_label;
+use caster_harness::{Subject, SubjectFilter, is_judged, load_scenes, run_subjects};
 use caster_tests::snapshot::snapshot_text;
 use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
 
@@ -16,7 +18,7 @@ fn every_scene_matches_its_snapshot_and_passes() {
     let scenes = load_scenes(&scenes_dir()).unwrap();
     assert!(!scenes.is_empty());
     let threads = std::thread::available_parallelism().map_or(1, usize::from);
-    let reports = run_scenes(&scenes, threads);
+    let reports = run_subjects(&scenes, threads, SubjectFilter::All);
     let mut mismatched = Vec::new();
     let mut failed = Vec::new();
     for r in &reports {
@@ -26,15 +28,16 @@ fn every_scene_matches_its_snapshot_and_passes() {
                 snapshot_path => snapshots_dir(),
                 prepend_module_to_snapshot => false,
                 omit_expression => true,
-                description => format!("scene {}", r.scene),
+                description => format!("scene {} on {}", r.scene, r.subject),
             }, {
-                insta::assert_snapshot!(r.scene.clone(), text);
+                insta::assert_snapshot!(scene_label(r), text);
             });
         }));
         if outcome.is_err() {
-            mismatched.push(r.scene.clone());
+            mismatched.push(scene_label(r));
         }
-        if !r.passed {
+        // A measured subject's failures are its gap, kept in its snapshots.
+        if !r.passed && is_judged(r.subject) {
             failed.push(format!("{}: {}", r.scene, r.failures.join("; ")));
         }
     }
@@ -52,11 +55,19 @@ fn every_scene_matches_its_snapshot_and_passes() {
 
 #[test]
 fn no_snapshot_file_is_unreferenced_or_pending() {
-    let mut expected: Vec<String> = load_scenes(&scenes_dir())
-        .unwrap()
-        .into_iter()
-        .map(|(id, _)| format!("{id}.snap"))
-        .collect();
+    let mut expected: Vec<String> = Vec::new();
+    for (id, scene) in load_scenes(&scenes_dir()).unwrap() {
+        for subject in caster_harness::SUBJECTS {
+            if scene.engine.subject.includes(subject) {
+                let label = if subject == caster_harness::RapierMultibody::NAME {
+                    id.clone()
+                } else {
+                    format!("{id}@{subject}")
+                };
+                expected.push(format!("{label}.snap"));
+            }
+        }
+    }
     expected.push(format!("{MODEL_SNAPSHOT}.snap"));
     let mut stray = Vec::new();
     for entry in std::fs::read_dir(snapshots_dir()).unwrap() {

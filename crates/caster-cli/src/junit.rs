@@ -84,7 +84,7 @@ fn scene_case(r: &SceneReport) -> Case {
         ),
     ];
     Case {
-        name: r.scene.clone(),
+        name: caster_harness::validation::scene_label(r),
         classname: "caster.scenes",
         properties: properties
             .into_iter()
@@ -192,10 +192,36 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let check_cases: Vec<Case> = checks.iter().map(check_case).collect();
     let scene_cases: Vec<Case> = report
-        .map(|r| r.scenes.iter().map(scene_case).collect())
+        .map(|r| {
+            r.scenes
+                .iter()
+                .filter(|s| caster_harness::is_judged(s.subject))
+                .map(scene_case)
+                .collect()
+        })
+        .unwrap_or_default();
+    let measured_cases: Vec<(String, Vec<Case>)> = report
+        .map(|r| {
+            r.measured
+                .iter()
+                .map(|m| {
+                    let cases = r
+                        .scenes
+                        .iter()
+                        .filter(|s| s.subject == m.subject)
+                        .map(scene_case)
+                        .collect();
+                    (
+                        format!("wall-collision scenes, {} ({})", m.subject, m.because),
+                        cases,
+                    )
+                })
+                .collect()
+        })
         .unwrap_or_default();
     let summary_cases: Vec<Case> = report.map(median_cases).unwrap_or_default();
-    let all = [&check_cases, &scene_cases, &summary_cases];
+    let mut all = vec![&check_cases, &scene_cases, &summary_cases];
+    all.extend(measured_cases.iter().map(|(_, c)| c));
     let tests: usize = all.iter().map(|c| c.len()).sum();
     let failures: usize = all
         .iter()
@@ -214,12 +240,20 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
             "engine".to_owned(),
             format!("rapier3d-f64 {}", caster_sim::RAPIER_VERSION),
         ));
-        let mut subjects: Vec<&str> = r.scenes.iter().map(|s| s.subject).collect();
+        let mut subjects: Vec<&str> = r
+            .scenes
+            .iter()
+            .map(|s| s.subject)
+            .filter(|s| caster_harness::is_judged(s))
+            .collect();
         subjects.sort_unstable();
         subjects.dedup();
         engine.push(("subject".to_owned(), subjects.join(",")));
         suite(&mut xml, "wall-collision scenes", &engine, &scene_cases);
         suite(&mut xml, "summary", &version, &summary_cases);
+        for (name, cases) in &measured_cases {
+            suite(&mut xml, name, &version, cases);
+        }
     }
     xml.push_str("</testsuites>\n");
     xml

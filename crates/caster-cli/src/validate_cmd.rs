@@ -10,7 +10,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{SceneReport, ValidationReport, load_scenes, run_scenes, run_scenes_with};
+use caster_harness::{
+    SceneReport, SubjectFilter, ValidationReport, load_scenes, run_subjects, run_subjects_with,
+};
 use caster_model::RobotParams;
 use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks_on};
 use clap::Args;
@@ -49,6 +51,11 @@ pub struct ValidateArgs {
     /// `place` or `settle` (the reference placement is checked against).
     #[arg(long, value_enum)]
     start: Option<crate::run_cmd::StartArg>,
+    /// The subject under test: `all` (every subject that is built, each on
+    /// the scenes whose `[engine] subject` selects it) or one name
+    /// (`rapier-multibody`, `rapier-impulse-joints`).
+    #[arg(long, value_name = "NAME", default_value = "all")]
+    subject: String,
 }
 
 /// Worker threads: `--threads`, or all cores.
@@ -133,15 +140,23 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
         )));
     }
     let threads = threads(args);
+    let filter = SubjectFilter::from_name(&args.subject)
+        .map_err(|e| CliError::usage(format!("--subject: {e}")))?;
     if !args.rrd {
-        return Ok(run_scenes(&scenes, threads));
+        return Ok(run_subjects(&scenes, threads, filter));
     }
     create_dir(&args.out)?;
     let failed = std::sync::Mutex::new(Vec::new());
-    let reports = run_scenes_with(&scenes, threads, |id, scene| {
-        let sink = caster_viewer::Sink::File(caster_viewer::rrd_path(&args.out, id));
-        let (report, recorded) =
-            caster_viewer::record_scene(id, scene, &sink, crate::run_cmd::RECORD_AFTER_IMPACT_S);
+    let reports = run_subjects_with(&scenes, threads, filter, |id, scene, subject| {
+        let file = caster_viewer::subject_recording_name(id, subject);
+        let sink = caster_viewer::Sink::File(caster_viewer::rrd_path(&args.out, &file));
+        let (report, recorded) = caster_viewer::record_scene_on(
+            id,
+            scene,
+            subject,
+            &sink,
+            crate::run_cmd::RECORD_AFTER_IMPACT_S,
+        );
         if let (Err(e), Ok(mut f)) = (recorded, failed.lock()) {
             f.push(format!("{id}: {e}"));
         }

@@ -2,17 +2,18 @@
 //!
 //! The run drives a [`Subject`] (build, place at rest or settle, place the
 //! wall, set it rolling, step, read state and contact impulses) and never names an
-//! engine. Today's subject is the Rapier multibody of `caster-sim`
-//! ([`RapierMultibody`]); another engine is another implementation of the
-//! trait, not a branch in the run. The state it reports ([`SimState`],
+//! engine. The Rapier robot of `caster-sim` is two subjects: one multibody
+//! ([`RapierMultibody`]) and seven bodies on impulse joints
+//! ([`RapierImpulseJoints`]); another engine is another implementation of
+//! the trait, not a branch in the run. The state it reports ([`SimState`],
 //! [`PairImpulse`]) is the engine's own measurement: nothing here computes
 //! it from the model.
 
 use caster_model::RobotParams;
 use caster_sim::ColliderHandle;
 use caster_sim::{
-    CombineRule, EngineRecord, EngineSettings, PairImpulse, Placement, RestRecord, SimError,
-    SimRobot, SimState, WallMaterial,
+    CombineRule, EngineRecord, EngineSettings, Joints, PairImpulse, Placement, RestRecord,
+    SimError, SimRobot, SimState, WallMaterial,
 };
 
 /// What a subject needs to be built: the robot, its pose and steering, the
@@ -84,78 +85,140 @@ pub trait Subject: Clone + Send + Sync + Sized {
     fn engine_record(&self) -> EngineRecord;
 }
 
-/// The `rapier3d-f64` multibody of `caster-sim`, with the wall it hits.
-#[derive(Debug, Clone)]
-pub struct RapierMultibody {
-    robot: SimRobot,
-    wall: Option<ColliderHandle>,
+/// A subject that is a `caster-sim` robot, for observers that draw it
+/// (the viewer records either Rapier subject alike).
+pub trait RapierSubject: Subject {
+    /// The engine's robot.
+    fn sim_robot(&self) -> &SimRobot;
 }
 
-impl RapierMultibody {
-    /// The engine's robot, for observers that draw it.
-    #[must_use]
-    pub fn robot(&self) -> &SimRobot {
-        &self.robot
-    }
+/// A Rapier subject of `caster-sim`: the robot with the joints of its
+/// formulation, and the wall it hits. Both Rapier subjects are this macro:
+/// the same bodies, colliders and reads, only [`Joints`] differs.
+macro_rules! rapier_subject {
+    ($(#[$doc:meta])* $name:ident, $label:literal, $joints:expr) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone)]
+        pub struct $name {
+            robot: SimRobot,
+            wall: Option<ColliderHandle>,
+        }
+
+        impl $name {
+            /// The engine's robot, for observers that draw it.
+            #[must_use]
+            pub fn robot(&self) -> &SimRobot {
+                &self.robot
+            }
+        }
+
+        impl RapierSubject for $name {
+            fn sim_robot(&self) -> &SimRobot {
+                &self.robot
+            }
+        }
+
+        impl Subject for $name {
+            const NAME: &'static str = $label;
+
+            fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
+                let robot = SimRobot::build(
+                    spec.robot,
+                    spec.settings,
+                    spec.placement,
+                    spec.bumper_offset_m,
+                    $joints,
+                )?;
+                Ok(Self { robot, wall: None })
+            }
+            fn step(&mut self) -> Result<(), SimError> {
+                self.robot.step()
+            }
+            fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+                self.robot.place_at_rest()
+            }
+            fn stop(&mut self) {
+                self.robot.stop();
+            }
+            fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+                self.robot.set_dt(dt_s)
+            }
+            fn time_s(&self) -> f64 {
+                self.robot.time_s()
+            }
+            fn state(&self) -> SimState {
+                self.robot.state()
+            }
+            fn kinetic_energy_j(&self) -> f64 {
+                self.robot.kinetic_energy_j()
+            }
+            fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3] {
+                self.robot.wheel_slip_m_per_s()
+            }
+            fn bumper_radius_m(&self) -> f64 {
+                self.robot.bumper_radius_m()
+            }
+            fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
+                self.robot.set_bumper_restitution(restitution, combine);
+            }
+            fn add_wall(
+                &mut self,
+                point_m: [f64; 2],
+                normal_in_world: [f64; 2],
+                material: &WallMaterial,
+            ) {
+                self.wall = Some(self.robot.add_wall(point_m, normal_in_world, material));
+            }
+            fn wall_impulse(&self) -> PairImpulse {
+                self.wall.map_or_else(PairImpulse::default, |wall| {
+                    self.robot.pair_impulse(self.robot.bumper, wall)
+                })
+            }
+            fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
+                self.robot.set_twist(twist_in_body);
+            }
+            fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+                self.robot.push_platform(impulse_in_world, point_in_world);
+            }
+            fn engine_record(&self) -> EngineRecord {
+                self.robot.engine_record()
+            }
+        }
+    };
 }
 
-impl Subject for RapierMultibody {
-    const NAME: &'static str = "rapier-multibody";
+rapier_subject!(
+    /// The `rapier3d-f64` multibody of `caster-sim`, with the wall it hits.
+    RapierMultibody,
+    "rapier-multibody",
+    Joints::Multibody
+);
 
-    fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
-        let robot = SimRobot::with_bumper(
-            spec.robot,
-            spec.settings,
-            spec.placement,
-            spec.bumper_offset_m,
-        )?;
-        Ok(Self { robot, wall: None })
-    }
-    fn step(&mut self) -> Result<(), SimError> {
-        self.robot.step()
-    }
-    fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
-        self.robot.place_at_rest()
-    }
-    fn stop(&mut self) {
-        self.robot.stop();
-    }
-    fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
-        self.robot.set_dt(dt_s)
-    }
-    fn time_s(&self) -> f64 {
-        self.robot.time_s()
-    }
-    fn state(&self) -> SimState {
-        self.robot.state()
-    }
-    fn kinetic_energy_j(&self) -> f64 {
-        self.robot.kinetic_energy_j()
-    }
-    fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3] {
-        self.robot.wheel_slip_m_per_s()
-    }
-    fn bumper_radius_m(&self) -> f64 {
-        self.robot.bumper_radius_m()
-    }
-    fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
-        self.robot.set_bumper_restitution(restitution, combine);
-    }
-    fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
-        self.wall = Some(self.robot.add_wall(point_m, normal_in_world, material));
-    }
-    fn wall_impulse(&self) -> PairImpulse {
-        self.wall.map_or_else(PairImpulse::default, |wall| {
-            self.robot.pair_impulse(self.robot.bumper, wall)
-        })
-    }
-    fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
-        self.robot.set_twist(twist_in_body);
-    }
-    fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
-        self.robot.push_platform(impulse_in_world, point_in_world);
-    }
-    fn engine_record(&self) -> EngineRecord {
-        self.robot.engine_record()
-    }
+rapier_subject!(
+    /// The same seven bodies and colliders as free `rapier3d-f64` rigid
+    /// bodies joined by impulse joints (revolute steering and wheel joints,
+    /// the held root likewise), with the wall it hits.
+    RapierImpulseJoints,
+    "rapier-impulse-joints",
+    Joints::Impulse
+);
+
+/// The names of every subject that is built, in the order runs use.
+pub const SUBJECTS: [&str; 2] = [RapierMultibody::NAME, RapierImpulseJoints::NAME];
+
+/// Whether a subject's verdicts decide `caster validate`'s exit status.
+/// A measured subject runs every scene, is snapshotted, summarized and
+/// reported scene by scene with its failures, but a failure is its
+/// measured gap, not a broken build (`docs/engines.md` gives the cause).
+#[must_use]
+pub fn is_judged(subject: &str) -> bool {
+    subject == RapierMultibody::NAME
+}
+
+/// Why a measured subject is not judged, for reports.
+#[must_use]
+pub fn measured_because(subject: &str) -> Option<&'static str> {
+    (subject == RapierImpulseJoints::NAME).then_some(
+        "measured, not judged: Rapier's impulse joints do not converge through the 0.05 kg steering link in a one-step impact (the wheels slide; the error moves from -20 % to +3 % with the solver's iterations; docs/engines.md)",
+    )
 }

@@ -41,7 +41,10 @@ pub mod scene;
 pub mod spatial;
 pub mod validation;
 
-pub use engine::{BuildSpec, RapierMultibody, Subject};
+pub use engine::{
+    BuildSpec, RapierImpulseJoints, RapierMultibody, RapierSubject, SUBJECTS, Subject, is_judged,
+    measured_because,
+};
 pub use error::RunError;
 pub use report::{
     Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass, WallGeometry,
@@ -51,4 +54,7 @@ pub use run::{
     NoObserver, SceneObserver, run_scene, run_scene_cached, run_scene_observed, run_scene_on,
 };
 pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
-pub use validation::{ValidationReport, load_scenes, run_scenes, run_scenes_with, scene_id};
+pub use validation::{
+    SubjectFilter, ValidationReport, load_scenes, run_scenes, run_scenes_with, run_subjects,
+    run_subjects_with, scene_id,
+};

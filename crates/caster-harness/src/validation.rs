@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use caster_sim::RootMode;
 use serde::Serialize;
 
+use crate::engine::{RapierImpulseJoints, RapierMultibody, SUBJECTS, Subject};
 use crate::report::SceneReport;
 use crate::rest::RestCache;
 use crate::run::run_scene_cached;
@@ -87,19 +88,63 @@ pub struct Summary {
     pub free_root_engine_vs_spatial_two_mass: Option<ErrorStats>,
 }
 
+/// A measured (not judged) subject's summary ([`crate::is_judged`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct MeasuredSubject {
+    /// The subject.
+    pub subject: &'static str,
+    /// Why it is measured, not judged.
+    pub because: &'static str,
+    /// Its summary over the scenes it ran.
+    pub summary: Summary,
+}
+
 /// Every scene's report and the summary.
 #[derive(Debug, Clone, Serialize)]
 pub struct ValidationReport {
-    /// The summary.
+    /// The summary over the judged subjects' scenes (the multibody's).
     pub summary: Summary,
-    /// One report per scene, in file-name order.
+    /// Each measured subject's summary, in [`SUBJECTS`] order.
+    pub measured: Vec<MeasuredSubject>,
+    /// One report per scene and subject, in file-name order (subjects in
+    /// [`SUBJECTS`] order within a scene).
     pub scenes: Vec<SceneReport>,
 }
 
 impl ValidationReport {
-    /// Summarize scene reports.
+    /// Summarize scene reports: the judged subjects' into the summary, each
+    /// measured subject's into its own.
     #[must_use]
     pub fn new(scenes: Vec<SceneReport>) -> Self {
+        let judged: Vec<&SceneReport> = scenes
+            .iter()
+            .filter(|r| crate::engine::is_judged(r.subject))
+            .collect();
+        let summary = Summary::of(&judged);
+        let measured = SUBJECTS
+            .iter()
+            .filter(|s| !crate::engine::is_judged(s))
+            .filter_map(|s| {
+                let runs: Vec<&SceneReport> = scenes.iter().filter(|r| r.subject == *s).collect();
+                (!runs.is_empty()).then(|| MeasuredSubject {
+                    subject: s,
+                    because: crate::engine::measured_because(s).unwrap_or("measured"),
+                    summary: Summary::of(&runs),
+                })
+            })
+            .collect();
+        Self {
+            summary,
+            measured,
+            scenes,
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of some scene reports.
+    #[must_use]
+    pub fn of(scenes: &[&SceneReport]) -> Self {
         let held = |r: &SceneReport| {
             r.engine
                 .as_ref()
@@ -115,16 +160,18 @@ impl ValidationReport {
         let free_root_spatial_impulse = stats(
             scenes
                 .iter()
+                .copied()
                 .filter(free_exact)
                 .filter_map(|r| r.spatial_rel_error.map(|e| (r.scene.as_str(), e))),
         );
         let exact_impulse = stats(
             scenes
                 .iter()
+                .copied()
                 .filter(judged_exact)
                 .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
         );
-        let summary = Summary {
+        Self {
             scenes: scenes.len(),
             passed: scenes.iter().filter(|r| r.passed).count(),
             exact_impulse_median_ok: exact_impulse
@@ -134,29 +181,34 @@ impl ValidationReport {
             free_root_exact_impulse: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter(free_exact)
                     .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             engine_gap_to_exact: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter(engine)
                     .filter_map(|r| r.impulse_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             engine_vs_two_mass: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter(engine)
                     .filter_map(|r| r.two_mass_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             incomplete_vs_exact: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter_map(|r| r.incomplete_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             twist: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter(judged_exact)
                     .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
@@ -167,19 +219,21 @@ impl ValidationReport {
             free_root_spatial_twist: stats(
                 scenes
                     .iter()
+                    .copied()
                     .filter(free_exact)
                     .filter_map(|r| r.twist_rel_error.map(|e| (r.scene.as_str(), e))),
             ),
             free_root_engine_vs_spatial_two_mass: stats(
-                scenes.iter().filter(free_engine).filter_map(|r| {
+                scenes.iter().copied().filter(free_engine).filter_map(|r| {
                     r.two_mass_reference_rel_error()
                         .map(|e| (r.scene.as_str(), e))
                 }),
             ),
-        };
-        Self { summary, scenes }
+        }
     }
+}
 
+impl ValidationReport {
     /// Every scene passed and the median targets are met (held level
     /// against the exact model, free root against the spatial model).
     #[must_use]
@@ -202,7 +256,7 @@ impl ValidationReport {
             let sim = r.sim.as_ref();
             md += &format!(
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                r.scene,
+                scene_label(r),
                 r.restitution_mode.name(),
                 r.restitution,
                 num(r.analytic.as_ref().map(|a| a.impulse_n_s)),
@@ -221,6 +275,36 @@ impl ValidationReport {
             );
         }
         let s = &self.summary;
+        md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
+        md += &s.to_markdown();
+        for m in &self.measured {
+            md += &format!(
+                "\n`{}` ({}): {} of {} scenes within the targets.\n\n",
+                m.subject, m.because, m.summary.passed, m.summary.scenes
+            );
+            md += &m.summary.to_markdown();
+        }
+        md
+    }
+}
+
+/// A scene's name in tables: its id, with `@<subject>` for every subject
+/// but the multibody.
+#[must_use]
+pub fn scene_label(r: &SceneReport) -> String {
+    if r.subject == RapierMultibody::NAME {
+        r.scene.clone()
+    } else {
+        format!("{}@{}", r.scene, r.subject)
+    }
+}
+
+impl Summary {
+    /// The summary as a Markdown table.
+    #[must_use]
+    pub fn to_markdown(&self) -> String {
+        let s = self;
+        let mut md = String::new();
         let line = |name: &str, st: &Option<ErrorStats>| {
             st.as_ref().map_or_else(String::new, |st| {
                 format!(
@@ -232,7 +316,6 @@ impl ValidationReport {
                 )
             })
         };
-        md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
         md += "| comparison | scenes | median abs (%) | worst abs (%) | worst scene |\n|---|---|---|---|---|\n";
         md += &line(
             "held level, plastic + harness: sim vs exact impulse",
@@ -289,10 +372,102 @@ pub fn scene_id(path: &Path) -> String {
     )
 }
 
-/// Run scenes on `threads` threads; results come back in input order, so the
-/// report does not depend on scheduling (each scene is its own world).
-/// Scenes that share a configuration share one robot at rest
-/// ([`RestCache`]): the reports are bit-identical to [`crate::run_scene`]'s.
+/// Which subjects a validation runs: every subject that is built, or one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SubjectFilter {
+    /// Every subject each scene selects (`[engine] subject`).
+    #[default]
+    All,
+    /// Only this one (a name of [`SUBJECTS`]), on the scenes that select it.
+    Only(&'static str),
+}
+
+impl SubjectFilter {
+    /// The filter for a subject name, `all` or one of [`SUBJECTS`].
+    ///
+    /// # Errors
+    /// The name is neither: the message lists the names.
+    pub fn from_name(name: &str) -> Result<Self, String> {
+        if name == "all" {
+            return Ok(Self::All);
+        }
+        SUBJECTS
+            .iter()
+            .find(|s| **s == name)
+            .map(|s| Self::Only(s))
+            .ok_or_else(|| {
+                format!(
+                    "unknown subject `{name}`: expected `all` or one of {}",
+                    SUBJECTS.join(", ")
+                )
+            })
+    }
+
+    /// The (scene index, subject) pairs to run, scene-major, subjects in
+    /// [`SUBJECTS`] order.
+    fn jobs(self, scenes: &[(String, Scene)]) -> Vec<(usize, &'static str)> {
+        let mut jobs = Vec::new();
+        for (i, (_, scene)) in scenes.iter().enumerate() {
+            for name in SUBJECTS {
+                let wanted = match self {
+                    Self::All => true,
+                    Self::Only(only) => only == name,
+                };
+                if wanted && scene.engine.subject.includes(name) {
+                    jobs.push((i, name));
+                }
+            }
+        }
+        jobs
+    }
+}
+
+/// Run every scene on every subject it selects that `filter` lets through,
+/// on `threads` threads: one report per (scene, subject), scene-major, in
+/// [`SUBJECTS`] order within a scene. Each subject has its own
+/// [`RestCache`].
+#[must_use]
+pub fn run_subjects(
+    scenes: &[(String, Scene)],
+    threads: usize,
+    filter: SubjectFilter,
+) -> Vec<SceneReport> {
+    let multibody = RestCache::<RapierMultibody>::for_subject(scenes.len());
+    let impulse = RestCache::<RapierImpulseJoints>::for_subject(scenes.len());
+    run_subjects_with(scenes, threads, filter, |id, scene, subject| {
+        if subject == RapierImpulseJoints::NAME {
+            run_scene_cached(id, scene, &impulse)
+        } else {
+            run_scene_cached(id, scene, &multibody)
+        }
+    })
+}
+
+/// [`run_subjects`] with another way of running one scene on one subject
+/// (e.g. recording it).
+#[must_use]
+pub fn run_subjects_with<F>(
+    scenes: &[(String, Scene)],
+    threads: usize,
+    filter: SubjectFilter,
+    run: F,
+) -> Vec<SceneReport>
+where
+    F: Fn(&str, &Scene, &'static str) -> SceneReport + Sync,
+{
+    let jobs = filter.jobs(scenes);
+    in_parallel(jobs.len(), threads, |k| {
+        let (i, subject) = jobs[k];
+        let (id, scene) = &scenes[i];
+        run(id, scene, subject)
+    })
+}
+
+/// Run scenes on the Rapier multibody on `threads` threads; results come
+/// back in input order, so the report does not depend on scheduling (each
+/// scene is its own world). Scenes that share a configuration share one
+/// robot at rest ([`RestCache`]): the reports are bit-identical to
+/// [`crate::run_scene`]'s. [`run_subjects`] runs every subject.
 #[must_use]
 pub fn run_scenes(scenes: &[(String, Scene)], threads: usize) -> Vec<SceneReport> {
     let cache = RestCache::new(scenes.len());
@@ -307,19 +482,30 @@ pub fn run_scenes_with<F>(scenes: &[(String, Scene)], threads: usize, run: F) ->
 where
     F: Fn(&str, &Scene) -> SceneReport + Sync,
 {
-    let threads = threads.clamp(1, scenes.len().max(1));
+    in_parallel(scenes.len(), threads, |i| {
+        let (id, scene) = &scenes[i];
+        run(id, scene)
+    })
+}
+
+/// `run(0..n)` on `threads` threads, results in index order.
+fn in_parallel<F>(n: usize, threads: usize, run: F) -> Vec<SceneReport>
+where
+    F: Fn(usize) -> SceneReport + Sync,
+{
+    let threads = threads.clamp(1, n.max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut out: Vec<Option<SceneReport>> = vec![None; scenes.len()];
+    let mut out: Vec<Option<SceneReport>> = vec![None; n];
     let results = std::sync::Mutex::new(&mut out);
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((id, scene)) = scenes.get(i) else {
+                    if i >= n {
                         break;
-                    };
-                    let r = run(id, scene);
+                    }
+                    let r = run(i);
                     if let Ok(mut guard) = results.lock() {
                         guard[i] = Some(r);
                     }

@@ -1,8 +1,8 @@
 //! # caster-sim
 //!
-//! The three-caster robot of `caster-model` as a Rapier (`rapier3d-f64`)
-//! multibody of seven bodies — platform, three steering links, three wheels —
-//! rolling on a ground plane, built from the same [`caster_model::RobotParams`]
+//! The three-caster robot of `caster-model` in Rapier (`rapier3d-f64`):
+//! seven bodies — platform, three steering links, three wheels — joined as
+//! one multibody or by impulse joints ([`Joints`]), rolling on a ground plane, built from the same [`caster_model::RobotParams`]
 //! and keeping no robot constants of its own. Engine settings that change the
 //! physics are explicit in [`EngineSettings`]. See `docs/simulation.md`.
 #![warn(missing_docs)]
@@ -12,11 +12,13 @@ pub mod settings;
 pub mod steps;
 
 pub use robot::{
-    ChainState, EngineRecord, PLACE_CYLINDER, PairImpulse, Placement, RAPIER_VERSION,
-    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord, SimError,
-    SimRobot, SimState, WallMaterial,
+    ChainState, EngineRecord, IMPULSE_REST_SETTLE_S, PLACE_CYLINDER, PairImpulse, Placement,
+    RAPIER_VERSION, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
+    SimError, SimRobot, SimState, WallMaterial,
 };
-pub use settings::{CombineRule, EngineSettings, RootMode, SettingsError, WheelShape};
+pub use settings::{
+    CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice, WheelShape,
+};
 
 /// The engine's collider handle (the bumper's, a wall's).
 pub use rapier3d_f64::geometry::ColliderHandle;

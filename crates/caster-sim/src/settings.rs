@@ -16,6 +16,64 @@ pub enum RootMode {
     Free,
 }
 
+/// How the seven bodies are joined: the engine formulation under test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Joints {
+    /// One reduced-coordinate multibody (Featherstone): the joints hold
+    /// exactly, the solver sees the chain's generalized mass.
+    Multibody,
+    /// Seven free rigid bodies held together by Rapier's impulse joints
+    /// (maximal coordinates, each joint a stiff soft constraint solved with
+    /// the contacts): what most Bevy and game users build.
+    Impulse,
+}
+
+impl Joints {
+    /// Its name in records (`multibody`, `impulse`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Multibody => "multibody",
+            Self::Impulse => "impulse",
+        }
+    }
+}
+
+/// Which subjects (engine formulations under test) a scene runs on: the
+/// `[engine] subject` key. The harness implements each subject; this is
+/// only the choice, kept with the engine settings because it is read from
+/// the scene's `[engine]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SubjectChoice {
+    /// Every subject that is built (the default).
+    #[default]
+    All,
+    /// Only the Rapier multibody.
+    RapierMultibody,
+    /// Only the Rapier impulse-joint robot.
+    RapierImpulseJoints,
+}
+
+impl SubjectChoice {
+    /// Whether the subject called `name` runs.
+    #[must_use]
+    pub fn includes(self, name: &str) -> bool {
+        match self {
+            Self::All => true,
+            Self::RapierMultibody => name == "rapier-multibody",
+            Self::RapierImpulseJoints => name == "rapier-impulse-joints",
+        }
+    }
+
+    /// The default choice (for `skip_serializing_if`).
+    #[must_use]
+    pub fn is_all(&self) -> bool {
+        *self == Self::All
+    }
+}
+
 /// The wheels' collision shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -93,6 +151,10 @@ pub struct EngineSettings {
     /// Platform roll and pitch inertia (kg·m²), used only with a free root.
     /// `None`: a thin disc of radius `R`, `¼ m_pl R²`.
     pub platform_roll_pitch_inertia_kg_m2: Option<f64>,
+    /// Which subjects the scene runs on (not a physics setting: left out of
+    /// records when it is the default, every subject).
+    #[serde(skip_serializing_if = "SubjectChoice::is_all")]
+    pub subject: SubjectChoice,
 }
 
 impl Default for EngineSettings {
@@ -112,6 +174,7 @@ impl Default for EngineSettings {
             contact_recycling: true,
             bumper_clearance_m: 0.01,
             platform_roll_pitch_inertia_kg_m2: None,
+            subject: SubjectChoice::All,
         }
     }
 }

@@ -1,10 +1,11 @@
 //! At placement the engine holds exactly the analytic model's system: its
 //! kinetic energy is ½uᵀ[I_uu]u and, computed from the engine's own body
-//! velocities, no wheel slips.
+//! velocities, no wheel slips; on either formulation (multibody or
+//! impulse joints).
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::{RobotParams, WheelDynamics, operational::operational_inertia};
-use caster_sim::{EngineSettings, Placement, RootMode, SimRobot, WheelShape};
+use caster_sim::{EngineSettings, Joints, Placement, RootMode, SimRobot, WheelShape};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -26,7 +27,12 @@ fn twists() -> impl Strategy<Value = [f64; 3]> {
     (-2.0..2.0, -2.0..2.0, -5.0..5.0).prop_map(|(x, y, w)| [x, y, w])
 }
 
+fn joints() -> impl Strategy<Value = Joints> {
+    prop_oneof![Just(Joints::Multibody), Just(Joints::Impulse)]
+}
+
 fn check(
+    joints: Joints,
     root: RootMode,
     shape: WheelShape,
     phi: [f64; 3],
@@ -44,7 +50,7 @@ fn check(
         heading_rad: heading,
         phi_rad: phi,
     };
-    let mut robot = SimRobot::new(&params, &settings, &placement).unwrap();
+    let mut robot = SimRobot::build(&params, &settings, &placement, [0.0, 0.0], joints).unwrap();
     robot.set_twist(&u);
     let expected = 0.5
         * Vector3::from(u)
@@ -71,12 +77,12 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 64, failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct("proptest-regressions/placement.txt"))), ..ProptestConfig::default() })]
 
     #[test]
-    fn held_level_placement_is_the_model(phi in angles(), u in twists(), heading in -3.1..3.1f64) {
-        check(RootMode::HeldLevel, WheelShape::Ball, phi, u, heading)?;
+    fn held_level_placement_is_the_model(phi in angles(), u in twists(), heading in -3.1..3.1f64, joints in joints()) {
+        check(joints, RootMode::HeldLevel, WheelShape::Ball, phi, u, heading)?;
     }
 
     #[test]
-    fn free_root_placement_is_the_model(phi in angles(), u in twists(), heading in -3.1..3.1f64) {
-        check(RootMode::Free, WheelShape::Cylinder, phi, u, heading)?;
+    fn free_root_placement_is_the_model(phi in angles(), u in twists(), heading in -3.1..3.1f64, joints in joints()) {
+        check(joints, RootMode::Free, WheelShape::Cylinder, phi, u, heading)?;
     }
 }

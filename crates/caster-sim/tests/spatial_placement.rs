@@ -4,12 +4,13 @@
 //! velocities and mass properties is ½νᵀMν of `caster_model::spatial` (any
 //! platform centre-of-mass height and roll/pitch inertia); the
 //! velocity set is the velocity read; and a rolling velocity from the model
-//! leaves every engine wheel without slip.
+//! leaves every engine wheel without slip. Both formulations: one
+//! multibody, and seven bodies on impulse joints.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::RobotParams;
 use caster_model::spatial::{SpatialGeometry, SpatialModel, Velocity};
-use caster_sim::{EngineSettings, Placement, RootMode, SimRobot, WheelShape};
+use caster_sim::{EngineSettings, Joints, Placement, RootMode, SimRobot, WheelShape};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -31,7 +32,12 @@ fn velocities() -> impl Strategy<Value = [f64; 12]> {
     proptest::array::uniform12(-3.0..3.0f64)
 }
 
+fn joints() -> impl Strategy<Value = Joints> {
+    prop_oneof![Just(Joints::Multibody), Just(Joints::Impulse)]
+}
+
 fn robot(
+    joints: Joints,
     phi: [f64; 3],
     heading: f64,
     roll_pitch: Option<f64>,
@@ -57,7 +63,7 @@ fn robot(
             .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
     };
     (
-        SimRobot::new(&params, &settings, &placement).unwrap(),
+        SimRobot::build(&params, &settings, &placement, [0.0, 0.0], joints).unwrap(),
         SpatialModel::new(&params, &geometry, &phi).unwrap(),
     )
 }
@@ -72,8 +78,9 @@ proptest! {
         heading in -3.1..3.1f64,
         roll_pitch in proptest::option::of(0.005..0.1f64),
         com_height in proptest::option::of(0.01..0.2f64),
+        joints in joints(),
     ) {
-        let (mut sim, model) = robot(phi, heading, roll_pitch, com_height);
+        let (mut sim, model) = robot(joints, phi, heading, roll_pitch, com_height);
         sim.set_spatial_velocity(&nu).unwrap();
         let read = sim.spatial_velocity();
         for (a, b) in read.iter().zip(&nu) {
@@ -92,8 +99,9 @@ proptest! {
         phi in angles(),
         u in (-2.0..2.0f64, -2.0..2.0f64, -5.0..5.0f64),
         heading in -3.1..3.1f64,
+        joints in joints(),
     ) {
-        let (mut sim, model) = robot(phi, heading, None, None);
+        let (mut sim, model) = robot(joints, phi, heading, None, None);
         let nu = model.rolling_velocity(&Vector3::new(u.0, u.1, u.2)).unwrap();
         sim.set_spatial_velocity(&nu.into()).unwrap();
         for s in sim.wheel_slip_m_per_s() {

@@ -30,7 +30,7 @@ mod scene;
 mod sink;
 mod sweep;
 pub use reproduction::record_reproduction;
-pub use scene::{SceneRecorder, record_scene, rrd_path};
+pub use scene::{SceneRecorder, record_scene, record_scene_on, rrd_path, subject_recording_name};
 use sink::on_path;
 pub use sink::{CONNECT_TIMEOUT, DEFAULT_CONNECT_URL, FLUSH_TIMEOUT, Sink, check_viewer};
 pub use sweep::{record_sweep, sweep_blueprint, sweep_recording_name};

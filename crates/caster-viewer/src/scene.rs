@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use caster_harness::{
-    Phase, RapierMultibody, Scene, SceneObserver, SceneReport, StepRecord, WallGeometry,
+    NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RapierSubject, Scene, SceneObserver,
+    SceneReport, StepRecord, Subject, WallGeometry, run_scene_on,
 };
 use caster_sim::{SimRobot, WheelShape};
 
@@ -444,21 +445,21 @@ fn contact_in_world(robot: &SimRobot, s: &caster_sim::SimState, wall: &WallGeome
     ]
 }
 
-impl SceneObserver for SceneRecorder {
-    fn setup(&mut self, robot: &RapierMultibody, _scene: &Scene, wall: &WallGeometry) {
+impl<S: RapierSubject> SceneObserver<S> for SceneRecorder {
+    fn setup(&mut self, robot: &S, _scene: &Scene, wall: &WallGeometry) {
         self.wall = Some(*wall);
-        let r = self.log_geometry(robot.robot(), wall);
+        let r = self.log_geometry(robot.sim_robot(), wall);
         self.keep(r);
     }
 
-    fn step(&mut self, robot: &RapierMultibody, step: &StepRecord) {
-        let r = self.log_step(robot.robot(), step);
+    fn step(&mut self, robot: &S, step: &StepRecord) {
+        let r = self.log_step(robot.sim_robot(), step);
         self.keep(r);
     }
 
-    fn finish(&mut self, robot: &RapierMultibody, report: &SceneReport) {
+    fn finish(&mut self, robot: &S, report: &SceneReport) {
         self.exact_twist_after = report.analytic.as_ref().map(|a| a.twist_after);
-        let r = self.log_verdict(robot.robot(), report);
+        let r = self.log_verdict(robot.sim_robot(), report);
         self.keep(r);
     }
 
@@ -486,6 +487,45 @@ pub fn record_scene(
             (report, observer.close())
         }
         Err(e) => (caster_harness::run_scene(id, scene), Err(e)),
+    }
+}
+
+/// [`record_scene`] on the subject named `subject` (one of
+/// [`caster_harness::SUBJECTS`]; an unknown name records the multibody).
+/// The recording is named by [`subject_recording_name`].
+pub fn record_scene_on(
+    id: &str,
+    scene: &Scene,
+    subject: &str,
+    sink: &Sink,
+    extra_time_s: f64,
+) -> (SceneReport, Result<(), ViewerError>) {
+    if subject != RapierImpulseJoints::NAME {
+        return record_scene(id, scene, sink, extra_time_s);
+    }
+    let name = subject_recording_name(id, subject);
+    match Recorder::open(&name, &format!("{scene:?}"), sink) {
+        Ok(rec) => {
+            let mut observer = SceneRecorder::new(rec, extra_time_s);
+            let report = run_scene_on::<RapierImpulseJoints>(id, scene, &mut observer);
+            (report, observer.close())
+        }
+        Err(e) => (
+            run_scene_on::<RapierImpulseJoints>(id, scene, &mut NoObserver),
+            Err(e),
+        ),
+    }
+}
+
+/// A recording's (and its file's) name: the scene's id, with
+/// `@<subject>` for every subject but the multibody (whose recordings keep
+/// the scene's name, as before there were several subjects).
+#[must_use]
+pub fn subject_recording_name(scene_id: &str, subject: &str) -> String {
+    if subject == RapierMultibody::NAME {
+        scene_id.to_owned()
+    } else {
+        format!("{scene_id}@{subject}")
     }
 }
 

@@ -64,6 +64,27 @@ impl SimRobot {
         placement: &Placement,
         bumper_centre_in_body_m: [f64; 2],
     ) -> Result<Self, SimError> {
+        Self::build(
+            params,
+            settings,
+            placement,
+            bumper_centre_in_body_m,
+            Joints::Multibody,
+        )
+    }
+
+    /// Build the robot, its bodies joined as `joints` says: the same bodies,
+    /// masses, colliders and joint frames either way.
+    ///
+    /// # Errors
+    /// Invalid parameters or settings, or a joint Rapier refuses.
+    pub fn build(
+        params: &RobotParams,
+        settings: &EngineSettings,
+        placement: &Placement,
+        bumper_centre_in_body_m: [f64; 2],
+        joints: Joints,
+    ) -> Result<Self, SimError> {
         params.validate()?;
         settings.validate()?;
         let mut world = new_world(settings);
@@ -84,6 +105,7 @@ impl SimRobot {
         if settings.root == RootMode::HeldLevel {
             hold_level(
                 &mut world,
+                joints,
                 platform,
                 placement,
                 Self::platform_height_m(params),
@@ -96,6 +118,7 @@ impl SimRobot {
             let chain = Chain {
                 params,
                 settings,
+                joints,
                 i,
                 phi_rad: placement.phi_rad[i],
                 world_from_platform,
@@ -106,6 +129,7 @@ impl SimRobot {
             world,
             params: *params,
             settings: *settings,
+            joints,
             platform,
             links,
             wheels,
@@ -134,6 +158,9 @@ impl SimRobot {
             if let Some(rb) = self.world.bodies.get_mut(h) {
                 rb.recompute_mass_properties_from_colliders(colliders);
             }
+        }
+        if self.joints == Joints::Impulse {
+            return Ok(());
         }
         let damping = self.settings.joint_damping;
         let set = &self.world.multibody_joints;
@@ -260,10 +287,39 @@ fn insert_bumper(
     )
 }
 
+/// Insert a joint of the formulation `joints` from `parent` to `child`;
+/// `what` names it in errors. On impulse joints a DoF damping becomes a
+/// velocity motor with target zero on the free axis (the multibody's damping
+/// is set in `finish_build`).
+fn join(
+    world: &mut PhysicsWorld,
+    joints: Joints,
+    (parent, child): (RigidBodyHandle, RigidBodyHandle),
+    joint: GenericJointBuilder,
+    (damping, what): (f64, &'static str),
+) -> Result<(), SimError> {
+    match joints {
+        Joints::Multibody => world
+            .insert_multibody_joint(parent, child, joint)
+            .map(|_| ())
+            .ok_or(SimError::Joint(what)),
+        Joints::Impulse => {
+            let joint = if damping > 0.0 {
+                joint.motor_velocity(JointAxis::AngX, 0.0, damping)
+            } else {
+                joint
+            };
+            world.insert_impulse_joint(parent, child, joint);
+            Ok(())
+        }
+    }
+}
+
 /// Hold the platform level: a joint to a fixed anchor leaves x, y, z and
 /// yaw free, in world axes (the initial heading sits in frame 2).
 fn hold_level(
     world: &mut PhysicsWorld,
+    joints: Joints,
     platform: RigidBodyHandle,
     placement: &Placement,
     z_p: f64,
@@ -274,10 +330,13 @@ fn hold_level(
         .local_frame1(Pose::from_translation(v3(x0, y0, z_p)))
         .local_frame2(Pose::from_rotation(rot_z(-placement.heading_rad)))
         .contacts_enabled(false);
-    world
-        .insert_multibody_joint(anchor, platform, joint)
-        .ok_or(SimError::Joint("anchor → platform"))?;
-    Ok(())
+    join(
+        world,
+        joints,
+        (anchor, platform),
+        joint,
+        (0.0, "anchor → platform"),
+    )
 }
 
 /// One caster chain: a steering link on a revolute about the vertical at
@@ -285,6 +344,7 @@ fn hold_level(
 struct Chain<'a> {
     params: &'a RobotParams,
     settings: &'a EngineSettings,
+    joints: Joints,
     i: usize,
     phi_rad: f64,
     world_from_platform: Pose,
@@ -325,9 +385,14 @@ impl Chain<'_> {
             ))
             .local_frame2(Pose::from_parts(v3(-(d - p), 0.0, h / 2.0), x_to_minus_z))
             .contacts_enabled(false);
-        world
-            .insert_multibody_joint(platform, link, steer)
-            .ok_or(SimError::Joint("platform → link"))?;
+        let damping = self.settings.joint_damping;
+        join(
+            world,
+            self.joints,
+            (platform, link),
+            steer,
+            (damping, "platform → link"),
+        )?;
         let link_from_wheel = Pose::from_translation(v3(p, 0.0, -h / 2.0));
         let wheel = world.insert_body(
             RigidBodyBuilder::dynamic()
@@ -344,9 +409,13 @@ impl Chain<'_> {
             .local_frame1(Pose::from_parts(v3(p, 0.0, -h / 2.0), x_to_y))
             .local_frame2(Pose::from_rotation(x_to_y))
             .contacts_enabled(false);
-        world
-            .insert_multibody_joint(link, wheel, spin)
-            .ok_or(SimError::Joint("link → wheel"))?;
+        join(
+            world,
+            self.joints,
+            (link, wheel),
+            spin,
+            (damping, "link → wheel"),
+        )?;
         Ok((link, wheel, collider))
     }
 

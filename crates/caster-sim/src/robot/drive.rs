@@ -12,6 +12,13 @@ impl SimRobot {
         let rates = caster_model::kinematics::chain_rates(&self.params, &self.phi_rad(), &u);
         let beta = self.heading_rad();
         let (s, c) = beta.sin_cos();
+        if self.joints == Joints::Impulse {
+            let v_c = v3(c * u.x - s * u.y, s * u.x + c * u.y, 0.0);
+            let steer = std::array::from_fn(|i| rates[i][2]);
+            let spin = std::array::from_fn(|i| rates[i][1]);
+            self.set_body_velocities(v_c, v3(0.0, 0.0, u.z), steer, spin);
+            return;
+        }
         let held = self.settings.root == RootMode::HeldLevel;
         // A free root's linear DoFs are its centre of mass's velocity.
         let com_shift = if held {
@@ -56,6 +63,14 @@ impl SimRobot {
             ));
         }
         let to_world = self.platform_pose().rotation;
+        if self.joints == Joints::Impulse {
+            let v_c = to_world * Vector::new(nu[0], nu[1], nu[2]);
+            let w = to_world * Vector::new(nu[3], nu[4], nu[5]);
+            let steer = [nu[6], nu[7], nu[8]];
+            let spin = [nu[9], nu[10], nu[11]];
+            self.set_body_velocities(v_c, w, steer, spin);
+            return Ok(());
+        }
         let w = to_world * Vector::new(nu[3], nu[4], nu[5]);
         // A free root's linear DoFs are its centre of mass's velocity.
         let v =
@@ -138,6 +153,15 @@ impl SimRobot {
 
     /// Zero every velocity.
     pub fn stop(&mut self) {
+        if self.joints == Joints::Impulse {
+            for h in self.bodies() {
+                if let Some(rb) = self.world.bodies.get_mut(h) {
+                    rb.set_linvel(Vector::ZERO, false);
+                    rb.set_angvel(Vector::ZERO, false);
+                }
+            }
+            return;
+        }
         let (mb, _) = Self::multibody_mut_of(&mut self.world.multibody_joints, self.platform)
             .expect("checked at build");
         mb.generalized_velocity_mut().fill(0.0);
@@ -157,6 +181,9 @@ impl SimRobot {
                 rb.reset_torques(true);
             }
             self.push_pending = false;
+        }
+        if self.joints == Joints::Impulse {
+            return self.check_finite_impulse();
         }
         let (mb, _) = self.multibody();
         if mb.generalized_velocity().iter().any(|v| !v.is_finite()) {

@@ -1,4 +1,6 @@
-//! The seven-body robot as a Rapier multibody, built from [`RobotParams`].
+//! The seven-body robot in Rapier, built from [`RobotParams`]: one
+//! multibody, or seven rigid bodies on impulse joints ([`Joints`]; the
+//! second formulation's reads and writes are in `impulse.rs`).
 //!
 //! ## Geometry (Z up, body frame of `caster_model`)
 //! - Platform: centre of mass at `C`, at the steering-joint height `r + h`.
@@ -20,15 +22,17 @@ use caster_model::kinematics::CHAINS;
 use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
-use crate::settings::{EngineSettings, RootMode, SettingsError, WheelShape};
+use crate::settings::{EngineSettings, Joints, RootMode, SettingsError, WheelShape};
 
 mod build;
 mod drive;
+mod impulse;
 mod read;
 mod record;
 mod rest;
 
 pub use drive::WallMaterial;
+pub use impulse::IMPULSE_REST_SETTLE_S;
 pub use record::{EngineRecord, RAPIER_VERSION};
 pub use rest::{
     PLACE_CYLINDER, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
@@ -140,6 +144,7 @@ pub struct SimRobot {
     pub world: PhysicsWorld,
     params: RobotParams,
     settings: EngineSettings,
+    joints: Joints,
     platform: RigidBodyHandle,
     links: [RigidBodyHandle; CHAINS],
     wheels: [RigidBodyHandle; CHAINS],
@@ -188,6 +193,7 @@ impl Clone for SimRobot {
             world,
             params: self.params,
             settings: self.settings,
+            joints: self.joints,
             platform: self.platform,
             links: self.links,
             wheels: self.wheels,
@@ -301,8 +307,18 @@ impl SimRobot {
         self.body_pose(self.platform)
     }
 
-    /// World pose of a body of the robot, from the multibody's forward kinematics.
+    /// How the bodies are joined.
+    #[must_use]
+    pub fn joints(&self) -> Joints {
+        self.joints
+    }
+
+    /// World pose of a body of the robot, from the multibody's forward
+    /// kinematics (or the rigid body's own pose on impulse joints).
     fn body_pose(&self, body: RigidBodyHandle) -> Pose {
+        if self.joints == Joints::Impulse {
+            return *self.world.bodies[body].position();
+        }
         let (mb, _) = self.multibody();
         let id = Self::link_id(&self.world.multibody_joints, body)
             .expect("robot body is in the multibody");
@@ -329,6 +345,9 @@ impl SimRobot {
     /// Current steering angles `φ` (rad).
     #[must_use]
     pub fn phi_rad(&self) -> [f64; CHAINS] {
+        if self.joints == Joints::Impulse {
+            return self.phi_rad_impulse();
+        }
         let (mb, _) = self.multibody();
         std::array::from_fn(|i| {
             let id = Self::link_id(&self.world.multibody_joints, self.links[i])

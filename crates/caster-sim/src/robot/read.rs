@@ -9,6 +9,10 @@ impl SimRobot {
     /// linear DoFs are its joint frame's, at `C`; a free root's are its
     /// centre of mass's (Rapier's root velocity), shifted back to `C`.
     pub(crate) fn platform_velocity_world(&self) -> (Vector, Vector) {
+        if self.joints == Joints::Impulse {
+            let (v_com, w) = self.body_velocity(self.platform);
+            return (v_com - w.cross(self.platform_com_from_c_world()), w);
+        }
         let (mb, _) = self.multibody();
         let gv = mb.generalized_velocity();
         let p = self.dofs.platform;
@@ -29,8 +33,7 @@ impl SimRobot {
     /// The state, read from the multibody's generalized velocities.
     #[must_use]
     pub fn state(&self) -> SimState {
-        let (mb, _) = self.multibody();
-        let gv = mb.generalized_velocity();
+        let nu = self.spatial_velocity();
         let pose = self.platform_pose();
         let (v_world, w_world) = self.platform_velocity_world();
         let beta = self.heading_rad();
@@ -42,11 +45,11 @@ impl SimRobot {
         ];
         let phi = self.phi_rad();
         let chains = std::array::from_fn(|i| {
-            let phi_dot = gv[self.dofs.steer[i]];
+            let phi_dot = nu[6 + i];
             ChainState {
                 phi_rad: phi[i],
                 eta_dot: twist[2] - phi_dot,
-                theta_dot: gv[self.dofs.spin[i]],
+                theta_dot: nu[9 + i],
                 phi_dot,
             }
         });
@@ -57,7 +60,7 @@ impl SimRobot {
             twist_in_body: twist,
             vertical_velocity_m_per_s: v_world.z,
             chains,
-            spatial_velocity: self.spatial_velocity(),
+            spatial_velocity: nu,
         }
     }
 
@@ -68,6 +71,9 @@ impl SimRobot {
     /// held level the angular velocity has only its yaw.
     #[must_use]
     pub fn spatial_velocity(&self) -> [f64; 12] {
+        if self.joints == Joints::Impulse {
+            return self.spatial_velocity_impulse();
+        }
         let (mb, _) = self.multibody();
         let gv = mb.generalized_velocity();
         let (v_world, w_world) = self.platform_velocity_world();
@@ -83,8 +89,13 @@ impl SimRobot {
 
     /// Linear (of the centre of mass) and angular velocity of a robot body,
     /// world frame, from the multibody's own body Jacobian and generalized
-    /// velocities (never from the possibly stale `RigidBody` velocities).
-    fn body_velocity(&self, body: RigidBodyHandle) -> (Vector, Vector) {
+    /// velocities (never from the possibly stale `RigidBody` velocities);
+    /// on impulse joints the rigid body's own, which are the state there.
+    pub(crate) fn body_velocity(&self, body: RigidBodyHandle) -> (Vector, Vector) {
+        if self.joints == Joints::Impulse {
+            let rb = &self.world.bodies[body];
+            return (rb.linvel(), rb.angvel());
+        }
         let (mb, _) = self.multibody();
         let id = Self::link_id(&self.world.multibody_joints, body)
             .expect("robot body is in the multibody");

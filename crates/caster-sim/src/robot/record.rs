@@ -45,8 +45,13 @@ pub struct EngineRecord {
     pub friction_model: String,
     /// Gravity (m/s²), world frame.
     pub gravity_m_per_s2: [f64; 3],
-    /// Multibody DoF damping actually in force (max over DoFs).
+    /// DoF damping actually in force (max over DoFs; on impulse joints
+    /// the damping of the zero-velocity motor on each free axis).
     pub max_joint_damping: f64,
+    /// On impulse joints only: the joints' softness (natural frequency Hz,
+    /// damping ratio), Rapier's default for every joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_softness: Option<[f64; 2]>,
     /// The project's own settings.
     pub settings: EngineSettings,
 }
@@ -56,7 +61,13 @@ impl SimRobot {
     #[must_use]
     pub fn engine_record(&self) -> EngineRecord {
         let ip = &self.world.integration_parameters;
-        let (mb, _) = self.multibody();
+        let max_joint_damping = match self.joints {
+            Joints::Multibody => {
+                let (mb, _) = self.multibody();
+                mb.damping().iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+            }
+            Joints::Impulse => self.settings.joint_damping,
+        };
         EngineRecord {
             rapier: RAPIER_VERSION,
             float: "f64, enhanced-determinism",
@@ -82,7 +93,11 @@ impl SimRobot {
             max_ccd_substeps: ip.max_ccd_substeps,
             friction_model: format!("{:?}", ip.friction_model),
             gravity_m_per_s2: self.world.gravity.into(),
-            max_joint_damping: mb.damping().iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+            max_joint_damping,
+            joint_softness: (self.joints == Joints::Impulse).then(|| {
+                let soft = SpringCoefficients::<f64>::joint_defaults();
+                [soft.natural_frequency, soft.damping_ratio]
+            }),
             settings: self.settings,
         }
     }

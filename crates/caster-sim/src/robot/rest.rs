@@ -143,6 +143,9 @@ impl SimRobot {
         if self.settings.wheel_shape == WheelShape::Cylinder {
             return Err(SimError::Rest(RestFailure::CylinderWheels));
         }
+        if self.joints == Joints::Impulse {
+            return self.place_at_rest_impulse();
+        }
         let points = self.ground_points();
         let support = self.support_dofs();
         let rest = self.solve_rest(&points, &support)?;
@@ -290,7 +293,7 @@ impl SimRobot {
 
     /// The ground's rest compliance at a point of projected mass `r`:
     /// `h·cfm_coeff/(r·erp_inv_dt)` (m/N), from the engine's own softness.
-    fn compliance_m_per_n(&self, r: f64) -> f64 {
+    pub(super) fn compliance_m_per_n(&self, r: f64) -> f64 {
         let h = self.substep_s();
         let soft = &self.world.integration_parameters.static_contact_softness;
         h * soft.cfm_coeff(h) / (r * soft.erp_inv_dt(h))

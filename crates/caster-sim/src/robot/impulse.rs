@@ -1,0 +1,303 @@
+//! The robot on impulse joints: seven free rigid bodies whose velocities
+//! are the state. Here are the reads and writes that differ from the
+//! multibody's: the steering angle from the bodies' poses, the 12 spatial
+//! velocities from the bodies' velocities, each body's velocity set from
+//! them, and coming to rest.
+//!
+//! ## Reading the joint coordinates
+//! With the platform's rotation `R`, link `i`'s `R_l` and the wheel's
+//! angular velocity `ω_w`:
+//! - `φ_i`: the link's `x` axis in the platform frame is `(cos φ, −sin φ)`
+//!   (`mod.rs`), so `φ = atan2(−x_y, x_x)`, unwrapped to within π of its
+//!   value at build (a multibody accumulates its joint coordinate; a scene
+//!   turns a caster far less than half a turn);
+//! - `φ̇_i = −(ω_l − ω)·R ẑ` (a positive `φ̇` turns the link about `−z`);
+//! - `θ̇_i = (ω_w − ω_l)·R_l ŷ`, `R_l ŷ` the axle.
+//!
+//! Impulse joints hold only as well as their solver: these are the
+//! projections of the bodies' velocities on the joints' free axes, and the
+//! rest of the relative motion (the joints' violation) is what
+//! [`SimRobot::joint_violation_m_per_s`] reports.
+//!
+//! ## Coming to rest
+//! The contact law at rest is the multibody's (`rest.rs`: each point a
+//! spring of compliance `h·cfm_coeff/(r·erp_inv_dt)`), with two
+//! differences. The contact's projected mass `r` is the wheel's alone,
+//! `1/(1/m + (a×n)ᵀI⁻¹(a×n))`: Rapier solves contacts and joints as separate
+//! rows, so a contact row sees only its own body. The support coordinates
+//! are rigid motions of the whole robot about `C`: the height, and with a
+//! free root roll and pitch. The joints are not rigid, so the placed robot
+//! is then stepped at rest ([`IMPULSE_REST_SETTLE_S`]) for the chain to sag
+//! to its resting residual, without advancing the clock.
+
+use super::*;
+use nalgebra::{DMatrix, DVector};
+
+/// The support solve's Newton iterations: the rows are linear in the small
+/// rotation, the pose exact in it; two solves leave the second-order
+/// remainder (tilts of order 1e-4 rad) below 1e-12 m.
+const REST_SUPPORT_SOLVES: usize = 2;
+
+/// How long the placed robot on impulse joints is stepped at rest (s). The
+/// contact springs are solved exactly, but the joints are not rigid: at the
+/// defaults (1 ms, 4 substeps, 1 PGS iteration) the chain then sags a
+/// further 36 µm and its joints shudder (a relative velocity of 0.16 on the
+/// first step, m/s or rad/s) before settling; measured, the shudder is down
+/// to 2e-6 after 1 s and the height changes by 2e-15 m per step after it.
+pub const IMPULSE_REST_SETTLE_S: f64 = 1.0;
+
+impl SimRobot {
+    /// `φ` of each chain from the link's and platform's poses.
+    pub(super) fn phi_rad_impulse(&self) -> [f64; CHAINS] {
+        let to_platform = self.platform_pose().rotation.inverse();
+        std::array::from_fn(|i| {
+            let x = to_platform * (self.body_pose(self.links[i]).rotation * Vector::X);
+            let measured = (-x.y).atan2(x.x);
+            let phi0 = self.phi0_rad[i];
+            let turn = std::f64::consts::TAU;
+            phi0 + (measured - phi0 + std::f64::consts::PI).rem_euclid(turn) - std::f64::consts::PI
+        })
+    }
+
+    /// The 12 spatial velocities from the bodies' velocities (module docs).
+    pub(super) fn spatial_velocity_impulse(&self) -> [f64; 12] {
+        let (v_world, w_world) = self.platform_velocity_world();
+        let rotation = self.platform_pose().rotation;
+        let to_body = rotation.inverse();
+        let (v, w) = (to_body * v_world, to_body * w_world);
+        let up = rotation * Vector::Z;
+        let mut nu = [v.x, v.y, v.z, w.x, w.y, w.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        for i in 0..CHAINS {
+            let (_, w_link) = self.body_velocity(self.links[i]);
+            let (_, w_wheel) = self.body_velocity(self.wheels[i]);
+            let axle = self.body_pose(self.links[i]).rotation * Vector::Y;
+            nu[6 + i] = -(w_link - w_world).dot(up);
+            nu[9 + i] = (w_wheel - w_link).dot(axle);
+        }
+        nu
+    }
+
+    /// Set every body's velocity from the velocity of `C` and the
+    /// platform's angular velocity (world frame) and each chain's steering
+    /// and spin rates: the rigid-body kinematics of the chain, so that every
+    /// joint holds exactly at the start.
+    pub(super) fn set_body_velocities(
+        &mut self,
+        v_c: Vector,
+        w: Vector,
+        steer: [f64; CHAINS],
+        spin: [f64; CHAINS],
+    ) {
+        let platform = self.platform_pose();
+        let c = platform.translation;
+        let up = platform.rotation * Vector::Z;
+        let mut velocities = vec![(
+            self.platform,
+            v_c + w.cross(self.platform_com_from_c_world()),
+            w,
+        )];
+        for i in 0..CHAINS {
+            let [ax, ay] = self.params.steering_axis_in_body(i);
+            let a = platform * v3(ax, ay, 0.0);
+            let v_a = v_c + w.cross(a - c);
+            let w_link = w - up * steer[i];
+            let link = self.body_pose(self.links[i]);
+            let wheel = self.body_pose(self.wheels[i]);
+            let axle = link.rotation * Vector::Y;
+            velocities.push((
+                self.links[i],
+                v_a + w_link.cross(link.translation - a),
+                w_link,
+            ));
+            velocities.push((
+                self.wheels[i],
+                v_a + w_link.cross(wheel.translation - a),
+                w_link + axle * spin[i],
+            ));
+        }
+        for (h, v, w) in velocities {
+            if let Some(rb) = self.world.bodies.get_mut(h) {
+                rb.set_linvel(v, true);
+                rb.set_angvel(w, true);
+            }
+        }
+    }
+
+    /// The largest relative velocity any joint lets through on a locked
+    /// axis, at its anchor (m/s) or about it (rad/s, the larger of the two
+    /// numbers): zero on a multibody, the solver's residual on impulse joints.
+    #[must_use]
+    pub fn joint_violation_m_per_s(&self) -> f64 {
+        if self.joints == Joints::Multibody {
+            return 0.0;
+        }
+        let platform = self.platform_pose();
+        let up = platform.rotation * Vector::Z;
+        let (v_pl, w_pl) = self.body_velocity(self.platform);
+        let com_pl = platform.translation + self.platform_com_from_c_world();
+        let at = |v: Vector, w: Vector, com: Vector, p: Vector| v + w.cross(p - com);
+        let mut worst: f64 = 0.0;
+        for i in 0..CHAINS {
+            let [ax, ay] = self.params.steering_axis_in_body(i);
+            let a = platform * v3(ax, ay, 0.0);
+            let link = self.body_pose(self.links[i]);
+            let wheel = self.body_pose(self.wheels[i]);
+            let (v_l, w_l) = self.body_velocity(self.links[i]);
+            let (v_w, w_w) = self.body_velocity(self.wheels[i]);
+            let axle = link.rotation * Vector::Y;
+            let steer_gap = at(v_l, w_l, link.translation, a) - at(v_pl, w_pl, com_pl, a);
+            let steer_turn = (w_l - w_pl) - up * (w_l - w_pl).dot(up);
+            let spin_gap = v_w - at(v_l, w_l, link.translation, wheel.translation);
+            let spin_turn = (w_w - w_l) - axle * (w_w - w_l).dot(axle);
+            for x in [steer_gap, steer_turn, spin_gap, spin_turn] {
+                worst = worst.max(x.length());
+            }
+        }
+        worst
+    }
+
+    /// [`SimError::Diverged`] if any body's velocity or pose is not finite.
+    pub(super) fn check_finite_impulse(&self) -> Result<(), SimError> {
+        let finite = self.bodies().into_iter().all(|h| {
+            let rb = &self.world.bodies[h];
+            rb.linvel().is_finite() && rb.angvel().is_finite() && rb.translation().is_finite()
+        });
+        if finite {
+            Ok(())
+        } else {
+            Err(SimError::Diverged {
+                time_s: self.time_s,
+                what: "a body velocity",
+            })
+        }
+    }
+
+    /// Come to rest on impulse joints (module docs), then step at rest for
+    /// [`IMPULSE_REST_SETTLE_S`] so that the joints sag to their residual
+    /// and contacts and joints hold their resting impulses.
+    pub(super) fn place_at_rest_impulse(&mut self) -> Result<RestRecord, SimError> {
+        let mut total = [0.0; 3];
+        let mut contacts = Vec::new();
+        for _ in 0..REST_SUPPORT_SOLVES {
+            let rest = self.solve_rest_impulse()?;
+            self.move_rigidly(&rest.dq);
+            for (t, d) in total.iter_mut().zip(rest.dq) {
+                *t += d;
+            }
+            contacts = rest.contacts;
+        }
+        let height = self.platform_pose().translation.z;
+        self.settle_in_place()?;
+        let record = RestRecord {
+            contacts,
+            platform_drop_m: -total[0] + (height - self.platform_pose().translation.z),
+            platform_tilt_rad: [total[1], total[2]],
+            warm_start_steps: usize::try_from(crate::steps::steps_in(
+                IMPULSE_REST_SETTLE_S,
+                self.settings.dt_s,
+            ))
+            .unwrap_or(usize::MAX),
+        };
+        self.check_finite_impulse()?;
+        Ok(record)
+    }
+
+    /// Step the placed robot at rest for [`IMPULSE_REST_SETTLE_S`] without
+    /// advancing the clock, then stop it: the joints sag to their resting
+    /// residual and every contact and joint holds its resting impulse.
+    fn settle_in_place(&mut self) -> Result<(), SimError> {
+        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S, self.settings.dt_s) {
+            self.world.step();
+        }
+        self.stop();
+        self.check_finite_impulse()
+    }
+
+    /// One solve of the rest equations over the whole robot's rigid
+    /// support motions.
+    fn solve_rest_impulse(&self) -> Result<RestImpulse, SimError> {
+        let c = self.platform_pose().translation;
+        let free = self.settings.root == RootMode::Free;
+        let s = if free { 3 } else { 1 };
+        let row = |p: Vector| -> [f64; 3] { [1.0, p.y - c.y, -(p.x - c.x)] };
+        let k = CHAINS;
+        let mut a = DMatrix::zeros(k + s, k + s);
+        let mut rhs = DVector::zeros(k + s);
+        let mut projected = [0.0; CHAINS];
+        for i in 0..k {
+            let centre = self.body_pose(self.wheels[i]).translation;
+            let point = centre - Vector::Z * self.params.r_m;
+            projected[i] = self.wheel_projected_mass_kg(i, point);
+            a[(i, i)] = self.compliance_m_per_n(projected[i]);
+            let r = row(point);
+            for j in 0..s {
+                a[(i, k + j)] = r[j];
+                a[(k + j, i)] = r[j];
+            }
+            rhs[i] = -point.z;
+        }
+        let g = self.settings.gravity_m_per_s2;
+        for h in self.bodies() {
+            let rb = &self.world.bodies[h];
+            let com = rb.mass_properties().world_com;
+            let r = row(com);
+            for j in 0..s {
+                // Q = −m g ∂z/∂q_s; the row is ∂z/∂q_s.
+                rhs[k + j] += rb.mass() * g * r[j];
+            }
+        }
+        let x = a
+            .lu()
+            .solve(&rhs)
+            .ok_or(SimError::Rest(RestFailure::SingularSupport))?;
+        let forces: Vec<f64> = (0..k).map(|i| x[i]).collect();
+        if forces.iter().any(|f| f.is_nan() || *f <= 0.0) {
+            return Err(SimError::Rest(RestFailure::WheelPulls));
+        }
+        let contacts = (0..k)
+            .map(|i| RestContact {
+                wheel: i,
+                normal_force_n: forces[i],
+                penetration_m: forces[i] * self.compliance_m_per_n(projected[i]),
+                projected_mass_kg: projected[i],
+            })
+            .collect();
+        let mut dq = [0.0; 3];
+        for (j, d) in dq.iter_mut().enumerate().take(s) {
+            *d = x[k + j];
+        }
+        Ok(RestImpulse { contacts, dq })
+    }
+
+    /// The wheel's own projected mass at a ground point, `1/(1/m + (a×n)ᵀI⁻¹(a×n))`.
+    fn wheel_projected_mass_kg(&self, i: usize, point: Vector) -> f64 {
+        let rb = &self.world.bodies[self.wheels[i]];
+        let mp = rb.mass_properties();
+        let arm = (point - mp.world_com).cross(Vector::Z);
+        let inv_inertia = mp.effective_world_inv_inertia;
+        1.0 / (1.0 / rb.mass() + arm.dot(inv_inertia * arm))
+    }
+
+    /// Move every body rigidly: up by `dq[0]`, rolled by `dq[1]` and pitched
+    /// by `dq[2]` about `C` (the support coordinates of the rest solve).
+    fn move_rigidly(&mut self, dq: &[f64; 3]) {
+        let c = self.platform_pose().translation;
+        let turn = Rotation::from_scaled_axis(v3(dq[1], dq[2], 0.0));
+        let motion = Pose::from_translation(c + Vector::Z * dq[0])
+            * Pose::from_rotation(turn)
+            * Pose::from_translation(-c);
+        for h in self.bodies() {
+            let pose = motion * self.body_pose(h);
+            if let Some(rb) = self.world.bodies.get_mut(h) {
+                rb.set_position(pose, false);
+            }
+        }
+    }
+}
+
+/// The rest solve on impulse joints.
+struct RestImpulse {
+    contacts: Vec<RestContact>,
+    /// Height, roll, pitch (the last two zero held level).
+    dq: [f64; 3],
+}
