@@ -409,6 +409,41 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
             .unwrap()
             .contains("| plastic |")
     );
+    // Every subject ran the scene; the impulse-joint subject is measured:
+    // its report and summary are there, its gap does not fail the run.
+    let subjects: Vec<&str> = v["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["subject"].as_str().unwrap())
+        .collect();
+    assert_eq!(subjects, ["rapier-multibody", "rapier-impulse-joints"]);
+    assert_eq!(v["summary"]["scenes"], 1);
+    assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
+    assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("| plastic@rapier-impulse-joints |"), "{md}");
+    // One subject, or a name that is not one.
+    let o = caster(&[
+        "validate",
+        scenes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--subject",
+        "rapier-impulse-joints",
+    ]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(v["scenes"].as_array().unwrap().len(), 1);
+    assert_eq!(v["scenes"][0]["subject"], "rapier-impulse-joints");
+    let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "mujoco"]);
+    assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+    assert!(
+        o.stderr.contains("unknown subject `mujoco`") && o.stderr.contains("rapier-impulse-joints"),
+        "{}",
+        o.stderr
+    );
 
     std::fs::write(scenes.join("typo.toml"), "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\nsped = 2.0\n[wall]\nrestitution = 0.0\n").unwrap();
     let o = caster(&[
@@ -529,6 +564,8 @@ fn validate_exits_1_when_a_scene_fails_its_tolerances() {
         scenes.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
+        "--subject",
+        "rapier-multibody",
     ]);
     assert_eq!(o.code, 1, "{}{}", o.stdout, o.stderr);
     assert!(o.stderr.contains("1 of 2 scenes failed"), "{}", o.stderr);

@@ -67,6 +67,8 @@ fn scenes_that_go_wrong_fail_with_their_reason_and_the_others_are_untouched() {
         out.to_str().unwrap(),
         "--threads",
         "2",
+        "--subject",
+        "rapier-multibody",
         "--junit",
         junit.to_str().unwrap(),
     ]);

@@ -3,7 +3,10 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{Measured, Scene, SceneReport, Start, run_scene, scene_id};
+use caster_harness::{
+    Measured, NoObserver, RapierImpulseJoints, Scene, SceneReport, Start, Subject, SubjectFilter,
+    run_scene, run_scene_on, scene_id,
+};
 use clap::Args;
 
 use crate::CliError;
@@ -21,6 +24,10 @@ pub struct RunArgs {
     /// reference: 0.3 s of settling, or the scene's `run.settle_s`).
     #[arg(long, value_enum)]
     start: Option<StartArg>,
+    /// The subject to run the scene on (`rapier-multibody`,
+    /// `rapier-impulse-joints`); the scene's `[engine] subject` must select it.
+    #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
+    subject: String,
     #[command(flatten)]
     viewer: ViewerArgs,
 }
@@ -104,7 +111,7 @@ fn v3(x: Option<[f64; 3]>) -> String {
 /// A readable table of one scene's report.
 #[must_use]
 pub fn table(r: &SceneReport) -> String {
-    let mut t = format!("Scene {} — {}\n", r.scene, r.description);
+    let mut t = format!("Scene {} on {} — {}\n", r.scene, r.subject, r.description);
     t += &format!(
         "  restitution e = {}, mode {}: the bounce is applied by {}\n",
         r.restitution, r.restitution_mode, r.bounce_applied_by
@@ -282,16 +289,45 @@ fn after_lines(r: &SceneReport, s: &Measured) -> String {
     t
 }
 
+/// The subject `--subject` names, if the scene selects it.
+fn subject_of(args: &RunArgs, scene: &Scene) -> Result<&'static str, CliError> {
+    let name = match SubjectFilter::from_name(&args.subject) {
+        Ok(SubjectFilter::Only(name)) => name,
+        Ok(SubjectFilter::All) => {
+            return Err(CliError::usage(
+                "--subject all: `caster run` runs one subject; `caster validate` runs them all"
+                    .to_owned(),
+            ));
+        }
+        Err(e) => return Err(CliError::usage(format!("--subject: {e}"))),
+    };
+    if scene.engine.subject.includes(name) {
+        Ok(name)
+    } else {
+        Err(CliError::usage(format!(
+            "{}: `engine.subject` does not select {name}: run it with --subject naming the subject it selects",
+            args.scene.display()
+        )))
+    }
+}
+
 /// Run `caster run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scene = Scene::from_file(&args.scene).map_err(CliError::from_scene)?;
     let scene = with_start(scene, args.start);
     let id = scene_id(&args.scene);
+    let subject = subject_of(args, &scene)?;
     // The scene runs and its report is written whatever happens to the
     // recording; a recording that fails is said last, with exit code 3.
     let (report, recorded) = match args.viewer.sink() {
+        None if subject == RapierImpulseJoints::NAME => (
+            run_scene_on::<RapierImpulseJoints>(&id, &scene, &mut NoObserver),
+            Ok(()),
+        ),
         None => (run_scene(&id, &scene), Ok(())),
-        Some(sink) => caster_viewer::record_scene(&id, &scene, &sink, RECORD_AFTER_IMPACT_S),
+        Some(sink) => {
+            caster_viewer::record_scene_on(&id, &scene, subject, &sink, RECORD_AFTER_IMPACT_S)
+        }
     };
     write!(out, "{}", table(&report))?;
     if let Some(path) = &args.json {

@@ -186,6 +186,7 @@ fn write_reports(
         "passed": model_passed && r.passed(),
         "model_checks": checks,
         "summary": r.summary,
+        "measured": r.measured,
         "scenes": r.scenes,
     });
     let json_path = args.out.join("report.json");

@@ -3,15 +3,17 @@
 //! robot at rest; the same engine work without the harness (the harness's
 //! own share is the difference); one engine step at the impact settings
 //! (the floor is the scene's rolling steps times it); and every shipped
-//! scene (the sweep benchmarks are `caster-sweep`'s).
+//! scene (the sweep benchmarks are `caster-sweep`'s); and the two Rapier
+//! subjects side by side on one scene and on every scene.
 //!
 //! `cargo bench -p caster-harness --bench harness`
 
 use std::path::Path;
 
 use caster_harness::{
-    Phase, RapierMultibody, RestCache, Scene, SceneObserver, Start, StepRecord, load_scenes,
-    run_scene, run_scene_cached, run_scene_observed, run_scenes,
+    NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RestCache, Scene, SceneObserver,
+    Start, StepRecord, SubjectFilter, load_scenes, run_scene, run_scene_cached, run_scene_observed,
+    run_scene_on, run_scenes, run_subjects,
 };
 use caster_sim::{CombineRule, Placement, SimRobot, WallMaterial};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -113,10 +115,33 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
+    // The two Rapier subjects side by side, in one run: one scene from
+    // scratch (coming to rest included: the impulse-joint robot settles in
+    // place for 1 s) and from a robot at rest.
+    let mut g = c.benchmark_group("subject");
+    g.bench_function("rapier-multibody/end_to_end", |b| {
+        b.iter(|| run_scene_on::<RapierMultibody>(SCENE, &scene, &mut NoObserver));
+    });
+    g.bench_function("rapier-impulse-joints/end_to_end", |b| {
+        b.iter(|| run_scene_on::<RapierImpulseJoints>(SCENE, &scene, &mut NoObserver));
+    });
+    let impulse_cache = RestCache::<RapierImpulseJoints>::for_subject(1);
+    let _ = run_scene_cached(SCENE, &scene, &impulse_cache);
+    g.bench_function("rapier-multibody/from_robot_at_rest", |b| {
+        b.iter(|| run_scene_cached(SCENE, &scene, &cache));
+    });
+    g.bench_function("rapier-impulse-joints/from_robot_at_rest", |b| {
+        b.iter(|| run_scene_cached(SCENE, &scene, &impulse_cache));
+    });
+    g.finish();
+
     let mut g = c.benchmark_group("validate");
     g.sample_size(10);
     g.bench_function("all_scenes_2_threads", |b| {
         b.iter(|| run_scenes(&scenes, 2))
+    });
+    g.bench_function("all_scenes_every_subject_2_threads", |b| {
+        b.iter(|| run_subjects(&scenes, 2, SubjectFilter::All))
     });
     g.finish();
 }

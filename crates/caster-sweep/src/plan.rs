@@ -245,6 +245,15 @@ impl SweepPlan {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
+        // Sweeps run on the multibody alone: a scene's subject choice
+        // would silently not apply.
+        if !sweep.engine.subject.is_all() && !sweep.engine.subject.includes("rapier-multibody") {
+            return Err(at(
+                "engine",
+                "subject",
+                "engine.subject: sweeps run on rapier-multibody only; leave the key out (or \"rapier-multibody\"), and run other subjects' scenes with `caster validate --subject`".to_owned(),
+            ));
+        }
         sweep.run.check(&sweep.engine, text, origin)?;
         // A random sample's count needs no axes: checked first, as the
         // file's own order of mistakes would be met.

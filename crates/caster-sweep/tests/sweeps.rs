@@ -256,7 +256,13 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
     // Interrupt after the first row (as Ctrl-C does: workers take no new
     // point) — engine points, slow enough to be caught mid-sweep — cut the
     // journal's last line short (as kill -9 can), then resume.
-    let slow = plan(&ENGINE.replace("values = [0, 90]", "values = [0, 90, 180]"));
+    // Twenty-four points: the workers outrun the collector's callback by a
+    // few points under load (six points once all finished before the
+    // cancel was seen, with the other tests of this file on both cores).
+    let slow = plan(&ENGINE.replace(
+        "values = [0, 90]",
+        "values = [0, 30, 60, 90, 120, 150, 180, 210, 240, 270, 300, 330]",
+    ));
     let slow_whole = run(&slow, &tmp("slow-whole"), Shard::WHOLE, 2);
     let dir = tmp("resume");
     let cancel = AtomicBool::new(false);
@@ -277,7 +283,7 @@ fn the_same_rows_on_any_thread_count_after_a_resume_and_from_merged_shards() {
     )
     .unwrap();
     assert!(
-        !first.complete && !first.rows.is_empty() && first.rows.len() < 6,
+        !first.complete && !first.rows.is_empty() && first.rows.len() < 24,
         "{}",
         first.rows.len()
     );
