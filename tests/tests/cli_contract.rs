@@ -461,6 +461,32 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `caster frontier` needs the twelve scenes of Figs. 8–11 and a sane
+/// repeat count, and says which is wrong with exit code 2.
+#[test]
+fn frontier_refuses_a_folder_without_its_scenes_and_bad_repeats() {
+    let dir = std::env::temp_dir().join(format!("caster-frontier-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(SHIPPED_PLASTIC_SCENE, dir.join("fig08-headon-plastic.toml")).unwrap();
+    let o = caster(&["frontier", dir.to_str().unwrap()]);
+    assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+    assert!(
+        o.stderr.contains("fig08-headon-harness") && o.stderr.contains("Figs. 8–11"),
+        "{}",
+        o.stderr
+    );
+    let o = caster(&["frontier", "--repeats", "0"]);
+    assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+    assert!(o.stderr.contains("--repeats 0"), "{}", o.stderr);
+    // The sensitivity study varies one named subject.
+    for (subject, says) in [("all", "name it"), ("bullet", "unknown subject `bullet`")] {
+        let o = caster(&["sensitivity", dir.to_str().unwrap(), "--subject", subject]);
+        assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+        assert!(o.stderr.contains(says), "{}", o.stderr);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// `caster run` prints one scene's table and exits 0 when it passes; a scene
 /// file with an out-of-range value exits 2 naming file, line and key.
 #[test]

@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 mod args;
+mod frontier_cmd;
 mod junit;
 mod model_cmd;
 mod model_spatial;
@@ -144,6 +145,8 @@ enum Command {
     Reproduce(reproduce_cmd::ReproduceArgs),
     /// Re-run every scene with one engine setting changed at a time; print the error statistics.
     Sensitivity(sensitivity_cmd::SensitivityArgs),
+    /// The speed–accuracy frontier: Figs. 8–11 on every subject at several time steps, error against cost.
+    Frontier(frontier_cmd::FrontierArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
     Validate(validate_cmd::ValidateArgs),
     /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
@@ -175,6 +178,7 @@ where
         Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
+        Command::Frontier(f) => frontier_cmd::run(&f, out),
         Command::Reproduce(r) => reproduce_cmd::run(&r, out),
         Command::Sweep(s) => sweep_cmd::run(&s, out),
     };

@@ -20,16 +20,30 @@ pub struct SensitivityArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
+    /// The subject whose settings are varied (`rapier-multibody`,
+    /// `rapier-impulse-joints`).
+    #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
+    subject: String,
 }
 
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let subject = match caster_harness::SubjectFilter::from_name(&args.subject) {
+        Ok(caster_harness::SubjectFilter::Only(name)) => name,
+        Ok(caster_harness::SubjectFilter::All) => {
+            return Err(CliError::usage(
+                "--subject all: the study varies one subject's settings; name it".to_owned(),
+            ));
+        }
+        Err(e) => return Err(CliError::usage(format!("--subject: {e}"))),
+    };
     let scenes = caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let threads = crate::args::threads_or_all(args.threads);
     let rows = caster_sweep::sensitivity::study(
         &scenes,
         &caster_sweep::sensitivity::default_variations(),
         threads,
+        subject,
     );
     let md = caster_sweep::sensitivity::to_markdown(&rows);
     write!(out, "{md}")?;

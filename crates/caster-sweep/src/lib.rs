@@ -19,6 +19,7 @@ mod column;
 mod error;
 mod eval;
 mod file;
+pub mod frontier;
 mod input;
 mod merge;
 mod output;

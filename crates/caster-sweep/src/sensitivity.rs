@@ -3,7 +3,7 @@
 
 use caster_sim::{EngineSettings, RootMode};
 
-use caster_harness::validation::{ErrorStats, run_scenes, stats};
+use caster_harness::validation::{ErrorStats, SubjectFilter, run_subjects, stats};
 use caster_harness::{RestitutionMode, Scene, SceneReport};
 
 /// One engine setting changed (or none).
@@ -17,6 +17,8 @@ pub enum Change {
     Substeps(usize),
     /// Rapier's stabilization iterations.
     StabilizationIterations(usize),
+    /// Rapier's PGS iterations per substep.
+    PgsIterations(usize),
     /// Wheel friction coefficient.
     WheelFriction(f64),
     /// The root held level or free.
@@ -31,6 +33,7 @@ impl Change {
             Self::Dt(x) => settings.dt_s = x,
             Self::Substeps(n) => settings.substeps = n,
             Self::StabilizationIterations(n) => settings.stabilization_iterations = n,
+            Self::PgsIterations(n) => settings.pgs_iterations = n,
             Self::WheelFriction(x) => settings.wheel_friction = x,
             Self::Root(r) => settings.root = r,
         }
@@ -44,6 +47,7 @@ impl Change {
             Self::Dt(x) => format!("dt_s = {x}"),
             Self::Substeps(n) => format!("substeps = {n}"),
             Self::StabilizationIterations(n) => format!("stabilization_iterations = {n}"),
+            Self::PgsIterations(n) => format!("pgs_iterations = {n}"),
             Self::WheelFriction(x) => format!("wheel_friction = {x}"),
             Self::Root(RootMode::HeldLevel) => "root (1 = free) = 0".to_owned(),
             Self::Root(RootMode::Free) => "root (1 = free) = 1".to_owned(),
@@ -69,14 +73,15 @@ impl From<Change> for Variation {
     }
 }
 
-/// The variations of the study: time step, substeps, stabilization
-/// iterations, wheel friction, root held or free.
+/// The variations of the study: time step, substeps, stabilization and
+/// PGS iterations, wheel friction, root held or free.
 #[must_use]
 pub fn default_variations() -> Vec<Variation> {
     let mut v = vec![Change::AsStated];
     v.extend([1e-3, 2.5e-4, 6.25e-5].map(Change::Dt));
     v.extend([1, 4, 16].map(Change::Substeps));
     v.extend([1, 4, 16, 32].map(Change::StabilizationIterations));
+    v.extend([4, 16].map(Change::PgsIterations));
     v.extend([10.0, 100.0, 1000.0, 10000.0].map(Change::WheelFriction));
     v.extend([RootMode::HeldLevel, RootMode::Free].map(Change::Root));
     v.into_iter().map(Variation::from).collect()
@@ -102,12 +107,14 @@ pub struct SensitivityRow {
     pub engine_gap: Option<ErrorStats>,
 }
 
-/// Run every scene under every variation.
+/// Run every scene under every variation on `subject` (a name of
+/// `caster_harness::SUBJECTS`), on the scenes that select it.
 #[must_use]
 pub fn study(
     scenes: &[(String, Scene)],
     variations: &[Variation],
     threads: usize,
+    subject: &'static str,
 ) -> Vec<SensitivityRow> {
     variations
         .iter()
@@ -120,7 +127,7 @@ pub fn study(
                     (id.clone(), s)
                 })
                 .collect();
-            let reports = run_scenes(&varied, threads);
+            let reports = run_subjects(&varied, threads, SubjectFilter::Only(subject));
             // Every scene counts here, whatever its root: the root is one of the variations.
             let exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine;
             let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine;

@@ -246,14 +246,7 @@ impl SimRobot {
                 rhs[k + j] += rb.mass() * g * r[j];
             }
         }
-        let x = a
-            .lu()
-            .solve(&rhs)
-            .ok_or(SimError::Rest(RestFailure::SingularSupport))?;
-        let forces: Vec<f64> = (0..k).map(|i| x[i]).collect();
-        if forces.iter().any(|f| f.is_nan() || *f <= 0.0) {
-            return Err(SimError::Rest(RestFailure::WheelPulls));
-        }
+        let (forces, x) = super::rest::solve_springs(a, &rhs, k)?;
         let contacts = (0..k)
             .map(|i| RestContact {
                 wheel: i,

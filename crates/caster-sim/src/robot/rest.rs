@@ -326,14 +326,7 @@ impl SimRobot {
         for (j, &dof) in support.iter().enumerate() {
             rhs[k + j] = -gravity[dof];
         }
-        let x = a
-            .lu()
-            .solve(&rhs)
-            .ok_or(SimError::Rest(RestFailure::SingularSupport))?;
-        let forces: Vec<f64> = (0..k).map(|i| x[i]).collect();
-        if forces.iter().any(|f| f.is_nan() || *f <= 0.0) {
-            return Err(SimError::Rest(RestFailure::WheelPulls));
-        }
+        let (forces, x) = solve_springs(a, &rhs, k)?;
         let mut residual = gravity;
         for (p, f) in points.iter().zip(&forces) {
             residual += &p.row * *f;
@@ -380,4 +373,25 @@ impl SimRobot {
             warm_start_steps: REST_WARM_START_STEPS,
         }
     }
+}
+
+/// Solve the rest equations `[diag(c) J_s; J_sᵀ 0]·(F, Δq_s) = rhs` (`k`
+/// contact points first): the point forces and the whole solution.
+///
+/// # Errors
+/// A singular support, or a point that would pull on the ground.
+pub(super) fn solve_springs(
+    a: DMatrix<f64>,
+    rhs: &DVector<f64>,
+    k: usize,
+) -> Result<(Vec<f64>, DVector<f64>), SimError> {
+    let x = a
+        .lu()
+        .solve(rhs)
+        .ok_or(SimError::Rest(RestFailure::SingularSupport))?;
+    let forces: Vec<f64> = (0..k).map(|i| x[i]).collect();
+    if forces.iter().any(|f| f.is_nan() || *f <= 0.0) {
+        return Err(SimError::Rest(RestFailure::WheelPulls));
+    }
+    Ok((forces, x))
 }
