@@ -417,10 +417,19 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         .iter()
         .map(|r| r["subject"].as_str().unwrap())
         .collect();
-    assert_eq!(subjects, ["rapier-multibody", "rapier-impulse-joints"]);
+    assert_eq!(
+        subjects,
+        [
+            "rapier-multibody",
+            "rapier-impulse-joints",
+            "rapier-urdf-f32"
+        ]
+    );
     assert_eq!(v["summary"]["scenes"], 1);
     assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
     assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
+    assert_eq!(v["measured"][1]["subject"], "rapier-urdf-f32");
+    assert_eq!(v["measured"][1]["summary"]["passed"], 1);
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("| plastic@rapier-impulse-joints |"), "{md}");
     // One subject, or a name that is not one.
@@ -817,4 +826,79 @@ fn spatial_impulse_json_is_the_library_answer() {
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("mu"), "{}", o.stderr);
+}
+
+/// `caster export` writes the robot as URDF or MJCF: to stdout or a file,
+/// the same bytes every time, from Table 1, a parameters file or a scene
+/// (whose steering angles become the joints' zero); bad input exits 2 and
+/// names what was wrong.
+#[test]
+fn export_writes_urdf_and_mjcf_and_refuses_bad_input() {
+    let dir = std::env::temp_dir().join(format!("caster-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (format, root) in [
+        ("urdf", "<robot name=\"caster\">"),
+        ("mjcf", "<mujoco model=\"caster\">"),
+    ] {
+        let o = caster(&["export", format]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        assert!(o.stdout.contains(root), "{}", o.stdout);
+        assert!(o.stdout.contains("Table 1"), "{}", o.stdout);
+        let again = caster(&["export", format]);
+        assert_eq!(o.stdout, again.stdout, "{format}: not deterministic");
+        let path = dir.join(format!("robot.{format}"));
+        let o = caster(&["export", format, "--out", path.to_str().unwrap()]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), again.stdout);
+    }
+    // A scene's robot: its steering angles (45° in Fig. 9) are the joints' zero.
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/fig09-oblique-45-plastic.toml"
+    );
+    let o = caster(&["export", "urdf", "--scene", scene]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(
+        o.stdout.contains("scene fig09-oblique-45-plastic.toml"),
+        "{}",
+        o.stdout
+    );
+    assert!(
+        o.stdout.contains("rpy=\"0 0 -0.7853981633974483\""),
+        "{}",
+        o.stdout
+    );
+    // A parameters file: its numbers reach the file.
+    let params = dir.join("params.toml");
+    std::fs::write(&params, "wheel_mass_kg = 0.75\n").unwrap();
+    let o = caster(&["export", "mjcf", "--params", params.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.stdout.contains("mass=\"0.75\""), "{}", o.stdout);
+    // Bad input.
+    let o = caster(&["export", "sdf"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("sdf"), "{}", o.stderr);
+    std::fs::write(&params, "wheel_mass_kg = -1.0\n").unwrap();
+    let o = caster(&["export", "urdf", "--params", params.to_str().unwrap()]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("wheel_mass_kg"), "{}", o.stderr);
+    let o = caster(&[
+        "export",
+        "urdf",
+        "--scene",
+        dir.join("missing.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("missing.toml"), "{}", o.stderr);
+    let o = caster(&[
+        "export",
+        "urdf",
+        "--scene",
+        scene,
+        "--params",
+        params.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 mod args;
+mod export_cmd;
 mod frontier_cmd;
 mod junit;
 mod model_cmd;
@@ -149,6 +150,8 @@ enum Command {
     Frontier(frontier_cmd::FrontierArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
     Validate(validate_cmd::ValidateArgs),
+    /// Write the robot as URDF or MJCF (from Table 1, `--params FILE` or `--scene FILE`).
+    Export(export_cmd::ExportArgs),
     /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
     Sweep(sweep_cmd::SweepArgs),
 }
@@ -181,6 +184,7 @@ where
         Command::Frontier(f) => frontier_cmd::run(&f, out),
         Command::Reproduce(r) => reproduce_cmd::run(&r, out),
         Command::Sweep(s) => sweep_cmd::run(&s, out),
+        Command::Export(e) => export_cmd::run(&e, out),
     };
     match result {
         Ok(()) => 0,

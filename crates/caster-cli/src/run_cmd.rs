@@ -3,10 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{
-    Measured, NoObserver, RapierImpulseJoints, Scene, SceneReport, Start, Subject, SubjectFilter,
-    run_scene, run_scene_on, scene_id,
-};
+use caster_harness::{Measured, Scene, SceneReport, Start, SubjectFilter, run_scene_as, scene_id};
 use clap::Args;
 
 use crate::CliError;
@@ -25,7 +22,7 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     start: Option<StartArg>,
     /// The subject to run the scene on (`rapier-multibody`,
-    /// `rapier-impulse-joints`); the scene's `[engine] subject` must select it.
+    /// `rapier-impulse-joints`, `rapier-urdf-f32`); the scene's `[engine] subject` must select it.
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
     #[command(flatten)]
@@ -320,11 +317,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     // The scene runs and its report is written whatever happens to the
     // recording; a recording that fails is said last, with exit code 3.
     let (report, recorded) = match args.viewer.sink() {
-        None if subject == RapierImpulseJoints::NAME => (
-            run_scene_on::<RapierImpulseJoints>(&id, &scene, &mut NoObserver),
-            Ok(()),
-        ),
-        None => (run_scene(&id, &scene), Ok(())),
+        None => (run_scene_as(&id, &scene, subject), Ok(())),
         Some(sink) => {
             caster_viewer::record_scene_on(&id, &scene, subject, &sink, RECORD_AFTER_IMPACT_S)
         }

@@ -21,7 +21,7 @@ pub struct SensitivityArgs {
     #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
     /// The subject whose settings are varied (`rapier-multibody`,
-    /// `rapier-impulse-joints`).
+    /// `rapier-impulse-joints`, `rapier-urdf-f32`).
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
 }

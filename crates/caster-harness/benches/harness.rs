@@ -11,9 +11,9 @@
 use std::path::Path;
 
 use caster_harness::{
-    NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RestCache, Scene, SceneObserver,
-    Start, StepRecord, SubjectFilter, load_scenes, run_scene, run_scene_cached, run_scene_observed,
-    run_scene_on, run_scenes, run_subjects,
+    NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, RestCache, Scene,
+    SceneObserver, Start, StepRecord, SubjectFilter, load_scenes, run_scene, run_scene_cached,
+    run_scene_observed, run_scene_on, run_scenes, run_subjects,
 };
 use caster_sim::{CombineRule, Placement, SimRobot, WallMaterial};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -115,9 +115,9 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    // The two Rapier subjects side by side, in one run: one scene from
-    // scratch (coming to rest included: the impulse-joint robot settles in
-    // place for 1 s) and from a robot at rest.
+    // The Rapier subjects side by side, in one run: one scene from scratch
+    // (coming to rest included: the impulse-joint and the URDF-loaded f32
+    // robots settle in place for 1 s) and from a robot at rest.
     let mut g = c.benchmark_group("subject");
     g.bench_function("rapier-multibody/end_to_end", |b| {
         b.iter(|| run_scene_on::<RapierMultibody>(SCENE, &scene, &mut NoObserver));
@@ -125,13 +125,21 @@ fn bench(c: &mut Criterion) {
     g.bench_function("rapier-impulse-joints/end_to_end", |b| {
         b.iter(|| run_scene_on::<RapierImpulseJoints>(SCENE, &scene, &mut NoObserver));
     });
+    g.bench_function("rapier-urdf-f32/end_to_end", |b| {
+        b.iter(|| run_scene_on::<RapierUrdfF32>(SCENE, &scene, &mut NoObserver));
+    });
     let impulse_cache = RestCache::<RapierImpulseJoints>::for_subject(1);
     let _ = run_scene_cached(SCENE, &scene, &impulse_cache);
+    let urdf_cache = RestCache::<RapierUrdfF32>::for_subject(1);
+    let _ = run_scene_cached(SCENE, &scene, &urdf_cache);
     g.bench_function("rapier-multibody/from_robot_at_rest", |b| {
         b.iter(|| run_scene_cached(SCENE, &scene, &cache));
     });
     g.bench_function("rapier-impulse-joints/from_robot_at_rest", |b| {
         b.iter(|| run_scene_cached(SCENE, &scene, &impulse_cache));
+    });
+    g.bench_function("rapier-urdf-f32/from_robot_at_rest", |b| {
+        b.iter(|| run_scene_cached(SCENE, &scene, &urdf_cache));
     });
     g.finish();
 

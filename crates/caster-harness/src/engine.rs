@@ -4,17 +4,20 @@
 //! wall, set it rolling, step, read state and contact impulses) and never names an
 //! engine. The Rapier robot of `caster-sim` is two subjects: one multibody
 //! ([`RapierMultibody`]) and seven bodies on impulse joints
-//! ([`RapierImpulseJoints`]); another engine is another implementation of
-//! the trait, not a branch in the run. The state it reports ([`SimState`],
+//! ([`RapierImpulseJoints`]); the robot exported as URDF and loaded into
+//! Rapier's f32 build is a third ([`RapierUrdfF32`], `caster-sim-f32`).
+//! Another engine is another implementation of the trait, not a branch in
+//! the run; [`with_subject`] is where a name becomes a type. The state it reports ([`SimState`],
 //! [`PairImpulse`]) is the engine's own measurement: nothing here computes
 //! it from the model.
 
 use caster_model::RobotParams;
 use caster_sim::ColliderHandle;
 use caster_sim::{
-    CombineRule, EngineRecord, EngineSettings, Joints, PairImpulse, Placement, RestRecord,
-    SimError, SimRobot, SimState, WallMaterial,
+    CombineRule, EngineRecord, EngineSettings, Joints, PairImpulse, Placement, Pose, RestRecord,
+    SimError, SimRobot, SimState, WallMaterial, WheelShape,
 };
+use caster_sim_f32::UrdfRobot;
 
 /// What a subject needs to be built: the robot, its pose and steering, the
 /// bumper's offset from `C`, and the engine settings in force while it comes to rest.
@@ -85,11 +88,17 @@ pub trait Subject: Clone + Send + Sync + Sized {
     fn engine_record(&self) -> EngineRecord;
 }
 
-/// A subject that is a `caster-sim` robot, for observers that draw it
-/// (the viewer records either Rapier subject alike).
+/// A subject observers can draw (the viewer records every Rapier subject
+/// alike): its robot, its bodies' poses and its wheels' ground impulses.
 pub trait RapierSubject: Subject {
-    /// The engine's robot.
-    fn sim_robot(&self) -> &SimRobot;
+    /// The robot parameters it was built from.
+    fn params(&self) -> &RobotParams;
+    /// Its wheels' collision shape.
+    fn wheel_shape(&self) -> WheelShape;
+    /// World poses `(platform, [link; 3], [wheel; 3])`.
+    fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]);
+    /// The step's impulses between each wheel and the ground.
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3];
 }
 
 /// A Rapier subject of `caster-sim`: the robot with the joints of its
@@ -113,8 +122,19 @@ macro_rules! rapier_subject {
         }
 
         impl RapierSubject for $name {
-            fn sim_robot(&self) -> &SimRobot {
-                &self.robot
+            fn params(&self) -> &RobotParams {
+                self.robot.params()
+            }
+            fn wheel_shape(&self) -> WheelShape {
+                self.robot.settings().wheel_shape
+            }
+            fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
+                self.robot.body_poses()
+            }
+            fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+                self.robot
+                    .wheel_colliders
+                    .map(|c| self.robot.pair_impulse(c, self.robot.ground))
             }
         }
 
@@ -203,8 +223,123 @@ rapier_subject!(
     Joints::Impulse
 );
 
+/// The robot exported as URDF and loaded by `rapier3d-urdf` into Rapier's
+/// f32 build as a multibody (`caster-sim-f32`), with the wall it hits.
+#[derive(Debug, Clone)]
+pub struct RapierUrdfF32 {
+    robot: UrdfRobot,
+}
+
+impl RapierUrdfF32 {
+    /// The engine's robot.
+    #[must_use]
+    pub fn robot(&self) -> &UrdfRobot {
+        &self.robot
+    }
+}
+
+impl RapierSubject for RapierUrdfF32 {
+    fn params(&self) -> &RobotParams {
+        self.robot.params()
+    }
+    fn wheel_shape(&self) -> WheelShape {
+        self.robot.settings().wheel_shape
+    }
+    fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
+        self.robot.body_poses()
+    }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.robot.wheel_ground_impulses()
+    }
+}
+
+impl Subject for RapierUrdfF32 {
+    const NAME: &'static str = "rapier-urdf-f32";
+
+    fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
+        let robot = UrdfRobot::build(
+            spec.robot,
+            spec.settings,
+            spec.placement,
+            spec.bumper_offset_m,
+        )?;
+        Ok(Self { robot })
+    }
+    fn step(&mut self) -> Result<(), SimError> {
+        self.robot.step()
+    }
+    fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+        self.robot.place_at_rest()
+    }
+    fn stop(&mut self) {
+        self.robot.stop();
+    }
+    fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+        self.robot.set_dt(dt_s)
+    }
+    fn time_s(&self) -> f64 {
+        self.robot.time_s()
+    }
+    fn state(&self) -> SimState {
+        self.robot.state()
+    }
+    fn kinetic_energy_j(&self) -> f64 {
+        self.robot.kinetic_energy_j()
+    }
+    fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3] {
+        self.robot.wheel_slip_m_per_s()
+    }
+    fn bumper_radius_m(&self) -> f64 {
+        self.robot.bumper_radius_m()
+    }
+    fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
+        self.robot.set_bumper_restitution(restitution, combine);
+    }
+    fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
+        self.robot.add_wall(point_m, normal_in_world, material);
+    }
+    fn wall_impulse(&self) -> PairImpulse {
+        self.robot.wall_impulse()
+    }
+    fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
+        self.robot.set_twist(twist_in_body);
+    }
+    fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+        self.robot.push_platform(impulse_in_world, point_in_world);
+    }
+    fn engine_record(&self) -> EngineRecord {
+        self.robot.engine_record()
+    }
+}
+
 /// The names of every subject that is built, in the order runs use.
-pub const SUBJECTS: [&str; 2] = [RapierMultibody::NAME, RapierImpulseJoints::NAME];
+pub const SUBJECTS: [&str; 3] = [
+    RapierMultibody::NAME,
+    RapierImpulseJoints::NAME,
+    RapierUrdfF32::NAME,
+];
+
+/// Something to do with one subject's type: [`with_subject`] calls `run`
+/// with the type a subject's name stands for, so that code which runs any
+/// subject names them in one place.
+pub trait ForSubject {
+    /// What it gives.
+    type Out;
+    /// Do it with subject `S`.
+    fn run<S: RapierSubject + 'static>(self) -> Self::Out;
+}
+
+/// Call `f` with the subject named `name` (one of [`SUBJECTS`]; any other
+/// name is the multibody, the judged subject).
+pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
+    if name == RapierImpulseJoints::NAME {
+        f.run::<RapierImpulseJoints>()
+    } else if name == RapierUrdfF32::NAME {
+        f.run::<RapierUrdfF32>()
+    } else {
+        f.run::<RapierMultibody>()
+    }
+}
 
 /// Whether a subject's verdicts decide `caster validate`'s exit status.
 /// A measured subject runs every scene, is snapshotted, summarized and
@@ -218,7 +353,13 @@ pub fn is_judged(subject: &str) -> bool {
 /// Why a measured subject is not judged, for reports.
 #[must_use]
 pub fn measured_because(subject: &str) -> Option<&'static str> {
-    (subject == RapierImpulseJoints::NAME).then_some(
-        "measured, not judged: Rapier's impulse joints do not converge through the 0.05 kg steering link in a one-step impact (the wheels slide; the error moves from -20 % to +3 % with the solver's iterations; docs/engines.md)",
-    )
+    match subject {
+        RapierImpulseJoints::NAME => Some(
+            "measured, not judged: Rapier's impulse joints do not converge through the 0.05 kg steering link in a one-step impact (the wheels slide; the error moves from -20 % to +3 % with the solver's iterations; docs/engines.md)",
+        ),
+        RapierUrdfF32::NAME => Some(
+            "measured, not judged: within every target on the shipped scenes (docs/engines.md), but only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's",
+        ),
+        _ => None,
+    }
 }

@@ -42,8 +42,8 @@ pub mod spatial;
 pub mod validation;
 
 pub use engine::{
-    BuildSpec, RapierImpulseJoints, RapierMultibody, RapierSubject, SUBJECTS, Subject, is_judged,
-    measured_because,
+    BuildSpec, ForSubject, RapierImpulseJoints, RapierMultibody, RapierSubject, RapierUrdfF32,
+    SUBJECTS, Subject, is_judged, measured_because, with_subject,
 };
 pub use error::RunError;
 pub use report::{
@@ -51,7 +51,8 @@ pub use report::{
 };
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{
-    NoObserver, SceneObserver, run_scene, run_scene_cached, run_scene_observed, run_scene_on,
+    NoObserver, SceneObserver, run_scene, run_scene_as, run_scene_cached, run_scene_observed,
+    run_scene_on,
 };
 pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
 pub use validation::{

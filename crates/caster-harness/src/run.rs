@@ -65,6 +65,19 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     run_scene_on::<RapierMultibody>(id, scene, &mut NoObserver)
 }
 
+/// Run one scene on the subject named `subject` ([`crate::with_subject`]).
+#[must_use]
+pub fn run_scene_as(id: &str, scene: &Scene, subject: &str) -> SceneReport {
+    struct Plain<'a>(&'a str, &'a Scene);
+    impl crate::ForSubject for Plain<'_> {
+        type Out = SceneReport;
+        fn run<S: crate::RapierSubject + 'static>(self) -> SceneReport {
+            run_scene_on::<S>(self.0, self.1, &mut NoObserver)
+        }
+    }
+    crate::with_subject(subject, Plain(id, scene))
+}
+
 /// [`run_scene`], telling `observer` about every step (settling's included).
 #[must_use]
 pub fn run_scene_observed(

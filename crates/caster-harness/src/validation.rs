@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use caster_sim::RootMode;
 use serde::Serialize;
 
-use crate::engine::{RapierImpulseJoints, RapierMultibody, SUBJECTS, Subject};
+use crate::engine::{RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject};
 use crate::report::SceneReport;
 use crate::rest::RestCache;
 use crate::run::run_scene_cached;
@@ -434,13 +434,17 @@ pub fn run_subjects(
 ) -> Vec<SceneReport> {
     let multibody = RestCache::<RapierMultibody>::for_subject(scenes.len());
     let impulse = RestCache::<RapierImpulseJoints>::for_subject(scenes.len());
-    run_subjects_with(scenes, threads, filter, |id, scene, subject| {
-        if subject == RapierImpulseJoints::NAME {
-            run_scene_cached(id, scene, &impulse)
-        } else {
-            run_scene_cached(id, scene, &multibody)
-        }
-    })
+    let urdf = RestCache::<RapierUrdfF32>::for_subject(scenes.len());
+    run_subjects_with(
+        scenes,
+        threads,
+        filter,
+        |id, scene, subject| match subject {
+            RapierImpulseJoints::NAME => run_scene_cached(id, scene, &impulse),
+            RapierUrdfF32::NAME => run_scene_cached(id, scene, &urdf),
+            _ => run_scene_cached(id, scene, &multibody),
+        },
+    )
 }
 
 /// [`run_subjects`] with another way of running one scene on one subject

@@ -24,3 +24,5 @@ pub use settings::{
 pub use rapier3d_f64::geometry::ColliderHandle;
 /// The engine's pose type (glam `DPose3`), re-exported for drawing.
 pub use rapier3d_f64::math::Pose;
+/// The engine's rotation type (glam `DQuat`), re-exported for drawing.
+pub use rapier3d_f64::math::Rotation;

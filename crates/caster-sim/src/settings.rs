@@ -54,6 +54,8 @@ pub enum SubjectChoice {
     RapierMultibody,
     /// Only the Rapier impulse-joint robot.
     RapierImpulseJoints,
+    /// Only the robot loaded from its URDF into Rapier's f32 build.
+    RapierUrdfF32,
 }
 
 impl SubjectChoice {
@@ -64,6 +66,7 @@ impl SubjectChoice {
             Self::All => true,
             Self::RapierMultibody => name == "rapier-multibody",
             Self::RapierImpulseJoints => name == "rapier-impulse-joints",
+            Self::RapierUrdfF32 => name == "rapier-urdf-f32",
         }
     }
 

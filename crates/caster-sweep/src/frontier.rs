@@ -12,8 +12,8 @@ use std::time::Instant;
 
 use caster_harness::validation::stats;
 use caster_harness::{
-    RapierImpulseJoints, RapierMultibody, RestCache, SUBJECTS, Scene, SceneReport, Subject,
-    run_scene_cached,
+    ForSubject, RapierSubject, RestCache, SUBJECTS, Scene, SceneReport, run_scene_cached,
+    with_subject,
 };
 use caster_plot::{Plot, Series};
 
@@ -103,11 +103,13 @@ pub fn frontier(scenes: &[(String, Scene)], dts: &[f64], repeats: usize) -> Vec<
                     (id.clone(), s)
                 })
                 .collect();
-            let point = if subject == RapierImpulseJoints::NAME {
-                measure::<RapierImpulseJoints>(&at_dt, repeats)
-            } else {
-                measure::<RapierMultibody>(&at_dt, repeats)
-            };
+            let point = with_subject(
+                subject,
+                Measure {
+                    scenes: &at_dt,
+                    repeats,
+                },
+            );
             out.push(point.at(subject, dt));
         }
     }
@@ -146,10 +148,23 @@ impl Measured {
     }
 }
 
+/// [`measure`] on the subject [`with_subject`] names.
+struct Measure<'a> {
+    scenes: &'a [(String, Scene)],
+    repeats: usize,
+}
+
+impl ForSubject for Measure<'_> {
+    type Out = Measured;
+    fn run<S: RapierSubject + 'static>(self) -> Measured {
+        measure::<S>(self.scenes, self.repeats)
+    }
+}
+
 /// Each scene: come to rest once (timed), then `repeats` timed runs from
 /// that robot at rest; the report is the first run's (every run's is the
 /// same, bit for bit).
-fn measure<S: Subject>(scenes: &[(String, Scene)], repeats: usize) -> Measured {
+fn measure<S: RapierSubject>(scenes: &[(String, Scene)], repeats: usize) -> Measured {
     let mut m = Measured {
         reports: Vec::new(),
         scene_s: Vec::new(),
@@ -258,14 +273,16 @@ pub fn to_markdown(points: &[FrontierPoint]) -> String {
         .iter()
         .filter(|p| (p.dt_s - SCENES_DT_S).abs() < 1e-15)
         .collect();
-    if let [a, b] = at_scenes_dt.as_slice() {
-        md += &format!(
-            "- At the scenes' dt = {SCENES_DT_S} s, `{}` costs {:.2}× `{}` per scene from rest and {:.0}× its time to come to rest.\n",
-            b.subject,
-            b.scene_s / a.scene_s,
-            a.subject,
-            b.rest_s / a.rest_s
-        );
+    if let [a, others @ ..] = at_scenes_dt.as_slice() {
+        for b in others {
+            md += &format!(
+                "- At the scenes' dt = {SCENES_DT_S} s, `{}` costs {:.2}× `{}` per scene from rest and {:.0}× its time to come to rest.\n",
+                b.subject,
+                b.scene_s / a.scene_s,
+                a.subject,
+                b.rest_s / a.rest_s
+            );
+        }
     }
     md
 }
@@ -296,7 +313,8 @@ pub fn to_csv(points: &[FrontierPoint]) -> String {
 /// one series per subject, one marker per time step.
 #[must_use]
 pub fn figure(points: &[FrontierPoint]) -> String {
-    const COLOURS: [&str; 2] = ["#1f77b4", "#d62728"];
+    // One colour per subject: a subject added without one does not compile.
+    const COLOURS: [&str; SUBJECTS.len()] = ["#1f77b4", "#d62728", "#2ca02c"];
     let series = SUBJECTS
         .iter()
         .zip(COLOURS)

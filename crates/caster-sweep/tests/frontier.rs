@@ -1,7 +1,8 @@
 //! The speed–accuracy frontier measures what validation measures: each
 //! point's errors are its scenes' reports' own, the multibody meets the
-//! per-scene target where the impulse-joint robot (the measured gap of
-//! `docs/engines.md`) does not, and the statement names who reaches it.
+//! per-scene target (and so does the URDF-loaded f32 robot) where the
+//! impulse-joint robot (the measured gap of `docs/engines.md`) does not,
+//! and the statement names who reaches it.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use std::path::Path;
@@ -30,7 +31,7 @@ fn the_twelve_scenes_are_shipped_and_a_missing_one_is_named() {
 fn a_point_is_its_scenes_reports() {
     let two: Vec<_> = scenes().into_iter().take(2).collect();
     let points = frontier(&two, &[2.5e-4], 1);
-    assert_eq!(points.len(), 2);
+    assert_eq!(points.len(), caster_harness::SUBJECTS.len());
     let reports = run_subjects(&two, 1, SubjectFilter::All);
     for p in &points {
         let mine: Vec<f64> = reports
@@ -42,11 +43,12 @@ fn a_point_is_its_scenes_reports() {
         assert_eq!(p.worst_impulse_abs, worst, "{}", p.subject);
         assert!(p.scene_s > 0.0 && p.rest_s >= 0.0);
     }
-    let mb = &points[0];
-    let ij = &points[1];
+    let (mb, ij, f32) = (&points[0], &points[1], &points[2]);
     assert_eq!(mb.subject, "rapier-multibody");
+    assert_eq!(f32.subject, "rapier-urdf-f32");
     assert!(mb.worst_impulse_abs <= FRONTIER_WORST_TARGET);
     assert!(ij.worst_impulse_abs > FRONTIER_WORST_TARGET);
+    assert!(f32.worst_impulse_abs <= FRONTIER_WORST_TARGET);
     assert_eq!(
         coarsest_accurate(&points, "rapier-multibody").unwrap().dt_s,
         2.5e-4
@@ -62,5 +64,5 @@ fn a_point_is_its_scenes_reports() {
         "{md}"
     );
     assert!(md.contains("costs"), "{md}");
-    assert_eq!(to_csv(&points).lines().count(), 3);
+    assert_eq!(to_csv(&points).lines().count(), 1 + points.len());
 }

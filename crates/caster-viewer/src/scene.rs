@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use caster_harness::{
-    NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RapierSubject, Scene, SceneObserver,
+    ForSubject, NoObserver, Phase, RapierMultibody, RapierSubject, Scene, SceneObserver,
     SceneReport, StepRecord, Subject, WallGeometry, run_scene_on,
 };
 use caster_sim::{SimRobot, WheelShape};
@@ -76,7 +76,11 @@ impl SceneRecorder {
         }
     }
 
-    fn log_geometry(&self, robot: &SimRobot, wall: &WallGeometry) -> Result<(), ViewerError> {
+    fn log_geometry<S: RapierSubject>(
+        &self,
+        robot: &S,
+        wall: &WallGeometry,
+    ) -> Result<(), ViewerError> {
         let rec = self.rec.stream();
         let p = robot.params();
         let f = |x: f64| x as f32;
@@ -126,7 +130,7 @@ impl SceneRecorder {
                 )
                 .with_colors([rerun::Color::from_rgb(200, 200, 60)]),
             )?;
-            let width = match robot.settings().wheel_shape {
+            let width = match robot.wheel_shape() {
                 WheelShape::Ball => 2.0 * p.r_m,
                 WheelShape::Cylinder => SimRobot::wheel_width_m(p),
             };
@@ -177,7 +181,11 @@ impl SceneRecorder {
         Ok(())
     }
 
-    fn log_step(&mut self, robot: &SimRobot, step: &StepRecord) -> Result<(), ViewerError> {
+    fn log_step<S: RapierSubject>(
+        &mut self,
+        robot: &S,
+        step: &StepRecord,
+    ) -> Result<(), ViewerError> {
         self.rec.set_time(step.step, step.time_s);
         let rec = self.rec.stream();
         let (platform, links, wheels) = robot.body_poses();
@@ -226,15 +234,16 @@ impl SceneRecorder {
     /// arrow at its contact) and its clearance above the ground, so that a
     /// lifted wheel shows as a clearance above zero and no impulse: from the
     /// impact on (the approach would triple the recording for static loads).
-    fn log_ground(
+    fn log_ground<S: RapierSubject>(
         &mut self,
-        robot: &SimRobot,
+        robot: &S,
         wheels: &[caster_sim::Pose; 3],
     ) -> Result<(), ViewerError> {
         let r = robot.params().r_m;
+        let impulses = robot.wheel_ground_impulses();
         for (i, w) in wheels.iter().enumerate() {
             let k = i + 1;
-            let contact = robot.pair_impulse(robot.wheel_colliders[i], robot.ground);
+            let contact = impulses[i];
             self.rec.scalar(
                 &format!("plots/ground_impulse/wheel_{k}/normal"),
                 contact.normal_n_s,
@@ -261,9 +270,9 @@ impl SceneRecorder {
 
     /// Wheel slip arrows, the wall impulse (plots and arrow), and after the
     /// impact the exact twist beside the simulated one.
-    fn log_contact(
+    fn log_contact<S: RapierSubject>(
         &mut self,
-        robot: &SimRobot,
+        robot: &S,
         wheels: &[caster_sim::Pose; 3],
         s: &caster_sim::SimState,
         step: &StepRecord,
@@ -319,7 +328,11 @@ impl SceneRecorder {
     }
 
     /// Logged at the time of the impact's end (the last step logged).
-    fn log_verdict(&mut self, robot: &SimRobot, r: &SceneReport) -> Result<(), ViewerError> {
+    fn log_verdict<S: RapierSubject>(
+        &mut self,
+        robot: &S,
+        r: &SceneReport,
+    ) -> Result<(), ViewerError> {
         let rec = self.rec.stream();
         if let (Some(exact), Some(wall)) = (&r.analytic, &self.wall) {
             // The predicted impulse beside the simulated one, at the contact.
@@ -381,9 +394,9 @@ impl SceneRecorder {
     /// the others, each wheel's predicted ground impulse as an arrow at its
     /// wheel (none for a wheel it lifts), and a line saying which wheels
     /// lift and slip.
-    fn log_spatial(
+    fn log_spatial<S: RapierSubject>(
         &mut self,
-        robot: &SimRobot,
+        robot: &S,
         s: &caster_harness::spatial::SpatialPrediction,
         rel: Option<f64>,
     ) -> Result<(), ViewerError> {
@@ -434,7 +447,11 @@ impl SceneRecorder {
 }
 
 /// The wall contact in the world, at the bumper's height.
-fn contact_in_world(robot: &SimRobot, s: &caster_sim::SimState, wall: &WallGeometry) -> [f64; 3] {
+fn contact_in_world<S: RapierSubject>(
+    robot: &S,
+    s: &caster_sim::SimState,
+    wall: &WallGeometry,
+) -> [f64; 3] {
     let [cx, cy] = caster_model::planar::rotate(s.heading_rad, wall.contact_in_body_m);
     let p = robot.params();
     let above_c = p.bumper_contact_height_m() - p.platform_height_m();
@@ -448,18 +465,18 @@ fn contact_in_world(robot: &SimRobot, s: &caster_sim::SimState, wall: &WallGeome
 impl<S: RapierSubject> SceneObserver<S> for SceneRecorder {
     fn setup(&mut self, robot: &S, _scene: &Scene, wall: &WallGeometry) {
         self.wall = Some(*wall);
-        let r = self.log_geometry(robot.sim_robot(), wall);
+        let r = self.log_geometry(robot, wall);
         self.keep(r);
     }
 
     fn step(&mut self, robot: &S, step: &StepRecord) {
-        let r = self.log_step(robot.sim_robot(), step);
+        let r = self.log_step(robot, step);
         self.keep(r);
     }
 
     fn finish(&mut self, robot: &S, report: &SceneReport) {
         self.exact_twist_after = report.analytic.as_ref().map(|a| a.twist_after);
-        let r = self.log_verdict(robot.sim_robot(), report);
+        let r = self.log_verdict(robot, report);
         self.keep(r);
     }
 
@@ -500,20 +517,43 @@ pub fn record_scene_on(
     sink: &Sink,
     extra_time_s: f64,
 ) -> (SceneReport, Result<(), ViewerError>) {
-    if subject != RapierImpulseJoints::NAME {
+    if subject == RapierMultibody::NAME {
         return record_scene(id, scene, sink, extra_time_s);
     }
     let name = subject_recording_name(id, subject);
-    match Recorder::open(&name, &format!("{scene:?}"), sink) {
-        Ok(rec) => {
-            let mut observer = SceneRecorder::new(rec, extra_time_s);
-            let report = run_scene_on::<RapierImpulseJoints>(id, scene, &mut observer);
-            (report, observer.close())
+    let job = Record {
+        id,
+        scene,
+        name: &name,
+        sink,
+        extra_time_s,
+    };
+    caster_harness::with_subject(subject, job)
+}
+
+/// One scene recorded on the subject [`caster_harness::with_subject`] names.
+struct Record<'a> {
+    id: &'a str,
+    scene: &'a Scene,
+    name: &'a str,
+    sink: &'a Sink,
+    extra_time_s: f64,
+}
+
+impl ForSubject for Record<'_> {
+    type Out = (SceneReport, Result<(), ViewerError>);
+    fn run<S: RapierSubject + 'static>(self) -> Self::Out {
+        match Recorder::open(self.name, &format!("{:?}", self.scene), self.sink) {
+            Ok(rec) => {
+                let mut observer = SceneRecorder::new(rec, self.extra_time_s);
+                let report = run_scene_on::<S>(self.id, self.scene, &mut observer);
+                (report, observer.close())
+            }
+            Err(e) => (
+                run_scene_on::<S>(self.id, self.scene, &mut NoObserver),
+                Err(e),
+            ),
         }
-        Err(e) => (
-            run_scene_on::<RapierImpulseJoints>(id, scene, &mut NoObserver),
-            Err(e),
-        ),
     }
 }
 
