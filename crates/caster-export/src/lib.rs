@@ -34,27 +34,6 @@ pub enum Format {
 }
 
 impl Format {
-    /// Every format, in the order the command line lists them.
-    pub const ALL: [Self; 2] = [Self::Urdf, Self::Mjcf];
-
-    /// The name on the command line.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Urdf => "urdf",
-            Self::Mjcf => "mjcf",
-        }
-    }
-
-    /// The file extension.
-    #[must_use]
-    pub fn extension(self) -> &'static str {
-        match self {
-            Self::Urdf => "urdf",
-            Self::Mjcf => "xml",
-        }
-    }
-
     /// The file's text for a description.
     #[must_use]
     pub fn write(self, robot: &RobotDescription) -> String {

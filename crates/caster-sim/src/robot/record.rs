@@ -9,9 +9,10 @@ pub const RAPIER_VERSION: &str = "0.36.1";
 /// engine holds them: recorded next to every result.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EngineRecord {
-    /// `rapier3d-f64` version.
+    /// The Rapier version (`rapier3d-f64`, or `rapier3d` for the f32 subject).
     pub rapier: &'static str,
-    /// Always "f64" (the `rapier3d-f64` build) with `enhanced-determinism`.
+    /// The build: "f64, enhanced-determinism" here; the f32 subject names
+    /// its build, its loader and where its inertia came from.
     pub float: &'static str,
     /// Time step (s).
     pub dt_s: f64,
