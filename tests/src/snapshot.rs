@@ -101,11 +101,11 @@ pub fn snapshot_text(r: &SceneReport) -> String {
     // What produced it: every input, as given.
     if let Some(e) = &r.engine {
         let _ = writeln!(t, "produced_by:");
-        let _ = writeln!(t, "  rapier: {} ({})", e.rapier, e.float);
+        let _ = writeln!(t, "  {}", e.headline());
         let value = serde_json::to_value(e).unwrap_or_default();
         if let Some(map) = value.as_object() {
             for (k, v) in map {
-                if k != "rapier" && k != "float" {
+                if !e.headline_keys().contains(&k.as_str()) {
                     let _ = writeln!(t, "  {k}: {v}");
                 }
             }

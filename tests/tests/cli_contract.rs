@@ -417,14 +417,8 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         .iter()
         .map(|r| r["subject"].as_str().unwrap())
         .collect();
-    assert_eq!(
-        subjects,
-        [
-            "rapier-multibody",
-            "rapier-impulse-joints",
-            "rapier-urdf-f32"
-        ]
-    );
+    // (`mujoco` too when built with `--features mujoco`.)
+    assert_eq!(subjects, caster_harness::SUBJECTS);
     assert_eq!(v["summary"]["scenes"], 1);
     assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
     assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
@@ -446,13 +440,23 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["scenes"].as_array().unwrap().len(), 1);
     assert_eq!(v["scenes"][0]["subject"], "rapier-impulse-joints");
-    let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "mujoco"]);
+    let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "bullet"]);
     assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
     assert!(
-        o.stderr.contains("unknown subject `mujoco`") && o.stderr.contains("rapier-impulse-joints"),
+        o.stderr.contains("unknown subject `bullet`") && o.stderr.contains("rapier-impulse-joints"),
         "{}",
         o.stderr
     );
+    // A subject the harness knows but this build leaves out says how to build it.
+    if !caster_harness::SUBJECTS.contains(&"mujoco") {
+        let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "mujoco"]);
+        assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+        assert!(
+            o.stderr.contains("`mujoco` is not built") && o.stderr.contains("--features mujoco"),
+            "{}",
+            o.stderr
+        );
+    }
 
     std::fs::write(scenes.join("typo.toml"), "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\nsped = 2.0\n[wall]\nrestitution = 0.0\n").unwrap();
     let o = caster(&[

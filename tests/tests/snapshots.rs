@@ -57,7 +57,7 @@ fn every_scene_matches_its_snapshot_and_passes() {
 fn no_snapshot_file_is_unreferenced_or_pending() {
     let mut expected: Vec<String> = Vec::new();
     for (id, scene) in load_scenes(&scenes_dir()).unwrap() {
-        for subject in caster_harness::SUBJECTS {
+        for subject in caster_harness::KNOWN_SUBJECTS {
             if scene.engine.subject.includes(subject) {
                 let label = if subject == caster_harness::RapierMultibody::NAME {
                     id.clone()

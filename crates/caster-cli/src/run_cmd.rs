@@ -22,7 +22,7 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     start: Option<StartArg>,
     /// The subject to run the scene on (`rapier-multibody`,
-    /// `rapier-impulse-joints`, `rapier-urdf-f32`); the scene's `[engine] subject` must select it.
+    /// `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`); the scene's `[engine] subject` must select it.
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
     #[command(flatten)]

@@ -21,7 +21,7 @@ pub struct SensitivityArgs {
     #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
     /// The subject whose settings are varied (`rapier-multibody`,
-    /// `rapier-impulse-joints`, `rapier-urdf-f32`).
+    /// `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`).
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
 }
@@ -41,7 +41,7 @@ pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> 
     let threads = crate::args::threads_or_all(args.threads);
     let rows = caster_sweep::sensitivity::study(
         &scenes,
-        &caster_sweep::sensitivity::default_variations(),
+        &caster_sweep::sensitivity::variations_for(subject),
         threads,
         subject,
     );

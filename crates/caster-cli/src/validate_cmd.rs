@@ -53,7 +53,7 @@ pub struct ValidateArgs {
     start: Option<crate::run_cmd::StartArg>,
     /// The subject under test: `all` (every subject that is built, each on
     /// the scenes whose `[engine] subject` selects it) or one name
-    /// (`rapier-multibody`, `rapier-impulse-joints`, `rapier-urdf-f32`).
+    /// (`rapier-multibody`, `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`).
     #[arg(long, value_name = "NAME", default_value = "all")]
     subject: String,
 }

@@ -105,15 +105,20 @@ fn write_joints(out: &mut String, robot: &RobotDescription, index: usize, pad: &
             let _ = writeln!(out, "{pad}  <freejoint name=\"root\"/>");
         }
         RootMode::HeldLevel => {
+            // Joint axes are in the body's frame, which the file turns by
+            // the heading: world x and y are these (the slides come before
+            // the hinge, so they do not turn with it).
+            let (s, c) = robot.root_heading_rad.sin_cos();
             for (name, kind, axis) in [
-                ("root_x", "slide", "1 0 0"),
-                ("root_y", "slide", "0 1 0"),
-                ("root_z", "slide", "0 0 1"),
-                ("root_yaw", "hinge", "0 0 1"),
+                ("root_x", "slide", [c, 0.0 - s, 0.0]),
+                ("root_y", "slide", [s, c, 0.0]),
+                ("root_z", "slide", [0.0, 0.0, 1.0]),
+                ("root_yaw", "hinge", [0.0, 0.0, 1.0]),
             ] {
                 let _ = writeln!(
                     out,
-                    "{pad}  <joint name=\"{name}\" type=\"{kind}\" axis=\"{axis}\"/>"
+                    "{pad}  <joint name=\"{name}\" type=\"{kind}\" axis=\"{}\"/>",
+                    vec3(axis)
                 );
             }
         }

@@ -14,10 +14,12 @@
 use caster_model::RobotParams;
 use caster_sim::ColliderHandle;
 use caster_sim::{
-    CombineRule, EngineRecord, EngineSettings, Joints, PairImpulse, Placement, Pose, RestRecord,
-    SimError, SimRobot, SimState, WallMaterial, WheelShape,
+    CombineRule, EngineSettings, Joints, PairImpulse, Placement, Pose, RestRecord, SimError,
+    SimRobot, SimState, WallMaterial, WheelShape,
 };
 use caster_sim_f32::UrdfRobot;
+
+use crate::report::EngineReport;
 
 /// What a subject needs to be built: the robot, its pose and steering, the
 /// bumper's offset from `C`, and the engine settings in force while it comes to rest.
@@ -33,11 +35,30 @@ pub struct BuildSpec<'a> {
     pub bumper_offset_m: [f64; 2],
 }
 
+/// What a subject's own bounce (`restitution_mode = "engine"`) is judged
+/// against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineBounce {
+    /// Rapier's end-of-step restitution pass, which re-solves the bouncing
+    /// contact with the wheels free to slide: judged against the two-mass
+    /// explanation, its twist not judged
+    /// (`docs/upstream/rapier-restitution-pass-sliding-mass.md`).
+    TwoMass,
+    /// A bounce that claims the coefficient it was given: judged as the
+    /// harness's bounce is, against the exact (or spatial) model, twist,
+    /// momentum and effective restitution included.
+    Exact,
+}
+
 /// A simulated robot the scene run can drive. Reads must not change the
 /// simulation: a run that reads more often gives the same report.
 pub trait Subject: Clone + Send + Sync + Sized {
     /// The subject's name in reports and JUnit files (`rapier-multibody`).
     const NAME: &'static str;
+    /// What its own bounce is judged against.
+    const ENGINE_BOUNCE: EngineBounce = EngineBounce::TwoMass;
+    /// Who bounces in engine mode, said plainly in every report.
+    const ENGINE_BOUNCE_BY: &'static str = "the engine (Rapier's restitution)";
 
     /// Build the robot at rest, as `spec` says.
     ///
@@ -85,12 +106,12 @@ pub trait Subject: Clone + Send + Sync + Sized {
     /// Apply an impulse to the platform at a point in the next step.
     fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]);
     /// Every engine setting in force, for the report.
-    fn engine_record(&self) -> EngineRecord;
+    fn engine_record(&self) -> EngineReport;
 }
 
 /// A subject observers can draw (the viewer records every Rapier subject
 /// alike): its robot, its bodies' poses and its wheels' ground impulses.
-pub trait RapierSubject: Subject {
+pub trait DrawnSubject: Subject {
     /// The robot parameters it was built from.
     fn params(&self) -> &RobotParams;
     /// Its wheels' collision shape.
@@ -121,7 +142,7 @@ macro_rules! rapier_subject {
             }
         }
 
-        impl RapierSubject for $name {
+        impl DrawnSubject for $name {
             fn params(&self) -> &RobotParams {
                 self.robot.params()
             }
@@ -200,8 +221,8 @@ macro_rules! rapier_subject {
             fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
                 self.robot.push_platform(impulse_in_world, point_in_world);
             }
-            fn engine_record(&self) -> EngineRecord {
-                self.robot.engine_record()
+            fn engine_record(&self) -> EngineReport {
+                EngineReport::Rapier(self.robot.engine_record())
             }
         }
     };
@@ -238,7 +259,7 @@ impl RapierUrdfF32 {
     }
 }
 
-impl RapierSubject for RapierUrdfF32 {
+impl DrawnSubject for RapierUrdfF32 {
     fn params(&self) -> &RobotParams {
         self.robot.params()
     }
@@ -307,17 +328,35 @@ impl Subject for RapierUrdfF32 {
     fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
         self.robot.push_platform(impulse_in_world, point_in_world);
     }
-    fn engine_record(&self) -> EngineRecord {
-        self.robot.engine_record()
+    fn engine_record(&self) -> EngineReport {
+        EngineReport::Rapier(self.robot.engine_record())
     }
 }
 
+/// The name of the MuJoCo subject (`crate::Mujoco` when built with the
+/// cargo feature `mujoco`); known whether or not it is built, so that
+/// its snapshots and scene choices are recognised everywhere.
+pub const MUJOCO_NAME: &str = "mujoco";
+
+/// Every subject the harness knows, built or not.
+pub const KNOWN_SUBJECTS: [&str; 4] = [
+    RapierMultibody::NAME,
+    RapierImpulseJoints::NAME,
+    RapierUrdfF32::NAME,
+    MUJOCO_NAME,
+];
+
 /// The names of every subject that is built, in the order runs use.
+#[cfg(not(feature = "mujoco"))]
 pub const SUBJECTS: [&str; 3] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
 ];
+
+/// The names of every subject that is built, in the order runs use.
+#[cfg(feature = "mujoco")]
+pub const SUBJECTS: [&str; 4] = KNOWN_SUBJECTS;
 
 /// Something to do with one subject's type: [`with_subject`] calls `run`
 /// with the type a subject's name stands for, so that code which runs any
@@ -326,12 +365,16 @@ pub trait ForSubject {
     /// What it gives.
     type Out;
     /// Do it with subject `S`.
-    fn run<S: RapierSubject + 'static>(self) -> Self::Out;
+    fn run<S: DrawnSubject + 'static>(self) -> Self::Out;
 }
 
 /// Call `f` with the subject named `name` (one of [`SUBJECTS`]; any other
 /// name is the multibody, the judged subject).
 pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
+    #[cfg(feature = "mujoco")]
+    if name == MUJOCO_NAME {
+        return f.run::<crate::mujoco::Mujoco>();
+    }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()
     } else if name == RapierUrdfF32::NAME {
@@ -356,6 +399,9 @@ pub fn measured_because(subject: &str) -> Option<&'static str> {
     match subject {
         RapierImpulseJoints::NAME => Some(
             "measured, not judged: Rapier's impulse joints do not converge through the 0.05 kg steering link in a one-step impact (the wheels slide; the error moves from -20 % to +3 % with the solver's iterations; docs/engines.md)",
+        ),
+        MUJOCO_NAME => Some(
+            "measured, not judged: MuJoCo's contacts are soft and it has no coefficient of restitution (the bounce is a spring-damper whose damping ratio is mapped from e); docs/engines.md gives its gaps and their causes",
         ),
         RapierUrdfF32::NAME => Some(
             "measured, not judged: within every target on the shipped scenes (docs/engines.md), but only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's",

@@ -2,6 +2,7 @@
 //! measured and what was predicted. One failure line per check not met;
 //! a non-finite error always fails its check.
 
+use crate::engine::EngineBounce;
 use crate::predict::{Errors, Predictions, rel};
 use crate::report::Measured;
 use crate::scene::{RestitutionMode, Tolerances};
@@ -12,8 +13,8 @@ fn within(x: f64, tol: f64) -> bool {
 }
 
 /// The impulse's reference: for a held-level root the two-mass explanation
-/// when the engine bounces and the exact (planar) model otherwise; for a
-/// free root the spatial model's two-mass explanation and the spatial model.
+/// when Rapier bounces and the exact (planar) model otherwise; for a free
+/// root the spatial model's two-mass explanation and the spatial model.
 fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'static str) {
     match (mode, &predicted.spatial) {
         (RestitutionMode::Engine, Some(spatial)) => (
@@ -28,16 +29,23 @@ fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'
     }
 }
 
-/// Every check the scene fails, one line each (empty: it passes).
+/// Every check the scene fails, one line each (empty: it passes). A
+/// subject whose own bounce claims `e` ([`EngineBounce::Exact`]) is judged
+/// in engine mode as the harness's bounce is.
 #[must_use]
 pub fn judge(
     mode: RestitutionMode,
+    bounce: EngineBounce,
     restitution: f64,
     tol: &Tolerances,
     measured: &Measured,
     predicted: &Predictions,
     errors: &Errors,
 ) -> Vec<String> {
+    let mode = match (mode, bounce) {
+        (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
+        _ => mode,
+    };
     let mut failures = Vec::new();
     let total = measured.impulse_n_s;
     let (reference, name) = impulse_reference(mode, predicted);

@@ -33,6 +33,8 @@ pub mod engine;
 pub mod episode;
 pub mod error;
 pub mod judge;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub mod predict;
 pub mod report;
 pub mod rest;
@@ -42,12 +44,16 @@ pub mod spatial;
 pub mod validation;
 
 pub use engine::{
-    BuildSpec, ForSubject, RapierImpulseJoints, RapierMultibody, RapierSubject, RapierUrdfF32,
-    SUBJECTS, Subject, is_judged, measured_because, with_subject,
+    BuildSpec, DrawnSubject, EngineBounce, ForSubject, KNOWN_SUBJECTS, MUJOCO_NAME,
+    RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject, is_judged,
+    measured_because, with_subject,
 };
 pub use error::RunError;
+#[cfg(feature = "mujoco")]
+pub use mujoco::Mujoco;
 pub use report::{
-    Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass, WallGeometry,
+    EngineReport, Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass,
+    WallGeometry,
 };
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{

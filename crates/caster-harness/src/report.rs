@@ -3,6 +3,47 @@
 
 use caster_model::ImpulseResult;
 use caster_sim::{EngineRecord, RestRecord, SimState};
+
+/// Every setting the subject's engine ran with: Rapier's record or
+/// MuJoCo's (serialized as the record itself).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum EngineReport {
+    /// A Rapier subject's.
+    Rapier(EngineRecord),
+    /// The MuJoCo subject's.
+    Mujoco(caster_mujoco::MujocoRecord),
+}
+
+impl EngineReport {
+    /// The engine and its build, one line: `rapier: 0.36.1 (f64, …)` or
+    /// `mujoco: 3.17.0 (…)`.
+    #[must_use]
+    pub fn headline(&self) -> String {
+        match self {
+            Self::Rapier(r) => format!("rapier: {} ({})", r.rapier, r.float),
+            Self::Mujoco(m) => format!("mujoco: {} ({})", m.mujoco, m.loaded_from),
+        }
+    }
+
+    /// Whether the root was free or held level.
+    #[must_use]
+    pub fn root(&self) -> caster_sim::RootMode {
+        match self {
+            Self::Rapier(r) => r.settings.root,
+            Self::Mujoco(m) => m.root,
+        }
+    }
+
+    /// The keys [`EngineReport::headline`] already shows.
+    #[must_use]
+    pub fn headline_keys(&self) -> &'static [&'static str] {
+        match self {
+            Self::Rapier(_) => &["rapier", "float"],
+            Self::Mujoco(_) => &["mujoco", "loaded_from"],
+        }
+    }
+}
 use serde::Serialize;
 
 use crate::scene::{RestitutionMode, Scene, Start};
@@ -196,7 +237,7 @@ pub struct SceneReport {
     /// Wall normal (from the wall into the robot), body frame.
     pub normal_in_body: [f64; 2],
     /// Engine parameters in force.
-    pub engine: Option<EngineRecord>,
+    pub engine: Option<EngineReport>,
     /// How the robot came to rest.
     pub rest: RestReport,
     /// Robot parameters.
@@ -207,7 +248,12 @@ impl SceneReport {
     /// The report before anything has run on `subject`: the scene's setup,
     /// no results.
     #[must_use]
-    pub fn initial(id: &str, scene: &Scene, subject: &'static str) -> Self {
+    pub fn initial(
+        id: &str,
+        scene: &Scene,
+        subject: &'static str,
+        engine_bounce_by: &'static str,
+    ) -> Self {
         let mode = scene.mode();
         Self {
             scene: id.to_owned(),
@@ -217,7 +263,10 @@ impl SceneReport {
             passed: false,
             failures: Vec::new(),
             restitution_mode: mode,
-            bounce_applied_by: mode.bounce_applied_by(),
+            bounce_applied_by: match mode {
+                RestitutionMode::Engine => engine_bounce_by,
+                _ => mode.bounce_applied_by(),
+            },
             restitution: scene.wall.restitution,
             analytic: None,
             incomplete: None,

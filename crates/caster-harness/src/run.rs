@@ -71,7 +71,7 @@ pub fn run_scene_as(id: &str, scene: &Scene, subject: &str) -> SceneReport {
     struct Plain<'a>(&'a str, &'a Scene);
     impl crate::ForSubject for Plain<'_> {
         type Out = SceneReport;
-        fn run<S: crate::RapierSubject + 'static>(self) -> SceneReport {
+        fn run<S: crate::DrawnSubject + 'static>(self) -> SceneReport {
             run_scene_on::<S>(self.0, self.1, &mut NoObserver)
         }
     }
@@ -95,7 +95,7 @@ pub fn run_scene_on<S: Subject>(
     scene: &Scene,
     observer: &mut dyn SceneObserver<S>,
 ) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene, S::NAME);
+    let mut report = SceneReport::initial(id, scene, S::NAME, S::ENGINE_BOUNCE_BY);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }
@@ -118,7 +118,7 @@ pub fn run_scene_on<S: Subject>(
 /// coming to rest again for every scene that shares a configuration.
 #[must_use]
 pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene, S::NAME);
+    let mut report = SceneReport::initial(id, scene, S::NAME, S::ENGINE_BOUNCE_BY);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }
@@ -380,6 +380,7 @@ impl<'a, S: Subject> Run<'a, S> {
         let errors = compare(&measured, &predicted, wall.bumper_radius_m);
         let failures = judge(
             scene.mode(),
+            S::ENGINE_BOUNCE,
             scene.wall.restitution,
             &scene.tolerances,
             &measured,

@@ -148,7 +148,7 @@ impl Summary {
         let held = |r: &SceneReport| {
             r.engine
                 .as_ref()
-                .is_none_or(|e| e.settings.root == RootMode::HeldLevel)
+                .is_none_or(|e| e.root() == RootMode::HeldLevel)
         };
         let judged_exact =
             |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && held(r);
@@ -391,16 +391,20 @@ impl SubjectFilter {
         if name == "all" {
             return Ok(Self::All);
         }
-        SUBJECTS
-            .iter()
-            .find(|s| **s == name)
-            .map(|s| Self::Only(s))
-            .ok_or_else(|| {
-                format!(
-                    "unknown subject `{name}`: expected `all` or one of {}",
-                    SUBJECTS.join(", ")
-                )
-            })
+        if let Some(s) = SUBJECTS.iter().find(|s| **s == name) {
+            return Ok(Self::Only(s));
+        }
+        if crate::KNOWN_SUBJECTS.contains(&name) {
+            return Err(format!(
+                "subject `{name}` is not built: build with `--features mujoco` after \
+                 `scripts/install-mujoco.sh` (docs/engines.md); built: {}",
+                SUBJECTS.join(", ")
+            ));
+        }
+        Err(format!(
+            "unknown subject `{name}`: expected `all` or one of {}",
+            SUBJECTS.join(", ")
+        ))
     }
 
     /// The (scene index, subject) pairs to run, scene-major, subjects in
@@ -435,6 +439,8 @@ pub fn run_subjects(
     let multibody = RestCache::<RapierMultibody>::for_subject(scenes.len());
     let impulse = RestCache::<RapierImpulseJoints>::for_subject(scenes.len());
     let urdf = RestCache::<RapierUrdfF32>::for_subject(scenes.len());
+    #[cfg(feature = "mujoco")]
+    let mujoco = RestCache::<crate::Mujoco>::for_subject(scenes.len());
     run_subjects_with(
         scenes,
         threads,
@@ -442,6 +448,8 @@ pub fn run_subjects(
         |id, scene, subject| match subject {
             RapierImpulseJoints::NAME => run_scene_cached(id, scene, &impulse),
             RapierUrdfF32::NAME => run_scene_cached(id, scene, &urdf),
+            #[cfg(feature = "mujoco")]
+            crate::MUJOCO_NAME => run_scene_cached(id, scene, &mujoco),
             _ => run_scene_cached(id, scene, &multibody),
         },
     )

@@ -10,9 +10,7 @@
 use caster_harness::{
     NoObserver, RapierMultibody, Scene, SceneReport, Subject, run_scene, run_scene_on,
 };
-use caster_sim::{
-    CombineRule, EngineRecord, PairImpulse, RestRecord, SimError, SimState, WallMaterial,
-};
+use caster_sim::{CombineRule, PairImpulse, RestRecord, SimError, SimState, WallMaterial};
 
 /// Which reading a [`Faulty`] subject corrupts.
 const ENERGY: u8 = 0;
@@ -97,7 +95,7 @@ impl<const FAULT: u8> Subject for Faulty<FAULT> {
     fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
         self.inner.push_platform(impulse_in_world, point_in_world);
     }
-    fn engine_record(&self) -> EngineRecord {
+    fn engine_record(&self) -> caster_harness::EngineReport {
         self.inner.engine_record()
     }
 }

@@ -5,6 +5,7 @@
 //! changes with everything settling reads and with nothing else.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
+use caster_harness::engine::EngineBounce;
 use caster_harness::episode::{Action, Episode, Observation, Rules, Snapshot};
 use caster_harness::judge::judge;
 use caster_harness::predict::{Predictions, compare, predict};
@@ -190,10 +191,29 @@ fn a_measurement_equal_to_the_model_passes_and_one_outside_the_impulse_tolerance
     let (m, p, _) = case(1.0);
     let e = compare(&m, &p, 0.15);
     assert!(e.impulse_rel.abs() < 1e-15 && e.twist_rel < 1e-15);
-    assert!(judge(RestitutionMode::Harness, 0.8, &tol, &m, &p, &e).is_empty());
+    assert!(
+        judge(
+            RestitutionMode::Harness,
+            EngineBounce::TwoMass,
+            0.8,
+            &tol,
+            &m,
+            &p,
+            &e
+        )
+        .is_empty()
+    );
     let (m, p, _) = case(1.0 + 2.0 * tol.impulse_rel);
     let e = compare(&m, &p, 0.15);
-    let failures = judge(RestitutionMode::Plastic, 0.8, &tol, &m, &p, &e);
+    let failures = judge(
+        RestitutionMode::Plastic,
+        EngineBounce::TwoMass,
+        0.8,
+        &tol,
+        &m,
+        &p,
+        &e,
+    );
     assert_eq!(failures.len(), 1, "{failures:?}");
     assert!(failures[0].contains("the exact model"), "{failures:?}");
 }
@@ -204,7 +224,15 @@ fn a_non_finite_error_fails_its_check() {
     let (mut m, p, _) = case(1.0);
     m.twist_after[0] = f64::NAN;
     let e = compare(&m, &p, 0.15);
-    let failures = judge(RestitutionMode::Plastic, 0.8, &tol, &m, &p, &e);
+    let failures = judge(
+        RestitutionMode::Plastic,
+        EngineBounce::TwoMass,
+        0.8,
+        &tol,
+        &m,
+        &p,
+        &e,
+    );
     assert!(failures.iter().any(|f| f.contains("twist")), "{failures:?}");
 }
 
@@ -216,10 +244,68 @@ fn the_engine_bounce_is_judged_against_the_two_mass_explanation_only() {
     m.twist_after = [9.0, 9.0, 9.0]; // not judged in engine mode
     m.effective_restitution = 0.0; // nor is e_eff
     let e = compare(&m, &p, 0.15);
-    assert!(judge(RestitutionMode::Engine, 0.8, &tol, &m, &p, &e).is_empty());
-    let failures = judge(RestitutionMode::Harness, 0.8, &tol, &m, &p, &e);
+    assert!(
+        judge(
+            RestitutionMode::Engine,
+            EngineBounce::TwoMass,
+            0.8,
+            &tol,
+            &m,
+            &p,
+            &e
+        )
+        .is_empty()
+    );
+    let failures = judge(
+        RestitutionMode::Harness,
+        EngineBounce::TwoMass,
+        0.8,
+        &tol,
+        &m,
+        &p,
+        &e,
+    );
     assert!(
         failures.iter().any(|f| f.contains("effective restitution")),
+        "{failures:?}"
+    );
+}
+
+/// A bounce that claims `e` (MuJoCo's) is judged as the harness's is:
+/// the exact model, the twist and the effective restitution.
+#[test]
+fn an_exact_engine_bounce_is_judged_like_the_harness_bounce() {
+    let tol = Tolerances::default();
+    let (m, p, _) = case(1.0);
+    let e = compare(&m, &p, 0.15);
+    assert!(
+        judge(
+            RestitutionMode::Engine,
+            EngineBounce::Exact,
+            0.8,
+            &tol,
+            &m,
+            &p,
+            &e
+        )
+        .is_empty()
+    );
+    let (mut m, p, _) = case(1.0);
+    m.impulse_n_s = p.two_mass.impulse_n_s;
+    m.effective_restitution = 0.0;
+    let e = compare(&m, &p, 0.15);
+    let failures = judge(
+        RestitutionMode::Engine,
+        EngineBounce::Exact,
+        0.8,
+        &tol,
+        &m,
+        &p,
+        &e,
+    );
+    assert!(
+        failures.iter().any(|f| f.contains("the exact model"))
+            && failures.iter().any(|f| f.contains("effective restitution")),
         "{failures:?}"
     );
 }

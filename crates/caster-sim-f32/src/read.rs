@@ -4,7 +4,7 @@
 //! the solver's manifolds; f32 numbers become f64 here.
 
 use caster_model::kinematics::CHAINS;
-use caster_sim::{ChainState, PairImpulse, SimState};
+use caster_sim::{PairImpulse, SimState, StateReads};
 use rapier3d::prelude::*;
 
 use crate::{RootMode, UrdfRobot, out3, v3};
@@ -110,31 +110,16 @@ impl UrdfRobot {
     /// The state, as `caster_sim::SimRobot::state` reads it.
     #[must_use]
     pub fn state(&self) -> SimState {
-        let nu = self.spatial_velocity();
-        let (v_world, w_world) = self.platform_velocity_world();
-        let beta = self.heading_rad();
-        let (s, c) = beta.sin_cos();
-        let twist = [
-            c * v_world[0] + s * v_world[1],
-            -s * v_world[0] + c * v_world[1],
-            w_world[2],
-        ];
-        let phi = self.phi_rad();
-        let chains = std::array::from_fn(|i| ChainState {
-            phi_rad: phi[i],
-            eta_dot: twist[2] - nu[6 + i],
-            theta_dot: nu[9 + i],
-            phi_dot: nu[6 + i],
-        });
-        SimState {
+        let (v, w) = self.platform_velocity_world();
+        SimState::from_reads(&StateReads {
             time_s: self.time_s,
             position_m: out3(self.body_pose(self.platform).translation),
-            heading_rad: beta,
-            twist_in_body: twist,
-            vertical_velocity_m_per_s: v_world[2],
-            chains,
-            spatial_velocity: nu,
-        }
+            heading_rad: self.heading_rad(),
+            velocity_of_c_in_world: v,
+            angular_velocity_in_world: w,
+            phi_rad: self.phi_rad(),
+            spatial_velocity: self.spatial_velocity(),
+        })
     }
 
     /// A body's velocity (of its centre of mass) and angular velocity,

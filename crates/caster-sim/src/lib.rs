@@ -14,7 +14,7 @@ pub mod steps;
 pub use robot::{
     ChainState, EngineRecord, IMPULSE_REST_SETTLE_S, PLACE_CYLINDER, PairImpulse, Placement,
     RAPIER_VERSION, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
-    SimError, SimRobot, SimState, WallMaterial,
+    SimError, SimRobot, SimState, StateReads, WallMaterial,
 };
 pub use settings::{
     CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice, WheelShape,

@@ -56,6 +56,9 @@ pub enum SubjectChoice {
     RapierImpulseJoints,
     /// Only the robot loaded from its URDF into Rapier's f32 build.
     RapierUrdfF32,
+    /// Only the robot compiled from its MJCF by MuJoCo (built with the
+    /// cargo feature `mujoco`).
+    Mujoco,
 }
 
 impl SubjectChoice {
@@ -67,6 +70,7 @@ impl SubjectChoice {
             Self::RapierMultibody => name == "rapier-multibody",
             Self::RapierImpulseJoints => name == "rapier-impulse-joints",
             Self::RapierUrdfF32 => name == "rapier-urdf-f32",
+            Self::Mujoco => name == "mujoco",
         }
     }
 

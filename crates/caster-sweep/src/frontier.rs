@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use caster_harness::validation::stats;
 use caster_harness::{
-    ForSubject, RapierSubject, RestCache, SUBJECTS, Scene, SceneReport, run_scene_cached,
+    DrawnSubject, ForSubject, RestCache, SUBJECTS, Scene, SceneReport, run_scene_cached,
     with_subject,
 };
 use caster_plot::{Plot, Series};
@@ -156,7 +156,7 @@ struct Measure<'a> {
 
 impl ForSubject for Measure<'_> {
     type Out = Measured;
-    fn run<S: RapierSubject + 'static>(self) -> Measured {
+    fn run<S: DrawnSubject + 'static>(self) -> Measured {
         measure::<S>(self.scenes, self.repeats)
     }
 }
@@ -164,7 +164,7 @@ impl ForSubject for Measure<'_> {
 /// Each scene: come to rest once (timed), then `repeats` timed runs from
 /// that robot at rest; the report is the first run's (every run's is the
 /// same, bit for bit).
-fn measure<S: RapierSubject>(scenes: &[(String, Scene)], repeats: usize) -> Measured {
+fn measure<S: DrawnSubject>(scenes: &[(String, Scene)], repeats: usize) -> Measured {
     let mut m = Measured {
         reports: Vec::new(),
         scene_s: Vec::new(),
@@ -314,7 +314,8 @@ pub fn to_csv(points: &[FrontierPoint]) -> String {
 #[must_use]
 pub fn figure(points: &[FrontierPoint]) -> String {
     // One colour per subject: a subject added without one does not compile.
-    const COLOURS: [&str; SUBJECTS.len()] = ["#1f77b4", "#d62728", "#2ca02c"];
+    const COLOURS: [&str; caster_harness::KNOWN_SUBJECTS.len()] =
+        ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
     let series = SUBJECTS
         .iter()
         .zip(COLOURS)

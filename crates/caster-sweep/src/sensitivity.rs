@@ -39,6 +39,18 @@ impl Change {
         }
     }
 
+    /// Whether the change reaches `subject`'s engine: Rapier's solver
+    /// settings (substeps, stabilization and PGS iterations) do not reach
+    /// MuJoCo, which has its own (`caster_mujoco::MujocoSettings`).
+    #[must_use]
+    pub fn applies_to(self, subject: &str) -> bool {
+        let rapier_solver = matches!(
+            self,
+            Self::Substeps(_) | Self::StabilizationIterations(_) | Self::PgsIterations(_)
+        );
+        !(rapier_solver && subject == caster_harness::MUJOCO_NAME)
+    }
+
     /// How the study's table names it.
     #[must_use]
     pub fn label(self) -> String {
@@ -85,6 +97,15 @@ pub fn default_variations() -> Vec<Variation> {
     v.extend([10.0, 100.0, 1000.0, 10000.0].map(Change::WheelFriction));
     v.extend([RootMode::HeldLevel, RootMode::Free].map(Change::Root));
     v.into_iter().map(Variation::from).collect()
+}
+
+/// [`default_variations`] that reach `subject`'s engine ([`Change::applies_to`]).
+#[must_use]
+pub fn variations_for(subject: &str) -> Vec<Variation> {
+    default_variations()
+        .into_iter()
+        .filter(|v| v.change.applies_to(subject))
+        .collect()
 }
 
 /// One row of the study.
@@ -177,4 +198,19 @@ pub fn to_markdown(rows: &[SensitivityRow]) -> String {
         );
     }
     md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// MuJoCo's study leaves out Rapier's solver settings; Rapier's keeps all.
+    #[test]
+    fn rapier_solver_settings_are_varied_only_on_rapier() {
+        let all = default_variations().len();
+        assert_eq!(variations_for("rapier-multibody").len(), all);
+        let mujoco = variations_for(caster_harness::MUJOCO_NAME);
+        assert_eq!(mujoco.len(), all - 9);
+        assert!(mujoco.iter().all(|v| !v.label.starts_with("substeps")));
+    }
 }

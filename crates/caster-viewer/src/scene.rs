@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use caster_harness::{
-    ForSubject, NoObserver, Phase, RapierMultibody, RapierSubject, Scene, SceneObserver,
+    DrawnSubject, ForSubject, NoObserver, Phase, RapierMultibody, Scene, SceneObserver,
     SceneReport, StepRecord, Subject, WallGeometry, run_scene_on,
 };
 use caster_sim::{SimRobot, WheelShape};
@@ -76,7 +76,7 @@ impl SceneRecorder {
         }
     }
 
-    fn log_geometry<S: RapierSubject>(
+    fn log_geometry<S: DrawnSubject>(
         &self,
         robot: &S,
         wall: &WallGeometry,
@@ -181,7 +181,7 @@ impl SceneRecorder {
         Ok(())
     }
 
-    fn log_step<S: RapierSubject>(
+    fn log_step<S: DrawnSubject>(
         &mut self,
         robot: &S,
         step: &StepRecord,
@@ -234,7 +234,7 @@ impl SceneRecorder {
     /// arrow at its contact) and its clearance above the ground, so that a
     /// lifted wheel shows as a clearance above zero and no impulse: from the
     /// impact on (the approach would triple the recording for static loads).
-    fn log_ground<S: RapierSubject>(
+    fn log_ground<S: DrawnSubject>(
         &mut self,
         robot: &S,
         wheels: &[caster_sim::Pose; 3],
@@ -270,7 +270,7 @@ impl SceneRecorder {
 
     /// Wheel slip arrows, the wall impulse (plots and arrow), and after the
     /// impact the exact twist beside the simulated one.
-    fn log_contact<S: RapierSubject>(
+    fn log_contact<S: DrawnSubject>(
         &mut self,
         robot: &S,
         wheels: &[caster_sim::Pose; 3],
@@ -328,7 +328,7 @@ impl SceneRecorder {
     }
 
     /// Logged at the time of the impact's end (the last step logged).
-    fn log_verdict<S: RapierSubject>(
+    fn log_verdict<S: DrawnSubject>(
         &mut self,
         robot: &S,
         r: &SceneReport,
@@ -394,7 +394,7 @@ impl SceneRecorder {
     /// the others, each wheel's predicted ground impulse as an arrow at its
     /// wheel (none for a wheel it lifts), and a line saying which wheels
     /// lift and slip.
-    fn log_spatial<S: RapierSubject>(
+    fn log_spatial<S: DrawnSubject>(
         &mut self,
         robot: &S,
         s: &caster_harness::spatial::SpatialPrediction,
@@ -447,7 +447,7 @@ impl SceneRecorder {
 }
 
 /// The wall contact in the world, at the bumper's height.
-fn contact_in_world<S: RapierSubject>(
+fn contact_in_world<S: DrawnSubject>(
     robot: &S,
     s: &caster_sim::SimState,
     wall: &WallGeometry,
@@ -462,7 +462,7 @@ fn contact_in_world<S: RapierSubject>(
     ]
 }
 
-impl<S: RapierSubject> SceneObserver<S> for SceneRecorder {
+impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
     fn setup(&mut self, robot: &S, _scene: &Scene, wall: &WallGeometry) {
         self.wall = Some(*wall);
         let r = self.log_geometry(robot, wall);
@@ -542,7 +542,7 @@ struct Record<'a> {
 
 impl ForSubject for Record<'_> {
     type Out = (SceneReport, Result<(), ViewerError>);
-    fn run<S: RapierSubject + 'static>(self) -> Self::Out {
+    fn run<S: DrawnSubject + 'static>(self) -> Self::Out {
         match Recorder::open(self.name, &format!("{:?}", self.scene), self.sink) {
             Ok(rec) => {
                 let mut observer = SceneRecorder::new(rec, self.extra_time_s);

@@ -59,6 +59,9 @@ pub enum SimError {
     /// Rapier refused a joint (it would close a loop).
     #[error("rapier refused the multibody joint {0}")]
     Joint(&'static str),
+    /// An engine refused the robot's file (the loader's own message).
+    #[error("the engine refused the robot: {0}")]
+    Load(String),
     /// The robot cannot be placed at rest where it stands.
     #[error("cannot place the robot at rest: {0}")]
     Rest(RestFailure),
@@ -123,6 +126,57 @@ pub struct SimState {
     /// All 12 generalized velocities in the spatial model's coordinates
     /// ([`SimRobot::spatial_velocity`]).
     pub spatial_velocity: [f64; 12],
+}
+
+/// What an engine reads of its robot, from which [`SimState`] follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateReads {
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// Platform centre `C` in the world (m).
+    pub position_m: [f64; 3],
+    /// Platform heading `β` (rad).
+    pub heading_rad: f64,
+    /// Velocity of `C`, world frame (m/s).
+    pub velocity_of_c_in_world: [f64; 3],
+    /// Platform angular velocity, world frame (rad/s).
+    pub angular_velocity_in_world: [f64; 3],
+    /// Steering angles `φ` (rad).
+    pub phi_rad: [f64; CHAINS],
+    /// The 12 spatial velocities (platform body frame, then `φ̇`, `θ̇`).
+    pub spatial_velocity: [f64; 12],
+}
+
+impl SimState {
+    /// The state from an engine's reads: the planar twist is `C`'s velocity
+    /// turned into the heading's frame and the yaw rate; each chain's
+    /// `η̇ = ω − φ̇` (every subject reads its state this way).
+    #[must_use]
+    pub fn from_reads(r: &StateReads) -> Self {
+        let (s, c) = r.heading_rad.sin_cos();
+        let [vx, vy, vz] = r.velocity_of_c_in_world;
+        let twist = [
+            c * vx + s * vy,
+            -s * vx + c * vy,
+            r.angular_velocity_in_world[2],
+        ];
+        let nu = r.spatial_velocity;
+        let chains = std::array::from_fn(|i| ChainState {
+            phi_rad: r.phi_rad[i],
+            eta_dot: twist[2] - nu[6 + i],
+            theta_dot: nu[9 + i],
+            phi_dot: nu[6 + i],
+        });
+        Self {
+            time_s: r.time_s,
+            position_m: r.position_m,
+            heading_rad: r.heading_rad,
+            twist_in_body: twist,
+            vertical_velocity_m_per_s: vz,
+            chains,
+            spatial_velocity: nu,
+        }
+    }
 }
 
 /// Normal and tangential impulse of one step between two colliders.

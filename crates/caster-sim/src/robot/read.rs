@@ -33,35 +33,16 @@ impl SimRobot {
     /// The state, read from the multibody's generalized velocities.
     #[must_use]
     pub fn state(&self) -> SimState {
-        let nu = self.spatial_velocity();
-        let pose = self.platform_pose();
-        let (v_world, w_world) = self.platform_velocity_world();
-        let beta = self.heading_rad();
-        let (s, c) = beta.sin_cos();
-        let twist = [
-            c * v_world.x + s * v_world.y,
-            -s * v_world.x + c * v_world.y,
-            w_world.z,
-        ];
-        let phi = self.phi_rad();
-        let chains = std::array::from_fn(|i| {
-            let phi_dot = nu[6 + i];
-            ChainState {
-                phi_rad: phi[i],
-                eta_dot: twist[2] - phi_dot,
-                theta_dot: nu[9 + i],
-                phi_dot,
-            }
-        });
-        SimState {
+        let (v, w) = self.platform_velocity_world();
+        SimState::from_reads(&StateReads {
             time_s: self.time_s,
-            position_m: pose.translation.into(),
-            heading_rad: beta,
-            twist_in_body: twist,
-            vertical_velocity_m_per_s: v_world.z,
-            chains,
-            spatial_velocity: nu,
-        }
+            position_m: self.platform_pose().translation.into(),
+            heading_rad: self.heading_rad(),
+            velocity_of_c_in_world: v.into(),
+            angular_velocity_in_world: w.into(),
+            phi_rad: self.phi_rad(),
+            spatial_velocity: self.spatial_velocity(),
+        })
     }
 
     /// The 12 generalized velocities in the spatial model's coordinates
