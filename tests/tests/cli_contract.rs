@@ -447,12 +447,32 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         "{}",
         o.stderr
     );
-    // A subject the harness knows but this build leaves out says how to build it.
+    // A subject the harness knows but this build leaves out says how to
+    // build it, asked for by name or by a scene.
     if !caster_harness::SUBJECTS.contains(&"mujoco") {
         let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "mujoco"]);
         assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
         assert!(
             o.stderr.contains("`mujoco` is not built") && o.stderr.contains("--features mujoco"),
+            "{}",
+            o.stderr
+        );
+        let only = dir.join("only-mujoco");
+        std::fs::create_dir_all(&only).unwrap();
+        std::fs::write(
+            only.join("m.toml"),
+            "description = \"t\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\nrestitution = 0.0\n[engine]\nsubject = \"mujoco\"\n",
+        )
+        .unwrap();
+        let o = caster(&[
+            "validate",
+            only.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+        assert!(
+            o.stderr.contains("m.toml") && o.stderr.contains("--features mujoco"),
             "{}",
             o.stderr
         );

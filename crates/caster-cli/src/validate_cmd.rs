@@ -127,6 +127,28 @@ fn print_checks(checks: &[Check], out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 /// Every scene of the folder, recorded to `<out>/<scene>.rrd` if asked.
+/// A scene whose `[engine] subject` selects only a subject this build
+/// leaves out would run on nothing: say so, and how to build it.
+fn refuse_unbuilt_subjects(
+    args: &ValidateArgs,
+    scenes: &[(String, caster_harness::Scene)],
+) -> Result<(), CliError> {
+    let built = |scene: &caster_harness::Scene| {
+        caster_harness::SUBJECTS
+            .iter()
+            .any(|s| scene.engine.subject.includes(s))
+    };
+    match scenes.iter().find(|(_, scene)| !built(scene)) {
+        None => Ok(()),
+        Some((id, _)) => Err(CliError::usage(format!(
+            "{}: `engine.subject` selects a subject this build does not have: build with \
+             `--features mujoco` after `scripts/install-mujoco.sh` (docs/engines.md); built: {}",
+            args.dir.join(format!("{id}.toml")).display(),
+            caster_harness::SUBJECTS.join(", ")
+        ))),
+    }
+}
+
 fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
     let scenes: Vec<_> = load_scenes(&args.dir)
         .map_err(CliError::from_scene)?
@@ -139,6 +161,7 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
             args.dir.display()
         )));
     }
+    refuse_unbuilt_subjects(args, &scenes)?;
     let threads = threads(args);
     let filter = SubjectFilter::from_name(&args.subject)
         .map_err(|e| CliError::usage(format!("--subject: {e}")))?;

@@ -274,12 +274,12 @@ impl Ids {
         let body = |n: &str| id(MjtObjBase::mjOBJ_BODY, n);
         let geom = |n: &str| id(MjtObjBase::mjOBJ_GEOM, n);
         let joint = |n: &str| id(MjtObjBase::mjOBJ_JOINT, n);
-        let dof = |n: &str| -> Result<usize, SimError> {
-            Ok(usize::try_from(model.jnt_dofadr()[joint(n)?]).unwrap_or(0))
+        let address = |a: i32, n: &str| {
+            usize::try_from(a)
+                .map_err(|_| SimError::Load(format!("MuJoCo gave joint {n} no address ({a})")))
         };
-        let qpos = |n: &str| -> Result<usize, SimError> {
-            Ok(usize::try_from(model.jnt_qposadr()[joint(n)?]).unwrap_or(0))
-        };
+        let dof = |n: &str| address(model.jnt_dofadr()[joint(n)?], n);
+        let qpos = |n: &str| address(model.jnt_qposadr()[joint(n)?], n);
         let each = |f: &dyn Fn(&str) -> Result<usize, SimError>, prefix: &str| {
             Ok::<_, SimError>([
                 f(&format!("{prefix}_1"))?,
