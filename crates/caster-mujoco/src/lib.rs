@@ -227,6 +227,14 @@ pub struct MujocoRecord {
 mod tests {
     use super::*;
 
+    /// Mapping then inverting: 200 bisection steps on [0, 1000] leave the
+    /// damping ratio exact to rounding; a wrong branch is off by order one.
+    const ROUND_TRIP_TOL: f64 = 1e-12;
+    /// The push-only contact integrated with steps of 1e-8 s (a contact of
+    /// 2 ms lasts ~3e5 steps): explicit integration error about 1e-5; the
+    /// textbook mapping is off by 8e-3 at e = 0.8.
+    const INTEGRATED_E_TOL: f64 = 2e-4;
+
     /// The mapping and its inverse agree over (0, 1), and the ends are an
     /// undamped spring and (at e = e⁻²) critical damping.
     #[test]
@@ -235,7 +243,10 @@ mod tests {
             let e = f64::from(k) / 100.0;
             let zeta = damping_ratio_for_restitution(e);
             let back = restitution_for_damping_ratio(zeta);
-            assert!((back - e).abs() < 1e-12, "e = {e}: ζ {zeta}, back {back}");
+            assert!(
+                (back - e).abs() < ROUND_TRIP_TOL,
+                "e = {e}: ζ {zeta}, back {back}"
+            );
         }
         assert_eq!(damping_ratio_for_restitution(1.0), 0.0);
         let critical = damping_ratio_for_restitution((-2.0_f64).exp());
@@ -261,7 +272,7 @@ mod tests {
                 v += a * dt;
                 x += v * dt;
             }
-            assert!((v - e).abs() < 2e-4, "e = {e}: left at {v}");
+            assert!((v - e).abs() < INTEGRATED_E_TOL, "e = {e}: left at {v}");
         }
     }
 

@@ -14,6 +14,9 @@ use proptest::prelude::*;
 /// Kinetic energy at placement, relative: MuJoCo computes in f64 from the
 /// same masses and tensors; a wrong inertia, axis or sign is order one.
 const KE_REL_TOL: f64 = 1e-9;
+/// The twist read back from the joint velocities just set (relative): f64
+/// rounding through the heading's rotation.
+const TWIST_READ_REL_TOL: f64 = 1e-9;
 /// Contact-point slip at placement (m/s): f64 rounding of 1 m/s rates.
 const SLIP_TOL: f64 = 1e-9;
 /// A step at rest after coming to rest moves the platform less than this
@@ -24,6 +27,15 @@ const REST_DRIFT_TOL: f64 = 1e-7;
 /// (as `caster-sim-f32`'s test): MuJoCo's soft friction lets loaded wheels
 /// creep, and that shows here if it is large.
 const COAST_TWIST_REL: f64 = 5e-3;
+
+/// The ground's normal impulse per step at rest against weight × dt,
+/// relative: the settled robot is still to 0.1 µm per step.
+const WEIGHT_REL_TOL: f64 = 1e-3;
+/// Driven at 1 m/s into a plastic wall, the wall must take at least this
+/// much momentum off the 7 kg robot (N·s; the exact impulse is 7.4) and
+/// leave it slower than this along the wall normal (m/s).
+const WALL_MIN_IMPULSE_N_S: f64 = 1.0;
+const WALL_STOPPED_M_PER_S: f64 = 0.05;
 
 fn settings(root: RootMode) -> EngineSettings {
     EngineSettings {
@@ -80,7 +92,7 @@ proptest! {
         }
         let read = robot.state().twist_in_body;
         for k in 0..3 {
-            prop_assert!((read[k] - u[k]).abs() < 1e-9 * (1.0 + u[k].abs()), "twist read {read:?} vs {u:?}");
+            prop_assert!((read[k] - u[k]).abs() < TWIST_READ_REL_TOL * (1.0 + u[k].abs()), "twist read {read:?} vs {u:?}");
         }
     }
 }
@@ -154,7 +166,7 @@ fn contact_impulses_point_the_right_way() {
         .map(|p| p.normal_on_first_in_world[2])
         .sum();
     assert!(
-        (ground - weight).abs() < 1e-3 * weight,
+        (ground - weight).abs() < WEIGHT_REL_TOL * weight,
         "ground impulse {ground} N·s per step, weight × dt {weight}"
     );
     let front = robot.state().position_m[0] + robot.bumper_radius_m();
@@ -179,9 +191,12 @@ fn contact_impulses_point_the_right_way() {
             total[k] += j[k];
         }
     }
-    assert!(total[0] < -1.0, "wall impulse on the bumper {total:?}");
     assert!(
-        robot.state().twist_in_body[0] < 0.05,
+        total[0] < -WALL_MIN_IMPULSE_N_S,
+        "wall impulse on the bumper {total:?}"
+    );
+    assert!(
+        robot.state().twist_in_body[0] < WALL_STOPPED_M_PER_S,
         "still moving into the wall"
     );
 }
