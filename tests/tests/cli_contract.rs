@@ -379,16 +379,36 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     )
     .unwrap();
     let out = dir.join("out");
+    let table = dir.join("engines.md");
     let o = caster(&[
         "validate",
         scenes.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
+        "--engines-table",
+        table.to_str().unwrap(),
     ]);
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["passed"], Value::Bool(true));
+    // The engines table has a column per subject that ran, and its first
+    // cell is the summary's held-level figure, computed apart.
+    let table = std::fs::read_to_string(&table).unwrap();
+    for s in caster_harness::SUBJECTS {
+        assert!(table.contains(&format!("`{s}`")), "{table}");
+    }
+    let stats = &v["summary"]["exact_impulse"];
+    let first = format!(
+        "| held level, plastic + harness: impulse vs exact | {:.3} % / {:.3} % |",
+        stats["median_abs"].as_f64().unwrap() * 100.0,
+        stats["worst_abs"].as_f64().unwrap() * 100.0
+    );
+    assert!(table.contains(&first), "{first}\n{table}");
+    assert!(
+        table.contains("| scenes within their tolerances | 1 of 1 |"),
+        "{table}"
+    );
     let scene = &v["scenes"][0];
     for key in ["scene", "passed", "restitution_mode", "impulse_rel_error"] {
         assert!(!scene[key].is_null(), "report lacks {key}: {scene}");

@@ -28,7 +28,7 @@ fn bad_scenes() -> [(&'static str, String, &'static str); 3] {
         (
             "a-diverges",
             BAD.replace("SPEED", "1e6"),
-            "the simulation diverged",
+            "the simulation gained energy: kinetic energy grew",
         ),
         (
             "b-too-coarse",

@@ -34,6 +34,11 @@ pub struct ValidateArgs {
     /// Also write the Markdown results table to this file.
     #[arg(long, value_name = "FILE")]
     markdown: Option<PathBuf>,
+    /// Also write the engines table (every subject that ran side by side,
+    /// median and worst errors per group of scenes) to this file: the table
+    /// of `docs/engines.md`.
+    #[arg(long, value_name = "FILE")]
+    engines_table: Option<PathBuf>,
     /// Worker threads for the model checks and the scenes (default: all cores).
     #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
@@ -221,6 +226,10 @@ fn write_reports(
     if let Some(md) = &args.markdown {
         write_file(md, &r.to_markdown())?;
     }
+    if let Some(path) = &args.engines_table {
+        write_file(path, &engines_table_file(args, r))?;
+        writeln!(out, "Engines table: {}", path.display())?;
+    }
     writeln!(
         out,
         "\nReports: {} and {}",
@@ -228,6 +237,20 @@ fn write_reports(
         md_path.display()
     )?;
     Ok(())
+}
+
+/// The engines table with a header saying how it was made.
+fn engines_table_file(args: &ValidateArgs, r: &ValidationReport) -> String {
+    format!(
+        "<!-- Written by `caster validate {} --engines-table FILE` (Rapier {}); do not edit by hand. -->\n\n\
+         Median and worst |error| per group of scenes, each subject on the scenes' own settings.\n\
+         A cell in parentheses is not that subject's reference for its own bounce\n\
+         (Rapier's bounce is judged against the two-mass explanation, MuJoCo's against the exact\n\
+         or spatial model: `docs/engines.md`); \"k of n\": the error exists for k of the group's n scenes.\n\n{}",
+        args.dir.display(),
+        caster_sim::RAPIER_VERSION,
+        caster_harness::engines_table(&r.scenes)
+    )
 }
 
 /// Exit 0 only if every model check and scene passed and the median target is met.

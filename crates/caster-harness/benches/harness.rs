@@ -3,20 +3,22 @@
 //! robot at rest; the same engine work without the harness (the harness's
 //! own share is the difference); one engine step at the impact settings
 //! (the floor is the scene's rolling steps times it); and every shipped
-//! scene (the sweep benchmarks are `caster-sweep`'s); and the two Rapier
-//! subjects side by side on one scene and on every scene.
+//! scene (the sweep benchmarks are `caster-sweep`'s); and every subject
+//! built side by side on one scene, and the Rapier subjects on every scene.
 //!
-//! `cargo bench -p caster-harness --bench harness`
+//! `cargo bench -p caster-harness --bench harness` (with `--features
+//! mujoco`, the MuJoCo subject's rows too)
 
 use std::path::Path;
 
 use caster_harness::{
     NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, RestCache, Scene,
-    SceneObserver, Start, StepRecord, SubjectFilter, load_scenes, run_scene, run_scene_cached,
-    run_scene_observed, run_scene_on, run_scenes, run_subjects,
+    SceneObserver, Start, StepRecord, Subject, SubjectFilter, load_scenes, run_scene,
+    run_scene_cached, run_scene_observed, run_scene_on, run_scenes, run_subjects,
 };
 use caster_sim::{CombineRule, Placement, SimRobot, WallMaterial};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 
 const SCENE: &str = "fig09-oblique30-harness";
 
@@ -115,32 +117,15 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    // The Rapier subjects side by side, in one run: one scene from scratch
-    // (coming to rest included: the impulse-joint and the URDF-loaded f32
-    // robots settle in place for 1 s) and from a robot at rest.
+    // Every subject built side by side, in one run: one scene from scratch
+    // (coming to rest included: the impulse-joint, the URDF-loaded f32 and
+    // the MuJoCo robots settle in place for 1 s) and from a robot at rest.
     let mut g = c.benchmark_group("subject");
-    g.bench_function("rapier-multibody/end_to_end", |b| {
-        b.iter(|| run_scene_on::<RapierMultibody>(SCENE, &scene, &mut NoObserver));
-    });
-    g.bench_function("rapier-impulse-joints/end_to_end", |b| {
-        b.iter(|| run_scene_on::<RapierImpulseJoints>(SCENE, &scene, &mut NoObserver));
-    });
-    g.bench_function("rapier-urdf-f32/end_to_end", |b| {
-        b.iter(|| run_scene_on::<RapierUrdfF32>(SCENE, &scene, &mut NoObserver));
-    });
-    let impulse_cache = RestCache::<RapierImpulseJoints>::for_subject(1);
-    let _ = run_scene_cached(SCENE, &scene, &impulse_cache);
-    let urdf_cache = RestCache::<RapierUrdfF32>::for_subject(1);
-    let _ = run_scene_cached(SCENE, &scene, &urdf_cache);
-    g.bench_function("rapier-multibody/from_robot_at_rest", |b| {
-        b.iter(|| run_scene_cached(SCENE, &scene, &cache));
-    });
-    g.bench_function("rapier-impulse-joints/from_robot_at_rest", |b| {
-        b.iter(|| run_scene_cached(SCENE, &scene, &impulse_cache));
-    });
-    g.bench_function("rapier-urdf-f32/from_robot_at_rest", |b| {
-        b.iter(|| run_scene_cached(SCENE, &scene, &urdf_cache));
-    });
+    subject_rows::<RapierMultibody>(&mut g, &scene);
+    subject_rows::<RapierImpulseJoints>(&mut g, &scene);
+    subject_rows::<RapierUrdfF32>(&mut g, &scene);
+    #[cfg(feature = "mujoco")]
+    subject_rows::<caster_harness::Mujoco>(&mut g, &scene);
     g.finish();
 
     let mut g = c.benchmark_group("validate");
@@ -152,6 +137,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| run_subjects(&scenes, 2, SubjectFilter::All))
     });
     g.finish();
+}
+
+/// One subject's two rows: the scene from scratch, and from a robot at rest
+/// (its rest cache filled before it is timed).
+fn subject_rows<S: Subject>(g: &mut BenchmarkGroup<'_, WallTime>, scene: &Scene) {
+    g.bench_function(format!("{}/end_to_end", S::NAME), |b| {
+        b.iter(|| run_scene_on::<S>(SCENE, scene, &mut NoObserver));
+    });
+    let cache = RestCache::<S>::for_subject(1);
+    let _ = run_scene_cached(SCENE, scene, &cache);
+    g.bench_function(format!("{}/from_robot_at_rest", S::NAME), |b| {
+        b.iter(|| run_scene_cached(SCENE, scene, &cache));
+    });
 }
 
 criterion_group!(benches, bench);

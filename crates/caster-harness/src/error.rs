@@ -4,6 +4,11 @@
 use caster_model::ModelError;
 use caster_sim::SimError;
 
+/// Kinetic energy may not grow beyond this factor during a run: nothing in
+/// a scene adds energy, so more is a diverging simulation or a bounce that
+/// gives back more than it took.
+pub const ENERGY_GROWTH_LIMIT: f64 = 1.01;
+
 /// A scene that ended without a complete measurement.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
@@ -26,8 +31,14 @@ pub enum RunError {
     /// The engine failed during the approach or the impact.
     #[error("{0}")]
     Step(SimError),
-    /// Kinetic energy grew (nothing in a scene adds energy).
-    #[error("the simulation diverged: kinetic energy grew from {start_j} J to {now_j} J")]
+    /// Kinetic energy grew beyond the run's limit (nothing in a scene adds
+    /// energy). A blow-up and a bounce that gives back a little more than
+    /// it took both end here; the message says by how much.
+    #[error(
+        "the simulation gained energy: kinetic energy grew from {start_j} J to {now_j} J ({:+.2} %; nothing in a scene adds energy, and a run stops beyond {:+.0} %)",
+        100.0 * (now_j / start_j - 1.0),
+        100.0 * (ENERGY_GROWTH_LIMIT - 1.0)
+    )]
     EnergyGrowth {
         /// At the start of the approach (J).
         start_j: f64,

@@ -41,6 +41,7 @@ pub mod rest;
 pub mod run;
 pub mod scene;
 pub mod spatial;
+pub mod table;
 pub mod validation;
 
 pub use engine::{
@@ -61,6 +62,7 @@ pub use run::{
     run_scene_on,
 };
 pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
+pub use table::engines_table;
 pub use validation::{
     SubjectFilter, ValidationReport, load_scenes, run_scenes, run_scenes_with, run_subjects,
     run_subjects_with, scene_id,

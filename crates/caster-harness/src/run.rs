@@ -21,6 +21,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::engine::{RapierMultibody, Subject};
 use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
+use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
 use crate::judge::judge;
 use crate::predict::{compare, contact_normal_velocity, measure, predict};
@@ -30,10 +31,6 @@ use crate::scene::budget::Work;
 use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
 use crate::spatial::predict_spatial;
 use caster_sim::steps::{steps_in, steps_within};
-
-/// Kinetic energy may not grow beyond this factor during a run: more is a
-/// diverging simulation (nothing in a scene adds energy).
-const ENERGY_GROWTH_LIMIT: f64 = 1.01;
 
 /// What happens in a scene, step by step: for recordings (the viewer crate
 /// implements it; the harness knows nothing of any viewer).

@@ -172,7 +172,7 @@ fn an_absurd_approach_speed_diverges_in_rapier() {
         s.approach.speed_m_per_s = 1e6;
         s
     });
-    failed_with(&r, "the simulation diverged");
+    failed_with(&r, "the simulation gained energy: kinetic energy grew");
 }
 
 /// The coarsest step accepted (50 ms) for a contact whose stiffness wants

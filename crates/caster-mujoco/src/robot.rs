@@ -200,7 +200,7 @@ impl MujocoRobot {
         let rule = self
             .wall
             .map_or(self.bumper_combine, |w| w.restitution_combine);
-        let e = combine(self.bumper_restitution, wall, rule);
+        let e = rule.combine(self.bumper_restitution, wall);
         if e > 0.0 {
             WallContact::Bounce { restitution: e }
         } else {
@@ -322,15 +322,4 @@ fn with_parked_wall(mjcf: &str) -> Result<String, SimError> {
         "    <geom name=\"wall\" type=\"box\" size=\"{hx} {hy} {hz}\" pos=\"0 0 {PARKED_WALL_Z_M}\" {PARKED_WALL_QUAT} contype=\"{contype}\" conaffinity=\"{conaffinity}\"/>\n"
     );
     Ok(mjcf.replacen(close, &format!("{wall}{close}"), 1))
-}
-
-/// Two restitution coefficients combined as Rapier's rule says (the
-/// scenes state their restitution in Rapier's terms).
-fn combine(a: f64, b: f64, rule: CombineRule) -> f64 {
-    match rule {
-        CombineRule::Average => 0.5 * (a + b),
-        CombineRule::Min => a.min(b),
-        CombineRule::Multiply => a * b,
-        CombineRule::Max => a.max(b),
-    }
 }

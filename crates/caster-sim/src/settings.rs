@@ -106,13 +106,23 @@ pub enum CombineRule {
 }
 
 impl CombineRule {
+    /// The coefficient of two colliders that carry `a` and `b`, as Rapier
+    /// combines them (for an engine that does not combine by Rapier's
+    /// rules, such as MuJoCo, to be given the same coefficient).
+    #[must_use]
+    pub fn combine(self, a: f64, b: f64) -> f64 {
+        match self {
+            Self::Average => 0.5 * (a + b),
+            Self::Min => a.min(b),
+            Self::Multiply => a * b,
+            Self::Max => a.max(b),
+        }
+    }
+
     /// The coefficient of two colliders that both carry `x`.
     #[must_use]
     pub fn of_equal(self, x: f64) -> f64 {
-        match self {
-            Self::Average | Self::Min | Self::Max => x,
-            Self::Multiply => x * x,
-        }
+        self.combine(x, x)
     }
 
     pub(crate) fn to_rapier(self) -> rapier3d_f64::prelude::CoefficientCombineRule {

@@ -1,0 +1,247 @@
+//! The engines table of `docs/engines.md`: every subject that ran, side by
+//! side, over the same groups of scenes, written from the scene reports by
+//! `caster validate --engines-table FILE` (never by hand).
+
+use caster_sim::RootMode;
+
+use crate::engine::{EngineBounce, ForSubject, SUBJECTS, is_judged};
+use crate::report::SceneReport;
+use crate::scene::RestitutionMode;
+use crate::validation::{ErrorStats, stats};
+
+/// A group of scenes: root and how the bounce is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Group {
+    /// Held level, plastic or harness bounce: against the exact model.
+    HeldExact,
+    /// Held level, the engine's own bounce.
+    HeldEngine,
+    /// Free root, plastic or harness bounce: against the spatial model.
+    FreeExact,
+    /// Free root, the engine's own bounce.
+    FreeEngine,
+}
+
+impl Group {
+    fn of(r: &SceneReport) -> Self {
+        let held = r
+            .engine
+            .as_ref()
+            .is_none_or(|e| e.root() == RootMode::HeldLevel);
+        let engine = r.restitution_mode == RestitutionMode::Engine;
+        match (held, engine) {
+            (true, false) => Self::HeldExact,
+            (true, true) => Self::HeldEngine,
+            (false, false) => Self::FreeExact,
+            (false, true) => Self::FreeEngine,
+        }
+    }
+}
+
+/// Which error of a report a row reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Error {
+    /// The impulse against the exact (planar) model.
+    ImpulseExact,
+    /// The post-impact twist against the row's reference.
+    Twist,
+    /// The impulse against the two-mass explanation (held level) or the
+    /// spatial two-mass explanation (free root).
+    ImpulseTwoMass,
+    /// The impulse against the spatial model.
+    ImpulseSpatial,
+}
+
+impl Error {
+    fn of(self, r: &SceneReport) -> Option<f64> {
+        match self {
+            Self::ImpulseExact => r.impulse_rel_error,
+            Self::Twist => r.twist_rel_error,
+            Self::ImpulseTwoMass => r.two_mass_reference_rel_error(),
+            Self::ImpulseSpatial => r.spatial_rel_error,
+        }
+    }
+}
+
+/// One row: a group, an error, and which subjects it is the reference for
+/// (`None`: every subject's).
+struct Row {
+    label: &'static str,
+    group: Group,
+    error: Error,
+    reference_for: Option<EngineBounce>,
+}
+
+/// The rows, in the order of `docs/engines.md`.
+const ROWS: [Row; 10] = [
+    Row {
+        label: "held level, plastic + harness: impulse vs exact",
+        group: Group::HeldExact,
+        error: Error::ImpulseExact,
+        reference_for: None,
+    },
+    Row {
+        label: "held level, plastic + harness: twist vs exact",
+        group: Group::HeldExact,
+        error: Error::Twist,
+        reference_for: None,
+    },
+    Row {
+        label: "held level, engine bounce: impulse vs two-mass",
+        group: Group::HeldEngine,
+        error: Error::ImpulseTwoMass,
+        reference_for: Some(EngineBounce::TwoMass),
+    },
+    Row {
+        label: "held level, engine bounce: impulse vs exact",
+        group: Group::HeldEngine,
+        error: Error::ImpulseExact,
+        reference_for: Some(EngineBounce::Exact),
+    },
+    Row {
+        label: "held level, engine bounce: twist vs exact",
+        group: Group::HeldEngine,
+        error: Error::Twist,
+        reference_for: Some(EngineBounce::Exact),
+    },
+    Row {
+        label: "free root, plastic + harness: impulse vs spatial",
+        group: Group::FreeExact,
+        error: Error::ImpulseSpatial,
+        reference_for: None,
+    },
+    Row {
+        label: "free root, plastic + harness: twist vs spatial",
+        group: Group::FreeExact,
+        error: Error::Twist,
+        reference_for: None,
+    },
+    Row {
+        label: "free root, engine bounce: impulse vs spatial two-mass",
+        group: Group::FreeEngine,
+        error: Error::ImpulseTwoMass,
+        reference_for: Some(EngineBounce::TwoMass),
+    },
+    Row {
+        label: "free root, engine bounce: impulse vs spatial",
+        group: Group::FreeEngine,
+        error: Error::ImpulseSpatial,
+        reference_for: Some(EngineBounce::Exact),
+    },
+    Row {
+        label: "free root, engine bounce: twist vs spatial",
+        group: Group::FreeEngine,
+        error: Error::Twist,
+        reference_for: Some(EngineBounce::Exact),
+    },
+];
+
+/// What a subject's own bounce is judged against ([`Subject::ENGINE_BOUNCE`]).
+struct BounceOf;
+
+impl ForSubject for BounceOf {
+    type Out = EngineBounce;
+    fn run<S: crate::engine::DrawnSubject + 'static>(self) -> EngineBounce {
+        S::ENGINE_BOUNCE
+    }
+}
+
+/// One cell: `median / worst` in percent over the scenes the error exists
+/// for; the scene count when it differs from the row's; in parentheses
+/// when the row is not this subject's reference.
+fn cell(row: &Row, bounce: EngineBounce, runs: &[&SceneReport]) -> String {
+    let in_group: Vec<&SceneReport> = runs
+        .iter()
+        .copied()
+        .filter(|r| Group::of(r) == row.group)
+        .collect();
+    let Some(st): Option<ErrorStats> = stats(
+        in_group
+            .iter()
+            .filter_map(|r| row.error.of(r).map(|e| (r.scene.as_str(), e))),
+    ) else {
+        return "—".to_owned();
+    };
+    let mut text = format!(
+        "{:.3} % / {:.3} %",
+        st.median_abs * 100.0,
+        st.worst_abs * 100.0
+    );
+    if st.scenes != in_group.len() {
+        text += &format!(" ({} of {})", st.scenes, in_group.len());
+    }
+    if row.reference_for.is_some_and(|b| b != bounce) {
+        text = format!("({text}, not its reference)");
+    }
+    text
+}
+
+/// The engines table in Markdown: one column per subject that ran (in
+/// [`SUBJECTS`] order), one row per comparison (median / worst |error|),
+/// then the scenes of each group and the scenes within their tolerances.
+#[must_use]
+pub fn engines_table(scenes: &[SceneReport]) -> String {
+    let subjects: Vec<(&str, Vec<&SceneReport>)> = SUBJECTS
+        .iter()
+        .map(|s| (*s, scenes.iter().filter(|r| r.subject == *s).collect()))
+        .filter(|(_, runs): &(&str, Vec<&SceneReport>)| !runs.is_empty())
+        .collect();
+    let mut md = String::from("| comparison |");
+    for (s, _) in &subjects {
+        let status = if is_judged(s) { "judged" } else { "measured" };
+        md += &format!(" `{s}` ({status}): median / worst |");
+    }
+    md += "\n|---|";
+    md += &"---|".repeat(subjects.len());
+    md += "\n";
+    for row in &ROWS {
+        md += &format!("| {} |", row.label);
+        for (s, runs) in &subjects {
+            md += &format!(
+                " {} |",
+                cell(row, crate::engine::with_subject(s, BounceOf), runs)
+            );
+        }
+        md += "\n";
+    }
+    md += &count_row(
+        "scenes: held level plastic + harness, held level engine, free root plastic + harness, free root engine",
+        &subjects,
+        |runs| {
+            [
+                Group::HeldExact,
+                Group::HeldEngine,
+                Group::FreeExact,
+                Group::FreeEngine,
+            ]
+            .map(|g| {
+                runs.iter()
+                    .filter(|r| Group::of(r) == g)
+                    .count()
+                    .to_string()
+            })
+            .join(", ")
+        },
+    );
+    md += &count_row("scenes within their tolerances", &subjects, |runs| {
+        format!(
+            "{} of {}",
+            runs.iter().filter(|r| r.passed).count(),
+            runs.len()
+        )
+    });
+    md
+}
+
+/// A row of counts, one per subject.
+fn count_row(
+    label: &str,
+    subjects: &[(&str, Vec<&SceneReport>)],
+    count: impl Fn(&[&SceneReport]) -> String,
+) -> String {
+    let mut md = format!("| {label} |");
+    for (_, runs) in subjects {
+        md += &format!(" {} |", count(runs));
+    }
+    md + "\n"
+}
