@@ -384,6 +384,21 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
 }
 
+/// What the subject named `name` has its own bounce judged against
+/// ([`Subject::ENGINE_BOUNCE`]; any other name is the multibody's).
+#[must_use]
+pub fn engine_bounce_of(name: &str) -> EngineBounce {
+    /// The constant of the subject [`with_subject`] picks.
+    struct BounceOf;
+    impl ForSubject for BounceOf {
+        type Out = EngineBounce;
+        fn run<S: DrawnSubject + 'static>(self) -> EngineBounce {
+            S::ENGINE_BOUNCE
+        }
+    }
+    with_subject(name, BounceOf)
+}
+
 /// Whether a subject's verdicts decide `caster validate`'s exit status.
 /// A measured subject runs every scene, is snapshotted, summarized and
 /// reported scene by scene with its failures, but a failure is its

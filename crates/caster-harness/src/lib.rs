@@ -46,8 +46,8 @@ pub mod validation;
 
 pub use engine::{
     BuildSpec, DrawnSubject, EngineBounce, ForSubject, KNOWN_SUBJECTS, MUJOCO_NAME,
-    RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject, is_judged,
-    measured_because, with_subject,
+    RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject, engine_bounce_of,
+    is_judged, measured_because, with_subject,
 };
 pub use error::RunError;
 #[cfg(feature = "mujoco")]

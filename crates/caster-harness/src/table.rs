@@ -4,7 +4,7 @@
 
 use caster_sim::RootMode;
 
-use crate::engine::{EngineBounce, ForSubject, SUBJECTS, is_judged};
+use crate::engine::{EngineBounce, SUBJECTS, engine_bounce_of, is_judged};
 use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
 use crate::validation::{ErrorStats, stats};
@@ -136,16 +136,6 @@ const ROWS: [Row; 10] = [
     },
 ];
 
-/// What a subject's own bounce is judged against ([`Subject::ENGINE_BOUNCE`]).
-struct BounceOf;
-
-impl ForSubject for BounceOf {
-    type Out = EngineBounce;
-    fn run<S: crate::engine::DrawnSubject + 'static>(self) -> EngineBounce {
-        S::ENGINE_BOUNCE
-    }
-}
-
 /// One cell: `median / worst` in percent over the scenes the error exists
 /// for; the scene count when it differs from the row's; in parentheses
 /// when the row is not this subject's reference.
@@ -197,10 +187,7 @@ pub fn engines_table(scenes: &[SceneReport]) -> String {
     for row in &ROWS {
         md += &format!("| {} |", row.label);
         for (s, runs) in &subjects {
-            md += &format!(
-                " {} |",
-                cell(row, crate::engine::with_subject(s, BounceOf), runs)
-            );
+            md += &format!(" {} |", cell(row, engine_bounce_of(s), runs));
         }
         md += "\n";
     }

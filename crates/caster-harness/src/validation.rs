@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use caster_sim::RootMode;
 use serde::Serialize;
 
-use crate::engine::{RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject};
+use crate::engine::{
+    EngineBounce, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject,
+    engine_bounce_of,
+};
 use crate::report::SceneReport;
 use crate::rest::RestCache;
 use crate::run::run_scene_cached;
@@ -276,13 +279,13 @@ impl ValidationReport {
         }
         let s = &self.summary;
         md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
-        md += &s.to_markdown();
+        md += &s.to_markdown(RapierMultibody::ENGINE_BOUNCE);
         for m in &self.measured {
             md += &format!(
                 "\n`{}` ({}): {} of {} scenes within the targets.\n\n",
                 m.subject, m.because, m.summary.passed, m.summary.scenes
             );
-            md += &m.summary.to_markdown();
+            md += &m.summary.to_markdown(engine_bounce_of(m.subject));
         }
         md
     }
@@ -300,9 +303,15 @@ pub fn scene_label(r: &SceneReport) -> String {
 }
 
 impl Summary {
-    /// The summary as a Markdown table.
+    /// The summary as a Markdown table, for a subject whose own bounce is
+    /// judged against `bounce`: the engine-bounce row that is not its
+    /// reference says so.
     #[must_use]
-    pub fn to_markdown(&self) -> String {
+    pub fn to_markdown(&self, bounce: EngineBounce) -> String {
+        let (gap, two_mass) = match bounce {
+            EngineBounce::TwoMass => ("(the gap)", ""),
+            EngineBounce::Exact => ("(its reference)", " (not its reference)"),
+        };
         let s = self;
         let mut md = String::new();
         let line = |name: &str, st: &Option<ErrorStats>| {
@@ -323,11 +332,11 @@ impl Summary {
         );
         md += &line("held level, plastic + harness: post-impact twist", &s.twist);
         md += &line(
-            "held level, engine: sim vs exact impulse (the gap)",
+            &format!("held level, engine: sim vs exact impulse {gap}"),
             &s.engine_gap_to_exact,
         );
         md += &line(
-            "held level, engine: sim vs two-mass explanation",
+            &format!("held level, engine: sim vs two-mass explanation{two_mass}"),
             &s.engine_vs_two_mass,
         );
         md += &line(
@@ -339,7 +348,7 @@ impl Summary {
             &s.free_root_spatial_twist,
         );
         md += &line(
-            "free root, engine: sim vs spatial two-mass explanation",
+            &format!("free root, engine: sim vs spatial two-mass explanation{two_mass}"),
             &s.free_root_engine_vs_spatial_two_mass,
         );
         md += &line(
@@ -532,4 +541,43 @@ where
 #[must_use]
 pub fn default_output_dir() -> PathBuf {
     PathBuf::from("target/validation")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A summary whose engine-bounce rows all have figures.
+    fn with_engine_rows() -> Summary {
+        let some = || stats([("s", 0.01)].into_iter());
+        let mut s = Summary::of(&[]);
+        s.engine_gap_to_exact = some();
+        s.engine_vs_two_mass = some();
+        s.free_root_engine_vs_spatial_two_mass = some();
+        s
+    }
+
+    /// A subject judged against the two-mass explanation reads the exact
+    /// row as its gap; one whose bounce claims e reads it as its reference,
+    /// and its two-mass rows say they are not.
+    #[test]
+    fn the_summary_marks_the_rows_that_are_not_the_subjects_reference() {
+        let s = with_engine_rows();
+        let rapier = s.to_markdown(EngineBounce::TwoMass);
+        assert!(
+            rapier.contains("sim vs exact impulse (the gap) |"),
+            "{rapier}"
+        );
+        assert!(!rapier.contains("not its reference"), "{rapier}");
+        let mujoco = s.to_markdown(EngineBounce::Exact);
+        assert!(
+            mujoco.contains("sim vs exact impulse (its reference) |"),
+            "{mujoco}"
+        );
+        assert_eq!(
+            mujoco.matches("(not its reference) |").count(),
+            2,
+            "{mujoco}"
+        );
+    }
 }
