@@ -9,9 +9,10 @@ use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
 use crate::validation::{ErrorStats, stats};
 
-/// A group of scenes: root and how the bounce is made.
+/// A group of scenes: root and how the bounce is made (also the groups of
+/// the validation summary, `Summary::of`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Group {
+pub(crate) enum Group {
     /// Held level, plastic or harness bounce: against the exact model.
     HeldExact,
     /// Held level, the engine's own bounce.
@@ -23,7 +24,8 @@ enum Group {
 }
 
 impl Group {
-    fn of(r: &SceneReport) -> Self {
+    /// The group of a scene's report.
+    pub(crate) fn of(r: &SceneReport) -> Self {
         let held = r
             .engine
             .as_ref()

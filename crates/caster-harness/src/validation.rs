@@ -2,7 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use caster_sim::RootMode;
 use serde::Serialize;
 
 use crate::engine::{
@@ -12,7 +11,8 @@ use crate::engine::{
 use crate::report::SceneReport;
 use crate::rest::RestCache;
 use crate::run::run_scene_cached;
-use crate::scene::{RestitutionMode, Scene, SceneError, scene_files};
+use crate::scene::{Scene, SceneError, scene_files};
+use crate::table::Group;
 
 /// The target for the median impulse error of the plastic and
 /// harness-mode scenes against the exact model (0.1 %). The worst case is
@@ -148,18 +148,11 @@ impl Summary {
     /// The summary of some scene reports.
     #[must_use]
     pub fn of(scenes: &[&SceneReport]) -> Self {
-        let held = |r: &SceneReport| {
-            r.engine
-                .as_ref()
-                .is_none_or(|e| e.root() == RootMode::HeldLevel)
-        };
-        let judged_exact =
-            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && held(r);
-        let free_exact =
-            |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine && !held(r);
-        let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && held(r);
-        let free_engine =
-            |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine && !held(r);
+        let in_group = |g: Group| move |r: &&SceneReport| Group::of(r) == g;
+        let judged_exact = in_group(Group::HeldExact);
+        let free_exact = in_group(Group::FreeExact);
+        let engine = in_group(Group::HeldEngine);
+        let free_engine = in_group(Group::FreeEngine);
         let free_root_spatial_impulse = stats(
             scenes
                 .iter()

@@ -23,7 +23,7 @@ use nalgebra::{DMatrix, DVector, Vector2};
 use rapier3d_f64::prelude::*;
 
 /// Masses (kg) of the body that is not hit (`A`) and the link that is (`B`).
-const MASS_KG: [f64; 2] = [5.0, 1.0];
+pub const MASS_KG: [f64; 2] = [5.0, 1.0];
 /// Moments of inertia about z (kg·m²); the other two axes never turn.
 const IZZ_KG_M2: [f64; 2] = [0.1, 0.02];
 /// Centres of mass in the world at the start (m): the chain lies along x.

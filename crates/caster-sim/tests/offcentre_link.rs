@@ -8,7 +8,8 @@
 mod example;
 
 use example::{
-    Formulation, SPEED_M_PER_S, angular_momentum_about, before, contact_point_m, exact, run,
+    Formulation, MASS_KG, SPEED_M_PER_S, angular_momentum_about, before, contact_point_m, exact,
+    run,
 };
 
 /// The exact model's own checks are round-off: a dense 8×8 solve.
@@ -47,9 +48,11 @@ fn the_exact_impact_conserves_angular_momentum_about_the_contact() {
     let l1 = angular_momentum_about(p, &e.centres_m, &e.after);
     assert!((l1 - l0).abs() < EXACT_SELF_TOL * l0.abs(), "{l0} → {l1}");
     // Linear momentum changes by the impulse alone, along −x.
-    let px = |t: &[[f64; 3]; 2]| 5.0 * t[0][0] + 1.0 * t[1][0];
+    let px = |t: &[[f64; 3]; 2]| MASS_KG[0] * t[0][0] + MASS_KG[1] * t[1][0];
     assert!((px(&before()) - px(&e.after) - e.impulse_n_s).abs() < EXACT_SELF_TOL);
-    assert!(e.impulse_n_s > 0.0 && e.impulse_n_s < 6.0 * SPEED_M_PER_S);
+    // A plastic hit takes at most the whole chain's momentum.
+    let total_kg: f64 = MASS_KG.iter().sum();
+    assert!(e.impulse_n_s > 0.0 && e.impulse_n_s < total_kg * SPEED_M_PER_S);
     // The hit is off-centre: both bodies turn.
     assert!(a[2].abs() > 0.1 && b[2].abs() > 0.1, "{e:?}");
 }
