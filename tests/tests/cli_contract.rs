@@ -514,6 +514,28 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `caster validate --model-only` runs no scenes, so an option that writes
+/// or changes scene results is bad usage with it, not silently ignored.
+#[test]
+fn validate_model_only_refuses_the_options_of_scenes() {
+    for option in [
+        &["--engines-table", "t.md"][..],
+        &["--markdown", "t.md"],
+        &["--rrd"],
+        &["--start", "settle"],
+    ] {
+        let mut args = vec!["validate", "--model-only"];
+        args.extend_from_slice(option);
+        let o = caster(&args);
+        assert_eq!(o.code, 2, "{option:?}: {}{}", o.stdout, o.stderr);
+        assert!(
+            o.stderr.contains("--model-only") && o.stderr.contains(option[0]),
+            "{option:?}: {}",
+            o.stderr
+        );
+    }
+}
+
 /// `caster frontier` needs the twelve scenes of Figs. 8–11 and a sane
 /// repeat count, and says which is wrong with exit code 2.
 #[test]

@@ -31,13 +31,14 @@ pub struct ValidateArgs {
     /// Where to write `report.json` and `report.md`.
     #[arg(long, value_name = "DIR", default_value = "target/validation")]
     out: PathBuf,
-    /// Also write the Markdown results table to this file.
-    #[arg(long, value_name = "FILE")]
+    /// Also write the Markdown results table to this file (not with
+    /// `--model-only`, which runs no scenes).
+    #[arg(long, value_name = "FILE", conflicts_with = "model_only")]
     markdown: Option<PathBuf>,
     /// Also write the engines table (every subject that ran side by side,
     /// median and worst errors per group of scenes) to this file: the table
-    /// of `docs/engines.md`.
-    #[arg(long, value_name = "FILE")]
+    /// of `docs/engines.md` (not with `--model-only`).
+    #[arg(long, value_name = "FILE", conflicts_with = "model_only")]
     engines_table: Option<PathBuf>,
     /// Worker threads for the model checks and the scenes (default: all cores).
     #[arg(long, value_parser = crate::args::thread_count)]
@@ -45,16 +46,18 @@ pub struct ValidateArgs {
     /// Run only the analytic model cross-checks, no scenes.
     #[arg(long)]
     model_only: bool,
-    /// Also write a Rerun recording of every scene, `<out>/<scene>.rrd`.
-    #[arg(long)]
+    /// Also write a Rerun recording of every scene, `<out>/<scene>.rrd`
+    /// (not with `--model-only`).
+    #[arg(long, conflicts_with = "model_only")]
     rrd: bool,
     /// Also write the results as JUnit XML to this file (one test case per
     /// model check and per scene), for CI systems to show.
     #[arg(long, value_name = "FILE")]
     junit: Option<PathBuf>,
     /// How every robot comes to rest, overriding each scene's `run.start`:
-    /// `place` or `settle` (the reference placement is checked against).
-    #[arg(long, value_enum)]
+    /// `place` or `settle` (the reference placement is checked against;
+    /// not with `--model-only`).
+    #[arg(long, value_enum, conflicts_with = "model_only")]
     start: Option<crate::run_cmd::StartArg>,
     /// The subject under test: `all` (every subject that is built, each on
     /// the scenes whose `[engine] subject` selects it) or one name

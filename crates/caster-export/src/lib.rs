@@ -15,7 +15,9 @@
 
 use caster_model::RobotParams;
 use caster_model::kinematics::CHAINS;
-use caster_sim::{EngineSettings, Placement, RootMode, SimError, SimRobot, WheelShape};
+use caster_sim::{
+    Bumper, EngineSettings, Outline, Placement, RootMode, SimError, SimRobot, WheelShape,
+};
 
 mod mjcf;
 mod urdf;
@@ -77,12 +79,16 @@ pub enum Shape {
         /// Radius (m).
         radius_m: f64,
     },
-    /// A cylinder wheel, its axis along the body frame's y (the axle).
+    /// A cylinder: a wheel, its axis along the body frame's y (the axle),
+    /// or an edge of a rounded-triangle bumper, its axis along the edge.
     Cylinder {
         /// Radius (m).
         radius_m: f64,
-        /// Length along the axle (m).
+        /// Length along the axis (m).
         length_m: f64,
+        /// The axis: the body frame's y turned about z by this angle (rad;
+        /// 0 for a wheel).
+        axis_yaw_rad: f64,
     },
 }
 
@@ -98,25 +104,18 @@ pub enum Role {
 }
 
 /// One collision shape of a body.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Collision {
+    /// Its name in the file: `bumper` (a ball bumper), `bumper_corner_k`
+    /// and `bumper_edge_k` (a rounded triangle's parts), or the wheel's
+    /// body name.
+    pub name: String,
     /// What it may touch.
     pub role: Role,
     /// Its shape.
     pub shape: Shape,
     /// Its centre in the body's frame (m).
     pub centre_in_body_m: [f64; 3],
-}
-
-impl Collision {
-    /// Its name in the file: `bumper`, or the wheel's body name.
-    #[must_use]
-    pub fn name<'a>(&self, body: &'a Body) -> &'a str {
-        match self.role {
-            Role::Bumper => "bumper",
-            Role::Wheel => &body.name,
-        }
-    }
 }
 
 /// One body.
@@ -126,8 +125,9 @@ pub struct Body {
     pub name: String,
     /// Mass properties.
     pub inertial: Inertial,
-    /// Its collision shape, if any (links have none).
-    pub collision: Option<Collision>,
+    /// Its collision shapes (links have none; the platform's are the
+    /// bumper's parts; a wheel has one).
+    pub collisions: Vec<Collision>,
 }
 
 /// One revolute joint: the child's frame sits at `origin_in_parent_m`,
@@ -182,7 +182,7 @@ impl RobotDescription {
     pub fn new(spec: &ExportSpec<'_>, made_from: &str) -> Result<Self, SimError> {
         spec.params.validate()?;
         spec.settings.validate()?;
-        let mut bodies = vec![platform(spec)];
+        let mut bodies = vec![platform(spec)?];
         bodies.extend((0..CHAINS).map(|i| link(spec.params, i)));
         bodies.extend((0..CHAINS).map(|i| wheel(spec.params, spec.settings, i)));
         let joints = (0..CHAINS)
@@ -209,34 +209,71 @@ impl RobotDescription {
 }
 
 /// Body 0: the platform at `C`, its centre of mass on the vertical through
-/// `C`, roll/pitch inertia the setting's or a disc's; the ball bumper.
-fn platform(spec: &ExportSpec<'_>) -> Body {
+/// `C`, roll/pitch inertia the setting's or a disc's; the bumper's parts.
+fn platform(spec: &ExportSpec<'_>) -> Result<Body, SimError> {
     let params = spec.params;
     let i_rp = spec
         .settings
         .platform_roll_pitch_inertia_kg_m2
         .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2());
-    let [cx, cy] = spec.bumper_centre_in_body_m;
-    let bumper_radius_m =
-        SimRobot::bumper_radius(params, spec.settings, spec.bumper_centre_in_body_m);
-    Body {
+    let bumper = Bumper::new(params, spec.settings, spec.bumper_centre_in_body_m)?;
+    Ok(Body {
         name: "platform".to_owned(),
         inertial: Inertial {
             mass_kg: params.platform_mass_kg,
             com_in_body_m: [0.0, 0.0, params.platform_com_offset_m()],
             principal_inertia_kg_m2: [i_rp, i_rp, params.platform_inertia_vertical_kg_m2()],
         },
-        collision: Some(Collision {
-            role: Role::Bumper,
-            shape: Shape::Sphere {
-                radius_m: bumper_radius_m,
+        collisions: bumper_parts(&bumper),
+    })
+}
+
+/// The bumper as shapes every format has: the ball as one sphere; the
+/// rounded triangle as a sphere at each corner and a cylinder along each
+/// edge, which together have the rounded triangle's outline in every
+/// horizontal direction (its outline is their union's), so a vertical wall
+/// meets them where it meets the rounded triangle. A corner hit touches the
+/// corner's sphere alone: an edge's cylinder ends in a disc whose rim stays
+/// `ρ(1 − cos θ)` from the wall, `θ` the wall's angle from the edge's normal.
+fn bumper_parts(bumper: &Bumper) -> Vec<Collision> {
+    let [cx, cy, cz] = bumper.centre_in_body_m;
+    let part = |name: String, shape, [x, y]: [f64; 2]| Collision {
+        name,
+        role: Role::Bumper,
+        shape,
+        centre_in_body_m: [cx + x, cy + y, cz],
+    };
+    match bumper.outline {
+        Outline::Ball => vec![part(
+            "bumper".to_owned(),
+            Shape::Sphere {
+                radius_m: bumper.radius_m,
             },
-            centre_in_body_m: [
-                cx,
-                cy,
-                params.bumper_contact_height_m() - params.platform_height_m(),
-            ],
-        }),
+            [0.0, 0.0],
+        )],
+        Outline::RoundedTriangle {
+            corners_m,
+            corner_radius_m,
+        } => {
+            let corners = corners_m.iter().enumerate().map(|(k, &corner)| {
+                let shape = Shape::Sphere {
+                    radius_m: corner_radius_m,
+                };
+                part(format!("bumper_corner_{}", k + 1), shape, corner)
+            });
+            let edges = (0..CHAINS).map(|k| {
+                let [ax, ay] = corners_m[k];
+                let [bx, by] = corners_m[(k + 1) % CHAINS];
+                let shape = Shape::Cylinder {
+                    radius_m: corner_radius_m,
+                    length_m: (bx - ax).hypot(by - ay),
+                    axis_yaw_rad: (by - ay).atan2(bx - ax) - std::f64::consts::FRAC_PI_2,
+                };
+                let middle = [0.5 * (ax + bx), 0.5 * (ay + by)];
+                part(format!("bumper_edge_{}", k + 1), shape, middle)
+            });
+            corners.chain(edges).collect()
+        }
     }
 }
 
@@ -251,7 +288,7 @@ fn link(params: &RobotParams, i: usize) -> Body {
             com_in_body_m: [params.d_m - params.p_m, 0.0, -params.h_m / 2.0],
             principal_inertia_kg_m2: params.link_inertia_kg_m2,
         },
-        collision: None,
+        collisions: Vec::new(),
     }
 }
 
@@ -264,20 +301,23 @@ fn wheel(params: &RobotParams, settings: &EngineSettings, i: usize) -> Body {
         WheelShape::Cylinder => Shape::Cylinder {
             radius_m,
             length_m: SimRobot::wheel_width_m(params),
+            axis_yaw_rad: 0.0,
         },
     };
+    let name = format!("wheel_{}", i + 1);
     Body {
-        name: format!("wheel_{}", i + 1),
+        name: name.clone(),
         inertial: Inertial {
             mass_kg: params.wheel_mass_kg,
             com_in_body_m: [0.0; 3],
             principal_inertia_kg_m2: params.wheel_inertia_kg_m2,
         },
-        collision: Some(Collision {
+        collisions: vec![Collision {
+            name,
             role: Role::Wheel,
             shape,
             centre_in_body_m: [0.0; 3],
-        }),
+        }],
     }
 }
 

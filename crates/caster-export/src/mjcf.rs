@@ -72,14 +72,8 @@ fn write_body(out: &mut String, robot: &RobotDescription, index: usize, depth: u
     );
     write_joints(out, robot, index, &pad);
     write_inertial(out, body, &pad);
-    if let Some(collision) = &body.collision {
-        write_geom(
-            out,
-            collision.name(body),
-            collision,
-            robot.wheel_friction,
-            &pad,
-        );
+    for collision in &body.collisions {
+        write_geom(out, collision, robot.wheel_friction, &pad);
     }
     let children: Vec<usize> = robot.children(index).map(|j| j.child).collect();
     for child in children {
@@ -136,21 +130,29 @@ fn write_inertial(out: &mut String, body: &Body, pad: &str) {
     );
 }
 
-fn write_geom(out: &mut String, name: &str, c: &Collision, mu: f64, pad: &str) {
+fn write_geom(out: &mut String, c: &Collision, mu: f64, pad: &str) {
     // MJCF's cylinder runs along its frame's z (size: radius, half-length):
-    // turned onto y, the axle.
+    // turned onto y, then about z by the axis's yaw. MJCF's default euler
+    // sequence is intrinsic x-y-z, Rx(a)·Ry(b)·Rz(c), which takes z to
+    // (sin b, −sin a cos b, cos a cos b): with a = π/2, b = yaw, the axle y
+    // turned by yaw (reversed, which a cylinder does not mind).
+    let name = &c.name;
     let (shape, euler) = match c.shape {
         Shape::Sphere { radius_m } => (
             format!("type=\"sphere\" size=\"{}\"", num(radius_m)),
-            "0 0 0",
+            "0 0 0".to_owned(),
         ),
-        Shape::Cylinder { radius_m, length_m } => (
+        Shape::Cylinder {
+            radius_m,
+            length_m,
+            axis_yaw_rad,
+        } => (
             format!(
                 "type=\"cylinder\" size=\"{} {}\"",
                 num(radius_m),
                 num(0.5 * length_m)
             ),
-            "1.5707963267948966 0 0",
+            format!("1.5707963267948966 {} 0", num(axis_yaw_rad)),
         ),
     };
     let ((contype, conaffinity), mu) = match c.role {

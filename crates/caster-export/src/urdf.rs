@@ -58,26 +58,34 @@ fn write_link(out: &mut String, body: &Body) {
         num(izz)
     );
     out.push_str("    </inertial>\n");
-    if let Some(collision) = &body.collision {
-        write_collision(out, collision.name(body), collision);
+    for collision in &body.collisions {
+        write_collision(out, collision);
     }
     out.push_str("  </link>\n");
 }
 
-fn write_collision(out: &mut String, name: &str, c: &Collision) {
-    // URDF's cylinder runs along its frame's z: turned onto y (the axle).
+fn write_collision(out: &mut String, c: &Collision) {
+    // URDF's cylinder runs along its frame's z: turned onto y (roll π/2),
+    // then about z by the axis's yaw (rpy is fixed-axis: Rz(yaw)·Rx(π/2)).
     let (geometry, rpy) = match c.shape {
-        Shape::Sphere { radius_m } => (format!("<sphere radius=\"{}\"/>", num(radius_m)), "0 0 0"),
-        Shape::Cylinder { radius_m, length_m } => (
+        Shape::Sphere { radius_m } => (
+            format!("<sphere radius=\"{}\"/>", num(radius_m)),
+            "0 0 0".to_owned(),
+        ),
+        Shape::Cylinder {
+            radius_m,
+            length_m,
+            axis_yaw_rad,
+        } => (
             format!(
                 "<cylinder radius=\"{}\" length=\"{}\"/>",
                 num(radius_m),
                 num(length_m)
             ),
-            "1.5707963267948966 0 0",
+            format!("1.5707963267948966 0 {}", num(axis_yaw_rad)),
         ),
     };
-    let _ = writeln!(out, "    <collision name=\"{}\">", checked_name(name));
+    let _ = writeln!(out, "    <collision name=\"{}\">", checked_name(&c.name));
     let _ = writeln!(
         out,
         "      <origin xyz=\"{}\" rpy=\"{rpy}\"/>",

@@ -35,7 +35,7 @@ pub enum RunError {
     /// energy). A blow-up and a bounce that gives back a little more than
     /// it took both end here; the message says by how much.
     #[error(
-        "the simulation gained energy: kinetic energy grew from {start_j} J to {now_j} J ({:+.2} %; nothing in a scene adds energy, and a run stops beyond {:+.0} %)",
+        "the simulation gained energy: kinetic energy grew from {start_j:.6} J to {now_j:.6} J ({:+.2} %; nothing in a scene adds energy, and a run stops beyond {:+.0} %)",
         100.0 * (now_j / start_j - 1.0),
         100.0 * (ENERGY_GROWTH_LIMIT - 1.0)
     )]
@@ -67,6 +67,10 @@ pub enum RunError {
     /// The free (wheels-sliding) effective mass could not be computed.
     #[error("cannot compute the free effective mass: {0}")]
     FreeMass(ModelError),
+    /// The bumper has no single contact with the wall (a scene built in
+    /// code: a file with such a wall is refused where it is read).
+    #[error("no single bumper contact: {0}")]
+    Bumper(crate::scene::BumperError),
     /// The spatial model (free root) has no single answer for this impact.
     #[error("spatial model: {0}")]
     Spatial(caster_model::spatial::SpatialError),

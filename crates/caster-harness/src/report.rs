@@ -61,6 +61,9 @@ pub struct WallGeometry {
     pub bumper_centre_in_body_m: [f64; 2],
     /// Contact point on the bumper, body frame, from C (m).
     pub contact_in_body_m: [f64; 2],
+    /// The bumper's outline (for observers that draw it).
+    #[serde(skip)]
+    pub bumper: caster_sim::Bumper,
 }
 
 /// The phase of a scene.

@@ -28,8 +28,9 @@ use crate::predict::{compare, contact_normal_velocity, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
-use crate::scene::{RestitutionMode, Scene, contact_point_in_body};
+use crate::scene::{RestitutionMode, Scene};
 use crate::spatial::predict_spatial;
+use caster_sim::Bumper;
 use caster_sim::steps::{steps_in, steps_within};
 
 /// What happens in a scene, step by step: for recordings (the viewer crate
@@ -205,7 +206,12 @@ impl<'a, S: Subject> Run<'a, S> {
         let offset = scene.wall.bumper_offset_m;
         let bumper_radius = self.robot.bumper_radius_m();
         let normal = report.normal_in_body;
-        let contact_in_body = contact_point_in_body(offset, bumper_radius, normal);
+        let bumper = Bumper::new(&scene.robot, &scene.engine, offset)
+            .map_err(|e| RunError::Bumper(e.into()))?;
+        let touch = bumper
+            .wall_touch(normal)
+            .map_err(|e| RunError::Bumper(e.into()))?;
+        let contact_in_body = touch.point_in_body_m;
         report.contact_in_body_m = contact_in_body;
         let engine_e = self.engine_restitution();
         self.robot
@@ -219,9 +225,11 @@ impl<'a, S: Subject> Run<'a, S> {
         let b = rotate(state.heading_rad, offset);
         let bumper_world = [state.position_m[0] + b[0], state.position_m[1] + b[1]];
         let gap = scene.wall.gap_steps * self.approach_normal_speed(normal) * scene.engine.dt_s;
+        // `gap` behind the contact point along the normal: the bumper's
+        // reach from its centre (its radius for the ball) plus the gap.
         let point_m = [
-            bumper_world[0] - n_world[0] * (bumper_radius + gap),
-            bumper_world[1] - n_world[1] * (bumper_radius + gap),
+            bumper_world[0] - n_world[0] * (touch.reach_m + gap),
+            bumper_world[1] - n_world[1] * (touch.reach_m + gap),
         ];
         let material = WallMaterial {
             restitution: engine_e,
@@ -236,6 +244,7 @@ impl<'a, S: Subject> Run<'a, S> {
             bumper_radius_m: bumper_radius,
             bumper_centre_in_body_m: offset,
             contact_in_body_m: contact_in_body,
+            bumper,
         };
         self.observer.setup(&self.robot, scene, &wall);
         self.robot.set_twist(&scene.twist_in_body());

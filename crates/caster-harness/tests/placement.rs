@@ -49,15 +49,22 @@ fn settling(scenes: &[(String, Scene)]) -> Vec<(String, Scene)> {
     with(scenes, |s| s.run.start = Start::Settle)
 }
 
-/// `|(Δv_x, Δv_y, Δω·|ρ|)| / |v_C⁻|`: the twists' difference as velocities at
-/// the contact point `ρ`, against the approach speed.
+/// `|(Δv_x, Δv_y, Δω·|ρ|)|`, the twists' difference as velocities at the
+/// contact point `ρ`, against the larger of the approach speed `|v_C⁻|` and
+/// the post-impact twist at the contact `|(v_x⁺, v_y⁺, ω⁺·|ρ|)|`: a corner
+/// hit leaves the robot spinning at three times its approach speed at the
+/// contact, and its twist is as precise relative to that; elsewhere the
+/// approach speed is the larger.
 fn twist_rel(a: &SceneReport, b: &SceneReport) -> f64 {
     let (ma, mb) = (a.sim.as_ref().unwrap(), b.sim.as_ref().unwrap());
     let lever = a.contact_in_body_m[0].hypot(a.contact_in_body_m[1]);
     let d: Vec<f64> = (0..3)
         .map(|i| ma.twist_after[i] - mb.twist_after[i])
         .collect();
-    let speed = ma.twist_before[0].hypot(ma.twist_before[1]);
+    let after = &ma.twist_after;
+    let speed = ma.twist_before[0]
+        .hypot(ma.twist_before[1])
+        .max(Vector3::new(after[0], after[1], after[2] * lever).norm());
     Vector3::new(d[0], d[1], d[2] * lever).norm() / speed
 }
 

@@ -54,7 +54,6 @@ struct Ids {
     platform: usize,
     links: [usize; CHAINS],
     wheels: [usize; CHAINS],
-    bumper_geom: usize,
     wheel_geoms: [usize; CHAINS],
     ground_geom: usize,
     wall_geom: usize,
@@ -93,6 +92,8 @@ pub struct MujocoRobot {
     settings: EngineSettings,
     mujoco: MujocoSettings,
     ids: Ids,
+    /// The bumper's geoms (one ball, or a rounded triangle's six parts).
+    bumper_geoms: Vec<usize>,
     wall: Option<Wall>,
     bumper_restitution: f64,
     bumper_combine: CombineRule,
@@ -130,7 +131,20 @@ impl MujocoRobot {
         let compiled = Box::new(
             MjModel::from_xml_string(&mjcf).map_err(|e| SimError::Load(format!("MuJoCo: {e}")))?,
         );
+        let bumper_parts: Vec<&str> = description.bodies[0]
+            .collisions
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
         let ids = Ids::find(&compiled, settings.root)?;
+        let bumper_geoms = bumper_parts
+            .iter()
+            .map(|n| {
+                compiled
+                    .name_to_id(MjtObjBase::mjOBJ_GEOM, n)
+                    .ok_or_else(|| SimError::Load(format!("the exported MJCF has no {n}")))
+            })
+            .collect::<Result<_, _>>()?;
         let data = MjData::new(compiled.clone());
         let mut robot = Self {
             compiled,
@@ -139,6 +153,7 @@ impl MujocoRobot {
             settings: *settings,
             mujoco: *mujoco,
             ids,
+            bumper_geoms,
             wall: None,
             bumper_restitution: 0.0,
             bumper_combine: CombineRule::Max,
@@ -237,6 +252,13 @@ impl MujocoRobot {
                 MjtCone::mjCONE_PYRAMIDAL as i32
             };
             opt.impratio = m.impratio;
+            // The wall is moved at run time (`geom_pos`), but MuJoCo's
+            // midphase prunes the pairs of two many-geom bodies (the world's
+            // ground and wall, a rounded-triangle bumper's six parts) with
+            // bounding boxes compiled where the wall was parked: it would
+            // never meet the bumper. The midphase only prunes, so turning it
+            // off changes which pairs are tested, never a contact.
+            opt.disableflags |= MjtDisableBit::mjDSBL_MIDPHASE as i32;
             opt.noslip_iterations = i32::try_from(m.noslip_iterations).unwrap_or(i32::MAX);
         }
         let damping = self.settings.joint_damping;
@@ -244,7 +266,7 @@ impl MujocoRobot {
             model.dof_damping_mut()[*j] = damping;
         }
         let solref = crate::wall_solref(self.wall_contact(), m.wall_timeconst_at(dt));
-        for g in [self.ids.bumper_geom, self.ids.wall_geom] {
+        for &g in self.bumper_geoms.iter().chain([&self.ids.wall_geom]) {
             model.geom_solref_mut()[g] = solref;
             model.geom_solimp_mut()[g] = m.wall_solimp;
         }
@@ -295,7 +317,7 @@ impl Ids {
             platform: body("platform")?,
             links: each(&body, "link")?,
             wheels: each(&body, "wheel")?,
-            bumper_geom: geom("bumper")?,
+
             wheel_geoms: each(&geom, "wheel")?,
             ground_geom: geom("ground")?,
             wall_geom: geom("wall")?,

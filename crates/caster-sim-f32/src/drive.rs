@@ -157,7 +157,10 @@ impl UrdfRobot {
 
     /// Set the bumper's restitution and combine rule.
     pub fn set_bumper_restitution(&mut self, restitution: f64, rule: caster_sim::CombineRule) {
-        if let Some(c) = self.world.colliders.get_mut(self.bumper) {
+        for h in &self.bumper {
+            let Some(c) = self.world.colliders.get_mut(*h) else {
+                continue;
+            };
             c.set_restitution(restitution as Real);
             c.set_restitution_combine_rule(combine(rule));
         }

@@ -79,8 +79,8 @@ pub struct UrdfRobot {
     platform: RigidBodyHandle,
     links: [RigidBodyHandle; CHAINS],
     wheels: [RigidBodyHandle; CHAINS],
-    /// The bumper collider.
-    bumper: ColliderHandle,
+    /// The bumper's colliders (one ball, or a rounded triangle's six parts).
+    bumper: Vec<ColliderHandle>,
     /// The ground collider.
     ground: ColliderHandle,
     /// The wheels' colliders.
@@ -155,7 +155,7 @@ impl UrdfRobot {
             platform: loaded.bodies[0],
             links: [loaded.bodies[1], loaded.bodies[2], loaded.bodies[3]],
             wheels: [loaded.bodies[4], loaded.bodies[5], loaded.bodies[6]],
-            bumper: loaded.bumper,
+            bumper: loaded.bumper.clone(),
             ground,
             wheel_colliders: loaded.wheel_colliders,
             wall: None,
@@ -194,7 +194,10 @@ impl UrdfRobot {
     /// simulated robot's colliders have and URDF cannot carry.
     fn set_materials(&mut self, loaded: &Loaded) {
         let s = self.settings;
-        if let Some(c) = self.world.colliders.get_mut(loaded.bumper) {
+        for h in &loaded.bumper {
+            let Some(c) = self.world.colliders.get_mut(*h) else {
+                continue;
+            };
             c.set_friction(0.0);
             c.set_friction_combine_rule(CoefficientCombineRule::Min);
             c.set_restitution(0.0);
@@ -365,7 +368,7 @@ impl Clone for UrdfRobot {
             platform: self.platform,
             links: self.links,
             wheels: self.wheels,
-            bumper: self.bumper,
+            bumper: self.bumper.clone(),
             ground: self.ground,
             wheel_colliders: self.wheel_colliders,
             wall: self.wall,
@@ -392,10 +395,10 @@ impl std::fmt::Debug for UrdfRobot {
 }
 
 /// What loading the URDF inserted: the seven bodies in description order,
-/// the bumper and the wheels' colliders.
+/// the bumper's and the wheels' colliders.
 struct Loaded {
     bodies: [RigidBodyHandle; 7],
-    bumper: ColliderHandle,
+    bumper: Vec<ColliderHandle>,
     wheel_colliders: [ColliderHandle; CHAINS],
 }
 
@@ -454,9 +457,28 @@ fn load(
             body(5)?,
             body(6)?,
         ],
-        bumper: collider(0)?,
+        bumper: bumper_colliders(&handles, description)?,
         wheel_colliders: [collider(4)?, collider(5)?, collider(6)?],
     })
+}
+
+/// The platform's colliders, the bumper's parts, as many as the
+/// description has.
+fn bumper_colliders(
+    handles: &rapier3d_urdf::UrdfRobotHandles<Option<MultibodyJointHandle>>,
+    description: &RobotDescription,
+) -> Result<Vec<ColliderHandle>, SimError> {
+    let parts: Vec<ColliderHandle> = handles
+        .links
+        .first()
+        .map(|l| l.colliders.iter().map(|c| c.handle).collect())
+        .unwrap_or_default();
+    if parts.is_empty() || parts.len() != description.bodies[0].collisions.len() {
+        return Err(SimError::Joint(
+            "the URDF's bumper parts are not all on the platform after loading",
+        ));
+    }
+    Ok(parts)
 }
 
 /// Every body's mass properties from the file's `<inertial>` (mass, centre

@@ -169,12 +169,15 @@ impl UrdfRobot {
         })
     }
 
-    /// The step's impulses between the bumper and the wall (zero before the
-    /// wall exists or without contact).
+    /// The step's impulses between the bumper (all its parts) and the wall
+    /// (zero before the wall exists or without contact).
     #[must_use]
     pub fn wall_impulse(&self) -> PairImpulse {
         self.wall.map_or_else(PairImpulse::default, |wall| {
-            self.pair_impulse(self.bumper, wall)
+            self.bumper
+                .iter()
+                .map(|part| self.pair_impulse(*part, wall))
+                .sum()
         })
     }
 

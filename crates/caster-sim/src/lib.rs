@@ -7,17 +7,20 @@
 //! physics are explicit in [`EngineSettings`]. See `docs/simulation.md`.
 #![warn(missing_docs)]
 
+pub mod bumper;
 pub mod robot;
 pub mod settings;
 pub mod steps;
 
+pub use bumper::{Bumper, Outline};
 pub use robot::{
     ChainState, EngineRecord, IMPULSE_REST_SETTLE_S, PLACE_CYLINDER, PairImpulse, Placement,
     RAPIER_VERSION, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
     SimError, SimRobot, SimState, StateReads, WallMaterial,
 };
 pub use settings::{
-    CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice, WheelShape,
+    BumperShape, CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice,
+    WheelShape,
 };
 
 /// The engine's collider handle (the bumper's, a wall's).

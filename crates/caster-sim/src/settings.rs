@@ -91,6 +91,46 @@ pub enum WheelShape {
     Cylinder,
 }
 
+/// The bumper's outline seen from above: the `[engine] bumper` key. Either
+/// shape touches only walls, at the bumper height, and contains the ball of
+/// [`crate::SimRobot::bumper_radius`] (so no wheel or link reaches a wall
+/// first); `docs/engines.md`, "The bumper".
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum BumperShape {
+    /// A ball (the default): every wall contact is one point on the ball,
+    /// along the wall normal from its centre.
+    #[default]
+    Ball,
+    /// An equilateral triangle with rounded corners (a flat triangle swept
+    /// by a ball of `corner_radius_m`, parry's `RoundShape<Triangle>`), as
+    /// on many three-caster bases. Its inscribed circle is the ball
+    /// bumper's, so its corners reach further: a wall met by a corner gets
+    /// one contact point off the line of travel, and the impact spins the robot.
+    #[serde(rename_all = "snake_case")]
+    RoundedTriangle {
+        /// The corners' radius (m), in `(0, the ball bumper's radius)`.
+        corner_radius_m: f64,
+        /// Direction of the first corner from the bumper's centre, body
+        /// frame, degrees from `x` (default 90: towards `+y`).
+        #[serde(default = "default_first_corner_deg")]
+        first_corner_deg: f64,
+    },
+}
+
+fn default_first_corner_deg() -> f64 {
+    90.0
+}
+
+impl BumperShape {
+    /// The default shape (for `skip_serializing_if`: records of ball-bumper
+    /// runs stay as they were before the shape was a setting).
+    #[must_use]
+    pub fn is_ball(&self) -> bool {
+        *self == Self::Ball
+    }
+}
+
 /// How two colliders' coefficients combine (Rapier's `CoefficientCombineRule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -165,6 +205,9 @@ pub struct EngineSettings {
     pub contact_recycling: bool,
     /// Clearance added to the bumper beyond the farthest wheel reach (m).
     pub bumper_clearance_m: f64,
+    /// The bumper's outline (left out of records while it is the ball).
+    #[serde(skip_serializing_if = "BumperShape::is_ball")]
+    pub bumper: BumperShape,
     /// Platform roll and pitch inertia (kg·m²), used only with a free root.
     /// `None`: a thin disc of radius `R`, `¼ m_pl R²`.
     pub platform_roll_pitch_inertia_kg_m2: Option<f64>,
@@ -190,6 +233,7 @@ impl Default for EngineSettings {
             joint_damping: 0.0,
             contact_recycling: true,
             bumper_clearance_m: 0.01,
+            bumper: BumperShape::Ball,
             platform_roll_pitch_inertia_kg_m2: None,
             subject: SubjectChoice::All,
         }
@@ -287,6 +331,26 @@ impl EngineSettings {
                 self.bumper_clearance_m.to_string(),
                 "a number > 0 (m)",
             );
+        }
+        if let BumperShape::RoundedTriangle {
+            corner_radius_m,
+            first_corner_deg,
+        } = self.bumper
+        {
+            if !(corner_radius_m.is_finite() && corner_radius_m > 0.0) {
+                return err(
+                    "bumper.corner_radius_m",
+                    corner_radius_m.to_string(),
+                    "a number > 0 (m), below the ball bumper's radius",
+                );
+            }
+            if !first_corner_deg.is_finite() {
+                return err(
+                    "bumper.first_corner_deg",
+                    first_corner_deg.to_string(),
+                    "a finite angle (degrees)",
+                );
+            }
         }
         if let Some(i) = self.platform_roll_pitch_inertia_kg_m2
             && !(i.is_finite() && i > 0.0)

@@ -9,7 +9,7 @@ use caster_model::{WallContact, WheelDynamics};
 use caster_sim::{RootMode, SimRobot};
 use nalgebra::{Vector2, Vector3};
 
-use caster_harness::scene::{contact_point_in_body, normal_in_body, travel_in_body};
+use caster_harness::scene::{normal_in_body, travel_in_body, wall_touch};
 use caster_harness::spatial::predict_at;
 use caster_harness::{RestCache, run_scene_cached};
 
@@ -201,9 +201,12 @@ fn analytic(
     let travel = Vector2::from(travel_in_body(p.direction_deg));
     let normal = normal_in_body(p.direction_deg, p.incidence_deg);
     let offset = plan.sweep.wall.bumper_offset_m;
-    let bumper_radius = SimRobot::bumper_radius(params, &plan.engine_at(p), offset);
+    let engine = plan.engine_at(p);
+    let bumper_radius = SimRobot::bumper_radius(params, &engine, offset);
+    let touch = wall_touch(params, &engine, offset, normal)
+        .map_err(|e| format!("the bumper refused the point: {e}"))?;
     let contact = WallContact {
-        contact_in_body: Vector2::from(contact_point_in_body(offset, bumper_radius, normal)),
+        contact_in_body: Vector2::from(touch.point_in_body_m),
         normal_in_body: Vector2::from(normal),
         restitution: p.restitution,
     };

@@ -150,14 +150,20 @@ pub fn parse_located<T: serde::de::DeserializeOwned>(
 }
 
 /// A [`SceneError`] at the place `key` of `[table]` is set (`table = ""`
-/// for the top level, `key = ""` for the table itself). A key left out of
+/// for the top level, `key = ""` for the table itself; a dotted `key` is a
+/// path into nested tables). A key left out of
 /// the file (its value a default) is reported at the start of its table's
 /// line, and a table left out at 1:1.
 #[must_use]
 pub fn error_at(text: &str, origin: &str, table: &str, key: &str, message: String) -> SceneError {
     let parsed = DeTable::parse(text).ok();
     let root = parsed.as_ref().map(toml::Spanned::get_ref);
-    let path: Vec<&str> = [table, key].into_iter().filter(|s| !s.is_empty()).collect();
+    // A dotted key (`bumper.corner_radius_m`) is a path into nested tables.
+    let path: Vec<&str> = [table, key]
+        .into_iter()
+        .flat_map(|s| s.split('.'))
+        .filter(|s| !s.is_empty())
+        .collect();
     let at_key = root.and_then(|t| key_span(t, &path));
     let (line, column) = match at_key {
         Some(span) => line_col(text, span.start),
@@ -188,6 +194,13 @@ mod tests {
     fn a_key_under_a_table_header_is_found_at_its_line() {
         let text = "description = \"x\"\n[robot]\nd_m = 0.02\n";
         assert_eq!(at(text, "robot", "d_m"), (3, 1));
+    }
+
+    #[test]
+    fn a_dotted_key_is_found_in_its_nested_inline_table() {
+        let text =
+            "description = \"x\"\n[engine]\nbumper = { shape = \"ball\", corner_radius_m = 0.9 }\n";
+        assert_eq!(at(text, "engine", "bumper.corner_radius_m"), (3, 28));
     }
 
     #[test]

@@ -12,6 +12,7 @@ use std::path::Path;
 use caster_model::RobotParams;
 use caster_model::planar::rotate;
 use caster_sim::EngineSettings;
+use caster_sim::bumper::{Bumper, TouchError, WallTouch};
 use serde::{Deserialize, Serialize};
 
 pub use limits::{DEFAULT_SETTLE_DT_S, DEFAULT_SETTLE_S, RunLimits, Start};
@@ -78,19 +79,32 @@ pub fn normal_in_body(direction_deg: f64, incidence_deg: f64) -> [f64; 2] {
     rotate(incidence_deg.to_radians(), [-travel[0], -travel[1]])
 }
 
-/// The contact point on a round bumper of radius `bumper_radius_m` centred
-/// at `bumper_offset_m` from `C` (body frame), for a wall of inward normal
-/// `normal_in_body`: the bumper's point furthest along `−n`.
-#[must_use]
-pub fn contact_point_in_body(
+/// Where a wall of inward normal `normal_in_body` first touches the bumper
+/// a robot built from `robot` and `engine` carries at `bumper_offset_m`:
+/// parry's contact query against the wall's half-space
+/// ([`caster_sim::Bumper::wall_touch`]), the same bumper every subject builds.
+///
+/// # Errors
+/// The bumper's shape cannot be built, or the wall would meet a whole edge.
+pub fn wall_touch(
+    robot: &RobotParams,
+    engine: &EngineSettings,
     bumper_offset_m: [f64; 2],
-    bumper_radius_m: f64,
     normal_in_body: [f64; 2],
-) -> [f64; 2] {
-    [
-        bumper_offset_m[0] - bumper_radius_m * normal_in_body[0],
-        bumper_offset_m[1] - bumper_radius_m * normal_in_body[1],
-    ]
+) -> Result<WallTouch, BumperError> {
+    let bumper = Bumper::new(robot, engine, bumper_offset_m)?;
+    Ok(bumper.wall_touch(normal_in_body)?)
+}
+
+/// Why a scene's bumper has no single contact with its wall.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BumperError {
+    /// The bumper's setting does not fit the robot.
+    #[error("engine.{} = {}: expected {}", .0.field, .0.value, .0.expected)]
+    Shape(#[from] caster_sim::SettingsError),
+    /// The wall would meet an edge, or parry found no contact.
+    #[error(transparent)]
+    Touch(#[from] TouchError),
 }
 
 /// The robot's state as it approaches the wall.
@@ -296,7 +310,37 @@ impl Scene {
             }
             _ => {}
         }
+        scene.check_bumper(text, origin)?;
         Ok(scene)
+    }
+
+    /// The bumper fits the robot and meets the wall at one point.
+    fn check_bumper(&self, text: &str, origin: &str) -> Result<(), SceneError> {
+        match wall_touch(
+            &self.robot,
+            &self.engine,
+            self.wall.bumper_offset_m,
+            self.normal_in_body(),
+        ) {
+            Ok(_) => Ok(()),
+            Err(BumperError::Shape(e)) => Err(error_at(
+                text,
+                origin,
+                "engine",
+                e.field,
+                BumperError::Shape(e.clone()).to_string(),
+            )),
+            Err(BumperError::Touch(why)) => Err(error_at(
+                text,
+                origin,
+                "wall",
+                "incidence_deg",
+                format!(
+                    "wall.incidence_deg = {} with approach.direction_deg = {}: {why}; expected a direction of travel and incidence that meet a corner",
+                    self.wall.incidence_deg, self.approach.direction_deg
+                ),
+            )),
+        }
     }
 
     /// Read a scene file.

@@ -191,7 +191,11 @@ impl MujocoRobot {
                 None
             }
         };
-        if let Some(s) = sign(ids.bumper_geom, ids.wall_geom) {
+        if let Some(s) = self
+            .bumper_geoms
+            .iter()
+            .find_map(|&part| sign(part, ids.wall_geom))
+        {
             return Some((Pair::Wall, s));
         }
         (0..CHAINS)

@@ -91,17 +91,8 @@ impl SimRobot {
         let ground = insert_ground(&mut world, settings);
         let (platform, world_from_platform) =
             insert_platform(&mut world, params, settings, placement);
-        let bumper_radius_m = Self::bumper_radius(params, settings, bumper_centre_in_body_m);
-        let bumper = insert_bumper(
-            &mut world,
-            platform,
-            bumper_radius_m,
-            [
-                bumper_centre_in_body_m[0],
-                bumper_centre_in_body_m[1],
-                params.bumper_contact_height_m() - Self::platform_height_m(params),
-            ],
-        );
+        let bumper_geometry = Bumper::new(params, settings, bumper_centre_in_body_m)?;
+        let bumper = insert_bumper(&mut world, platform, &bumper_geometry);
         if settings.root == RootMode::HeldLevel {
             hold_level(
                 &mut world,
@@ -136,8 +127,7 @@ impl SimRobot {
             ground,
             bumper,
             wheel_colliders,
-            bumper_radius_m,
-            bumper_centre_in_body_m,
+            bumper_geometry,
             phi0_rad: placement.phi_rad,
             dofs: DofLayout {
                 platform: 0,
@@ -258,21 +248,17 @@ fn insert_platform(
     (platform, world_from_platform)
 }
 
-/// The massless ball bumper on the platform, touching only walls; its centre
-/// (and so its contact with a vertical wall) at the bumper height.
+/// The massless bumper on the platform (ball or rounded triangle), touching
+/// only walls; its centre (and so its contact with a vertical wall) at the
+/// bumper height.
 fn insert_bumper(
     world: &mut PhysicsWorld,
     platform: RigidBodyHandle,
-    radius_m: f64,
-    centre_in_body_m: [f64; 3],
+    bumper: &Bumper,
 ) -> ColliderHandle {
     world.insert_collider(
-        ColliderBuilder::ball(radius_m)
-            .translation(v3(
-                centre_in_body_m[0],
-                centre_in_body_m[1],
-                centre_in_body_m[2],
-            ))
+        ColliderBuilder::new(bumper.shape())
+            .position(bumper.pose_in_body())
             .density(0.0)
             .friction(0.0)
             .friction_combine_rule(CoefficientCombineRule::Min)

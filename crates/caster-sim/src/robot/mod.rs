@@ -14,7 +14,8 @@
 //! - Every body's origin is its centre of mass; masses and inertia tensors
 //!   are set explicitly from `RobotParams` (colliders have zero density).
 //! - Colliders: the wheels (ball or cylinder of radius `r`) touch only the
-//!   ground; a ball bumper on the platform, large enough that no wheel or
+//!   ground; a bumper on the platform (a ball, or a rounded triangle
+//!   containing that ball: [`crate::bumper`]), large enough that no wheel or
 //!   link reaches a wall first, touches only walls. Links have no collider.
 
 use caster_model::RobotParams;
@@ -22,6 +23,7 @@ use caster_model::kinematics::CHAINS;
 use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
+use crate::bumper::Bumper;
 use crate::settings::{EngineSettings, Joints, RootMode, SettingsError, WheelShape};
 
 mod build;
@@ -192,6 +194,21 @@ pub struct PairImpulse {
     pub points: usize,
 }
 
+/// Impulses on several colliders of one body against the same other (a
+/// bumper made of several parts against a wall) add up.
+impl std::iter::Sum for PairImpulse {
+    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Self::default(), |a, b| Self {
+            normal_n_s: a.normal_n_s + b.normal_n_s,
+            normal_on_first_in_world: std::array::from_fn(|k| {
+                a.normal_on_first_in_world[k] + b.normal_on_first_in_world[k]
+            }),
+            tangential_n_s: a.tangential_n_s + b.tangential_n_s,
+            points: a.points + b.points,
+        })
+    }
+}
+
 /// The robot in a Rapier world.
 pub struct SimRobot {
     /// The Rapier world (public so that tests and the harness can inspect it).
@@ -208,8 +225,7 @@ pub struct SimRobot {
     pub bumper: ColliderHandle,
     /// The wheel colliders.
     pub wheel_colliders: [ColliderHandle; CHAINS],
-    bumper_radius_m: f64,
-    bumper_centre_in_body_m: [f64; 2],
+    bumper_geometry: Bumper,
     phi0_rad: [f64; CHAINS],
     dofs: DofLayout,
     time_s: f64,
@@ -254,8 +270,7 @@ impl Clone for SimRobot {
             ground: self.ground,
             bumper: self.bumper,
             wheel_colliders: self.wheel_colliders,
-            bumper_radius_m: self.bumper_radius_m,
-            bumper_centre_in_body_m: self.bumper_centre_in_body_m,
+            bumper_geometry: self.bumper_geometry,
             phi0_rad: self.phi0_rad,
             dofs: self.dofs,
             time_s: self.time_s,
@@ -269,7 +284,7 @@ impl std::fmt::Debug for SimRobot {
         f.debug_struct("SimRobot")
             .field("time_s", &self.time_s)
             .field("settings", &self.settings)
-            .field("bumper_radius_m", &self.bumper_radius_m)
+            .field("bumper_geometry", &self.bumper_geometry)
             .field("state", &self.state())
             .finish_non_exhaustive()
     }
@@ -337,16 +352,22 @@ impl SimRobot {
         &self.settings
     }
 
-    /// Bumper radius (m).
+    /// Bumper radius: its inscribed circle's (m).
     #[must_use]
     pub fn bumper_radius_m(&self) -> f64 {
-        self.bumper_radius_m
+        self.bumper_geometry.radius_m
     }
 
     /// Bumper centre, body frame (m).
     #[must_use]
     pub fn bumper_centre_in_body_m(&self) -> [f64; 2] {
-        self.bumper_centre_in_body_m
+        self.bumper_geometry.centre_xy_m()
+    }
+
+    /// The bumper's outline and where it is.
+    #[must_use]
+    pub fn bumper_geometry(&self) -> &Bumper {
+        &self.bumper_geometry
     }
 
     /// Simulated time (s).
