@@ -33,6 +33,8 @@ pub struct BuildSpec<'a> {
     pub placement: &'a Placement,
     /// Bumper centre offset from `C`, body frame (m).
     pub bumper_offset_m: [f64; 2],
+    /// MuJoCo's own settings (read by the `mujoco` subject only).
+    pub mujoco: &'a caster_mujoco::MujocoSettings,
 }
 
 /// What a subject's own bounce (`restitution_mode = "engine"`) is judged

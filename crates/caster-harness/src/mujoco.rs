@@ -1,9 +1,10 @@
 //! The `mujoco` subject (cargo feature `mujoco`): the robot exported as
 //! MJCF and compiled by MuJoCo 3.17.0 (`caster-mujoco`), with MuJoCo's
-//! contact settings of [`caster_mujoco::MujocoSettings::default`].
+//! contact settings of the scene's `[mujoco]` table
+//! ([`caster_mujoco::MujocoSettings`], its defaults when left out).
 
 use caster_model::RobotParams;
-use caster_mujoco::{MujocoRobot, MujocoSettings};
+use caster_mujoco::MujocoRobot;
 use caster_sim::{
     CombineRule, PairImpulse, Pose, RestRecord, SimError, SimState, WallMaterial, WheelShape,
 };
@@ -64,7 +65,7 @@ impl Subject for Mujoco {
             spec.settings,
             spec.placement,
             spec.bumper_offset_m,
-            &MujocoSettings::default(),
+            spec.mujoco,
         )?;
         Ok(Self {
             robot,

@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use caster_model::RobotParams;
+use caster_mujoco::MujocoSettings;
 use caster_sim::{EngineSettings, Placement, RestRecord};
 use serde::Serialize;
 
@@ -50,6 +51,10 @@ pub struct RestSpec {
     pub settings: EngineSettings,
     /// Placement or settling.
     pub method: RestMethod,
+    /// MuJoCo's own settings (they change how the `mujoco` subject comes to
+    /// rest; left out of the key while they are the defaults).
+    #[serde(skip_serializing_if = "MujocoSettings::is_default")]
+    pub mujoco: MujocoSettings,
 }
 
 impl RestSpec {
@@ -74,6 +79,7 @@ impl RestSpec {
                 ..scene.engine
             },
             method,
+            mujoco: scene.mujoco,
         }
     }
 
@@ -114,6 +120,7 @@ impl RestSpec {
             settings: &self.settings,
             placement: &placement,
             bumper_offset_m: self.bumper_offset_m,
+            mujoco: &self.mujoco,
         })
         .map_err(RunError::Build)?;
         if self.method == RestMethod::Place {

@@ -265,3 +265,66 @@ fn a_shared_settled_robot_gives_the_same_reports_bit_for_bit() {
     }
     assert_eq!((cache.misses(), cache.hits()), (2, 2));
 }
+
+/// A scene's `[mujoco]` table is MuJoCo's alone: the Rapier multibody's
+/// report is the same with or without it (bit for bit, as JSON), and a
+/// value MuJoCo refuses is refused where the scene is read, by key.
+#[test]
+fn the_mujoco_table_reaches_no_rapier_subject_and_is_checked_by_key() {
+    let plain = scene("restitution = 0.0\n");
+    let with = Scene::from_toml_str(
+        &format!(
+            "{BASE}restitution = 0.0\n{ENGINE}[mujoco]\nwall_timeconst_steps = 8\nimpratio = 10\n"
+        ),
+        "test.toml",
+    )
+    .unwrap();
+    assert_ne!(plain.mujoco, with.mujoco);
+    let json = |s: &Scene| {
+        let r = run_scene("s", s);
+        serde_json::to_string(&r.sim).unwrap()
+    };
+    assert_eq!(json(&plain), json(&with));
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n{ENGINE}[mujoco]\nwall_timeconst_steps = 1\n"
+    ));
+    assert!(
+        e.starts_with("bad.toml:12:1:") && e.contains("mujoco.wall_timeconst_steps = 1"),
+        "{e}"
+    );
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n{ENGINE}[mujoco]\nwall_solimp = [0.9, 1.5, 0.001, 0.5, 2]\n"
+    ));
+    assert!(
+        e.contains("mujoco.wall_solimp") && e.contains("in (0, 1)"),
+        "{e}"
+    );
+}
+
+/// On MuJoCo the table is in force: a softer wall (eight steps, not two)
+/// moves the plastic impulse, and the record's wall `solref` is the softer
+/// damper's (`−B`, `B = 2/τ`: 1000 at τ = 2 ms, 4000 at 0.5 ms).
+#[cfg(feature = "mujoco")]
+#[test]
+fn the_mujoco_table_is_in_force_on_mujoco() {
+    use caster_harness::{Mujoco, NoObserver, run_scene_on};
+    let plain = scene("restitution = 0.0\n");
+    let mut soft = plain.clone();
+    soft.mujoco.wall_timeconst_steps = 8.0;
+    let run = |s: &Scene| run_scene_on::<Mujoco>("s", s, &mut NoObserver);
+    let (a, b) = (run(&plain), run(&soft));
+    let impulse = |r: &caster_harness::SceneReport| r.sim.as_ref().unwrap().impulse_n_s;
+    let (ja, jb) = (impulse(&a), impulse(&b));
+    assert!(ja != jb, "{ja} N·s either way");
+    let record = |r: &caster_harness::SceneReport| serde_json::to_string(&r.engine).unwrap();
+    assert!(
+        record(&a).contains("\"wall_solref\":[-0.0,-4000.0]"),
+        "{}",
+        record(&a)
+    );
+    assert!(
+        record(&b).contains("\"wall_solref\":[-0.0,-1000.0]"),
+        "{}",
+        record(&b)
+    );
+}

@@ -453,3 +453,49 @@ fn bad_inputs_are_refused() {
         spatial::impact(&m, &away, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
     assert!(err.to_string().contains("not approaching"), "{err}");
 }
+
+/// A spinning corner hit (the rounded-triangle bumper's first corner, met
+/// travelling at 60°: `scenes/freeroot-mu100-corner-fig09-offaxis-harness.toml`)
+/// starts two wheels slipping from rest while the third lifts. With the
+/// approximate onset directions no mode was consistent for μ in 0.9…1.5;
+/// with the exact ones (`ŝ ∥ dc_t`, the fallback) every μ has one impact,
+/// inside the cone, gaining no energy, balancing momentum, and its impulse
+/// grows with μ between its neighbours' (the Rapier multibody agrees at
+/// μ = 1 and 1.5 to 0.16 %: `docs/spatial.md`).
+#[test]
+fn a_spinning_corner_hit_has_an_impact_at_every_friction() {
+    let m = model(&[45.0, 45.0, 45.0]);
+    let (s60, c60) = 60f64.to_radians().sin_cos();
+    let u = Vector3::new(c60, s60, 0.0);
+    let normal = Vector2::new(-c60, -s60);
+    // The corner at 2 (R_b − ρ) from C along +y, ρ = 3 cm along the travel.
+    let point = Vector2::new(0.03 * c60, 0.26 + 0.03 * s60);
+    let mut last = 0.0;
+    for mu in [0.6, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0] {
+        let s = run(
+            &m,
+            &u,
+            &point,
+            &normal,
+            0.8,
+            Root::Free,
+            FrictionLaw::Coulomb { mu },
+        );
+        assert!(
+            s.wall_impulse_n_s > last,
+            "μ {mu}: {} N·s after {last}",
+            s.wall_impulse_n_s
+        );
+        last = s.wall_impulse_n_s;
+        let before = m.kinetic_energy_j(&Velocity::from(s.velocity_before));
+        assert!(s.energy_lost_j >= -1e-9 * before, "μ {mu}");
+        for w in &s.wheels {
+            let t = w.tangential_n_s[0].hypot(w.tangential_n_s[1]);
+            assert!(
+                t <= mu * w.normal_n_s * (1.0 + 1e-9) + 1e-12,
+                "μ {mu}: {w:?}"
+            );
+        }
+        momentum_balances(&m, &s, &point, &normal);
+    }
+}

@@ -25,7 +25,8 @@
 //! measured, not assumed (`docs/engines.md`).
 #![warn(missing_docs)]
 
-use serde::Serialize;
+use caster_sim::SettingsError;
+use serde::{Deserialize, Serialize};
 
 #[cfg(feature = "mujoco")]
 mod robot;
@@ -51,10 +52,13 @@ pub enum WallContact {
     },
 }
 
-/// MuJoCo's contact and solver settings for the subject. Everything not
-/// named here is MuJoCo's default (Newton solver, 100 iterations,
-/// tolerance 1e-8, the Euler integrator, default `margin`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// MuJoCo's contact and solver settings for the subject: a scene's
+/// `[mujoco]` table (keys left out keep these defaults; the Rapier subjects
+/// ignore the table). Everything not named here is MuJoCo's default
+/// (Newton solver, 100 iterations, tolerance 1e-8, the Euler integrator,
+/// default `margin`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MujocoSettings {
     /// The wall contact's time constant `τ`, in time steps: its stiffness
     /// is `1/τ²` and its damping `2ζ/τ` per unit of effective mass. Two
@@ -102,12 +106,87 @@ impl Default for MujocoSettings {
     }
 }
 
+/// The most `noslip_iterations` accepted (MuJoCo's own solver has 100
+/// iterations by default; a noslip pass longer than that is a mistake).
+pub const MAX_NOSLIP_ITERATIONS: u32 = 1000;
+
 impl MujocoSettings {
+    /// The defaults (for `skip_serializing_if`: records of scenes without a
+    /// `[mujoco]` table stay as they were before it existed).
+    #[must_use]
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Check every field against what MuJoCo accepts.
+    ///
+    /// # Errors
+    /// The first field out of range, named as the scene's `[mujoco]` key.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let err = |field, value: String, expected| {
+            Err(SettingsError {
+                field,
+                value,
+                expected,
+            })
+        };
+        if !(self.wall_timeconst_steps.is_finite() && self.wall_timeconst_steps >= 2.0) {
+            return err(
+                "wall_timeconst_steps",
+                self.wall_timeconst_steps.to_string(),
+                "a number >= 2 (MuJoCo's refsafe rule clamps a time constant below two steps)",
+            );
+        }
+        if let Some(why) = solimp_error(&self.wall_solimp) {
+            return err("wall_solimp", format!("{:?}", self.wall_solimp), why);
+        }
+        let [timeconst, ratio] = self.ground_solref;
+        if !(timeconst.is_finite() && timeconst > 0.0 && ratio.is_finite() && ratio > 0.0) {
+            return err(
+                "ground_solref",
+                format!("{:?}", self.ground_solref),
+                "[time constant > 0 (s), damping ratio > 0]",
+            );
+        }
+        if let Some(why) = solimp_error(&self.ground_solimp) {
+            return err("ground_solimp", format!("{:?}", self.ground_solimp), why);
+        }
+        if !(self.impratio.is_finite() && self.impratio > 0.0) {
+            return err("impratio", self.impratio.to_string(), "a number > 0");
+        }
+        if self.noslip_iterations > MAX_NOSLIP_ITERATIONS {
+            return err(
+                "noslip_iterations",
+                self.noslip_iterations.to_string(),
+                "an integer in 0..=1000",
+            );
+        }
+        Ok(())
+    }
+
     /// The wall time constant at time step `dt_s` (s).
     #[must_use]
     pub fn wall_timeconst_at(&self, dt_s: f64) -> f64 {
         self.wall_timeconst_steps * dt_s
     }
+}
+
+/// What is wrong with a `solimp` `[d0, d_width, width, midpoint, power]`,
+/// by MuJoCo's ranges: impedances in (0, 1), width > 0, midpoint in
+/// (0, 1), power >= 1.
+fn solimp_error(solimp: &[f64; 5]) -> Option<&'static str> {
+    let [d0, dw, width, mid, power] = *solimp;
+    let unit = |x: f64| x.is_finite() && x > 0.0 && x < 1.0;
+    let ok = unit(d0)
+        && unit(dw)
+        && width.is_finite()
+        && width > 0.0
+        && unit(mid)
+        && power.is_finite()
+        && power >= 1.0;
+    (!ok).then_some(
+        "[d0, d_width, width, midpoint, power] with d0, d_width and midpoint in (0, 1), width > 0 (m), power >= 1",
+    )
 }
 
 /// The restitution of a linear spring-damper contact of damping ratio `ζ`

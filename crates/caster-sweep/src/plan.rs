@@ -484,6 +484,8 @@ impl SweepPlan {
                 gap_steps: s.wall.gap_steps,
             },
             engine: self.engine_at(p),
+            // Sweep files have no `[mujoco]` table: MuJoCo's defaults.
+            mujoco: Default::default(),
             tolerances: s.tolerances,
             run: s.run,
         }

@@ -1,7 +1,7 @@
 //! The sensitivity study of `docs/validation.md`: every scene re-run with one
 //! engine setting changed at a time, summarized as error statistics.
 
-use caster_sim::{EngineSettings, RootMode};
+use caster_sim::RootMode;
 
 use caster_harness::validation::{ErrorStats, SubjectFilter, run_subjects, stats};
 use caster_harness::{RestitutionMode, Scene, SceneReport};
@@ -23,11 +23,22 @@ pub enum Change {
     WheelFriction(f64),
     /// The root held level or free.
     Root(RootMode),
+    /// MuJoCo's wall contact time constant, in steps (`[mujoco]`).
+    MujocoWallTimeconstSteps(f64),
+    /// MuJoCo's wheels' ground contact time constant (s).
+    MujocoGroundTimeconst(f64),
+    /// MuJoCo's friction cone: elliptic (`true`) or pyramidal.
+    MujocoEllipticCone(bool),
+    /// MuJoCo's `impratio`.
+    MujocoImpratio(f64),
+    /// MuJoCo's `noslip_iterations`.
+    MujocoNoslipIterations(u32),
 }
 
 impl Change {
-    /// Apply the change to `settings`.
-    pub fn apply(self, settings: &mut EngineSettings) {
+    /// Apply the change to `scene` (its `[engine]` or its `[mujoco]` table).
+    pub fn apply(self, scene: &mut Scene) {
+        let (settings, mujoco) = (&mut scene.engine, &mut scene.mujoco);
         match self {
             Self::AsStated => {}
             Self::Dt(x) => settings.dt_s = x,
@@ -36,19 +47,34 @@ impl Change {
             Self::PgsIterations(n) => settings.pgs_iterations = n,
             Self::WheelFriction(x) => settings.wheel_friction = x,
             Self::Root(r) => settings.root = r,
+            Self::MujocoWallTimeconstSteps(x) => mujoco.wall_timeconst_steps = x,
+            Self::MujocoGroundTimeconst(x) => mujoco.ground_solref[0] = x,
+            Self::MujocoEllipticCone(b) => mujoco.elliptic_cone = b,
+            Self::MujocoImpratio(x) => mujoco.impratio = x,
+            Self::MujocoNoslipIterations(n) => mujoco.noslip_iterations = n,
         }
     }
 
     /// Whether the change reaches `subject`'s engine: Rapier's solver
     /// settings (substeps, stabilization and PGS iterations) do not reach
-    /// MuJoCo, which has its own (`caster_mujoco::MujocoSettings`).
+    /// MuJoCo, and MuJoCo's own (`caster_mujoco::MujocoSettings`, a scene's
+    /// `[mujoco]` table) reach only MuJoCo.
     #[must_use]
     pub fn applies_to(self, subject: &str) -> bool {
         let rapier_solver = matches!(
             self,
             Self::Substeps(_) | Self::StabilizationIterations(_) | Self::PgsIterations(_)
         );
-        !(rapier_solver && subject == caster_harness::MUJOCO_NAME)
+        let mujoco_only = matches!(
+            self,
+            Self::MujocoWallTimeconstSteps(_)
+                | Self::MujocoGroundTimeconst(_)
+                | Self::MujocoEllipticCone(_)
+                | Self::MujocoImpratio(_)
+                | Self::MujocoNoslipIterations(_)
+        );
+        let mujoco = subject == caster_harness::MUJOCO_NAME;
+        if mujoco { !rapier_solver } else { !mujoco_only }
     }
 
     /// How the study's table names it.
@@ -63,6 +89,11 @@ impl Change {
             Self::WheelFriction(x) => format!("wheel_friction = {x}"),
             Self::Root(RootMode::HeldLevel) => "root (1 = free) = 0".to_owned(),
             Self::Root(RootMode::Free) => "root (1 = free) = 1".to_owned(),
+            Self::MujocoWallTimeconstSteps(x) => format!("mujoco.wall_timeconst_steps = {x}"),
+            Self::MujocoGroundTimeconst(x) => format!("mujoco.ground_solref[0] = {x}"),
+            Self::MujocoEllipticCone(b) => format!("mujoco.elliptic_cone = {b}"),
+            Self::MujocoImpratio(x) => format!("mujoco.impratio = {x}"),
+            Self::MujocoNoslipIterations(n) => format!("mujoco.noslip_iterations = {n}"),
         }
     }
 }
@@ -86,7 +117,8 @@ impl From<Change> for Variation {
 }
 
 /// The variations of the study: time step, substeps, stabilization and
-/// PGS iterations, wheel friction, root held or free.
+/// PGS iterations, wheel friction, root held or free; and MuJoCo's own
+/// (wall and ground time constants, cone, `impratio`, noslip iterations).
 #[must_use]
 pub fn default_variations() -> Vec<Variation> {
     let mut v = vec![Change::AsStated];
@@ -96,6 +128,11 @@ pub fn default_variations() -> Vec<Variation> {
     v.extend([4, 16].map(Change::PgsIterations));
     v.extend([10.0, 100.0, 1000.0, 10000.0].map(Change::WheelFriction));
     v.extend([RootMode::HeldLevel, RootMode::Free].map(Change::Root));
+    v.extend([4.0, 8.0].map(Change::MujocoWallTimeconstSteps));
+    v.extend([0.005, 0.05].map(Change::MujocoGroundTimeconst));
+    v.push(Change::MujocoEllipticCone(false));
+    v.push(Change::MujocoImpratio(10.0));
+    v.push(Change::MujocoNoslipIterations(10));
     v.into_iter().map(Variation::from).collect()
 }
 
@@ -144,7 +181,7 @@ pub fn study(
                 .iter()
                 .map(|(id, s)| {
                     let mut s = s.clone();
-                    v.change.apply(&mut s.engine);
+                    v.change.apply(&mut s);
                     (id.clone(), s)
                 })
                 .collect();
@@ -204,13 +241,35 @@ pub fn to_markdown(rows: &[SensitivityRow]) -> String {
 mod tests {
     use super::*;
 
-    /// MuJoCo's study leaves out Rapier's solver settings; Rapier's keeps all.
+    /// MuJoCo's study leaves out Rapier's solver settings (9 variations),
+    /// Rapier's leaves out MuJoCo's (7).
     #[test]
-    fn rapier_solver_settings_are_varied_only_on_rapier() {
+    fn each_engines_solver_settings_are_varied_only_on_it() {
         let all = default_variations().len();
-        assert_eq!(variations_for("rapier-multibody").len(), all);
+        let rapier = variations_for("rapier-multibody");
+        assert_eq!(rapier.len(), all - 7);
+        assert!(rapier.iter().all(|v| !v.label.starts_with("mujoco.")));
         let mujoco = variations_for(caster_harness::MUJOCO_NAME);
         assert_eq!(mujoco.len(), all - 9);
         assert!(mujoco.iter().all(|v| !v.label.starts_with("substeps")));
+        assert_eq!(
+            mujoco
+                .iter()
+                .filter(|v| v.label.starts_with("mujoco."))
+                .count(),
+            7
+        );
+    }
+
+    /// A MuJoCo change lands in the scene's `[mujoco]` table, nowhere else.
+    #[test]
+    fn a_mujoco_change_changes_only_the_mujoco_table() {
+        let text = "description = \"x\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\nrestitution = 0.0\n";
+        let base = Scene::from_toml_str(text, "x.toml").unwrap();
+        let mut s = base.clone();
+        Change::MujocoImpratio(10.0).apply(&mut s);
+        assert_eq!(s.engine, base.engine);
+        assert_eq!(s.mujoco.impratio, 10.0);
+        assert_ne!(s.mujoco, base.mujoco);
     }
 }

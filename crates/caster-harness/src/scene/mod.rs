@@ -11,6 +11,7 @@ use std::path::Path;
 
 use caster_model::RobotParams;
 use caster_model::planar::rotate;
+use caster_mujoco::MujocoSettings;
 use caster_sim::EngineSettings;
 use caster_sim::bumper::{Bumper, TouchError, WallTouch};
 use serde::{Deserialize, Serialize};
@@ -222,6 +223,10 @@ pub struct Scene {
     /// Engine settings; keys left out keep the defaults of `docs/simulation.md`.
     #[serde(default)]
     pub engine: EngineSettings,
+    /// MuJoCo's own contact and solver settings (the `mujoco` subject
+    /// only); keys left out keep `MujocoSettings::default`.
+    #[serde(default, skip_serializing_if = "MujocoSettings::is_default")]
+    pub mujoco: MujocoSettings,
     /// Tolerances.
     #[serde(default)]
     pub tolerances: Tolerances,
@@ -277,6 +282,13 @@ impl Scene {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &scene.robot, &scene.engine)?;
+        if let Err(e) = scene.mujoco.validate() {
+            return Err(at(
+                "mujoco",
+                e.field,
+                format!("mujoco.{} = {}: expected {}", e.field, e.value, e.expected),
+            ));
+        }
         scene.run.check(&scene.engine, text, origin)?;
         let e = scene.wall.restitution;
         match (e > 0.0, scene.wall.restitution_mode) {

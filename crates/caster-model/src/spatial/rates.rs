@@ -15,6 +15,25 @@ pub const RATE_TOLERANCE: f64 = 1e-10;
 /// same solution (a mode on the boundary of two).
 pub const SAME_RATE_TOLERANCE: f64 = 1e-8;
 
+/// Iterations of the onset-direction fixed point ([`OnsetRule::FixedPoint`]).
+pub const ONSET_ITERATIONS: usize = 1000;
+
+/// Onset directions (unit vectors) that move less than this in an
+/// iteration have settled: far below the rates' own tolerance.
+pub const ONSET_DIRECTION_TOLERANCE: f64 = 1e-12;
+
+/// How the direction of a wheel starting to slip is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum OnsetRule {
+    /// Against the friction the wheel would need to stick, and only if its
+    /// cone cannot hold that ([`Problem::onset_directions`]).
+    Approximate,
+    /// Along the velocity its slip then grows with, `ŝ ∥ dc_t(ŝ)`
+    /// ([`Problem::onset_fixed_point`]); used only where no mode is
+    /// consistent with the approximate directions.
+    FixedPoint,
+}
+
 pub(super) const WALL: usize = 0;
 
 pub(super) fn tx(i: usize) -> usize {
@@ -180,8 +199,19 @@ impl Problem {
     }
 
     /// Solve `modes` at `c`: sliding wheels slip along their velocity; a wheel
-    /// starting to slip along the direction its slip then grows in.
+    /// starting to slip along the direction its slip then grows in
+    /// ([`OnsetRule::Approximate`]).
     pub(super) fn rates_in(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Option<Rates> {
+        self.rates_with(c, modes, OnsetRule::Approximate)
+    }
+
+    /// [`Problem::rates_in`] with the onset directions of `rule`.
+    fn rates_with(
+        &self,
+        c: &DVector<f64>,
+        modes: &[Mode; CHAINS],
+        rule: OnsetRule,
+    ) -> Option<Rates> {
         let mut dirs = [Vector2::zeros(); CHAINS];
         let mut onset = [false; CHAINS];
         for i in 0..CHAINS {
@@ -193,7 +223,10 @@ impl Problem {
             }
         }
         if onset.iter().any(|o| *o) {
-            self.onset_directions(modes, &mut dirs, &onset)?;
+            match rule {
+                OnsetRule::Approximate => self.onset_directions(modes, &mut dirs, &onset)?,
+                OnsetRule::FixedPoint => self.onset_fixed_point(modes, &mut dirs, &onset)?,
+            }
         }
         let rates = self.solve(modes, &dirs, self.mu)?;
         let grounded = std::array::from_fn(|i| self.on_ground(c, i));
@@ -215,11 +248,7 @@ impl Problem {
         dirs: &mut [Vector2<f64>; CHAINS],
         onset: &[bool; CHAINS],
     ) -> Option<()> {
-        let mut sticking = *modes;
-        for i in (0..CHAINS).filter(|i| onset[*i]) {
-            sticking[i] = Mode::Stick;
-        }
-        let stick = self.solve(&sticking, dirs, self.mu)?;
+        let stick = self.solve_sticking(modes, dirs, onset)?;
         for i in (0..CHAINS).filter(|i| onset[*i]) {
             let t = Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]);
             if t.norm() <= self.mu * stick.dp[nz(i)] + RATE_TOLERANCE {
@@ -230,8 +259,78 @@ impl Problem {
         Some(())
     }
 
-    /// Every consistent mode at `c`, deduplicated by their rates.
+    /// `modes` with the wheels starting to slip sticking instead.
+    fn solve_sticking(
+        &self,
+        modes: &[Mode; CHAINS],
+        dirs: &[Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+    ) -> Option<Rates> {
+        let mut sticking = *modes;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            sticking[i] = Mode::Stick;
+        }
+        self.solve(&sticking, dirs, self.mu)
+    }
+
+    /// The exact onset directions ([`OnsetRule::FixedPoint`]): each wheel
+    /// starting to slip slips along the velocity its slip then grows with,
+    /// `ŝ ∥ dc_t(ŝ)`, the friction `−μ dP_n ŝ` against it. Iterated as
+    /// `ŝ ← ŝ + α (dc_t / |dc_t| − ŝ)`, normalized, from the directions the
+    /// friction would point against if those wheels stuck, `α` halved when
+    /// the change grows; `None` if that does not settle within
+    /// [`ONSET_ITERATIONS`] (the direction may not exist as a fixed one).
+    fn onset_fixed_point(
+        &self,
+        modes: &[Mode; CHAINS],
+        dirs: &mut [Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+    ) -> Option<()> {
+        let stick = self.solve_sticking(modes, dirs, onset)?;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            dirs[i] = -Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]).try_normalize(0.0)?;
+        }
+        // Damped: a step towards the growth direction, halved each time the
+        // change grows (the plain iteration can oscillate about the fixed
+        // point, measured on a spinning corner hit at μ = 1).
+        let (mut damping, mut last_change) = (1.0, f64::INFINITY);
+        for _ in 0..ONSET_ITERATIONS {
+            let rates = self.solve(modes, dirs, self.mu)?;
+            let mut change: f64 = 0.0;
+            let mut grows = *dirs;
+            for i in (0..CHAINS).filter(|i| onset[*i]) {
+                grows[i] = Vector2::new(rates.dc[tx(i)], rates.dc[ty(i)]).try_normalize(0.0)?;
+                change = change.max((grows[i] - dirs[i]).amax());
+            }
+            if change < ONSET_DIRECTION_TOLERANCE {
+                return Some(());
+            }
+            if change > last_change {
+                damping *= 0.5;
+            }
+            last_change = change;
+            for i in (0..CHAINS).filter(|i| onset[*i]) {
+                dirs[i] = (dirs[i] * (1.0 - damping) + grows[i] * damping).try_normalize(0.0)?;
+            }
+        }
+        None
+    }
+
+    /// Every consistent mode at `c`, deduplicated by their rates: with the
+    /// approximate onset directions first, and only if none is consistent,
+    /// with the exact ones (so that no impact that had a solution changes;
+    /// `docs/spatial.md`, "Wheels starting to slip").
     pub(super) fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
+        let found = self.modes_with(c, OnsetRule::Approximate);
+        if found.is_empty() {
+            self.modes_with(c, OnsetRule::FixedPoint)
+        } else {
+            found
+        }
+    }
+
+    /// Every mode consistent under `rule`, deduplicated by their rates.
+    fn modes_with(&self, c: &DVector<f64>, rule: OnsetRule) -> Vec<Rates> {
         // A wheel in the air can only fly; one sliding can only go on
         // sliding or lift; one at rest can also stick.
         let choices: [Vec<Mode>; CHAINS] =
@@ -247,7 +346,7 @@ impl Problem {
             for &b in &choices[1] {
                 for &d in &choices[2] {
                     let modes = [a, b, d];
-                    if let Some(r) = self.rates_in(c, &modes)
+                    if let Some(r) = self.rates_with(c, &modes, rule)
                         && !found
                             .iter()
                             .any(|f| (&f.dp - &r.dp).amax() < SAME_RATE_TOLERANCE)
