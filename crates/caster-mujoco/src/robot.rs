@@ -253,11 +253,12 @@ impl MujocoRobot {
             };
             opt.impratio = m.impratio;
             // The wall is moved at run time (`geom_pos`), but MuJoCo's
-            // midphase prunes the pairs of two many-geom bodies (the world's
-            // ground and wall, a rounded-triangle bumper's six parts) with
-            // bounding boxes compiled where the wall was parked: it would
-            // never meet the bumper. The midphase only prunes, so turning it
-            // off changes which pairs are tested, never a contact.
+            // midphase prunes the world body's pairs (its ground and wall
+            // are two geoms) with bounding boxes compiled where the wall was
+            // parked: it never met the rounded-triangle bumper
+            // (`docs/upstream/mujoco-moved-geom-midphase.md`). The midphase
+            // only prunes, so turning it off changes which pairs are tested,
+            // never a contact.
             opt.disableflags |= MjtDisableBit::mjDSBL_MIDPHASE as i32;
             opt.noslip_iterations = i32::try_from(m.noslip_iterations).unwrap_or(i32::MAX);
         }
