@@ -55,13 +55,9 @@ pub struct WallGeometry {
     pub point_m: [f64; 2],
     /// The wall normal, world, from the wall into the robot.
     pub normal_in_world: [f64; 2],
-    /// Bumper radius (m).
-    pub bumper_radius_m: f64,
-    /// Bumper centre, body frame (m).
-    pub bumper_centre_in_body_m: [f64; 2],
     /// Contact point on the bumper, body frame, from C (m).
     pub contact_in_body_m: [f64; 2],
-    /// The bumper's outline (for observers that draw it).
+    /// The bumper: its centre, radius (the inscribed circle's) and outline.
     #[serde(skip)]
     pub bumper: caster_sim::Bumper,
 }

@@ -204,7 +204,6 @@ impl<'a, S: Subject> Run<'a, S> {
     fn place_wall(&mut self, report: &mut SceneReport) -> Result<WallGeometry, RunError> {
         let scene = self.scene;
         let offset = scene.wall.bumper_offset_m;
-        let bumper_radius = self.robot.bumper_radius_m();
         let normal = report.normal_in_body;
         let bumper = Bumper::new(&scene.robot, &scene.engine, offset)
             .map_err(|e| RunError::Bumper(e.into()))?;
@@ -241,8 +240,6 @@ impl<'a, S: Subject> Run<'a, S> {
         let wall = WallGeometry {
             point_m,
             normal_in_world: n_world,
-            bumper_radius_m: bumper_radius,
-            bumper_centre_in_body_m: offset,
             contact_in_body_m: contact_in_body,
             bumper,
         };
@@ -383,7 +380,7 @@ impl<'a, S: Subject> Run<'a, S> {
             }
         }
         let measured = measure(&scene.robot, impact, &contact);
-        let errors = compare(&measured, &predicted, wall.bumper_radius_m);
+        let errors = compare(&measured, &predicted, wall.bumper.radius_m);
         let failures = judge(
             scene.mode(),
             S::ENGINE_BOUNCE,

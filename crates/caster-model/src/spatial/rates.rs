@@ -254,9 +254,8 @@ impl Problem {
             if t.norm() <= self.mu * stick.dp[nz(i)] + RATE_TOLERANCE {
                 return None;
             }
-            dirs[i] = -t.try_normalize(0.0)?;
         }
-        Some(())
+        against_sticking_friction(&stick, dirs, onset)
     }
 
     /// `modes` with the wheels starting to slip sticking instead.
@@ -286,10 +285,7 @@ impl Problem {
         dirs: &mut [Vector2<f64>; CHAINS],
         onset: &[bool; CHAINS],
     ) -> Option<()> {
-        let stick = self.solve_sticking(modes, dirs, onset)?;
-        for i in (0..CHAINS).filter(|i| onset[*i]) {
-            dirs[i] = -Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]).try_normalize(0.0)?;
-        }
+        against_sticking_friction(&self.solve_sticking(modes, dirs, onset)?, dirs, onset)?;
         // Damped: a step towards the growth direction, halved each time the
         // change grows (the plain iteration can oscillate about the fixed
         // point, measured on a spinning corner hit at μ = 1).
@@ -358,4 +354,17 @@ impl Problem {
         }
         found
     }
+}
+
+/// Each starting wheel's direction against the friction it would need to
+/// stick (`stick`, the mode with those wheels sticking): `ŝ = −dP_t/|dP_t|`.
+fn against_sticking_friction(
+    stick: &Rates,
+    dirs: &mut [Vector2<f64>; CHAINS],
+    onset: &[bool; CHAINS],
+) -> Option<()> {
+    for i in (0..CHAINS).filter(|i| onset[*i]) {
+        dirs[i] = -Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]).try_normalize(0.0)?;
+    }
+    Some(())
 }
