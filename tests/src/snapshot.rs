@@ -157,7 +157,7 @@ fn predictions(t: &mut String, r: &SceneReport) {
         let _ = writeln!(t, "  impulse_n_s: {}", big(m.impulse_n_s));
     }
     if let Some(s) = &r.spatial {
-        spatial(t, s, r.spatial_rel_error);
+        spatial(t, s, r.spatial_rel_error, r.relaxed_rel_error);
     }
     if let Some(rates) = &r.analytic_chain_rates_after {
         let _ = writeln!(
@@ -172,7 +172,12 @@ fn predictions(t: &mut String, r: &SceneReport) {
 
 /// The spatial model's prediction (free root): law, impulses, each wheel's
 /// fate, the velocity after.
-fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: Option<f64>) {
+fn spatial(
+    t: &mut String,
+    s: &caster_harness::spatial::SpatialPrediction,
+    err: Option<f64>,
+    relaxed_err: Option<f64>,
+) {
     let i = &s.impact;
     let _ = writeln!(t, "spatial:");
     let _ = writeln!(
@@ -208,6 +213,16 @@ fn spatial(t: &mut String, s: &caster_harness::spatial::SpatialPrediction, err: 
         big(s.two_mass.compression_n_s),
         big(s.two_mass.free_flying_mass_kg),
         big(s.two_mass.impulse_n_s)
+    );
+    let _ = writeln!(
+        t,
+        "  relaxed: compression {} wheels {}{}",
+        big(s.relaxed.compression_n_s),
+        s.relaxed.wheels,
+        relaxed_err.map_or(String::new(), |e| format!(
+            " sim_compression_vs_relaxed {}",
+            pct(Some(e))
+        ))
     );
 }
 

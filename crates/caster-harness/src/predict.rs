@@ -12,6 +12,7 @@ use nalgebra::Vector3;
 use crate::episode::Impact;
 use crate::error::RunError;
 use crate::report::{Measured, TwoMass, chain_rates_of};
+use crate::scene::RestitutionMode;
 use crate::spatial::SpatialPrediction;
 
 /// The model's answers for one impact.
@@ -149,6 +150,20 @@ pub struct Errors {
     pub momentum_rel: f64,
     /// `(J_sim − J_spatial)/J_spatial`, for a free root.
     pub spatial_rel: Option<f64>,
+}
+
+/// The engine's compression impulse against the relaxed law's
+/// (`SpatialPrediction::relaxed`), where the engine's wall impulse is its
+/// compression: a free root with a plastic wall or the harness's bounce.
+#[must_use]
+pub fn compression_vs_relaxed(
+    mode: RestitutionMode,
+    measured: &Measured,
+    spatial: Option<&SpatialPrediction>,
+) -> Option<f64> {
+    let s = spatial?;
+    (mode != RestitutionMode::Engine)
+        .then(|| rel(measured.engine_impulse_n_s, s.relaxed.compression_n_s))
 }
 
 /// `(a − b)/b`.

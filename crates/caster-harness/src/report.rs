@@ -231,6 +231,11 @@ pub struct SceneReport {
     /// `(J_sim − J_spatial)/J_spatial` (free root only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial_rel_error: Option<f64>,
+    /// `(J_c,sim − J_c,relaxed)/J_c,relaxed`: the engine's compression
+    /// against the spatial model's under the relaxed law (free root,
+    /// plastic or harness bounce only; an explanation, not judged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relaxed_rel_error: Option<f64>,
     /// Contact point, body frame, from C (m) and wall normal, body frame.
     pub contact_in_body_m: [f64; 2],
     /// Wall normal (from the wall into the robot), body frame.
@@ -279,6 +284,7 @@ impl SceneReport {
             momentum_rel_error: None,
             spatial: None,
             spatial_rel_error: None,
+            relaxed_rel_error: None,
             contact_in_body_m: [0.0; 2],
             normal_in_body: scene.normal_in_body(),
             engine: None,

@@ -24,7 +24,7 @@ use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
 use crate::judge::judge;
-use crate::predict::{compare, contact_normal_velocity, measure, predict};
+use crate::predict::{compare, compression_vs_relaxed, contact_normal_velocity, measure, predict};
 use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
@@ -400,6 +400,8 @@ impl<'a, S: Subject> Run<'a, S> {
         report.analytic_chain_rates_after = Some(predicted.chain_rates_after);
         report.two_mass = Some(predicted.two_mass);
         report.spatial_rel_error = errors.spatial_rel;
+        report.relaxed_rel_error =
+            compression_vs_relaxed(scene.mode(), &measured, predicted.spatial.as_ref());
         report.spatial = predicted.spatial;
         report.sim = Some(measured);
         report.passed = failures.is_empty();

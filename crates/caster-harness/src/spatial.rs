@@ -4,6 +4,7 @@
 
 use caster_model::spatial::{
     self, FrictionLaw, Root, SpatialGeometry, SpatialImpact, SpatialModel, SpatialWallContact,
+    relaxed,
 };
 use caster_model::{RobotParams, WallContact};
 use caster_sim::{EngineSettings, SimState};
@@ -33,6 +34,10 @@ pub struct SpatialPrediction {
     /// root: the spatial compression, then the bounce with the robot's
     /// free-flying mass.
     pub two_mass: SpatialTwoMass,
+    /// The wall's compression under the convex relaxation of Coulomb's law
+    /// (MuJoCo's contact law in its hard limit): the explanation of
+    /// MuJoCo's free-root gap, not a reference a scene is judged by.
+    pub relaxed: SpatialRelaxed,
     /// What the model gives: impulses, modes, the 12-velocity before and after.
     #[serde(flatten)]
     pub impact: SpatialImpact,
@@ -51,6 +56,18 @@ pub struct SpatialTwoMass {
     pub free_flying_mass_kg: f64,
     /// `Λ_c + e |v_n| m_ff` (N·s).
     pub impulse_n_s: f64,
+}
+
+/// The compression under the relaxed law (`caster_model::spatial::relaxed`,
+/// `docs/upstream/mujoco-separating-contact-friction.md`), at the state and
+/// friction of the Coulomb prediction beside it.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpatialRelaxed {
+    /// The wall's compression impulse (N·s).
+    pub compression_n_s: f64,
+    /// Each wheel's fate under the relaxed law, `F` free, `R` rolling,
+    /// `G` gliding off (held while it lifts), `S` sliding.
+    pub wheels: String,
 }
 
 /// The spatial prediction at the engine's state just before contact `pre`
@@ -103,11 +120,11 @@ pub fn predict_at(
         .rolling_velocity(u_pre)
         .map_err(|e| RunError::Spatial(e.into()))?;
     let contact3 = SpatialWallContact::at_bumper_height(params, contact);
-    let law = FrictionLaw::Coulomb {
-        mu: settings.ground_friction(),
-    };
+    let mu = settings.ground_friction();
+    let law = FrictionLaw::Coulomb { mu };
     let impact =
         spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
+    let relaxed = relaxed::compression(&model, &nu, &contact3, mu).map_err(RunError::Spatial)?;
     let free_flying_mass_kg = model.free_flying_mass_kg(&contact3);
     let two_mass = SpatialTwoMass {
         compression_n_s: impact.compression_impulse_n_s,
@@ -126,6 +143,10 @@ pub fn predict_at(
         }),
         engine_velocity_before: None,
         two_mass,
+        relaxed: SpatialRelaxed {
+            compression_n_s: relaxed.compression_impulse_n_s,
+            wheels: relaxed.fates(),
+        },
         impact,
     })
 }

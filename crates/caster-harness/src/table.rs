@@ -52,6 +52,9 @@ enum Error {
     ImpulseTwoMass,
     /// The impulse against the spatial model.
     ImpulseSpatial,
+    /// The compression impulse against the spatial model's under the
+    /// relaxed law (MuJoCo's).
+    CompressionRelaxed,
 }
 
 impl Error {
@@ -61,6 +64,7 @@ impl Error {
             Self::Twist => r.twist_rel_error,
             Self::ImpulseTwoMass => r.two_mass_reference_rel_error(),
             Self::ImpulseSpatial => r.spatial_rel_error,
+            Self::CompressionRelaxed => r.relaxed_rel_error,
         }
     }
 }
@@ -75,7 +79,7 @@ struct Row {
 }
 
 /// The rows, in the order of `docs/engines.md`.
-const ROWS: [Row; 10] = [
+const ROWS: [Row; 11] = [
     Row {
         label: "held level, plastic + harness: impulse vs exact",
         group: Group::HeldExact,
@@ -116,6 +120,12 @@ const ROWS: [Row; 10] = [
         label: "free root, plastic + harness: twist vs spatial",
         group: Group::FreeExact,
         error: Error::Twist,
+        reference_for: None,
+    },
+    Row {
+        label: "free root, plastic + harness: compression vs relaxed law (MuJoCo's; explanation, not judged)",
+        group: Group::FreeExact,
+        error: Error::CompressionRelaxed,
         reference_for: None,
     },
     Row {

@@ -8,7 +8,7 @@
 use caster_model::lagrangian::LagrangianModel;
 use caster_model::spatial::{
     self, FrictionLaw, Root, SpatialError, SpatialGeometry, SpatialImpact, SpatialModel,
-    SpatialWallContact, Velocity, coulomb,
+    SpatialWallContact, Velocity, coulomb, relaxed,
 };
 use caster_model::{
     PAPER_CONFIGURATIONS_DEG, RobotParams, WallContact, WheelDynamics, deg_to_rad, impulse,
@@ -287,17 +287,36 @@ fn momentum_balances(
     point: &Vector2<f64>,
     normal: &Vector2<f64>,
 ) {
-    let (l0, a0) = m.momentum(&Velocity::from(s.velocity_before));
-    let (l1, a1) = m.momentum(&Velocity::from(s.velocity_after));
-    let wall = Vector3::new(normal.x, normal.y, 0.0) * s.wall_impulse_n_s;
+    let wheels = s
+        .wheels
+        .map(|w| Vector3::new(w.tangential_n_s[0], w.tangential_n_s[1], w.normal_n_s));
+    let jump = (
+        Velocity::from(s.velocity_before),
+        Velocity::from(s.velocity_after),
+    );
+    impulses_balance_momentum(m, jump, s.wall_impulse_n_s, &wheels, point, normal);
+}
+
+/// The balance of [`momentum_balances`] for any impulses: the velocity
+/// jump `(before, after)`, the wall's impulse and each wheel's `(x, y, z)`.
+fn impulses_balance_momentum(
+    m: &SpatialModel,
+    (before, after): (Velocity, Velocity),
+    wall_impulse_n_s: f64,
+    wheels: &[Vector3<f64>; 3],
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+) {
+    let (l0, a0) = m.momentum(&before);
+    let (l1, a1) = m.momentum(&after);
+    let wall = Vector3::new(normal.x, normal.y, 0.0) * wall_impulse_n_s;
     let q_wall = Vector3::new(point.x, point.y, 0.0);
     let (mut force, mut moment) = (wall, q_wall.cross(&wall));
-    for (i, w) in s.wheels.iter().enumerate() {
-        let p = Vector3::new(w.tangential_n_s[0], w.tangential_n_s[1], w.normal_n_s);
+    for (i, p) in wheels.iter().enumerate() {
         force += p;
-        moment += m.wheel_contact_point(i).cross(&p);
+        moment += m.wheel_contact_point(i).cross(p);
     }
-    let scale = s.wall_impulse_n_s;
+    let scale = wall_impulse_n_s;
     assert!(
         ((l1 - l0) - force).amax() < MOMENTUM_REL * scale,
         "linear: {:?} vs {force:?}",
@@ -498,4 +517,154 @@ fn a_spinning_corner_hit_has_an_impact_at_every_friction() {
         }
         momentum_balances(&m, &s, &point, &normal);
     }
+}
+
+/// The relaxed law's solve stops at a fixed-point residual of 1e-12 of the
+/// impulse scale (`RELAXED_RESIDUAL_TOLERANCE`); its cone, dual-cone and
+/// complementarity conditions then hold to this, relative to the wall's
+/// impulse (impulses) or the approach speed (velocities).
+const RELAXED_KKT_REL: f64 = 1e-8;
+/// At μ = 0 both laws are the frictionless rigid impact; Coulomb's is
+/// integrated in steps (rates constant at μ = 0), the relaxed one solved
+/// as a cone problem: they agree to the solve's residual.
+const RELAXED_FRICTIONLESS_REL: f64 = 1e-9;
+
+fn relaxed_at(
+    m: &SpatialModel,
+    twist: &Vector3<f64>,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+    mu: f64,
+) -> (Velocity, relaxed::RelaxedCompression) {
+    let nu = m.rolling_velocity(twist).unwrap();
+    let r = relaxed::compression(m, &nu, &contact_at(m, point, normal, 0.0), mu).unwrap();
+    (nu, r)
+}
+
+#[test]
+fn the_relaxed_law_keeps_its_cones_gains_no_energy_and_balances_momentum() {
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        for (u, point, normal) in cases() {
+            for mu in [0.3, 1.0, 1000.0] {
+                let (nu, r) = relaxed_at(&m, &u, &point, &normal, mu);
+                let scale = r.compression_impulse_n_s;
+                let v_scale = u.norm();
+                let tag = format!("{phi:?} {u:?} μ {mu}");
+                let wall = m.wall_row(&contact_at(&m, &point, &normal, 0.0));
+                let v_wall = (wall * r.velocity_after)[0];
+                assert!(
+                    scale > 0.0 && v_wall > -RELAXED_KKT_REL * v_scale,
+                    "{tag}: wall"
+                );
+                assert!(
+                    v_wall.abs() < RELAXED_KKT_REL * v_scale,
+                    "{tag}: compression ends at v_n = 0"
+                );
+                for w in &r.wheels {
+                    let (p, v) = (w.impulse_n_s, w.contact_velocity_after_m_per_s);
+                    assert!(
+                        p.xy().norm() <= mu * p.z + RELAXED_KKT_REL * scale,
+                        "{tag}: {w:?} outside K"
+                    );
+                    assert!(
+                        v.z >= mu * v.xy().norm() - RELAXED_KKT_REL * v_scale,
+                        "{tag}: {w:?} outside K*"
+                    );
+                    assert!(
+                        p.dot(&v).abs() <= RELAXED_KKT_REL * scale * v_scale,
+                        "{tag}: {w:?} pᵀv ≠ 0"
+                    );
+                }
+                let lost = m.kinetic_energy_j(&nu) - m.kinetic_energy_j(&r.velocity_after);
+                assert!(
+                    lost >= -1e-9 * m.kinetic_energy_j(&nu),
+                    "{tag}: energy gained {}",
+                    -lost
+                );
+                let wheels = r.wheels.map(|w| w.impulse_n_s);
+                let jump = (nu, r.velocity_after);
+                impulses_balance_momentum(&m, jump, scale, &wheels, &point, &normal);
+            }
+        }
+    }
+}
+
+#[test]
+fn without_friction_the_relaxed_law_is_the_rigid_impact() {
+    for phi in PAPER_CONFIGURATIONS_DEG {
+        let m = model(&phi);
+        for (u, point, normal) in cases() {
+            let coulomb = run(
+                &m,
+                &u,
+                &point,
+                &normal,
+                0.0,
+                Root::Free,
+                FrictionLaw::Coulomb { mu: 0.0 },
+            );
+            let (_, r) = relaxed_at(&m, &u, &point, &normal, 0.0);
+            assert!(
+                rel(r.compression_impulse_n_s, coulomb.compression_impulse_n_s)
+                    < RELAXED_FRICTIONLESS_REL,
+                "{phi:?} {u:?}: relaxed {} vs Coulomb {}",
+                r.compression_impulse_n_s,
+                coulomb.compression_impulse_n_s
+            );
+        }
+    }
+}
+
+/// Fig. 8 head-on at μ = 1: under Coulomb's law two wheels lift with no
+/// impulse (`RLL`); the relaxed law holds them while they lift, each
+/// leaving the ground at exactly μ times its sliding speed, and the wall
+/// takes more (MuJoCo's free-root gap,
+/// `docs/upstream/mujoco-separating-contact-friction.md`).
+#[test]
+fn the_relaxed_law_holds_the_wheels_that_coulomb_lifts_off() {
+    let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
+    let (u, point, normal) = cases()[0];
+    let mu = 1.0;
+    let coulomb = run(
+        &m,
+        &u,
+        &point,
+        &normal,
+        0.0,
+        Root::Free,
+        FrictionLaw::Coulomb { mu },
+    );
+    let (_, r) = relaxed_at(&m, &u, &point, &normal, mu);
+    let mut held = 0;
+    for (c, w) in coulomb.wheels.iter().zip(&r.wheels) {
+        if !c.lifted {
+            continue;
+        }
+        assert_eq!(
+            c.normal_n_s, 0.0,
+            "a lifted wheel carries nothing under Coulomb: {c:?}"
+        );
+        let (p, v) = (w.impulse_n_s, w.contact_velocity_after_m_per_s);
+        assert!(
+            p.z > RELAXED_KKT_REL * r.compression_impulse_n_s,
+            "relaxed: {w:?}"
+        );
+        assert!(
+            v.z > 0.0 && (v.z - mu * v.xy().norm()).abs() < RELAXED_KKT_REL * u.norm(),
+            "{w:?}"
+        );
+        assert_eq!(
+            w.fate(r.normal_velocity_before_m_per_s),
+            relaxed::RelaxedFate::GlidingOff
+        );
+        held += 1;
+    }
+    assert!(held >= 1, "Coulomb lifted no wheel: {:?}", coulomb.modes);
+    assert!(
+        r.compression_impulse_n_s > coulomb.compression_impulse_n_s * 1.01,
+        "relaxed {} vs Coulomb {}",
+        r.compression_impulse_n_s,
+        coulomb.compression_impulse_n_s
+    );
 }

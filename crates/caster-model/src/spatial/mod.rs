@@ -28,6 +28,7 @@ pub mod bodies;
 pub mod coulomb;
 mod outcome;
 mod rates;
+pub mod relaxed;
 pub mod rolling;
 
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
