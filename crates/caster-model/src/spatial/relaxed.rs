@@ -33,9 +33,10 @@ type Impulses = SVector<f64, ROWS>;
 
 /// The projected-gradient fixed-point residual `‖λ − Π(λ − ∇/L)‖` at which
 /// the solve stops, relative to the approach's impulse scale `|v_n| / A₁₁`
-/// (the wall's impulse with nothing else in contact). The solve is a
-/// contraction on a 10-dimensional convex problem; 1e-12 is a thousand
-/// times the round-off of its gradient.
+/// (the wall's impulse with nothing else in contact). The problem is
+/// convex and 10-dimensional; 1e-12 is far enough above the gradient's
+/// round-off (1e-16 of its terms) to be reached in every scene, and the
+/// tests' cone and complementarity checks (1e-8) hold at it.
 pub const RELAXED_RESIDUAL_TOLERANCE: f64 = 1e-12;
 
 /// The most iterations the solve may take before it reports failure.
