@@ -16,11 +16,11 @@ use caster_harness::Scene;
 use example::{MU_SERIES, compressions};
 
 /// MuJoCo against the relaxed law's hard limit: what is left is MuJoCo's
-/// softness, −0.19 % at μ = 0 where the two laws are the same, and −0.17 %
-/// to −0.31 % over the series (measured 2026-12-17); 0.5 % leaves room
+/// softness, −0.12 % at μ = 0 where the two laws are the same, and −0.12 %
+/// to −0.36 % over the series (measured 2026-12-17); 0.5 % leaves room
 /// for neither law's being a coincidence of one number.
 const RELAXED_AGREEMENT_REL: f64 = 0.005;
-/// From μ = 0.3 up, Coulomb's law is at least this far below MuJoCo (2.0 %
+/// From μ = 0.3 up, Coulomb's law is at least this far below MuJoCo (1.95 %
 /// at 0.3, 5.9 % at 1000): the gap the relaxed law explains.
 const COULOMB_GAP_REL: f64 = 0.015;
 

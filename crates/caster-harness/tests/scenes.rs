@@ -296,7 +296,15 @@ fn the_mujoco_table_reaches_no_rapier_subject_and_is_checked_by_key() {
         "{BASE}restitution = 0.0\n{ENGINE}[mujoco]\nwall_solimp = [0.9, 1.5, 0.001, 0.5, 2]\n"
     ));
     assert!(
-        e.contains("mujoco.wall_solimp") && e.contains("in (0, 1)"),
+        e.contains("mujoco.wall_solimp") && e.contains("in [0.0001, 0.9999]"),
+        "{e}"
+    );
+    // MuJoCo would clamp an impedance above its 0.9999 without a word.
+    let e = err(&format!(
+        "{BASE}restitution = 0.0\n{ENGINE}[mujoco]\nwall_solimp = [0.99999, 0.99, 0.001, 0.5, 2]\n"
+    ));
+    assert!(
+        e.contains("mujoco.wall_solimp") && e.contains("MuJoCo's impedance range"),
         "{e}"
     );
 }

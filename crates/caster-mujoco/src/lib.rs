@@ -72,8 +72,12 @@ pub struct MujocoSettings {
     /// and the impact never ended: measured on `nearsingular-plastic`.)
     pub wall_timeconst_steps: f64,
     /// The wall contact's `solimp` (MuJoCo's default is
-    /// `0.9 0.95 0.001 0.5 2`): impedance 0.99 at any depth, so the
-    /// contact follows its spring-damper to within 1 %.
+    /// `0.9 0.95 0.001 0.5 2`): impedance 0.9999 at any depth, the most
+    /// MuJoCo allows (`mjMAXIMP`), so the contact follows its
+    /// spring-damper to within 0.01 %. At 0.99 a hit that spins the robot
+    /// came out with a residual bounce (`e_eff` 0.0074 on a plastic corner
+    /// hit, +0.69 % of impulse) that grows as `1 − d` (0.079 at 0.9) and is
+    /// 0.00007 at 0.9999 (`docs/engines.md`, "The bumper").
     pub wall_solimp: [f64; 5],
     /// The wheels' ground contact `solref` (MuJoCo's default, time
     /// constant 0.02 s and damping ratio 1).
@@ -96,7 +100,7 @@ impl Default for MujocoSettings {
     fn default() -> Self {
         Self {
             wall_timeconst_steps: 2.0,
-            wall_solimp: [0.99, 0.99, 0.001, 0.5, 2.0],
+            wall_solimp: [MAX_IMPEDANCE, MAX_IMPEDANCE, 0.001, 0.5, 2.0],
             ground_solref: [0.02, 1.0],
             ground_solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
             elliptic_cone: true,
@@ -105,6 +109,14 @@ impl Default for MujocoSettings {
         }
     }
 }
+
+/// The least and the most impedance (`solimp`'s `d0` and `d_width`)
+/// MuJoCo applies: it clamps any other value to these (`mjMINIMP`,
+/// `mjMAXIMP`), so a scene asking for more is refused rather than run
+/// with what it did not ask for.
+pub const MIN_IMPEDANCE: f64 = 0.0001;
+/// See [`MIN_IMPEDANCE`].
+pub const MAX_IMPEDANCE: f64 = 0.9999;
 
 /// The most `noslip_iterations` accepted (MuJoCo's own solver has 100
 /// iterations by default; a noslip pass longer than that is a mistake).
@@ -177,15 +189,16 @@ impl MujocoSettings {
 fn solimp_error(solimp: &[f64; 5]) -> Option<&'static str> {
     let [d0, dw, width, mid, power] = *solimp;
     let unit = |x: f64| x.is_finite() && x > 0.0 && x < 1.0;
-    let ok = unit(d0)
-        && unit(dw)
+    let impedance = |x: f64| (MIN_IMPEDANCE..=MAX_IMPEDANCE).contains(&x);
+    let ok = impedance(d0)
+        && impedance(dw)
         && width.is_finite()
         && width > 0.0
         && unit(mid)
         && power.is_finite()
         && power >= 1.0;
     (!ok).then_some(
-        "[d0, d_width, width, midpoint, power] with d0, d_width and midpoint in (0, 1), width > 0 (m), power >= 1",
+        "[d0, d_width, width, midpoint, power] with d0 and d_width in [0.0001, 0.9999] (MuJoCo's impedance range), midpoint in (0, 1), width > 0 (m), power >= 1",
     )
 }
 

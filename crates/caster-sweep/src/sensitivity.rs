@@ -25,6 +25,8 @@ pub enum Change {
     Root(RootMode),
     /// MuJoCo's wall contact time constant, in steps (`[mujoco]`).
     MujocoWallTimeconstSteps(f64),
+    /// MuJoCo's wall contact impedance (`solimp`'s `d0` and `d_width`).
+    MujocoWallImpedance(f64),
     /// MuJoCo's wheels' ground contact time constant (s).
     MujocoGroundTimeconst(f64),
     /// MuJoCo's friction cone: elliptic (`true`) or pyramidal.
@@ -48,6 +50,10 @@ impl Change {
             Self::WheelFriction(x) => settings.wheel_friction = x,
             Self::Root(r) => settings.root = r,
             Self::MujocoWallTimeconstSteps(x) => mujoco.wall_timeconst_steps = x,
+            Self::MujocoWallImpedance(x) => {
+                mujoco.wall_solimp[0] = x;
+                mujoco.wall_solimp[1] = x;
+            }
             Self::MujocoGroundTimeconst(x) => mujoco.ground_solref[0] = x,
             Self::MujocoEllipticCone(b) => mujoco.elliptic_cone = b,
             Self::MujocoImpratio(x) => mujoco.impratio = x,
@@ -68,6 +74,7 @@ impl Change {
         let mujoco_only = matches!(
             self,
             Self::MujocoWallTimeconstSteps(_)
+                | Self::MujocoWallImpedance(_)
                 | Self::MujocoGroundTimeconst(_)
                 | Self::MujocoEllipticCone(_)
                 | Self::MujocoImpratio(_)
@@ -90,6 +97,7 @@ impl Change {
             Self::Root(RootMode::HeldLevel) => "root (1 = free) = 0".to_owned(),
             Self::Root(RootMode::Free) => "root (1 = free) = 1".to_owned(),
             Self::MujocoWallTimeconstSteps(x) => format!("mujoco.wall_timeconst_steps = {x}"),
+            Self::MujocoWallImpedance(x) => format!("mujoco.wall_solimp[0..2] = {x}"),
             Self::MujocoGroundTimeconst(x) => format!("mujoco.ground_solref[0] = {x}"),
             Self::MujocoEllipticCone(b) => format!("mujoco.elliptic_cone = {b}"),
             Self::MujocoImpratio(x) => format!("mujoco.impratio = {x}"),
@@ -118,7 +126,8 @@ impl From<Change> for Variation {
 
 /// The variations of the study: time step, substeps, stabilization and
 /// PGS iterations, wheel friction, root held or free; and MuJoCo's own
-/// (wall and ground time constants, cone, `impratio`, noslip iterations).
+/// (wall time constant and impedance, ground time constant, cone,
+/// `impratio`, noslip iterations).
 #[must_use]
 pub fn default_variations() -> Vec<Variation> {
     let mut v = vec![Change::AsStated];
@@ -129,6 +138,7 @@ pub fn default_variations() -> Vec<Variation> {
     v.extend([10.0, 100.0, 1000.0, 10000.0].map(Change::WheelFriction));
     v.extend([RootMode::HeldLevel, RootMode::Free].map(Change::Root));
     v.extend([4.0, 8.0].map(Change::MujocoWallTimeconstSteps));
+    v.extend([0.9, 0.99].map(Change::MujocoWallImpedance));
     v.extend([0.005, 0.05].map(Change::MujocoGroundTimeconst));
     v.push(Change::MujocoEllipticCone(false));
     v.push(Change::MujocoImpratio(10.0));
@@ -242,12 +252,12 @@ mod tests {
     use super::*;
 
     /// MuJoCo's study leaves out Rapier's solver settings (9 variations),
-    /// Rapier's leaves out MuJoCo's (7).
+    /// Rapier's leaves out MuJoCo's (9).
     #[test]
     fn each_engines_solver_settings_are_varied_only_on_it() {
         let all = default_variations().len();
         let rapier = variations_for("rapier-multibody");
-        assert_eq!(rapier.len(), all - 7);
+        assert_eq!(rapier.len(), all - 9);
         assert!(rapier.iter().all(|v| !v.label.starts_with("mujoco.")));
         let mujoco = variations_for(caster_harness::MUJOCO_NAME);
         assert_eq!(mujoco.len(), all - 9);
@@ -257,7 +267,7 @@ mod tests {
                 .iter()
                 .filter(|v| v.label.starts_with("mujoco."))
                 .count(),
-            7
+            9
         );
     }
 
