@@ -541,6 +541,20 @@ fn relaxed_at(
     (nu, r)
 }
 
+/// The plastic compression of a free root under Coulomb's law and under
+/// the relaxed law, at friction `mu`.
+fn both_laws(
+    m: &SpatialModel,
+    twist: &Vector3<f64>,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+    mu: f64,
+) -> (SpatialImpact, relaxed::RelaxedCompression) {
+    let law = FrictionLaw::Coulomb { mu };
+    let coulomb = run(m, twist, point, normal, 0.0, Root::Free, law);
+    (coulomb, relaxed_at(m, twist, point, normal, mu).1)
+}
+
 #[test]
 fn the_relaxed_law_keeps_its_cones_gains_no_energy_and_balances_momentum() {
     for phi in PAPER_CONFIGURATIONS_DEG {
@@ -595,16 +609,7 @@ fn without_friction_the_relaxed_law_is_the_rigid_impact() {
     for phi in PAPER_CONFIGURATIONS_DEG {
         let m = model(&phi);
         for (u, point, normal) in cases() {
-            let coulomb = run(
-                &m,
-                &u,
-                &point,
-                &normal,
-                0.0,
-                Root::Free,
-                FrictionLaw::Coulomb { mu: 0.0 },
-            );
-            let (_, r) = relaxed_at(&m, &u, &point, &normal, 0.0);
+            let (coulomb, r) = both_laws(&m, &u, &point, &normal, 0.0);
             assert!(
                 rel(r.compression_impulse_n_s, coulomb.compression_impulse_n_s)
                     < RELAXED_FRICTIONLESS_REL,
@@ -626,16 +631,7 @@ fn the_relaxed_law_holds_the_wheels_that_coulomb_lifts_off() {
     let m = model(&PAPER_CONFIGURATIONS_DEG[0]);
     let (u, point, normal) = cases()[0];
     let mu = 1.0;
-    let coulomb = run(
-        &m,
-        &u,
-        &point,
-        &normal,
-        0.0,
-        Root::Free,
-        FrictionLaw::Coulomb { mu },
-    );
-    let (_, r) = relaxed_at(&m, &u, &point, &normal, mu);
+    let (coulomb, r) = both_laws(&m, &u, &point, &normal, mu);
     let mut held = 0;
     for (c, w) in coulomb.wheels.iter().zip(&r.wheels) {
         if !c.lifted {
