@@ -184,8 +184,8 @@ impl MujocoSettings {
 }
 
 /// What is wrong with a `solimp` `[d0, d_width, width, midpoint, power]`,
-/// by MuJoCo's ranges: impedances in (0, 1), width > 0, midpoint in
-/// (0, 1), power >= 1.
+/// by MuJoCo's ranges: impedances in `[MIN_IMPEDANCE, MAX_IMPEDANCE]`,
+/// width > 0, midpoint in (0, 1), power >= 1.
 fn solimp_error(solimp: &[f64; 5]) -> Option<&'static str> {
     let [d0, dw, width, mid, power] = *solimp;
     let unit = |x: f64| x.is_finite() && x > 0.0 && x < 1.0;

@@ -484,7 +484,8 @@ impl SweepPlan {
                 gap_steps: s.wall.gap_steps,
             },
             engine: self.engine_at(p),
-            // Sweep files have no `[mujoco]` table: MuJoCo's defaults.
+            // Sweeps run on the multibody only (`from_toml_str` refuses any
+            // other subject), so a sweep file has no `[mujoco]` table.
             mujoco: Default::default(),
             tolerances: s.tolerances,
             run: s.run,

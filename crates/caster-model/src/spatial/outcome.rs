@@ -171,4 +171,15 @@ pub enum SpatialError {
         /// Where in the impact, if not at its start.
         at: String,
     },
+    /// An iterative solve stopped at its iteration limit short of its
+    /// tolerance (the relaxed law's cone problem).
+    #[error("{what} did not reach its residual tolerance {tolerance:e} in {iterations} iterations")]
+    NotConverged {
+        /// The solve.
+        what: &'static str,
+        /// Its residual tolerance (relative).
+        tolerance: f64,
+        /// The iterations it took.
+        iterations: usize,
+    },
 }

@@ -135,7 +135,7 @@ impl RelaxedCompression {
 ///
 /// # Errors
 /// As [`super::impact`] for bad input, a robot not approaching or not
-/// rolling; [`SpatialError::NoSolution`] if the solve does not reach its
+/// rolling; [`SpatialError::NotConverged`] if the solve does not reach its
 /// tolerance within [`RELAXED_MAX_ITERATIONS`].
 pub fn compression(
     model: &SpatialModel,
@@ -158,7 +158,7 @@ pub fn compression(
     let a = g * minv_gt;
     let b = g * nu_before;
     let scale = v_n.abs() / a[(0, 0)];
-    let (lambda, iterations) = solve_dual(&a, &b, mu, scale)?;
+    let (lambda, iterations) = solve_dual(&a, &b, mu, scale, RELAXED_MAX_ITERATIONS)?;
     let velocity_after = nu_before + minv_gt * lambda;
     let v = g * velocity_after;
     let wheels = std::array::from_fn(|i| RelaxedWheel {
@@ -175,18 +175,20 @@ pub fn compression(
     })
 }
 
-/// FISTA with gradient restarts on `½ λᵀAλ + λᵀb` over the product cone.
+/// FISTA with gradient restarts on `½ λᵀAλ + λᵀb` over the product cone,
+/// at most `max_iterations` steps.
 fn solve_dual(
     a: &SMatrix<f64, ROWS, ROWS>,
     b: &Impulses,
     mu: f64,
     scale: f64,
+    max_iterations: usize,
 ) -> Result<(Impulses, usize), SpatialError> {
     let step = 1.0 / a.symmetric_eigenvalues().max();
     let mut x = Impulses::zeros();
     let mut y = x;
     let mut t = 1.0_f64;
-    for k in 1..=RELAXED_MAX_ITERATIONS {
+    for k in 1..=max_iterations {
         let next = project(&(y - (a * y + b) * step), mu);
         if (next - project(&(next - (a * next + b) * step), mu)).amax()
             <= RELAXED_RESIDUAL_TOLERANCE * scale
@@ -204,10 +206,10 @@ fn solve_dual(
         }
         x = next;
     }
-    Err(SpatialError::NoSolution {
-        at: format!(
-            " (the relaxed law's solve did not reach {RELAXED_RESIDUAL_TOLERANCE:e} in {RELAXED_MAX_ITERATIONS} iterations)"
-        ),
+    Err(SpatialError::NotConverged {
+        what: "the relaxed law's cone solve",
+        tolerance: RELAXED_RESIDUAL_TOLERANCE,
+        iterations: max_iterations,
     })
 }
 
@@ -240,6 +242,25 @@ fn project_cone(t: Vector2<f64>, n: f64, mu: f64) -> Vector3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A solve cut short says so with a typed error, and the same problem
+    /// with the real budget converges: a coupled positive-definite `A`
+    /// (`I + CCᵀ/ROWS`) and an approaching wall, which no single projected
+    /// step solves.
+    #[test]
+    fn a_solve_cut_short_reports_that_it_did_not_converge() {
+        let c = SMatrix::<f64, ROWS, ROWS>::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
+        let a = SMatrix::<f64, ROWS, ROWS>::identity() + c * c.transpose() / ROWS as f64;
+        let mut b = Impulses::zeros();
+        b[0] = -1.0;
+        let cut = solve_dual(&a, &b, 0.5, 1.0, 1);
+        assert!(
+            matches!(cut, Err(SpatialError::NotConverged { iterations: 1, .. })),
+            "{cut:?}"
+        );
+        let (lambda, k) = solve_dual(&a, &b, 0.5, 1.0, RELAXED_MAX_ITERATIONS).unwrap();
+        assert!(k > 1 && lambda[0] > 0.0, "{k} {lambda}");
+    }
 
     #[test]
     fn the_cone_projection_is_idempotent_and_lands_on_the_cone() {
