@@ -135,7 +135,19 @@ fn table(r: &SpatialImpact) -> String {
         );
     }
     t + &format!(
-        "  twist after      ({vx:.8}, {vy:.8}, {wz:.8})\n  ω_x, ω_y         ({roll:.8}, {pitch:.8}) rad/s, heave {heave:.8} m/s\n  energy lost      {:.8} J\n",
-        r.energy_lost_j
+        "  twist after      ({vx:.8}, {vy:.8}, {wz:.8})\n  ω_x, ω_y         ({roll:.8}, {pitch:.8}) rad/s, heave {heave:.8} m/s\n  energy lost      {:.8} J\n  residuals        {} (each ≤ {:e})\n",
+        r.energy_lost_j,
+        residual_list(r),
+        spatial::RESIDUAL_TOLERANCE
     )
+}
+
+/// The impact's own residuals, law by law, relative.
+fn residual_list(r: &SpatialImpact) -> String {
+    r.residuals
+        .by_law()
+        .iter()
+        .map(|(law, v)| format!("{} {v:.1e}", law.name()))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

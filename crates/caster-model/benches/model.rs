@@ -107,7 +107,89 @@ fn spatial(
             })
         });
     }
+    onset(&mut g, params);
     g.finish();
+}
+
+/// Coulomb impacts whose wheels start to slip from rest, so that the onset
+/// rays are solved ([`caster_model::spatial`]'s onset problem): the Fig. 11
+/// oblique hit of the slow-onset issue (two wheels starting to slip) and
+/// the Fig. 9 head-on hit at a low bumper, which the old integration
+/// crossed in some 300 000 mode switches. And one with a wheel sliding
+/// before, whose rates turn and are integrated.
+fn onset(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    params: &RobotParams,
+) {
+    use caster_model::spatial::{
+        self, FrictionLaw, Root, SpatialGeometry, SpatialModel, SpatialWallContact,
+    };
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let low_bumper = RobotParams {
+        bumper_height_m: Some(0.06),
+        ..*params
+    };
+    let cases = [
+        (
+            "coulomb_onset_fig11_mu_0.275",
+            *params,
+            [60.0, 135.0, 315.0],
+            Vector3::new(s, s, 0.0),
+            Vector2::new(0.133_137_084_989_847_6, 0.143_137_084_989_847_6),
+            Vector2::new(-s, -s),
+            0.275,
+            0.0,
+        ),
+        (
+            "coulomb_onset_fig09_mu_1.5",
+            low_bumper,
+            [45.0, 45.0, 45.0],
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector2::new(0.0, 0.3),
+            Vector2::new(0.0, -1.0),
+            1.5,
+            0.0,
+        ),
+        (
+            "coulomb_sliding_fig08_mu_0.3",
+            *params,
+            [0.0, 0.0, 0.0],
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector2::new(0.0, 0.3),
+            Vector2::new(0.0, -1.0),
+            0.3,
+            0.5,
+        ),
+    ];
+    for (name, p, phi_deg, u, point, normal, mu, extra_spin) in cases {
+        let model = SpatialModel::new(
+            &p,
+            &SpatialGeometry::of(&p),
+            &caster_model::deg_to_rad(&phi_deg),
+        )
+        .expect("valid parameters");
+        let mut nu = model.rolling_velocity(&u).expect("a chain can roll");
+        nu[spatial::spin(0)] += extra_spin;
+        let wall = SpatialWallContact::at_bumper_height(
+            &p,
+            &WallContact {
+                contact_in_body: point,
+                normal_in_body: normal,
+                restitution: 0.8,
+            },
+        );
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                spatial::impact(
+                    black_box(&model),
+                    black_box(&nu),
+                    black_box(&wall),
+                    Root::Free,
+                    FrictionLaw::Coulomb { mu },
+                )
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

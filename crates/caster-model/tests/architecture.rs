@@ -59,12 +59,10 @@ const ALLOWED_IN_SPATIAL: [&str; 5] = [
 
 #[test]
 fn spatial_model_imports_no_paper_formula() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src/spatial");
-    let mut files = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        let src = std::fs::read_to_string(&path).unwrap();
-        files += 1;
+    let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src/spatial"));
+    let sources = rust_sources(dir);
+    for path in &sources {
+        let src = std::fs::read_to_string(path).unwrap();
         for line in src.lines().map(str::trim) {
             if let Some(path_used) = line.strip_prefix("use ").and_then(|l| l.strip_suffix(';'))
                 && path_used.starts_with("crate::")
@@ -92,7 +90,22 @@ fn spatial_model_imports_no_paper_formula() {
             }
         }
     }
-    assert!(files >= 4, "the spatial model's files are found");
+    assert!(sources.len() >= 4, "the spatial model's files are found");
+}
+
+/// Every `.rs` file under `dir`, submodules' folders included, sorted.
+fn rust_sources(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            found.extend(rust_sources(&path));
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            found.push(path);
+        }
+    }
+    found.sort();
+    found
 }
 
 #[test]

@@ -370,30 +370,44 @@ fn coulomb_keeps_the_cone_gains_no_energy_and_balances_momentum() {
     }
 }
 
+/// From rolling the rates are constant (one ray, no integration: the
+/// steps cannot matter). A wheel already sliding turns its slip direction
+/// as the impact goes on: that is where the Darboux–Keller steps count, and
+/// halving them must not change the impulse.
 #[test]
 fn darboux_keller_integration_has_converged() {
+    let mut turning = 0;
     for phi in PAPER_CONFIGURATIONS_DEG {
         let m = model(&phi);
         for (u, point, normal) in cases() {
-            let nu = m.rolling_velocity(&u).unwrap();
+            let mut nu = m.rolling_velocity(&u).unwrap();
+            // Wheel 1 spins 0.5 rad/s faster than it rolls: it slides
+            // along its heading, 0.05 m/s at the ground.
+            nu[spatial::spin(0)] += 0.5;
             let contact = contact_at(&m, &point, &normal, 0.8);
             for mu in [0.3, 1.0] {
                 let at = |steps| {
                     coulomb::impact_with_steps(&m, &nu, &contact, Root::Free, mu, steps)
-                        .unwrap()
-                        .wall_impulse_n_s
+                        .unwrap_or_else(|e| panic!("{phi:?} {u:?} μ {mu}, {steps} steps: {e}"))
                 };
                 let (coarse, fine) = (
                     at(coulomb::STEPS_PER_PHASE),
                     at(2 * coulomb::STEPS_PER_PHASE),
                 );
                 assert!(
-                    rel(coarse, fine) < CONVERGENCE_REL,
-                    "{phi:?} μ {mu}: {coarse} vs {fine}"
+                    rel(coarse.wall_impulse_n_s, fine.wall_impulse_n_s) < CONVERGENCE_REL,
+                    "{phi:?} μ {mu}: {} vs {}",
+                    coarse.wall_impulse_n_s,
+                    fine.wall_impulse_n_s
                 );
+                assert!(fine.wheels[0].slipped, "{phi:?} μ {mu}: wheel 1 slides");
+                turning += usize::from(fine.residuals.maximum_dissipation.is_none());
             }
         }
     }
+    // The sliding start makes the impact more than one phase in most cases
+    // (the steps are exercised, not skipped).
+    assert!(turning >= 16, "only {turning} of 32 impacts integrated");
 }
 
 #[test]
@@ -465,6 +479,22 @@ fn bad_inputs_are_refused() {
         spatial::impact(&m, &sliding, &contact, Root::Free, FrictionLaw::RollingHeld).unwrap_err();
     assert!(
         matches!(err, SpatialError::NotRolling { wheel: 1, .. }),
+        "{err}"
+    );
+    // Coulomb's law takes sliding wheels, but not a robot sinking into
+    // the ground.
+    let mut sinking = nu;
+    sinking[spatial::LINEAR + 2] = -0.01;
+    let err = spatial::impact(
+        &m,
+        &sinking,
+        &contact,
+        Root::Free,
+        FrictionLaw::Coulomb { mu: 0.5 },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, SpatialError::IntoGround { wheel: 1, .. }),
         "{err}"
     );
     let away = m.rolling_velocity(&(-u)).unwrap();

@@ -11,9 +11,9 @@
 //! * **stick**: `dc_t = 0`, `dc_n = 0`, consistent when `dP_n ≥ 0` and
 //!   `|dP_t| ≤ μ dP_n`;
 //! * **slip** along `ŝ`: `dP_t = −μ dP_n ŝ`, `dc_n = 0`, consistent when
-//!   `dP_n ≥ 0` and the slip grows along `ŝ`; `ŝ = c_t/|c_t|` while sliding;
-//!   a wheel at rest starts to slip only where sticking would leave its
-//!   cone, along the direction the friction it would need opposes;
+//!   `dP_n ≥ 0` and, for a wheel at rest starting to slip, the slip grows
+//!   exactly along `ŝ` (`dc_t = α ŝ`, `α ≥ 0`: a ray, solved in
+//!   [`super::onset`]); `ŝ = c_t/|c_t|` while sliding;
 //! * **lift**: `dP = 0`, consistent when `dc_n ≥ 0`.
 //!
 //! A wheel off the ground (`c_n > 0`) has no contact. All `3^k` modes of the
@@ -22,31 +22,37 @@
 //! different rates, or none is consistent, the impact has no single rigid
 //! solution and the error says where. Compression ends where the wall's
 //! normal velocity reaches zero (at `Λ_c`), restitution at `(1+e)Λ_c`
-//! (Poisson). Steps are Heun's (second order) inside one mode and are cut at
-//! the events (end of compression, a sliding wheel coming to rest, a lifted
-//! wheel landing). While a wheel slips the step adapts to how fast the slip
-//! directions turn, from a nominal step set by [`STEPS_PER_PHASE`]; with no
-//! wheel slipping the rates are constant until the next event, and one step
-//! reaches it exactly.
+//! (Poisson).
+//!
+//! While no wheel slides along a velocity of its own (every slipping wheel
+//! started from rest along its ray) the rates are constant until the next
+//! event, and one step reaches it exactly. From rolling, as every scene
+//! starts, that is the whole impact: one mode, one ray per slipping wheel,
+//! no event but the end of compression, so the answer is exact. A wheel
+//! already sliding before the impact, or one that stops or lands, needs
+//! integration: Heun's steps (second order) inside one mode, cut at the
+//! events (end of compression, a sliding wheel coming to rest, a lifted
+//! wheel landing), their length adapting to how fast the slip directions
+//! turn, from a nominal step set by [`STEPS_PER_PHASE`].
 
 use nalgebra::{DVector, Vector3};
 
 use super::{
-    FrictionLaw, ImpactParts, Root, SpatialError, SpatialImpact, SpatialModel, SpatialWallContact,
-    Velocity, mode_name, prepare,
+    FrictionLaw, ImpactParts, ROLLING_INPUT_TOLERANCE, Root, SpatialError, SpatialImpact,
+    SpatialModel, SpatialWallContact, Velocity, prepare,
 };
 use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::kinematics::CHAINS;
 
 use super::rates::{Mode, Problem, Rates, WALL, nz, tx, ty};
-pub use super::rates::{RATE_TOLERANCE, SAME_RATE_TOLERANCE};
+pub use super::rates::{RATE_TOLERANCE, RAY_TOLERANCE, SAME_RATE_TOLERANCE};
 
 /// The nominal step is the unconstrained robot's compression impulse over
-/// this count; it is the first slipping step, and its square over the
-/// compression impulse is a slipping step's error budget. Halving the
-/// nominal step changes the wall impulse by less than 1e-6 relative
-/// (`tests/spatial.rs`); against a 16× finer one the paper's configurations
-/// agree to 4e-8.
+/// this count; it is the first step of a wheel sliding along its own
+/// velocity, and its square over the compression impulse is such a step's
+/// error budget. Halving it changes the wall impulse of an impact with a
+/// wheel sliding before by less than 1e-6 relative (`tests/spatial.rs`).
+/// An impact from rolling takes no such step.
 pub const STEPS_PER_PHASE: usize = 4000;
 
 /// A contact velocity counts as zero below this fraction of the approach
@@ -66,9 +72,12 @@ struct Integration<'a> {
     local_tolerance: f64,
     c: DVector<f64>,
     p: DVector<f64>,
-    current: Option<[Mode; CHAINS]>,
+    /// The rates of the mode chosen last, while it holds.
+    current: Option<Rates>,
     modes: Vec<String>,
     slipped: [bool; CHAINS],
+    /// Every mode chosen, in order, with whether its rates were constant.
+    choices: Vec<([Mode; CHAINS], bool)>,
 }
 
 /// What cut a step short.
@@ -85,33 +94,47 @@ impl Integration<'_> {
         self.p[WALL]
     }
 
-    /// The rates at the current state: the current mode while it stays
-    /// consistent, otherwise the one consistent mode of all (or an error).
+    /// The rates at the current state: the current mode's while it holds
+    /// (unchanged while they are constant), otherwise the one consistent
+    /// mode of all (or an error).
     fn rates(&mut self) -> Result<Rates, SpatialError> {
-        if let Some(modes) = self.current
-            && let Some(r) = self.problem.rates_in(&self.c, &modes)
-        {
-            return Ok(r);
+        if let Some(current) = &self.current {
+            if current.constant() {
+                return Ok(current.clone());
+            }
+            if let Some(r) = self.problem.rates_in(&self.c, current) {
+                return Ok(r);
+            }
         }
-        let at = || format!(" at wall impulse {:.6e} N·s", self.p[WALL]);
+        let at = format!(" at wall impulse {:.6e} N·s", self.p[WALL]);
         let mut found = self.problem.consistent_modes(&self.c);
         match found.len() {
-            0 => Err(SpatialError::NoSolution { at: at() }),
+            0 => Err(SpatialError::NoSolution { at }),
             1 => {
                 let r = found.remove(0);
-                self.current = Some(r.modes);
-                let name = mode_name(r.modes.map(Mode::letter));
+                self.choices.push((r.modes, r.constant()));
+                let name = r.name();
                 if self.modes.last() != Some(&name) {
                     self.modes.push(name);
                 }
+                self.current = Some(r.clone());
                 Ok(r)
             }
             _ => Err(SpatialError::NotUnique {
-                modes: found
+                modes: found.iter().map(|r| format!("{}{at}", r.name())).collect(),
+                compression_impulses_n_s: found
                     .iter()
-                    .map(|r| format!("{}{}", mode_name(r.modes.map(Mode::letter)), at()))
+                    .map(|r| self.p[WALL] + (-self.c[WALL] / r.dc[WALL]).max(0.0))
                     .collect(),
             }),
+        }
+    }
+
+    /// The one mode of an impact whose rates were constant throughout.
+    fn single_phase(&self) -> Option<[Mode; CHAINS]> {
+        match self.choices.as_slice() {
+            [(modes, true)] => Some(*modes),
+            _ => None,
         }
     }
 
@@ -169,7 +192,7 @@ impl Integration<'_> {
     /// [`Integration::local_tolerance`].
     fn step(&mut self, remaining: f64, compressing: bool) -> Result<Event, SpatialError> {
         let first = self.rates()?;
-        let constant = !first.modes.contains(&Mode::Slip);
+        let constant = first.constant();
         let bound = if constant {
             remaining
         } else {
@@ -177,14 +200,24 @@ impl Integration<'_> {
         };
         let (h, event) = self.cut(&first, bound, compressing);
         let predicted = &self.c + &first.dc * h;
-        let dp = match self.problem.rates_in(&predicted, &first.modes) {
-            Some(second) if event == Event::None => {
-                if !constant {
-                    self.adapt(h, (&second.dp - &first.dp).amax());
-                }
-                (&first.dp + &second.dp) * 0.5
+        let second = if constant || event != Event::None {
+            None
+        } else {
+            self.problem.rates_in(&predicted, &first)
+        };
+        let (dp, h, event) = match second {
+            Some(second) => {
+                self.adapt(h, (&second.dp - &first.dp).amax());
+                // The mean rates may reach an event the first ones did not
+                // (a lifted wheel landing within the step): cut there, so
+                // that no wheel passes into the ground.
+                let mut mean = first.clone();
+                mean.dp = (&first.dp + &second.dp) * 0.5;
+                mean.dc = &self.problem.k * &mean.dp;
+                let (h, event) = self.cut(&mean, h, compressing);
+                (mean.dp, h, event)
             }
-            _ => first.dp.clone(),
+            None => (first.dp.clone(), h, event),
         };
         for i in 0..CHAINS {
             self.slipped[i] |= first.modes[i] == Mode::Slip;
@@ -264,8 +297,7 @@ pub fn impact_with_steps(
         .into());
     }
     let h = v_n.abs() * free_mass / steps_per_phase as f64;
-    let mut c = DVector::zeros(problem.rows);
-    c[WALL] = v_n;
+    let c = initial_velocities(model, nu_before, &problem, v_n)?;
     let mut run = Integration {
         problem: &problem,
         fallback_step: h,
@@ -276,6 +308,7 @@ pub fn impact_with_steps(
         current: None,
         modes: Vec::new(),
         slipped: [false; CHAINS],
+        choices: Vec::new(),
     };
     let limit = 1000 * steps_per_phase;
     let mut steps = 0;
@@ -292,8 +325,10 @@ pub fn impact_with_steps(
         run.step(target - run.wall_impulse(), false)?;
     }
     if steps > limit {
-        return Err(SpatialError::NoSolution {
-            at: format!(": the integration did not end in {limit} steps"),
+        return Err(SpatialError::NotConverged {
+            what: "the Darboux–Keller integration",
+            tolerance: run.local_tolerance,
+            iterations: limit,
         });
     }
     let p = &run.p;
@@ -307,17 +342,54 @@ pub fn impact_with_steps(
     } else {
         [0.0; 3]
     };
-    Ok(SpatialImpact::new(ImpactParts {
+    let single_phase = run.single_phase();
+    SpatialImpact::new(ImpactParts {
         model,
+        contact,
         law: FrictionLaw::Coulomb { mu },
         root,
         nu_before: *nu_before,
-        wall_row: wall,
         wall_impulse: p[WALL],
         compression,
         wheel_impulses,
         hold_impulses,
         slipped: run.slipped,
         modes: run.modes,
-    }))
+        single_phase,
+    })
+}
+
+/// The contact-space velocities before the impact: the wall's `v_n` and
+/// each wheel's contact velocity, zero where it rolls (below
+/// [`ROLLING_INPUT_TOLERANCE`] of the approach speed, the rounding of a
+/// rolling velocity), so that an impact from rolling is exactly homogeneous.
+///
+/// # Errors
+/// [`SpatialError::IntoGround`] for a wheel moving into the ground.
+fn initial_velocities(
+    model: &SpatialModel,
+    nu_before: &Velocity,
+    problem: &Problem,
+    v_n: f64,
+) -> Result<DVector<f64>, SpatialError> {
+    let mut c = DVector::zeros(problem.rows);
+    c[WALL] = v_n;
+    if problem.held {
+        return Ok(c);
+    }
+    let zero = ROLLING_INPUT_TOLERANCE * v_n.abs();
+    for (i, v) in model.wheel_contact_velocities(nu_before).iter().enumerate() {
+        if v.z < -zero {
+            return Err(SpatialError::IntoGround {
+                wheel: i + 1,
+                normal_velocity_m_per_s: v.z,
+            });
+        }
+        if v.norm() > zero {
+            c[tx(i)] = v.x;
+            c[ty(i)] = v.y;
+            c[nz(i)] = v.z.max(0.0);
+        }
+    }
+    Ok(c)
 }

@@ -26,9 +26,11 @@
 
 pub mod bodies;
 pub mod coulomb;
+mod onset;
 mod outcome;
 mod rates;
 pub mod relaxed;
+pub mod residuals;
 pub mod rolling;
 
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
@@ -36,6 +38,7 @@ use serde::Serialize;
 
 pub use bodies::{ANGULAR, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer};
 pub use outcome::{LIFT_VELOCITY_TOLERANCE, SpatialError, SpatialImpact, WheelImpulse};
+pub use residuals::{Law, RESIDUAL_TOLERANCE, Residuals};
 
 use outcome::ImpactParts;
 
@@ -320,7 +323,7 @@ impl SpatialModel {
 /// ([`SpatialModel::rolling_velocity`]), whose residual is rounding (~1e-16).
 pub const ROLLING_INPUT_TOLERANCE: f64 = 1e-9;
 
-/// Check the inputs shared by both laws and return the wall row and its
+/// Check the inputs shared by every law and return the wall row and its
 /// normal velocity.
 fn prepare(
     model: &SpatialModel,
@@ -335,6 +338,13 @@ fn prepare(
         }
         .into());
     }
+    if !nu_before.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::InvalidInput {
+            name: "nu_before",
+            expected: "a finite velocity".to_owned(),
+        }
+        .into());
+    }
     let row = model.wall_row(contact);
     let v_n = (row * nu_before)[0];
     if v_n.is_nan() || v_n >= 0.0 {
@@ -343,6 +353,17 @@ fn prepare(
         }
         .into());
     }
+    Ok((row, v_n))
+}
+
+/// [`prepare`], for the laws that need the robot rolling on the ground
+/// before the impact (rolling held, the relaxed law).
+fn prepare_rolling(
+    model: &SpatialModel,
+    nu_before: &Velocity,
+    contact: &SpatialWallContact,
+) -> Result<(Row, f64), SpatialError> {
+    let (row, v_n) = prepare(model, nu_before, contact)?;
     for (i, v) in model.wheel_contact_velocities(nu_before).iter().enumerate() {
         if v.norm() > ROLLING_INPUT_TOLERANCE * v_n.abs() {
             return Err(SpatialError::NotRolling {
@@ -354,11 +375,15 @@ fn prepare(
     Ok((row, v_n))
 }
 
-/// The spatial impact under `law`.
+/// The spatial impact under `law`. Rolling held needs the robot rolling
+/// before; Coulomb's law also takes wheels sliding (not moving into the
+/// ground). The impact returned keeps every law it claims to
+/// ([`SpatialImpact::residuals`]).
 ///
 /// # Errors
-/// [`SpatialError`]: bad input, no approach, a velocity that does not roll,
-/// or a rigid impact with no single solution.
+/// [`SpatialError`]: bad input, no approach, a velocity that does not roll
+/// (rolling held) or moves a wheel into the ground, a rigid impact with no
+/// single solution, or an answer that breaks its own residuals.
 pub fn impact(
     model: &SpatialModel,
     nu_before: &Velocity,

@@ -4,7 +4,9 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::{ANGULAR, FrictionLaw, LINEAR, NV, Root, Row, SpatialModel, Velocity};
+use super::rates::Mode;
+use super::residuals::{Law, ResidualInputs, Residuals, residuals};
+use super::{ANGULAR, FrictionLaw, LINEAR, NV, Root, SpatialModel, SpatialWallContact, Velocity};
 use crate::error::ModelError;
 use crate::kinematics::CHAINS;
 
@@ -64,24 +66,34 @@ pub struct SpatialImpact {
     /// Contact modes met during the impact, in order, e.g. `"RRR"`, `"LSS"`:
     /// per wheel `R` rolling (sticking), `S` slipping, `L` lifted.
     pub modes: Vec<String>,
+    /// The laws the impact keeps, each measured on its own numbers
+    /// ([`Residuals`]); an impact is only returned with every one within
+    /// [`super::RESIDUAL_TOLERANCE`].
+    pub residuals: Residuals,
 }
 
 impl SpatialImpact {
-    /// Assemble from the velocity jump and the impulses.
-    pub(super) fn new(parts: ImpactParts<'_>) -> Self {
+    /// Assemble from the velocity jump and the impulses, and check its
+    /// residuals.
+    ///
+    /// # Errors
+    /// [`SpatialError::Residual`] naming the first law the impact breaks.
+    pub(super) fn new(parts: ImpactParts<'_>) -> Result<Self, SpatialError> {
         let ImpactParts {
             model,
+            contact,
             law,
             root,
             nu_before,
-            wall_row,
             wall_impulse,
             compression,
             wheel_impulses,
             hold_impulses,
             slipped,
             modes,
+            single_phase,
         } = parts;
+        let wall_row = model.wall_row(contact);
         let mut generalized = wall_row.transpose() * wall_impulse;
         for (i, p) in wheel_impulses.iter().enumerate() {
             generalized += model.wheel_contact_jacobian(i).transpose() * p;
@@ -91,6 +103,27 @@ impl SpatialImpact {
         }
         let nu_after = nu_before + model.solve(&generalized);
         let after = model.wheel_contact_velocities(&nu_after);
+        let residuals = residuals(&ResidualInputs {
+            model,
+            contact,
+            mu: match law {
+                FrictionLaw::RollingHeld => None,
+                FrictionLaw::Coulomb { mu } => Some(mu),
+            },
+            nu_before,
+            nu_after,
+            wall_impulse,
+            wheel_impulses,
+            hold_impulses,
+            single_phase,
+        });
+        if let Some((law, value)) = residuals.broken() {
+            return Err(SpatialError::Residual {
+                law,
+                value,
+                modes: modes.join(" → "),
+            });
+        }
         let wheels = std::array::from_fn(|i| WheelImpulse {
             normal_n_s: wheel_impulses[i].z,
             tangential_n_s: [wheel_impulses[i].x, wheel_impulses[i].y],
@@ -98,7 +131,7 @@ impl SpatialImpact {
             slipped: slipped[i],
             contact_velocity_after_m_per_s: after[i].into(),
         });
-        Self {
+        Ok(Self {
             law,
             root,
             wall_impulse_n_s: wall_impulse,
@@ -119,7 +152,8 @@ impl SpatialImpact {
             ],
             energy_lost_j: model.kinetic_energy_j(&nu_before) - model.kinetic_energy_j(&nu_after),
             modes,
-        }
+            residuals,
+        })
     }
 }
 
@@ -129,10 +163,10 @@ pub const LIFT_VELOCITY_TOLERANCE: f64 = 1e-9;
 
 pub(super) struct ImpactParts<'a> {
     pub(super) model: &'a SpatialModel,
+    pub(super) contact: &'a SpatialWallContact,
     pub(super) law: FrictionLaw,
     pub(super) root: Root,
     pub(super) nu_before: Velocity,
-    pub(super) wall_row: Row,
     pub(super) wall_impulse: f64,
     pub(super) compression: f64,
     pub(super) wheel_impulses: [Vector3<f64>; CHAINS],
@@ -140,6 +174,8 @@ pub(super) struct ImpactParts<'a> {
     pub(super) hold_impulses: [f64; 3],
     pub(super) slipped: [bool; CHAINS],
     pub(super) modes: Vec<String>,
+    /// The one mode of an impact whose rates were constant throughout.
+    pub(super) single_phase: Option<[Mode; CHAINS]>,
 }
 
 /// Why a spatial impact has no single answer, or no impact at all.
@@ -148,7 +184,8 @@ pub enum SpatialError {
     /// The inputs are wrong (a model error: bad contact, not approaching…).
     #[error(transparent)]
     Model(#[from] ModelError),
-    /// The robot is not rolling on the ground before the impact.
+    /// The robot is not rolling on the ground before the impact (rolling
+    /// held and the relaxed law need it; Coulomb's law takes sliding wheels).
     #[error(
         "the velocity before the impact does not roll on the ground: wheel {wheel} moves at {speed_m_per_s:.3e} m/s at its contact"
     )]
@@ -158,12 +195,43 @@ pub enum SpatialError {
         /// Its contact speed.
         speed_m_per_s: f64,
     },
+    /// A wheel moves into the ground before the impact: that is a ground
+    /// impact of its own, which this model does not solve.
+    #[error(
+        "wheel {wheel} moves into the ground before the impact ({normal_velocity_m_per_s:.3e} m/s)"
+    )]
+    IntoGround {
+        /// The first such wheel (1-based).
+        wheel: usize,
+        /// Its contact's normal velocity (< 0).
+        normal_velocity_m_per_s: f64,
+    },
     /// More than one contact mode is consistent and they disagree: the rigid
     /// impact problem has several solutions (non-uniqueness).
-    #[error("the rigid impact has several solutions: contact modes {modes:?} are all consistent")]
+    #[error(
+        "the rigid impact has several solutions: contact modes {modes:?} are all consistent (compression impulses {compression_impulses_n_s:?} N·s)"
+    )]
     NotUnique {
-        /// The consistent modes.
+        /// The consistent modes, with where in the impact they were found.
         modes: Vec<String>,
+        /// The wall's compression impulse each gives if its rates hold to
+        /// the end of compression (exact for an impact from rolling).
+        compression_impulses_n_s: Vec<f64>,
+    },
+    /// The solve's answer breaks a law it must keep: a wrong answer, so
+    /// none is given.
+    #[error(
+        "the reference breaks its own {} law: residual {value:.3e} exceeds {tolerance:.0e} (modes {modes})",
+        law.name(),
+        tolerance = super::residuals::RESIDUAL_TOLERANCE
+    )]
+    Residual {
+        /// The law broken first.
+        law: Law,
+        /// Its relative residual.
+        value: f64,
+        /// The contact modes of the impact.
+        modes: String,
     },
     /// No contact mode is consistent (a Painlevé-type inconsistency).
     #[error("the rigid impact has no solution: no contact mode is consistent{at}")]

@@ -1,9 +1,13 @@
 //! The rate problem of Coulomb's law at one instant of the impact (see
 //! [`super::coulomb`]): in contact space, which wheels stick, slip or lift,
-//! and the impulse rates `dP/dΛ` each mode gives by a linear solve.
+//! and the impulse rates `dP/dΛ` each mode gives by a linear solve. A wheel
+//! sliding slips along its velocity; a wheel at rest that starts to slip
+//! does so along a direction solved from its ray condition
+//! ([`super::onset`]), never guessed.
 
 use nalgebra::{DMatrix, DVector, Vector2};
 
+use super::onset::OnsetSystem;
 use super::{Root, Row, SpatialModel, Velocity};
 use crate::kinematics::CHAINS;
 
@@ -15,24 +19,12 @@ pub const RATE_TOLERANCE: f64 = 1e-10;
 /// same solution (a mode on the boundary of two).
 pub const SAME_RATE_TOLERANCE: f64 = 1e-8;
 
-/// Iterations of the onset-direction fixed point ([`OnsetRule::FixedPoint`]).
-pub const ONSET_ITERATIONS: usize = 1000;
-
-/// Onset directions (unit vectors) that move less than this in an
-/// iteration have settled: far below the rates' own tolerance.
-pub const ONSET_DIRECTION_TOLERANCE: f64 = 1e-12;
-
-/// How the direction of a wheel starting to slip is found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum OnsetRule {
-    /// Against the friction the wheel would need to stick, and only if its
-    /// cone cannot hold that ([`Problem::onset_directions`]).
-    Approximate,
-    /// Along the velocity its slip then grows with, `ŝ ∥ dc_t(ŝ)`
-    /// ([`Problem::onset_fixed_point`]); used only where no mode is
-    /// consistent with the approximate directions.
-    FixedPoint,
-}
+/// A wheel starting to slip meets its ray condition `ŝ × dc_t = 0` to
+/// this, relative to the largest contact-velocity rate: the onset roots are
+/// bisected to machine precision on the reduced problem and the full solve
+/// repeats them to rounding, while a spurious root (where the reduced
+/// problem is singular) is off by order one.
+pub const RAY_TOLERANCE: f64 = 1e-9;
 
 pub(super) const WALL: usize = 0;
 
@@ -47,7 +39,7 @@ pub(super) fn nz(i: usize) -> usize {
 }
 
 /// A wheel's mode at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Mode {
     Lift,
     Stick,
@@ -77,8 +69,26 @@ pub(super) struct Problem {
 #[derive(Debug, Clone)]
 pub(super) struct Rates {
     pub(super) modes: [Mode; CHAINS],
+    /// Each slipping wheel's slip direction (zero for the others).
+    pub(super) dirs: [Vector2<f64>; CHAINS],
+    /// The slipping wheels that start to slip from rest, along a solved ray.
+    pub(super) onset: [bool; CHAINS],
     pub(super) dp: DVector<f64>,
     pub(super) dc: DVector<f64>,
+}
+
+impl Rates {
+    /// Whether these rates stay the same until the next event: every
+    /// slipping wheel starts from rest along its ray and keeps it (none
+    /// slides along a velocity that turns).
+    pub(super) fn constant(&self) -> bool {
+        (0..CHAINS).all(|i| self.modes[i] != Mode::Slip || self.onset[i])
+    }
+
+    /// The mode's name, one letter per wheel.
+    pub(super) fn name(&self) -> String {
+        self.modes.iter().map(|m| m.letter()).collect()
+    }
 }
 
 impl Problem {
@@ -115,46 +125,61 @@ impl Problem {
         (t.norm() > self.v_zero).then(|| t.normalize())
     }
 
+    fn unit(&self, r: usize) -> DVector<f64> {
+        let mut e = DVector::zeros(self.rows);
+        e[r] = 1.0;
+        e
+    }
+
+    /// The impulse columns and the rows they hold at zero velocity change
+    /// for every wheel not marked `skip` (sticking: three; slipping along
+    /// `dirs`: its normal, with friction `−μ ŝ` per unit normal impulse)
+    /// and a held root's hold.
+    pub(super) fn fixed_columns(
+        &self,
+        modes: &[Mode; CHAINS],
+        dirs: &[Vector2<f64>; CHAINS],
+        skip: &[bool; CHAINS],
+    ) -> (Vec<DVector<f64>>, Vec<usize>) {
+        let mut columns = Vec::new();
+        let mut rows = Vec::new();
+        for i in (0..CHAINS).filter(|i| !skip[*i]) {
+            match modes[i] {
+                Mode::Lift => {}
+                Mode::Stick => {
+                    for r in [tx(i), ty(i), nz(i)] {
+                        columns.push(self.unit(r));
+                        rows.push(r);
+                    }
+                }
+                Mode::Slip => {
+                    let mut col = self.unit(nz(i));
+                    col[tx(i)] = -self.mu * dirs[i].x;
+                    col[ty(i)] = -self.mu * dirs[i].y;
+                    columns.push(col);
+                    rows.push(nz(i));
+                }
+            }
+        }
+        if self.held {
+            for r in [self.rows - 3, self.rows - 2, self.rows - 1] {
+                columns.push(self.unit(r));
+                rows.push(r);
+            }
+        }
+        (columns, rows)
+    }
+
     /// Solve the rates for `modes`, with slip directions `dirs` (one per
     /// slipping wheel, in chain order). `None` if singular.
     fn solve(
         &self,
         modes: &[Mode; CHAINS],
         dirs: &[Vector2<f64>; CHAINS],
-        mu: f64,
+        onset: &[bool; CHAINS],
     ) -> Option<Rates> {
-        let mut columns: Vec<DVector<f64>> = Vec::new();
-        let mut held_rows: Vec<usize> = Vec::new();
-        let unit = |r: usize| {
-            let mut e = DVector::zeros(self.rows);
-            e[r] = 1.0;
-            e
-        };
-        for i in 0..CHAINS {
-            match modes[i] {
-                Mode::Lift => {}
-                Mode::Stick => {
-                    for r in [tx(i), ty(i), nz(i)] {
-                        columns.push(unit(r));
-                        held_rows.push(r);
-                    }
-                }
-                Mode::Slip => {
-                    let mut col = unit(nz(i));
-                    col[tx(i)] = -mu * dirs[i].x;
-                    col[ty(i)] = -mu * dirs[i].y;
-                    columns.push(col);
-                    held_rows.push(nz(i));
-                }
-            }
-        }
-        if self.held {
-            for r in [self.rows - 3, self.rows - 2, self.rows - 1] {
-                columns.push(unit(r));
-                held_rows.push(r);
-            }
-        }
-        let mut dp = unit(WALL);
+        let (columns, held_rows) = self.fixed_columns(modes, dirs, &[false; CHAINS]);
+        let mut dp = self.unit(WALL);
         if !columns.is_empty() {
             let b = DMatrix::from_columns(&columns);
             let kb = &self.k * &b;
@@ -166,167 +191,120 @@ impl Problem {
         let dc = &self.k * &dp;
         Some(Rates {
             modes: *modes,
+            dirs: *dirs,
+            onset: *onset,
             dp,
             dc,
         })
     }
 
-    /// Whether `rates` satisfy every wheel's mode conditions (a wheel
-    /// starting to slip, `onset`, must also slip faster along `ŝ`; one
-    /// already sliding may slow down, until it stops: an event).
-    fn consistent(
-        &self,
-        rates: &Rates,
-        dirs: &[Vector2<f64>; CHAINS],
-        onset: &[bool; CHAINS],
-        grounded: &[bool; CHAINS],
-    ) -> bool {
-        (0..CHAINS).all(|i| {
-            let (dp, dc) = (&rates.dp, &rates.dc);
-            match rates.modes[i] {
-                // A wheel in the air may fall back: it lands (an event).
-                Mode::Lift => !grounded[i] || dc[nz(i)] >= -RATE_TOLERANCE,
-                Mode::Stick => {
-                    let t = dp[tx(i)].hypot(dp[ty(i)]);
-                    dp[nz(i)] >= -RATE_TOLERANCE && t <= self.mu * dp[nz(i)] + RATE_TOLERANCE
-                }
-                Mode::Slip => {
-                    let along = dc[tx(i)] * dirs[i].x + dc[ty(i)] * dirs[i].y;
-                    dp[nz(i)] >= -RATE_TOLERANCE && (!onset[i] || along >= -RATE_TOLERANCE)
-                }
+    /// Whether `rates` satisfy every wheel's mode conditions: a wheel
+    /// starting to slip must slip faster along `ŝ` and exactly along it
+    /// (its ray, [`RAY_TOLERANCE`]); one already sliding may slow down,
+    /// until it stops (an event).
+    fn consistent(&self, rates: &Rates, grounded: &[bool; CHAINS]) -> bool {
+        let (dp, dc) = (&rates.dp, &rates.dc);
+        let scale = dc.amax();
+        (0..CHAINS).all(|i| match rates.modes[i] {
+            // A wheel in the air may fall back: it lands (an event).
+            Mode::Lift => !grounded[i] || dc[nz(i)] >= -RATE_TOLERANCE,
+            Mode::Stick => {
+                let t = dp[tx(i)].hypot(dp[ty(i)]);
+                dp[nz(i)] >= -RATE_TOLERANCE && t <= self.mu * dp[nz(i)] + RATE_TOLERANCE
+            }
+            Mode::Slip => {
+                let s = rates.dirs[i];
+                let grow = Vector2::new(dc[tx(i)], dc[ty(i)]);
+                let on_ray = !rates.onset[i]
+                    || (grow.dot(&s) >= -RATE_TOLERANCE
+                        && (s.x * grow.y - s.y * grow.x).abs() <= RAY_TOLERANCE * scale);
+                dp[nz(i)] >= -RATE_TOLERANCE && on_ray
             }
         })
     }
 
-    /// Solve `modes` at `c`: sliding wheels slip along their velocity; a wheel
-    /// starting to slip along the direction its slip then grows in
-    /// ([`OnsetRule::Approximate`]).
-    pub(super) fn rates_in(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Option<Rates> {
-        self.rates_with(c, modes, OnsetRule::Approximate)
+    /// The rates at `c` of the mode `current` was chosen in, if it is still
+    /// consistent: sliding wheels slip along their velocity, a wheel still
+    /// at rest along `current`'s ray.
+    pub(super) fn rates_in(&self, c: &DVector<f64>, current: &Rates) -> Option<Rates> {
+        let mut dirs = current.dirs;
+        let mut onset = [false; CHAINS];
+        for i in (0..CHAINS).filter(|i| current.modes[*i] == Mode::Slip) {
+            match self.sliding_direction(c, i) {
+                Some(d) => dirs[i] = d,
+                None => onset[i] = current.onset[i],
+            }
+        }
+        let rates = self.solve(&current.modes, &dirs, &onset)?;
+        let grounded = std::array::from_fn(|i| self.on_ground(c, i));
+        self.consistent(&rates, &grounded).then_some(rates)
     }
 
-    /// [`Problem::rates_in`] with the onset directions of `rule`.
-    fn rates_with(
+    /// Every consistent rate of `modes` at `c`: sliding wheels slip along
+    /// their velocity; wheels at rest that slip start along each solved ray.
+    fn mode_rates(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Vec<Rates> {
+        self.mode_rates_scanned(c, modes, 1)
+    }
+
+    /// [`Self::mode_rates`] with the onset scan `refine` times finer.
+    fn mode_rates_scanned(
         &self,
         c: &DVector<f64>,
         modes: &[Mode; CHAINS],
-        rule: OnsetRule,
-    ) -> Option<Rates> {
+        refine: usize,
+    ) -> Vec<Rates> {
         let mut dirs = [Vector2::zeros(); CHAINS];
         let mut onset = [false; CHAINS];
-        for i in 0..CHAINS {
-            if modes[i] == Mode::Slip {
-                match self.sliding_direction(c, i) {
-                    Some(d) => dirs[i] = d,
-                    None => onset[i] = true,
-                }
+        for i in (0..CHAINS).filter(|i| modes[*i] == Mode::Slip) {
+            match self.sliding_direction(c, i) {
+                Some(d) => dirs[i] = d,
+                None => onset[i] = true,
             }
         }
-        if onset.iter().any(|o| *o) {
-            match rule {
-                OnsetRule::Approximate => self.onset_directions(modes, &mut dirs, &onset)?,
-                OnsetRule::FixedPoint => self.onset_fixed_point(modes, &mut dirs, &onset)?,
-            }
-        }
-        let rates = self.solve(modes, &dirs, self.mu)?;
         let grounded = std::array::from_fn(|i| self.on_ground(c, i));
-        self.consistent(&rates, &dirs, &onset, &grounded)
-            .then_some(rates)
-    }
-
-    /// The directions of the wheels starting to slip, from the same mode
-    /// with those wheels sticking: a wheel starts to slip only if sticking
-    /// would need more friction than its cone holds, and then slips the way
-    /// the friction it would need points against, `ŝ = −dP_t/|dP_t|`, the
-    /// friction saturating on the cone in the direction it would act. (The
-    /// exact onset direction, `ŝ ∥ dc_t`, may not exist as a fixed direction;
-    /// this one governs only the first step, after which the slip's own
-    /// velocity sets `ŝ`: an error of the order of one step.)
-    fn onset_directions(
-        &self,
-        modes: &[Mode; CHAINS],
-        dirs: &mut [Vector2<f64>; CHAINS],
-        onset: &[bool; CHAINS],
-    ) -> Option<()> {
-        let stick = self.solve_sticking(modes, dirs, onset)?;
-        for i in (0..CHAINS).filter(|i| onset[*i]) {
-            let t = Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]);
-            if t.norm() <= self.mu * stick.dp[nz(i)] + RATE_TOLERANCE {
-                return None;
-            }
-        }
-        against_sticking_friction(&stick, dirs, onset)
-    }
-
-    /// `modes` with the wheels starting to slip sticking instead.
-    fn solve_sticking(
-        &self,
-        modes: &[Mode; CHAINS],
-        dirs: &[Vector2<f64>; CHAINS],
-        onset: &[bool; CHAINS],
-    ) -> Option<Rates> {
-        let mut sticking = *modes;
-        for i in (0..CHAINS).filter(|i| onset[*i]) {
-            sticking[i] = Mode::Stick;
-        }
-        self.solve(&sticking, dirs, self.mu)
-    }
-
-    /// The exact onset directions ([`OnsetRule::FixedPoint`]): each wheel
-    /// starting to slip slips along the velocity its slip then grows with,
-    /// `ŝ ∥ dc_t(ŝ)`, the friction `−μ dP_n ŝ` against it. Iterated as
-    /// `ŝ ← ŝ + α (dc_t / |dc_t| − ŝ)`, normalized, from the directions the
-    /// friction would point against if those wheels stuck, `α` halved when
-    /// the change grows; `None` if that does not settle within
-    /// [`ONSET_ITERATIONS`] (the direction may not exist as a fixed one).
-    fn onset_fixed_point(
-        &self,
-        modes: &[Mode; CHAINS],
-        dirs: &mut [Vector2<f64>; CHAINS],
-        onset: &[bool; CHAINS],
-    ) -> Option<()> {
-        against_sticking_friction(&self.solve_sticking(modes, dirs, onset)?, dirs, onset)?;
-        // Damped: a step towards the growth direction, halved each time the
-        // change grows (the plain iteration can oscillate about the fixed
-        // point, measured on a spinning corner hit at μ = 1).
-        let (mut damping, mut last_change) = (1.0, f64::INFINITY);
-        for _ in 0..ONSET_ITERATIONS {
-            let rates = self.solve(modes, dirs, self.mu)?;
-            let mut change: f64 = 0.0;
-            let mut grows = *dirs;
-            for i in (0..CHAINS).filter(|i| onset[*i]) {
-                grows[i] = Vector2::new(rates.dc[tx(i)], rates.dc[ty(i)]).try_normalize(0.0)?;
-                change = change.max((grows[i] - dirs[i]).amax());
-            }
-            if change < ONSET_DIRECTION_TOLERANCE {
-                return Some(());
-            }
-            if change > last_change {
-                damping *= 0.5;
-            }
-            last_change = change;
-            for i in (0..CHAINS).filter(|i| onset[*i]) {
-                dirs[i] = (dirs[i] * (1.0 - damping) + grows[i] * damping).try_normalize(0.0)?;
-            }
-        }
-        None
-    }
-
-    /// Every consistent mode at `c`, deduplicated by their rates: with the
-    /// approximate onset directions first, and only if none is consistent,
-    /// with the exact ones (so that no impact that had a solution changes;
-    /// `docs/spatial.md`, "Wheels starting to slip").
-    pub(super) fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
-        let found = self.modes_with(c, OnsetRule::Approximate);
-        if found.is_empty() {
-            self.modes_with(c, OnsetRule::FixedPoint)
+        let candidates: Vec<[Vector2<f64>; CHAINS]> = if !onset.contains(&true) {
+            vec![dirs]
+        } else if self.mu == 0.0 {
+            // Without friction the direction changes no rate: the slip
+            // grows along whatever the tangential rate is.
+            self.frictionless_onset(modes, dirs, &onset)
+                .into_iter()
+                .collect()
         } else {
-            found
-        }
+            OnsetSystem::new(self, modes, &dirs, &onset).map_or_else(Vec::new, |system| {
+                system
+                    .refined(refine)
+                    .rays()
+                    .into_iter()
+                    .map(|ray| std::array::from_fn(|i| if onset[i] { ray[i] } else { dirs[i] }))
+                    .collect()
+            })
+        };
+        candidates
+            .iter()
+            .filter_map(|d| self.solve(modes, d, &onset))
+            .filter(|r| self.consistent(r, &grounded))
+            .collect()
     }
 
-    /// Every mode consistent under `rule`, deduplicated by their rates.
-    fn modes_with(&self, c: &DVector<f64>, rule: OnsetRule) -> Vec<Rates> {
+    /// At μ = 0, each starting wheel's direction is its tangential rate's.
+    fn frictionless_onset(
+        &self,
+        modes: &[Mode; CHAINS],
+        mut dirs: [Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+    ) -> Option<[Vector2<f64>; CHAINS]> {
+        let rates = self.solve(modes, &dirs, onset)?;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            dirs[i] = Vector2::new(rates.dc[tx(i)], rates.dc[ty(i)])
+                .try_normalize(0.0)
+                .unwrap_or_else(Vector2::x);
+        }
+        Some(dirs)
+    }
+
+    /// Every consistent mode at `c`, deduplicated by their rates.
+    pub(super) fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
         // A wheel in the air can only fly; one sliding can only go on
         // sliding or lift; one at rest can also stick.
         let choices: [Vec<Mode>; CHAINS] =
@@ -341,13 +319,13 @@ impl Problem {
         for &a in &choices[0] {
             for &b in &choices[1] {
                 for &d in &choices[2] {
-                    let modes = [a, b, d];
-                    if let Some(r) = self.rates_with(c, &modes, rule)
-                        && !found
+                    for r in self.mode_rates(c, &[a, b, d]) {
+                        if !found
                             .iter()
                             .any(|f| (&f.dp - &r.dp).amax() < SAME_RATE_TOLERANCE)
-                    {
-                        found.push(r);
+                        {
+                            found.push(r);
+                        }
                     }
                 }
             }
@@ -356,15 +334,80 @@ impl Problem {
     }
 }
 
-/// Each starting wheel's direction against the friction it would need to
-/// stick (`stick`, the mode with those wheels sticking): `ŝ = −dP_t/|dP_t|`.
-fn against_sticking_friction(
-    stick: &Rates,
-    dirs: &mut [Vector2<f64>; CHAINS],
-    onset: &[bool; CHAINS],
-) -> Option<()> {
-    for i in (0..CHAINS).filter(|i| onset[*i]) {
-        dirs[i] = -Vector2::new(stick.dp[tx(i)], stick.dp[ty(i)]).try_normalize(0.0)?;
+#[cfg(test)]
+mod tests {
+    use super::super::{SpatialGeometry, SpatialWallContact};
+    use super::*;
+    use crate::params::RobotParams;
+
+    /// A deterministic stream in `[0, 1)` (a 64-bit LCG): the same
+    /// configurations on every run.
+    struct Stream(u64);
+
+    impl Stream {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
     }
-    Some(())
+
+    /// Scanned 8× finer (3× where three wheels start at once), the onset
+    /// finds the same consistent rates in every mode of every wheel at
+    /// rest: the scan's resolution hides no root.
+    #[test]
+    fn a_finer_onset_scan_finds_no_other_ray() {
+        let params = RobotParams::default();
+        let mut rng = Stream(26);
+        let mut rays = 0;
+        for _ in 0..6 {
+            let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
+            let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
+                unreachable!("valid parameters")
+            };
+            let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
+            let normal = Vector2::new(-c, -s);
+            let contact = SpatialWallContact {
+                point_in_body: nalgebra::Vector3::new(
+                    0.3 * c - 0.05 * s,
+                    0.3 * s + 0.05 * c,
+                    0.04 * rng.next() - 0.02,
+                ),
+                normal_in_body: normal,
+                restitution: 0.8,
+            };
+            let mu = 0.1 + rng.next();
+            let wall = model.wall_row(&contact);
+            let problem = Problem::new(&model, &wall, Root::Free, mu, 1e-12);
+            let at_rest = DVector::zeros(problem.rows);
+            for code in 0..27usize {
+                let modes: [Mode; CHAINS] = std::array::from_fn(|i| {
+                    [Mode::Stick, Mode::Slip, Mode::Lift][code / 3usize.pow(i as u32) % 3]
+                });
+                let slipping = modes.iter().filter(|m| **m == Mode::Slip).count();
+                if slipping == 0 {
+                    continue;
+                }
+                let refine = if slipping == 3 { 3 } else { 8 };
+                let coarse = problem.mode_rates(&at_rest, &modes);
+                let fine = problem.mode_rates_scanned(&at_rest, &modes, refine);
+                rays += coarse.len();
+                assert_eq!(coarse.len(), fine.len(), "{modes:?} at φ {phi:?}, μ {mu}");
+                for r in &fine {
+                    assert!(
+                        coarse
+                            .iter()
+                            .any(|q| (&q.dp - &r.dp).amax() < SAME_RATE_TOLERANCE),
+                        "{modes:?}: a ray only the finer scan found"
+                    );
+                }
+            }
+        }
+        assert!(
+            rays > 0,
+            "no consistent onset at all: the test tests nothing"
+        );
+    }
 }

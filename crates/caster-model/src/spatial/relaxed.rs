@@ -25,7 +25,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 
-use super::{CHAINS, SpatialError, SpatialModel, SpatialWallContact, Velocity, prepare};
+use super::{CHAINS, SpatialError, SpatialModel, SpatialWallContact, Velocity, prepare_rolling};
 
 /// Constraint rows: the wall, then each wheel's `x, y, z`.
 const ROWS: usize = 1 + 3 * CHAINS;
@@ -143,7 +143,7 @@ pub fn compression(
     contact: &SpatialWallContact,
     mu: f64,
 ) -> Result<RelaxedCompression, SpatialError> {
-    let (wall, v_n) = prepare(model, nu_before, contact)?;
+    let (wall, v_n) = prepare_rolling(model, nu_before, contact)?;
     let mut g = SMatrix::<f64, ROWS, 12>::zeros();
     g.set_row(0, &wall);
     for i in 0..CHAINS {

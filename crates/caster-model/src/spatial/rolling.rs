@@ -8,9 +8,10 @@
 
 use nalgebra::Vector3;
 
+use super::rates::Mode;
 use super::{
     FrictionLaw, ImpactParts, Root, Row, SpatialError, SpatialImpact, SpatialModel,
-    SpatialWallContact, Velocity, mode_name, prepare, unit_response,
+    SpatialWallContact, Velocity, mode_name, prepare_rolling, unit_response,
 };
 use crate::kinematics::CHAINS;
 
@@ -28,6 +29,7 @@ pub const SAME_SOLUTION_TOLERANCE: f64 = 1e-9;
 /// One mode tried: which wheels stay.
 struct Trial {
     name: String,
+    staying: [bool; CHAINS],
     dv: Velocity,
     wheel_impulses: [Vector3<f64>; CHAINS],
     hold: [f64; 3],
@@ -82,6 +84,7 @@ fn try_mode(
     let name = mode_name(staying.map(|s| if s { 'R' } else { 'L' }));
     Ok(Some(Trial {
         name,
+        staying,
         dv,
         wheel_impulses,
         hold,
@@ -110,7 +113,7 @@ pub fn impact(
     contact: &SpatialWallContact,
     root: Root,
 ) -> Result<SpatialImpact, SpatialError> {
-    let (wall, v_n) = prepare(model, nu_before, contact)?;
+    let (wall, v_n) = prepare_rolling(model, nu_before, contact)?;
     let mut consistent: Vec<Trial> = Vec::new();
     for staying in candidate_modes(root) {
         if let Some(trial) = try_mode(model, &wall, root, staying)? {
@@ -127,23 +130,29 @@ pub fn impact(
         .any(|t| (jump(t) - jump(first)).amax() > SAME_SOLUTION_TOLERANCE * scale)
     {
         return Err(SpatialError::NotUnique {
+            compression_impulses_n_s: consistent.iter().map(|t| -v_n / (wall * t.dv)[0]).collect(),
             modes: consistent.into_iter().map(|t| t.name).collect(),
         });
     }
     let trial = &consistent[0];
     let compression = -v_n / (wall * trial.dv)[0];
     let total = (1.0 + contact.restitution) * compression;
-    Ok(SpatialImpact::new(ImpactParts {
+    SpatialImpact::new(ImpactParts {
         model,
+        contact,
         law: FrictionLaw::RollingHeld,
         root,
         nu_before: *nu_before,
-        wall_row: wall,
         wall_impulse: total,
         compression,
         wheel_impulses: trial.wheel_impulses.map(|p| p * total),
         hold_impulses: trial.hold.map(|h| h * total),
         slipped: [false; CHAINS],
         modes: vec![trial.name.clone()],
-    }))
+        single_phase: Some(
+            trial
+                .staying
+                .map(|s| if s { Mode::Stick } else { Mode::Lift }),
+        ),
+    })
 }

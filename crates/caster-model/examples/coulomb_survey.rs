@@ -1,0 +1,126 @@
+//! Coulomb impacts from rolling over pseudo-random configurations, each
+//! checked by its own residuals: how many are one mode, how many the model
+//! refuses and why, and the largest residual of each law. The figures in
+//! `docs/spatial.md` ("A reference that proves itself") come from
+//!
+//! ```sh
+//! cargo run --release -p caster-model --example coulomb_survey -- 3000
+//! ```
+//!
+//! The configurations are the property test's (`tests/coulomb_onset.rs`):
+//! steering, travel direction, yaw rate ±1 rad/s, the wall's incidence
+//! ±1.2 rad, the contact ±10 cm off the bumper's centre line, the bumper
+//! 2–12 cm high, μ in [0.05, 2], e in [0, 1]; drawn from a fixed 64-bit
+//! LCG, so a run is reproducible bit for bit.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use caster_model::spatial::{
+    self, FrictionLaw, RESIDUAL_TOLERANCE, Root, SpatialError, SpatialGeometry, SpatialModel,
+    SpatialWallContact,
+};
+use caster_model::{ModelError, RobotParams, WallContact};
+use nalgebra::{Vector2, Vector3};
+
+/// The wall contact's distance from `C` along the normal (m).
+const BUMPER_REACH_M: f64 = 0.3;
+
+/// A deterministic stream in `[0, 1)`.
+struct Stream(u64);
+
+impl Stream {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn between(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// One random impact from rolling.
+fn draw(rng: &mut Stream) -> Result<spatial::SpatialImpact, SpatialError> {
+    let tau = std::f64::consts::TAU;
+    let phi = [0, 1, 2].map(|_| rng.between(0.0, tau));
+    let travel = rng.between(0.0, tau);
+    let yaw_rate = rng.between(-1.0, 1.0);
+    let incidence = rng.between(-1.2, 1.2);
+    let offset = rng.between(-0.1, 0.1);
+    let params = RobotParams {
+        bumper_height_m: Some(rng.between(0.02, 0.12)),
+        ..RobotParams::default()
+    };
+    let mu = rng.between(0.05, 2.0);
+    let e = rng.next();
+    let model = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi)?;
+    let (s, c) = travel.sin_cos();
+    let nu = model.rolling_velocity(&Vector3::new(c, s, yaw_rate))?;
+    let (si, ci) = (travel + incidence).sin_cos();
+    let normal = Vector2::new(-ci, -si);
+    let tangent = Vector2::new(-normal.y, normal.x);
+    let contact = SpatialWallContact::at_bumper_height(
+        &params,
+        &WallContact {
+            contact_in_body: -normal * BUMPER_REACH_M + tangent * offset,
+            normal_in_body: normal,
+            restitution: e,
+        },
+    );
+    spatial::impact(
+        &model,
+        &nu,
+        &contact,
+        Root::Free,
+        FrictionLaw::Coulomb { mu },
+    )
+}
+
+fn main() {
+    let count: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1000);
+    let mut rng = Stream(2026);
+    let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
+    let mut worst: BTreeMap<&'static str, f64> = BTreeMap::new();
+    let mut multi_phase = 0;
+    let mut slowest = (0.0f64, String::new());
+    for _ in 0..count {
+        let start = Instant::now();
+        let result = draw(&mut rng);
+        let seconds = start.elapsed().as_secs_f64();
+        let key = match &result {
+            Ok(s) => {
+                multi_phase += usize::from(s.modes.len() != 1);
+                for (law, value) in s.residuals.by_law() {
+                    let w = worst.entry(law.name()).or_insert(0.0);
+                    *w = w.max(value);
+                }
+                if seconds > slowest.0 {
+                    slowest = (seconds, s.modes.join(" → "));
+                }
+                "solved".to_owned()
+            }
+            Err(SpatialError::Model(ModelError::NotApproaching { .. })) => {
+                "not approaching".to_owned()
+            }
+            Err(other) => format!("refused: {other}"),
+        };
+        *outcomes.entry(key).or_insert(0) += 1;
+    }
+    println!("{count} random Coulomb impacts from rolling");
+    for (what, n) in &outcomes {
+        println!("  {n:>6}  {what}");
+    }
+    println!("  {multi_phase:>6}  solved with more than one mode");
+    println!("largest residual of each law (tolerance {RESIDUAL_TOLERANCE:e}):");
+    for (law, value) in &worst {
+        println!("  {law:<20} {value:.2e}");
+    }
+    println!("slowest solve: {:.3} ms ({})", slowest.0 * 1e3, slowest.1);
+}

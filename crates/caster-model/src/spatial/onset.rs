@@ -1,0 +1,324 @@
+//! The onset of slip from rest: the directions in which wheels at rest
+//! start to slip, solved, not guessed (see [`super::coulomb`]).
+//!
+//! ## Theory
+//! At an instant where some wheels on the ground are at rest (every wheel,
+//! at the start of an impact from rolling), the impact is homogeneous in the
+//! wall impulse near that instant: a wheel that starts to slip along `ŝ`
+//! and keeps its direction has contact velocity `c_t = (Λ − Λ₀) α ŝ`, so a
+//! consistent onset is a **ray**: its friction rate `−μ dP_n ŝ` must give a
+//! tangential velocity rate `dc_t = α ŝ` with `α ≥ 0` (the slip grows along
+//! the direction its friction opposes). Such a slip keeps its direction and
+//! its friction stays on the cone.
+//!
+//! In one contact mode (which wheels stick, slip or lift), eliminate the
+//! sticking wheels and the other constraint rows: the `f` wheels starting
+//! to slip see the reduced contact matrix `G` (3f × 3f, Schur complement)
+//! and the reduced wall response `a`, `dc = a + G p` with each wheel's
+//! impulse rate `p_k = x_k (−μ ŝ_k, 1)`. Their normal rows, `dc_n = 0`,
+//! are `S(ŝ) x = −a_n` with column `k` of `S` affine in `ŝ_k`. Cramer's
+//! rule makes `det S · x = adj S (−a_n)` and `N_k = det S · dc_t,k`
+//! polynomials in the direction components, with no division, and the ray
+//! condition of wheel `k` is
+//!
+//! `h_k(ŝ) = ŝ_k × N_k(ŝ) = 0`,
+//!
+//! quadratic in `ŝ_k` and affine in every other wheel's direction. So:
+//! * one wheel: `h_1(θ)` is a trigonometric polynomial of degree 2 (at most
+//!   four roots), found by a scan of [`SCAN_SAMPLES`] angles and bisection;
+//! * two wheels: `h_2 = 0` is affine in `ŝ_1`, so for each angle of wheel 2
+//!   it gives wheel 1's direction in closed form (two branches that meet
+//!   where they stop existing); `h_1` along those branches is scanned and
+//!   bisected, the branches' junctions included;
+//! * three wheels: wheel 1's direction is eliminated the same way and the
+//!   remaining two conditions are solved over the torus of the other two
+//!   angles: a grid of [`GRID_SAMPLES`]² cells, Newton's method in every
+//!   cell where both conditions change sign.
+//!
+//! Every root returned here is checked again by the caller with the full
+//! contact-space solve (the wheel's normal impulse, `α ≥ 0`, the other
+//! wheels' modes), so a spurious root costs nothing but a solve; a root the
+//! scan misses (two roots closer than a scan step, a fold of the solution
+//! set) would hide a second solution. The tests compare the roots with a
+//! scan 8× finer (one and two wheels; 3× for three) over pseudo-random
+//! configurations.
+
+mod roots;
+
+use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector2, Vector3};
+
+use super::rates::{Mode, Problem, WALL, nz, tx, ty};
+use crate::kinematics::CHAINS;
+use roots::{Line, branch_roots, changes_sign, newton_2d, scan_roots, unit};
+
+/// Angles scanned for one free direction (0.5° apart). The ray conditions
+/// are smooth; two roots closer than this are a near-fold of the solution set.
+pub const SCAN_SAMPLES: usize = 720;
+
+/// Grid cells per angle for three wheels starting to slip at once (6° apart).
+pub const GRID_SAMPLES: usize = 60;
+
+/// The reduced problem of the wheels starting to slip in one mode.
+pub(super) struct OnsetSystem {
+    /// How many wheels start to slip (1 to 3).
+    f: usize,
+    /// Their chains, in order.
+    wheels: [usize; CHAINS],
+    /// `μ`.
+    mu: f64,
+    /// Reduced contact matrix: rows and columns `3k + (0: x, 1: y, 2: z)`.
+    g: SMatrix<f64, 9, 9>,
+    /// Reduced wall response, same rows.
+    a: SVector<f64, 9>,
+    /// Angles scanned per free direction ([`SCAN_SAMPLES`] unless refined).
+    samples: usize,
+    /// Grid cells per angle for three wheels ([`GRID_SAMPLES`] unless refined).
+    grid: usize,
+}
+
+/// Index of wheel `k`'s row `r` (0 `x`, 1 `y`, 2 `z`) in the reduced problem.
+const fn red(k: usize, r: usize) -> usize {
+    3 * k + r
+}
+
+impl OnsetSystem {
+    /// The reduced problem of `modes` at `problem`: wheels marked `onset`
+    /// start to slip; other slipping wheels slide along `dirs`.
+    pub(super) fn new(
+        problem: &Problem,
+        modes: &[Mode; CHAINS],
+        dirs: &[Vector2<f64>; CHAINS],
+        onset: &[bool; CHAINS],
+    ) -> Option<Self> {
+        let mut wheels = [0; CHAINS];
+        let mut f = 0;
+        for i in (0..CHAINS).filter(|i| onset[*i]) {
+            wheels[f] = i;
+            f += 1;
+        }
+        if f == 0 {
+            return None;
+        }
+        let (columns, rows) = problem.fixed_columns(modes, dirs, onset);
+        // The onset wheels' rows and basis columns in contact space.
+        let basis: Vec<usize> = (0..f)
+            .flat_map(|k| [tx(wheels[k]), ty(wheels[k]), nz(wheels[k])])
+            .collect();
+        let k = &problem.k;
+        let mut g = SMatrix::<f64, 9, 9>::zeros();
+        let mut a = SVector::<f64, 9>::zeros();
+        for (p, &rho) in basis.iter().enumerate() {
+            a[p] = k[(rho, WALL)];
+            for (q, &b) in basis.iter().enumerate() {
+                g[(p, q)] = k[(rho, b)];
+            }
+        }
+        if !columns.is_empty() {
+            // Eliminate the fixed unknowns: red(z) = K z − C_f M_ff⁻¹ (K z)[rows_f].
+            let b = DMatrix::from_columns(&columns);
+            let c_f = k * &b;
+            let m_ff = DMatrix::from_fn(rows.len(), columns.len(), |r, j| c_f[(rows[r], j)]);
+            let lu = m_ff.lu();
+            let mut targets: Vec<usize> = vec![WALL];
+            targets.extend(&basis);
+            let rhs = DMatrix::from_fn(rows.len(), targets.len(), |r, j| k[(rows[r], targets[j])]);
+            let x = lu.solve(&rhs)?;
+            for (p, &rho) in basis.iter().enumerate() {
+                let row = c_f.row(rho);
+                a[p] -= (row * x.column(0))[0];
+                for q in 0..basis.len() {
+                    g[(p, q)] -= (row * x.column(q + 1))[0];
+                }
+            }
+        }
+        Some(Self {
+            f,
+            wheels,
+            mu: problem.mu,
+            g,
+            a,
+            samples: SCAN_SAMPLES,
+            grid: GRID_SAMPLES,
+        })
+    }
+
+    /// The same problem scanned `factor` times finer (1: as built; the
+    /// tests' check that the scan misses no root uses more).
+    pub(super) fn refined(mut self, factor: usize) -> Self {
+        self.samples *= factor;
+        self.grid *= factor;
+        self
+    }
+
+    /// The ray conditions `h_k(ŝ)` for the onset wheels' direction vectors
+    /// `s` (any vectors: the conditions are polynomials in their components).
+    fn conditions(&self, s: &[Vector2<f64>; CHAINS]) -> Vector3<f64> {
+        let (f, mu) = (self.f, self.mu);
+        let col = |row: usize, k: usize| {
+            self.g[(row, red(k, 2))]
+                - mu * (s[k].x * self.g[(row, red(k, 0))] + s[k].y * self.g[(row, red(k, 1))])
+        };
+        let mut sm = Matrix3::identity();
+        let mut rhs = Vector3::zeros();
+        for r in 0..f {
+            rhs[r] = -self.a[red(r, 2)];
+            for k in 0..f {
+                sm[(r, k)] = col(red(r, 2), k);
+            }
+        }
+        let det = sm.determinant();
+        let y = adjugate(&sm) * rhs;
+        let mut h = Vector3::zeros();
+        for j in 0..f {
+            let n = Vector2::from_fn(|t, _| {
+                let row = red(j, t);
+                det * self.a[row] + (0..f).map(|k| col(row, k) * y[k]).sum::<f64>()
+            });
+            h[j] = s[j].x * n.y - s[j].y * n.x;
+        }
+        h
+    }
+
+    /// Every set of onset directions (unit vectors, by chain) that meets the
+    /// ray conditions. The caller checks each against the mode's other laws.
+    pub(super) fn rays(&self) -> Vec<[Vector2<f64>; CHAINS]> {
+        let local = match self.f {
+            1 => self.rays_of_one(),
+            2 => self.rays_of_two(),
+            _ => self.rays_of_three(),
+        };
+        local
+            .into_iter()
+            .map(|s| {
+                let mut by_chain = [Vector2::zeros(); CHAINS];
+                for k in 0..self.f {
+                    by_chain[self.wheels[k]] = s[k];
+                }
+                by_chain
+            })
+            .collect()
+    }
+
+    fn rays_of_one(&self) -> Vec<[Vector2<f64>; CHAINS]> {
+        let h = |theta: f64| {
+            let mut s = [Vector2::zeros(); CHAINS];
+            s[0] = unit(theta);
+            self.conditions(&s)[0]
+        };
+        scan_roots(&h, self.samples)
+            .into_iter()
+            .map(|theta| {
+                let mut s = [Vector2::zeros(); CHAINS];
+                s[0] = unit(theta);
+                s
+            })
+            .collect()
+    }
+
+    /// Condition `eq` as a condition on wheel 0's direction, given the
+    /// others in `s`: `h_eq` is affine in `ŝ_0`, `u + v x + w y = 0`.
+    fn eliminate(&self, eq: usize, s: &[Vector2<f64>; CHAINS]) -> Line {
+        let at = |s0: Vector2<f64>| {
+            let mut t = *s;
+            t[0] = s0;
+            self.conditions(&t)[eq]
+        };
+        let u = at(Vector2::zeros());
+        let v = at(Vector2::x()) - u;
+        let w = at(Vector2::y()) - u;
+        Line::new(u, v, w)
+    }
+
+    fn rays_of_two(&self) -> Vec<[Vector2<f64>; CHAINS]> {
+        let with = |theta: f64, s0: Vector2<f64>| {
+            let mut s = [Vector2::zeros(); CHAINS];
+            s[0] = s0;
+            s[1] = unit(theta);
+            s
+        };
+        let line = |theta: f64| self.eliminate(1, &with(theta, Vector2::zeros()));
+        let residual = |theta: f64, s0: Vector2<f64>| Some(self.conditions(&with(theta, s0))[0]);
+        branch_roots(&line, &residual, self.samples)
+            .into_iter()
+            .map(|(theta, s0)| with(theta, s0))
+            .collect()
+    }
+
+    fn rays_of_three(&self) -> Vec<[Vector2<f64>; CHAINS]> {
+        let with = |t: Vector2<f64>| {
+            let mut s = [Vector2::zeros(); CHAINS];
+            s[1] = unit(t.x);
+            s[2] = unit(t.y);
+            s
+        };
+        let full = |t: Vector2<f64>, sign: f64| {
+            let mut s = with(t);
+            s[0] = self.eliminate(1, &s).direction(sign)?;
+            let h = self.conditions(&s);
+            Some((Vector2::new(h[0], h[2]), s))
+        };
+        let mut found: Vec<[Vector2<f64>; CHAINS]> = Vec::new();
+        let n = self.grid;
+        let step = std::f64::consts::TAU / n as f64;
+        for sign in [1.0, -1.0] {
+            let grid: Vec<Option<Vector2<f64>>> = (0..n * n)
+                .map(|idx| {
+                    let t = Vector2::new((idx / n) as f64, (idx % n) as f64) * step;
+                    full(t, sign).map(|(h, _)| h)
+                })
+                .collect();
+            for i in 0..n {
+                for j in 0..n {
+                    let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
+                        .map(|(a, b)| grid[(a % n) * n + b % n]);
+                    if !changes_sign(&corners) {
+                        continue;
+                    }
+                    let start = Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * step;
+                    if let Some(t) = newton_2d(&|t| full(t, sign).map(|(h, _)| h), start, step)
+                        && let Some((_, s)) = full(t, sign)
+                        && !found.iter().any(|g| same_directions(g, &s))
+                    {
+                        found.push(s);
+                    }
+                }
+            }
+        }
+        found
+    }
+}
+
+/// Two direction sets are the same root.
+fn same_directions(a: &[Vector2<f64>; CHAINS], b: &[Vector2<f64>; CHAINS]) -> bool {
+    (0..CHAINS).all(|i| (a[i] - b[i]).norm() < 1e-9)
+}
+
+/// `adj(m)`: `m · adj(m) = det(m) I`, by cofactors (no division).
+fn adjugate(m: &Matrix3<f64>) -> Matrix3<f64> {
+    let c = |r0: usize, r1: usize, c0: usize, c1: usize| {
+        m[(r0, c0)] * m[(r1, c1)] - m[(r0, c1)] * m[(r1, c0)]
+    };
+    Matrix3::new(
+        c(1, 2, 1, 2),
+        -c(0, 2, 1, 2),
+        c(0, 1, 1, 2),
+        -c(1, 2, 0, 2),
+        c(0, 2, 0, 2),
+        -c(0, 1, 0, 2),
+        c(1, 2, 0, 1),
+        -c(0, 2, 0, 1),
+        c(0, 1, 0, 1),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_adjugate_times_the_matrix_is_the_determinant() {
+        let m = Matrix3::new(2.0, -1.0, 0.5, 0.3, 4.0, -2.0, 1.5, 0.7, 3.0);
+        let p = m * adjugate(&m);
+        assert!((p - Matrix3::identity() * m.determinant()).amax() < 1e-12);
+    }
+}
