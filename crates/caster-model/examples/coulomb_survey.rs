@@ -43,20 +43,49 @@ impl Stream {
     }
 }
 
-/// One random impact from rolling.
-fn draw(rng: &mut Stream) -> Result<spatial::SpatialImpact, SpatialError> {
+/// One random hit from rolling.
+#[derive(Debug, Clone, Copy)]
+struct Hit {
+    phi: [f64; 3],
+    travel: f64,
+    yaw_rate: f64,
+    incidence: f64,
+    offset: f64,
+    bumper: f64,
+    mu: f64,
+    e: f64,
+}
+
+fn draw(rng: &mut Stream) -> Hit {
     let tau = std::f64::consts::TAU;
-    let phi = [0, 1, 2].map(|_| rng.between(0.0, tau));
-    let travel = rng.between(0.0, tau);
-    let yaw_rate = rng.between(-1.0, 1.0);
-    let incidence = rng.between(-1.2, 1.2);
-    let offset = rng.between(-0.1, 0.1);
+    Hit {
+        phi: [0, 1, 2].map(|_| rng.between(0.0, tau)),
+        travel: rng.between(0.0, tau),
+        yaw_rate: rng.between(-1.0, 1.0),
+        incidence: rng.between(-1.2, 1.2),
+        offset: rng.between(-0.1, 0.1),
+        bumper: rng.between(0.02, 0.12),
+        mu: rng.between(0.05, 2.0),
+        e: rng.next(),
+    }
+}
+
+/// The impact of `hit` under Coulomb's law.
+fn solve(hit: &Hit) -> Result<spatial::SpatialImpact, SpatialError> {
+    let Hit {
+        phi,
+        travel,
+        yaw_rate,
+        incidence,
+        offset,
+        bumper,
+        mu,
+        e,
+    } = *hit;
     let params = RobotParams {
-        bumper_height_m: Some(rng.between(0.02, 0.12)),
+        bumper_height_m: Some(bumper),
         ..RobotParams::default()
     };
-    let mu = rng.between(0.05, 2.0);
-    let e = rng.next();
     let model = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi)?;
     let (s, c) = travel.sin_cos();
     let nu = model.rolling_velocity(&Vector3::new(c, s, yaw_rate))?;
@@ -90,10 +119,13 @@ fn main() {
     let mut worst: BTreeMap<&'static str, f64> = BTreeMap::new();
     let mut multi_phase = 0;
     let mut slowest = (0.0f64, String::new());
+    let mut times: Vec<f64> = Vec::with_capacity(count);
     for _ in 0..count {
+        let hit = draw(&mut rng);
         let start = Instant::now();
-        let result = draw(&mut rng);
+        let result = solve(&hit);
         let seconds = start.elapsed().as_secs_f64();
+        times.push(seconds);
         let key = match &result {
             Ok(s) => {
                 multi_phase += usize::from(s.modes.len() != 1);
@@ -102,7 +134,7 @@ fn main() {
                     *w = w.max(value);
                 }
                 if seconds > slowest.0 {
-                    slowest = (seconds, s.modes.join(" → "));
+                    slowest = (seconds, format!("{}, {hit:?}", s.modes.join(" → ")));
                 }
                 "solved".to_owned()
             }
@@ -122,5 +154,12 @@ fn main() {
     for (law, value) in &worst {
         println!("  {law:<20} {value:.2e}");
     }
+    times.sort_by(f64::total_cmp);
+    let quantile = |q: f64| times[((times.len() - 1) as f64 * q) as usize] * 1e3;
+    println!(
+        "solve time (wall clock, this machine's load included): median {:.3} ms, 99th percentile {:.3} ms",
+        quantile(0.5),
+        quantile(0.99)
+    );
     println!("slowest solve: {:.3} ms ({})", slowest.0 * 1e3, slowest.1);
 }

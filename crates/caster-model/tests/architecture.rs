@@ -60,7 +60,7 @@ const ALLOWED_IN_SPATIAL: [&str; 5] = [
 #[test]
 fn spatial_model_imports_no_paper_formula() {
     let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src/spatial"));
-    let sources = rust_sources(dir);
+    let sources = rust_sources(dir).unwrap();
     for path in &sources {
         let src = std::fs::read_to_string(path).unwrap();
         for line in src.lines().map(str::trim) {
@@ -94,18 +94,18 @@ fn spatial_model_imports_no_paper_formula() {
 }
 
 /// Every `.rs` file under `dir`, submodules' folders included, sorted.
-fn rust_sources(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+fn rust_sources(dir: &std::path::Path) -> std::io::Result<Vec<std::path::PathBuf>> {
     let mut found = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
         if path.is_dir() {
-            found.extend(rust_sources(&path));
+            found.extend(rust_sources(&path)?);
         } else if path.extension().is_some_and(|e| e == "rs") {
             found.push(path);
         }
     }
     found.sort();
-    found
+    Ok(found)
 }
 
 #[test]

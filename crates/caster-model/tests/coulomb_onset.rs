@@ -6,7 +6,6 @@
 //! configuration where the old solver put a wheel at 0.84 of its cone, a
 //! wall impulse smooth in μ, the hit it crossed in 300 000 mode switches,
 //! and random impacts that must all prove their own residuals.
-#![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
 use caster_model::spatial::{
     self, FrictionLaw, RESIDUAL_TOLERANCE, Root, SpatialGeometry, SpatialImpact, SpatialModel,
@@ -281,5 +280,47 @@ fn a_lightly_loaded_wheel_does_not_sink() {
             );
         }
         assert!(impact.residuals.no_sinking <= RESIDUAL_TOLERANCE);
+    }
+}
+
+/// Every caster trailing along +x (φ = 0), travelling into a head-on wall
+/// 5 cm off the centre line, the bumper at 7.2 cm, e = 0: wheel 3 is barely
+/// loaded (1 % of wheel 1's normal impulse at μ = 0), so its direction
+/// barely moves wheel 1's ray condition, and the angles of wheel 3 at which
+/// some direction of wheel 1 meets it span less than 0.06° at μ = 0.05
+/// (less than 0.001° at μ = 0.001), between two samples of the onset scan
+/// (0.5° apart). The scan found none and the
+/// reference said "no solution" for μ up to 0.09 (found by the property
+/// test). Exact, every μ from 0 has its impact, `SLS` while wheel 3 keeps
+/// its load, and `J` grows with μ from the frictionless one.
+#[test]
+fn a_barely_loaded_wheel_still_finds_its_ray() {
+    let params = RobotParams {
+        bumper_height_m: Some(0.072_030_334_417_503_12),
+        ..RobotParams::default()
+    };
+    let at = |mu: f64| {
+        impact_of(
+            &params,
+            [0.0, 0.0, 0.0],
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector2::new(BUMPER_REACH_M, 0.050_829_556_506_676_95),
+            Vector2::new(-1.0, 0.0),
+            0.0,
+            mu,
+        )
+        .unwrap()
+    };
+    let mut last = at(0.0).wall_impulse_n_s;
+    for mu in [0.001, 0.01, 0.05] {
+        let s = at(mu);
+        assert_eq!(s.modes, vec!["SLS".to_owned()], "μ {mu}");
+        slipping_wheels_are_on_the_cone(&s, mu).unwrap();
+        assert!(
+            s.wall_impulse_n_s > last,
+            "μ {mu}: J {} after {last}",
+            s.wall_impulse_n_s
+        );
+        last = s.wall_impulse_n_s;
     }
 }

@@ -21,9 +21,14 @@ const REDUCTION_REL: f64 = 1e-12;
 /// μ = 0 held level: constant rates, so the integration is exact up to
 /// rounding accumulated over a few thousand steps.
 const FREE_MASS_REL: f64 = 1e-10;
-/// μ = 1e6 against rolling held: the cone is 1e6 wide, but the lifting
-/// wheel's onset and the integration leave an error of the order of a step.
-const LARGE_MU_REL: f64 = 1e-6;
+/// μ = 1e6 against rolling held where rolling held has a solution: every
+/// wheel sticks or lifts in both, one mode from rolling, so the two are the
+/// same linear solve and only rounding separates them (measured 5e-16).
+const LARGE_MU_REL: f64 = 1e-12;
+/// Where rolling held has no solution, `J(μ)` approaches its limit as
+/// `1/μ`: the ratio of the gaps `J(1e6) − J(1e4)` and `J(1e6) − J(100)`
+/// is 1/μ's within this (the `1/μ²` term; measured 1.6 %).
+const PAINLEVE_ORDER_REL: f64 = 0.1;
 /// Momentum balance holds to rounding for any law.
 const MOMENTUM_REL: f64 = 1e-10;
 /// Halving the step changes the Coulomb impulse by less than this.
@@ -268,6 +273,7 @@ fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
                         w.slipped && !w.lifted && w.normal_n_s < 1e-3 * large.wall_impulse_n_s
                     });
                     assert!(grazing, "{phi:?} {u:?}: {:?}", large.wheels);
+                    painleve_limit_converges(&m, &u, &point, &normal, large.wall_impulse_n_s);
                 }
                 Err(other) => panic!("{phi:?} {u:?}: {other}"),
             }
@@ -277,6 +283,41 @@ fn large_mu_is_rolling_held_and_every_impact_balances_momentum() {
     assert!(
         no_solution <= 1,
         "{no_solution} cases without a rolling-held solution"
+    );
+}
+
+/// Where rolling held has no solution, Coulomb's law at large μ still has
+/// one, and it settles as μ grows: `J(μ)` at μ = 100, 1e4 against 1e6.
+fn painleve_limit_converges(
+    m: &SpatialModel,
+    u: &Vector3<f64>,
+    point: &Vector2<f64>,
+    normal: &Vector2<f64>,
+    j_1e6: f64,
+) {
+    let at = |mu: f64| {
+        run(
+            m,
+            u,
+            point,
+            normal,
+            0.8,
+            Root::Free,
+            FrictionLaw::Coulomb { mu },
+        )
+        .wall_impulse_n_s
+    };
+    let (j_100, j_1e4) = (at(100.0), at(1e4));
+    assert!(
+        j_100 < j_1e4 && j_1e4 < j_1e6,
+        "J grows with μ: {j_100}, {j_1e4}, {j_1e6}"
+    );
+    // J(μ) = J∞ − c/μ + O(1/μ²): the gaps to μ = 1e6 shrink as 1/μ.
+    let predicted = (1e-4 - 1e-6) / (1e-2 - 1e-6);
+    let measured = (j_1e6 - j_1e4) / (j_1e6 - j_100);
+    assert!(
+        (measured / predicted - 1.0).abs() < PAINLEVE_ORDER_REL,
+        "gap ratio {measured} vs 1/μ's {predicted}: J {j_100}, {j_1e4}, {j_1e6}"
     );
 }
 
@@ -507,7 +548,7 @@ fn bad_inputs_are_refused() {
 /// travelling at 60°: `scenes/freeroot-mu100-corner-fig09-offaxis-harness.toml`)
 /// starts two wheels slipping from rest while the third lifts. With the
 /// approximate onset directions no mode was consistent for μ in 0.9…1.5;
-/// with the exact ones (`ŝ ∥ dc_t`, the fallback) every μ has one impact,
+/// with the solved rays (`ŝ ∥ dc_t`, `spatial/onset.rs`) every μ has one impact,
 /// inside the cone, gaining no energy, balancing momentum, and its impulse
 /// grows with μ between its neighbours' (the Rapier multibody agrees at
 /// μ = 1 and 1.5 to 0.16 %: `docs/spatial.md`).

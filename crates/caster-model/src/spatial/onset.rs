@@ -43,12 +43,14 @@
 //! scan 8× finer (one and two wheels; 3× for three) over pseudo-random
 //! configurations.
 
+mod polynomial;
 mod roots;
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use super::rates::{Mode, Problem, WALL, nz, tx, ty};
 use crate::kinematics::CHAINS;
+use polynomial::ConditionPolynomials;
 use roots::{Line, branch_roots, changes_sign, newton_2d, scan_roots, unit};
 
 /// Angles scanned for one free direction (0.5° apart). The ray conditions
@@ -64,16 +66,12 @@ pub(super) struct OnsetSystem {
     f: usize,
     /// Their chains, in order.
     wheels: [usize; CHAINS],
-    /// `μ`.
-    mu: f64,
-    /// Reduced contact matrix: rows and columns `3k + (0: x, 1: y, 2: z)`.
-    g: SMatrix<f64, 9, 9>,
-    /// Reduced wall response, same rows.
-    a: SVector<f64, 9>,
     /// Angles scanned per free direction ([`SCAN_SAMPLES`] unless refined).
     samples: usize,
     /// Grid cells per angle for three wheels ([`GRID_SAMPLES`] unless refined).
     grid: usize,
+    /// The ray conditions of `g` and `a`, fitted as polynomials.
+    conditions: ConditionPolynomials,
 }
 
 /// Index of wheel `k`'s row `r` (0 `x`, 1 `y`, 2 `z`) in the reduced problem.
@@ -131,14 +129,14 @@ impl OnsetSystem {
                 }
             }
         }
+        let mu = problem.mu;
+        let conditions = ConditionPolynomials::fit(f, &|s| exact_conditions(f, mu, &g, &a, s));
         Some(Self {
             f,
             wheels,
-            mu: problem.mu,
-            g,
-            a,
             samples: SCAN_SAMPLES,
             grid: GRID_SAMPLES,
+            conditions,
         })
     }
 
@@ -150,33 +148,10 @@ impl OnsetSystem {
         self
     }
 
-    /// The ray conditions `h_k(ŝ)` for the onset wheels' direction vectors
-    /// `s` (any vectors: the conditions are polynomials in their components).
-    fn conditions(&self, s: &[Vector2<f64>; CHAINS]) -> Vector3<f64> {
-        let (f, mu) = (self.f, self.mu);
-        let col = |row: usize, k: usize| {
-            self.g[(row, red(k, 2))]
-                - mu * (s[k].x * self.g[(row, red(k, 0))] + s[k].y * self.g[(row, red(k, 1))])
-        };
-        let mut sm = Matrix3::identity();
-        let mut rhs = Vector3::zeros();
-        for r in 0..f {
-            rhs[r] = -self.a[red(r, 2)];
-            for k in 0..f {
-                sm[(r, k)] = col(red(r, 2), k);
-            }
-        }
-        let det = sm.determinant();
-        let y = adjugate(&sm) * rhs;
-        let mut h = Vector3::zeros();
-        for j in 0..f {
-            let n = Vector2::from_fn(|t, _| {
-                let row = red(j, t);
-                det * self.a[row] + (0..f).map(|k| col(row, k) * y[k]).sum::<f64>()
-            });
-            h[j] = s[j].x * n.y - s[j].y * n.x;
-        }
-        h
+    /// Ray condition `h_j(ŝ)` for the onset wheels' direction vectors `s`
+    /// (any vectors), from its fitted polynomial.
+    fn condition(&self, j: usize, s: &[Vector2<f64>; CHAINS]) -> f64 {
+        self.conditions.value(j, s)
     }
 
     /// Every set of onset directions (unit vectors, by chain) that meets the
@@ -203,7 +178,7 @@ impl OnsetSystem {
         let h = |theta: f64| {
             let mut s = [Vector2::zeros(); CHAINS];
             s[0] = unit(theta);
-            self.conditions(&s)[0]
+            self.condition(0, &s)
         };
         scan_roots(&h, self.samples)
             .into_iter()
@@ -218,14 +193,7 @@ impl OnsetSystem {
     /// Condition `eq` as a condition on wheel 0's direction, given the
     /// others in `s`: `h_eq` is affine in `ŝ_0`, `u + v x + w y = 0`.
     fn eliminate(&self, eq: usize, s: &[Vector2<f64>; CHAINS]) -> Line {
-        let at = |s0: Vector2<f64>| {
-            let mut t = *s;
-            t[0] = s0;
-            self.conditions(&t)[eq]
-        };
-        let u = at(Vector2::zeros());
-        let v = at(Vector2::x()) - u;
-        let w = at(Vector2::y()) - u;
+        let (u, v, w) = self.conditions.in_first(eq, s);
         Line::new(u, v, w)
     }
 
@@ -237,7 +205,7 @@ impl OnsetSystem {
             s
         };
         let line = |theta: f64| self.eliminate(1, &with(theta, Vector2::zeros()));
-        let residual = |theta: f64, s0: Vector2<f64>| Some(self.conditions(&with(theta, s0))[0]);
+        let residual = |theta: f64, s0: Vector2<f64>| Some(self.condition(0, &with(theta, s0)));
         branch_roots(&line, &residual, self.samples)
             .into_iter()
             .map(|(theta, s0)| with(theta, s0))
@@ -254,8 +222,10 @@ impl OnsetSystem {
         let full = |t: Vector2<f64>, sign: f64| {
             let mut s = with(t);
             s[0] = self.eliminate(1, &s).direction(sign)?;
-            let h = self.conditions(&s);
-            Some((Vector2::new(h[0], h[2]), s))
+            Some((
+                Vector2::new(self.condition(0, &s), self.condition(2, &s)),
+                s,
+            ))
         };
         let mut found: Vec<[Vector2<f64>; CHAINS]> = Vec::new();
         let n = self.grid;
@@ -288,6 +258,40 @@ impl OnsetSystem {
     }
 }
 
+/// The ray conditions `h_k(ŝ)` of the reduced problem `(g, a)` for the `f`
+/// onset wheels' direction vectors `s` (any vectors: the conditions are
+/// polynomials in their components), by Cramer's rule.
+fn exact_conditions(
+    f: usize,
+    mu: f64,
+    g: &SMatrix<f64, 9, 9>,
+    a: &SVector<f64, 9>,
+    s: &[Vector2<f64>; CHAINS],
+) -> Vector3<f64> {
+    let col = |row: usize, k: usize| {
+        g[(row, red(k, 2))] - mu * (s[k].x * g[(row, red(k, 0))] + s[k].y * g[(row, red(k, 1))])
+    };
+    let mut sm = Matrix3::identity();
+    let mut rhs = Vector3::zeros();
+    for r in 0..f {
+        rhs[r] = -a[red(r, 2)];
+        for k in 0..f {
+            sm[(r, k)] = col(red(r, 2), k);
+        }
+    }
+    let det = sm.determinant();
+    let y = adjugate(&sm) * rhs;
+    let mut h = Vector3::zeros();
+    for j in 0..f {
+        let n = Vector2::from_fn(|t, _| {
+            let row = red(j, t);
+            det * a[row] + (0..f).map(|k| col(row, k) * y[k]).sum::<f64>()
+        });
+        h[j] = s[j].x * n.y - s[j].y * n.x;
+    }
+    h
+}
+
 /// Two direction sets are the same root.
 fn same_directions(a: &[Vector2<f64>; CHAINS], b: &[Vector2<f64>; CHAINS]) -> bool {
     (0..CHAINS).all(|i| (a[i] - b[i]).norm() < 1e-9)
@@ -314,6 +318,35 @@ fn adjugate(m: &Matrix3<f64>) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fitted polynomials are the exact conditions at random points
+    /// (not unit vectors), for one, two and three wheels: the conditions
+    /// are quadratic in their own wheel's direction and affine in the
+    /// others', as the theory says.
+    #[test]
+    fn the_fitted_polynomials_are_the_conditions() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());
+        let a = SVector::<f64, 9>::from_fn(|_, _| next());
+        for f in 1..=3 {
+            let fitted = ConditionPolynomials::fit(f, &|s| exact_conditions(f, 0.7, &g, &a, s));
+            for _ in 0..20 {
+                let s: [Vector2<f64>; CHAINS] =
+                    std::array::from_fn(|_| Vector2::new(2.0 * next(), 2.0 * next()));
+                let (exact, poly) = (exact_conditions(f, 0.7, &g, &a, &s), fitted.values(&s));
+                assert!(
+                    (exact - poly).amax() <= 1e-12 * exact.amax().max(1.0),
+                    "f {f}: {exact} vs {poly}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn the_adjugate_times_the_matrix_is_the_determinant() {

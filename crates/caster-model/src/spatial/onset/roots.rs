@@ -9,6 +9,18 @@ use nalgebra::{Matrix2, Vector2};
 /// Bisection and Newton iterations: far more than f64's 52 bits need.
 const ROOT_ITERATIONS: usize = 200;
 
+/// Newton's method on the torus has settled when its step is below this
+/// (rad): with a finite-difference Jacobian it converges linearly near
+/// rounding, and the caller's ray check (`RAY_TOLERANCE`, 1e-9) needs far
+/// less.
+const NEWTON_STEP_RAD: f64 = 1e-13;
+
+/// Newton's iterations from a cell's centre, each step capped at a cell: a
+/// walk that has not settled in this many is far from a root or on its way
+/// to one that its own cell's start finds (over 1000 random impacts, caps
+/// of 200 and 40 gave the same impacts to the last digit).
+const NEWTON_ITERATIONS: usize = 40;
+
 /// Wheel 0's condition with the other directions fixed, `u + v x + w y = 0`
 /// in its direction `(x, y)`: a line that meets the unit circle in two
 /// points (the two branches) where `v² + w² ≥ u²`.
@@ -133,10 +145,17 @@ pub(super) fn branch_roots(
         let a = crossings[k];
         let b = crossings.get(k + 1).copied().unwrap_or(crossings[0] + TAU);
         if d(0.5 * (a + b)) > 0.0 {
-            roots.extend(loop_roots(line, residual, a, b, n));
+            roots.extend(loop_roots(line, residual, a, b, loop_samples(b - a, n)));
         }
     }
     roots
+}
+
+/// Samples of the loop over an interval `width` long (rad): as many as put
+/// the middle of the loop, where it moves fastest in `θ`, at the scan's
+/// spacing `2π/n` (`n·width/2`), and at least `n/8` on a narrow one.
+fn loop_samples(width: f64, n: usize) -> usize {
+    ((0.5 * width * n as f64).ceil() as usize).max(n / 8)
 }
 
 /// Roots along the loop over `[a, b]` where the branches exist: `θ(τ) =
@@ -251,7 +270,7 @@ pub(super) fn newton_2d(
 ) -> Option<Vector2<f64>> {
     let mut t = start;
     let eps = 1e-7;
-    for _ in 0..ROOT_ITERATIONS {
+    for _ in 0..NEWTON_ITERATIONS {
         let value = h(t)?;
         let dx = (h(t + Vector2::new(eps, 0.0))? - value) / eps;
         let dy = (h(t + Vector2::new(0.0, eps))? - value) / eps;
@@ -261,13 +280,11 @@ pub(super) fn newton_2d(
             delta *= cell / delta.norm();
         }
         t += delta;
-        if delta.norm() < 1e-15 {
+        if delta.norm() < NEWTON_STEP_RAD {
             return Some(t);
         }
     }
-    // Settled to rounding without meeting the step test: accept if the
-    // last steps were tiny.
-    (h(t)?.norm() == 0.0).then_some(t)
+    None
 }
 
 #[cfg(test)]
