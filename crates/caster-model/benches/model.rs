@@ -113,7 +113,8 @@ fn spatial(
 
 /// Coulomb impacts whose wheels start to slip from rest, so that the onset
 /// rays are solved ([`caster_model::spatial`]'s onset problem): the Fig. 11
-/// oblique hit of the slow-onset issue (two wheels starting to slip) and
+/// hit of the slow-onset issue (travelling at 45° into a head-on wall, the
+/// contact off the centre line; one wheel slips, two lift) and
 /// the Fig. 9 head-on hit at a low bumper, which the old integration
 /// crossed in some 300 000 mode switches. And one with a wheel sliding
 /// before, whose rates turn and are integrated.

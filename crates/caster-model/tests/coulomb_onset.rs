@@ -25,6 +25,10 @@ const ON_CONE_REL: f64 = RESIDUAL_TOLERANCE;
 /// μ = 0.275).
 const SMOOTH_REL: f64 = 1e-6;
 const MU_STEP: f64 = 0.0025;
+/// The issue's bar: `J` at each reproduced μ within this (relative) of the
+/// midpoint of its neighbours at `μ ± MU_STEP` (half the second
+/// difference: measured 7e-8).
+const TREND_REL: f64 = 1e-6;
 /// The wall contact's distance from `C` along the normal, as in the
 /// spatial tests' cases (a bumper reaching 0.3 m).
 const BUMPER_REACH_M: f64 = 0.3;
@@ -93,6 +97,14 @@ fn a_wheel_that_starts_to_slip_carries_its_whole_cone() {
         assert!(s.wheels.iter().any(|w| w.slipped), "μ {mu}: a wheel slips");
         slipping_wheels_are_on_the_cone(&s, mu).unwrap();
         assert!(s.residuals.maximum_dissipation.is_some(), "μ {mu}");
+        // On its neighbours' trend: the midpoint of J at μ ± MU_STEP.
+        let side = |d: f64| issue_case(mu + d).unwrap().wall_impulse_n_s;
+        let trend = 0.5 * (side(-MU_STEP) + side(MU_STEP));
+        assert!(
+            (s.wall_impulse_n_s - trend).abs() <= TREND_REL * s.wall_impulse_n_s,
+            "μ {mu}: J {} vs its neighbours' trend {trend}",
+            s.wall_impulse_n_s
+        );
     }
 }
 
@@ -142,7 +154,7 @@ fn the_wall_impulse_is_smooth_in_mu() {
 
 /// Fig. 9's steering, a bumper at 6 cm, the wall head-on along +y at
 /// μ = 1.5: the old solver's approximate onset switched between two modes
-/// some 300 000 times (8 s); the exact onset is one ray, wheel 1 lifting,
+/// 311 001 times (5.5 s); the exact onset is one ray, wheel 1 lifting,
 /// wheel 2 rolling and wheel 3 slipping.
 #[test]
 fn the_head_on_hit_that_chattered_is_one_mode() {
@@ -283,7 +295,7 @@ fn a_lightly_loaded_wheel_does_not_sink() {
     }
 }
 
-/// Every caster trailing along +x (φ = 0), travelling into a head-on wall
+/// Fig. 8's steering (every caster at φ = 0), travelling along +x into a head-on wall
 /// 5 cm off the centre line, the bumper at 7.2 cm, e = 0: wheel 3 is barely
 /// loaded (1 % of wheel 1's normal impulse at μ = 0), so its direction
 /// barely moves wheel 1's ray condition, and the angles of wheel 3 at which

@@ -13,7 +13,7 @@
 //! * **slip** along `ŝ`: `dP_t = −μ dP_n ŝ`, `dc_n = 0`, consistent when
 //!   `dP_n ≥ 0` and, for a wheel at rest starting to slip, the slip grows
 //!   exactly along `ŝ` (`dc_t = α ŝ`, `α ≥ 0`: a ray, solved in
-//!   [`super::onset`]); `ŝ = c_t/|c_t|` while sliding;
+//!   `spatial/onset.rs`); `ŝ = c_t/|c_t|` while sliding;
 //! * **lift**: `dP = 0`, consistent when `dc_n ≥ 0`.
 //!
 //! A wheel off the ground (`c_n > 0`) has no contact. All `3^k` modes of the

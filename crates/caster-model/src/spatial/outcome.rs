@@ -251,3 +251,79 @@ pub enum SpatialError {
         iterations: usize,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::rates::Mode;
+    use super::super::{SpatialGeometry, coulomb};
+    use super::*;
+    use crate::impulse::WallContact;
+    use crate::params::RobotParams;
+
+    /// A correct impact re-assembled with one of its numbers changed is
+    /// refused, and the error names the law the change breaks: the check
+    /// that makes a wrong answer an error runs on every impact.
+    #[test]
+    fn an_impact_that_breaks_a_law_is_refused() {
+        let params = RobotParams::default();
+        let phi = [45f64, 45.0, 45.0].map(f64::to_radians);
+        let model = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi).unwrap();
+        let nu = model
+            .rolling_velocity(&Vector3::new(0.0, 1.0, 0.0))
+            .unwrap();
+        let contact = SpatialWallContact::at_bumper_height(
+            &params,
+            &WallContact {
+                contact_in_body: nalgebra::Vector2::new(0.05, 0.3),
+                normal_in_body: nalgebra::Vector2::new(0.0, -1.0),
+                restitution: 0.8,
+            },
+        );
+        let mu = 0.6;
+        let good = coulomb::impact(&model, &nu, &contact, Root::Free, mu).unwrap();
+        let single = good.modes[0].chars().map(|c| match c {
+            'R' => Mode::Stick,
+            'S' => Mode::Slip,
+            _ => Mode::Lift,
+        });
+        let single: Vec<Mode> = single.collect();
+        let parts = |wall_scale: f64, mu_claimed: f64| ImpactParts {
+            model: &model,
+            contact: &contact,
+            law: FrictionLaw::Coulomb { mu: mu_claimed },
+            root: Root::Free,
+            nu_before: nu,
+            wall_impulse: good.wall_impulse_n_s * wall_scale,
+            compression: good.compression_impulse_n_s,
+            wheel_impulses: good
+                .wheels
+                .map(|w| Vector3::new(w.tangential_n_s[0], w.tangential_n_s[1], w.normal_n_s)),
+            hold_impulses: [0.0; 3],
+            slipped: good.wheels.map(|w| w.slipped),
+            modes: good.modes.clone(),
+            single_phase: Some([single[0], single[1], single[2]]),
+        };
+        assert!(good.wheels.iter().any(|w| w.slipped), "{:?}", good.modes);
+        let again = SpatialImpact::new(parts(1.0, mu)).unwrap();
+        assert_eq!(again.residuals, good.residuals, "re-assembled as it was");
+        for (wall, claimed, law) in [
+            // 1 % more wall impulse with the same ground impulses: the
+            // extra pitch that no ground impulse answers drives a wheel
+            // into the ground.
+            (1.01, mu, Law::NoSinking),
+            // The same impulses claimed for a 10 % smaller μ: the slipping
+            // wheel's friction is outside that cone.
+            (1.0, 0.9 * mu, Law::Cone),
+        ] {
+            match SpatialImpact::new(parts(wall, claimed)) {
+                Err(SpatialError::Residual {
+                    law: found, value, ..
+                }) => {
+                    assert_eq!(found, law, "{value:e}");
+                    assert!(value > super::super::RESIDUAL_TOLERANCE);
+                }
+                other => panic!("wall ×{wall}, μ {claimed}: {other:?}"),
+            }
+        }
+    }
+}
