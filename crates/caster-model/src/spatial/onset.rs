@@ -27,20 +27,23 @@
 //! * one wheel: `h_1(θ)` is a trigonometric polynomial of degree 2 (at most
 //!   four roots), found by a scan of [`SCAN_SAMPLES`] angles and bisection;
 //! * two wheels: `h_2 = 0` is affine in `ŝ_1`, so for each angle of wheel 2
-//!   it gives wheel 1's direction in closed form (two branches that meet
-//!   where they stop existing); `h_1` along those branches is scanned and
-//!   bisected, the branches' junctions included;
-//! * three wheels: wheel 1's direction is eliminated the same way and the
-//!   remaining two conditions are solved over the torus of the other two
-//!   angles: a grid of [`GRID_SAMPLES`]² cells, Newton's method in every
-//!   cell where both conditions change sign.
+//!   it gives wheel 1's direction in closed form (two branches, one closed
+//!   loop over each interval where they exist, narrow intervals included);
+//!   `h_1` along the loops is scanned and bisected;
+//! * three wheels: the three conditions on the 3-torus of the angles, no
+//!   elimination (the region where an eliminated direction exists can be
+//!   thinner than any grid): a grid of [`GRID_SAMPLES`]³ cells, Newton's
+//!   method in every cell where all three change sign.
+//!
+//! The conditions are fitted once per mode as the polynomials they are
+//! (`polynomial.rs`), so every sample is a short sum.
 //!
 //! Every root returned here is checked again by the caller with the full
 //! contact-space solve (the wheel's normal impulse, `α ≥ 0`, the other
 //! wheels' modes), so a spurious root costs nothing but a solve; a root the
 //! scan misses (two roots closer than a scan step, a fold of the solution
 //! set) would hide a second solution. The tests compare the roots with a
-//! scan 8× finer (one and two wheels; 3× for three) over pseudo-random
+//! scan 8× finer (one and two wheels; 2–3× for three) over pseudo-random
 //! configurations.
 
 mod polynomial;
@@ -50,15 +53,17 @@ use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use super::rates::{Mode, Problem, WALL, nz, tx, ty};
 use crate::kinematics::CHAINS;
-use polynomial::ConditionPolynomials;
-use roots::{Line, branch_roots, changes_sign, newton_2d, scan_roots, unit};
+use polynomial::{ConditionPolynomials, OWN_TERMS, basis};
+use roots::{Line, branch_roots, newton_3d, scan_roots, unit};
 
 /// Angles scanned for one free direction (0.5° apart). The ray conditions
 /// are smooth; two roots closer than this are a near-fold of the solution set.
 pub const SCAN_SAMPLES: usize = 720;
 
-/// Grid cells per angle for three wheels starting to slip at once (6° apart).
-pub const GRID_SAMPLES: usize = 60;
+/// Grid cells per angle for three wheels starting to slip at once (7.5°
+/// apart, 48³ cells): the conditions are low-degree trigonometric
+/// polynomials in each angle.
+pub const GRID_SAMPLES: usize = 48;
 
 /// The reduced problem of the wheels starting to slip in one mode.
 pub(super) struct OnsetSystem {
@@ -212,44 +217,69 @@ impl OnsetSystem {
             .collect()
     }
 
+    /// Three wheels: the three conditions on the 3-torus of their angles,
+    /// with no elimination (an eliminated direction exists only where a
+    /// line meets the circle, and for a barely loaded wheel that region is
+    /// thinner than any grid), sampled on a grid of [`GRID_SAMPLES`]³ cells
+    /// and solved by Newton's method in every cell where all three change
+    /// sign. The sampling costs a short sum per point: for each pair of
+    /// angles of wheels 1 and 2 the conditions are reduced to their
+    /// coefficients in wheel 0's direction once.
     fn rays_of_three(&self) -> Vec<[Vector2<f64>; CHAINS]> {
-        let with = |t: Vector2<f64>| {
-            let mut s = [Vector2::zeros(); CHAINS];
-            s[1] = unit(t.x);
-            s[2] = unit(t.y);
-            s
-        };
-        let full = |t: Vector2<f64>, sign: f64| {
-            let mut s = with(t);
-            s[0] = self.eliminate(1, &s).direction(sign)?;
-            Some((
-                Vector2::new(self.condition(0, &s), self.condition(2, &s)),
-                s,
-            ))
-        };
-        let mut found: Vec<[Vector2<f64>; CHAINS]> = Vec::new();
         let n = self.grid;
         let step = std::f64::consts::TAU / n as f64;
-        for sign in [1.0, -1.0] {
-            let grid: Vec<Option<Vector2<f64>>> = (0..n * n)
-                .map(|idx| {
-                    let t = Vector2::new((idx / n) as f64, (idx % n) as f64) * step;
-                    full(t, sign).map(|(h, _)| h)
-                })
-                .collect();
-            for i in 0..n {
-                for j in 0..n {
-                    let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
-                        .map(|(a, b)| grid[(a % n) * n + b % n]);
-                    if !changes_sign(&corners) {
+        let units: Vec<Vector2<f64>> = (0..n).map(|k| unit(k as f64 * step)).collect();
+        let bases: Vec<[f64; OWN_TERMS]> = units.iter().map(basis).collect();
+        let index = |i0: usize, i1: usize, i2: usize| (i0 * n + i1) * n + i2;
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        // Per grid point, which conditions are ≤ 0 and which ≥ 0 (bits).
+        let mut grid = vec![(0u8, 0u8); n * n * n];
+        for i1 in 0..n {
+            for i2 in 0..n {
+                let s = [Vector2::zeros(), units[i1], units[i2]];
+                let p = [0, 1, 2].map(|j| self.conditions.partials(j, &s));
+                for i0 in 0..n {
+                    let mut signs = (0u8, 0u8);
+                    for (j, pj) in p.iter().enumerate() {
+                        let v: f64 = pj.iter().zip(&bases[i0]).map(|(c, b)| c * b).sum();
+                        signs.0 |= u8::from(v <= 0.0) << j;
+                        signs.1 |= u8::from(v >= 0.0) << j;
+                    }
+                    grid[index(i0, i1, i2)] = signs;
+                }
+            }
+        }
+        let at = |t: Vector3<f64>| [unit(t.x), unit(t.y), unit(t.z)];
+        let h = |t: Vector3<f64>| {
+            let s = at(t);
+            Vector3::from_fn(|j, _| self.condition(j, &s))
+        };
+        let mut found: Vec<[Vector2<f64>; CHAINS]> = Vec::new();
+        for i0 in 0..n {
+            for i1 in 0..n {
+                for i2 in 0..n {
+                    // Every condition changes sign over the cell: some
+                    // corner has it ≤ 0 and some ≥ 0.
+                    let (mut le, mut ge) = (0u8, 0u8);
+                    for a in [i0, next(i0)] {
+                        for b in [i1, next(i1)] {
+                            for c in [i2, next(i2)] {
+                                let (l, g) = grid[index(a, b, c)];
+                                le |= l;
+                                ge |= g;
+                            }
+                        }
+                    }
+                    if le & ge != 0b111 {
                         continue;
                     }
-                    let start = Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * step;
-                    if let Some(t) = newton_2d(&|t| full(t, sign).map(|(h, _)| h), start, step)
-                        && let Some((_, s)) = full(t, sign)
-                        && !found.iter().any(|g| same_directions(g, &s))
-                    {
-                        found.push(s);
+                    let start =
+                        Vector3::new(i0 as f64, i1 as f64, i2 as f64).add_scalar(0.5) * step;
+                    if let Some(t) = newton_3d(&h, start, step) {
+                        let s = at(t);
+                        if !found.iter().any(|g| same_directions(g, &s)) {
+                            found.push(s);
+                        }
                     }
                 }
             }

@@ -410,4 +410,75 @@ mod tests {
             "no consistent onset at all: the test tests nothing"
         );
     }
+
+    /// Raw onset rays, before any sign condition: every direction set the
+    /// scans return that meets the ray conditions of the full solve,
+    /// counted for a mode.
+    fn true_rays(problem: &Problem, modes: &[Mode; CHAINS], refine: usize) -> usize {
+        let dirs = [Vector2::zeros(); CHAINS];
+        let onset: [bool; CHAINS] = std::array::from_fn(|i| modes[i] == Mode::Slip);
+        let Some(system) = OnsetSystem::new(problem, modes, &dirs, &onset) else {
+            return 0;
+        };
+        let on_rays = |d: &[Vector2<f64>; CHAINS]| {
+            problem.solve(modes, d, &onset).is_some_and(|r| {
+                let scale = r.dc.amax();
+                (0..CHAINS).filter(|i| onset[*i]).all(|i| {
+                    let g = Vector2::new(r.dc[tx(i)], r.dc[ty(i)]);
+                    (d[i].x * g.y - d[i].y * g.x).abs() <= RAY_TOLERANCE * scale
+                })
+            })
+        };
+        system
+            .refined(refine)
+            .rays()
+            .iter()
+            .filter(|d| on_rays(d))
+            .count()
+    }
+
+    /// Every ray the onset scans can miss is one a finer scan finds: over
+    /// pseudo-random configurations and every choice of wheels starting to
+    /// slip (the others sticking or lifted), the rays of the full solve
+    /// that the scans find, consistent or not, are as many as with scans
+    /// 8× finer (one and two wheels) or 2× finer (three). The same check
+    /// over 400 configurations found the three-wheel grid, when it still
+    /// eliminated one direction, missing rays in about one in five.
+    #[test]
+    fn a_finer_scan_finds_no_ray_the_scan_misses() {
+        let params = RobotParams::default();
+        let mut rng = Stream(2027);
+        let mut rays = 0;
+        for _ in 0..12 {
+            let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
+            let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
+                unreachable!("valid parameters")
+            };
+            let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
+            let contact = SpatialWallContact {
+                point_in_body: nalgebra::Vector3::new(0.3 * c, 0.3 * s, 0.04 * rng.next() - 0.02),
+                normal_in_body: Vector2::new(-c, -s),
+                restitution: 0.8,
+            };
+            let mu = 0.05 + rng.next();
+            let problem = Problem::new(&model, &model.wall_row(&contact), Root::Free, mu, 1e-12);
+            for code in 1..8usize {
+                let modes: [Mode; CHAINS] =
+                    std::array::from_fn(|i| match (code >> i & 1, rng.next() < 0.5) {
+                        (1, _) => Mode::Slip,
+                        (_, true) => Mode::Stick,
+                        _ => Mode::Lift,
+                    });
+                let refine = if code == 7 { 2 } else { 8 };
+                let coarse = true_rays(&problem, &modes, 1);
+                assert_eq!(
+                    coarse,
+                    true_rays(&problem, &modes, refine),
+                    "{modes:?} at φ {phi:?}, μ {mu}"
+                );
+                rays += coarse;
+            }
+        }
+        assert!(rays > 0, "no ray at all: the test tests nothing");
+    }
 }

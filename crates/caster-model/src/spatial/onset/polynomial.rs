@@ -12,7 +12,7 @@ use nalgebra::{Vector2, Vector3};
 use crate::kinematics::CHAINS;
 
 /// Basis terms of a wheel's own direction, and of another wheel's.
-const OWN_TERMS: usize = 6;
+pub(super) const OWN_TERMS: usize = 6;
 const OTHER_TERMS: usize = 3;
 
 /// The fitting nodes: `(0,0), (1,0), (0,1)` determine an affine function;
@@ -49,7 +49,7 @@ fn sizes(f: usize, j: usize) -> [usize; CHAINS] {
 
 /// The basis values of direction `s` (an axis uses its first terms; one
 /// beyond `f` only the constant).
-fn basis(s: &Vector2<f64>) -> [f64; OWN_TERMS] {
+pub(super) fn basis(s: &Vector2<f64>) -> [f64; OWN_TERMS] {
     [1.0, s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y]
 }
 
@@ -113,9 +113,9 @@ impl ConditionPolynomials {
         (p[0], p[1], p[2])
     }
 
-    /// Condition `j`'s coefficients of wheel 0's basis terms, every other
-    /// axis summed at `s`.
-    fn partials(&self, j: usize, s: &[Vector2<f64>; CHAINS]) -> [f64; OWN_TERMS] {
+    /// Condition `j`'s coefficients of wheel 0's basis terms ([`basis`]),
+    /// every other axis summed at `s` (zero beyond the condition's terms).
+    pub(super) fn partials(&self, j: usize, s: &[Vector2<f64>; CHAINS]) -> [f64; OWN_TERMS] {
         let [n0, n1, n2] = self.sizes[j];
         let (b1, b2) = (basis(&s[1]), basis(&s[2]));
         let c = &self.coefficients[j];

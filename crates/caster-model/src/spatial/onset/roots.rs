@@ -4,7 +4,7 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// Bisection and Newton iterations: far more than f64's 52 bits need.
 const ROOT_ITERATIONS: usize = 200;
@@ -245,36 +245,22 @@ fn golden_maximum(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Whether both components of the four corner values change sign (or
-/// vanish) over a cell whose corners all exist.
-pub(super) fn changes_sign(corners: &[Option<Vector2<f64>>; 4]) -> bool {
-    let Some(values) = corners.iter().copied().collect::<Option<Vec<_>>>() else {
-        return false;
-    };
-    (0..2).all(|c| {
-        let lo = values.iter().map(|v| v[c]).fold(f64::INFINITY, f64::min);
-        let hi = values
-            .iter()
-            .map(|v| v[c])
-            .fold(f64::NEG_INFINITY, f64::max);
-        lo <= 0.0 && hi >= 0.0
-    })
-}
-
-/// Newton's method for a zero of `h` on the torus from `start`, steps
-/// capped at `cell`; `None` if it leaves where `h` exists or does not settle.
-pub(super) fn newton_2d(
-    h: &dyn Fn(Vector2<f64>) -> Option<Vector2<f64>>,
-    start: Vector2<f64>,
+/// Newton's method for a zero of `h` on the 3-torus from `start`, steps
+/// capped at `cell`; `None` if it does not settle.
+pub(super) fn newton_3d(
+    h: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
+    start: Vector3<f64>,
     cell: f64,
-) -> Option<Vector2<f64>> {
+) -> Option<Vector3<f64>> {
     let mut t = start;
     let eps = 1e-7;
     for _ in 0..NEWTON_ITERATIONS {
-        let value = h(t)?;
-        let dx = (h(t + Vector2::new(eps, 0.0))? - value) / eps;
-        let dy = (h(t + Vector2::new(0.0, eps))? - value) / eps;
-        let jac = Matrix2::from_columns(&[dx, dy]);
+        let value = h(t);
+        let jac = Matrix3::from_fn(|r, c| {
+            let mut d = Vector3::zeros();
+            d[c] = eps;
+            (h(t + d)[r] - value[r]) / eps
+        });
         let mut delta = jac.lu().solve(&(-value))?;
         if delta.norm() > cell {
             delta *= cell / delta.norm();
