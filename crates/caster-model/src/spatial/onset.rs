@@ -102,38 +102,7 @@ impl OnsetSystem {
         if f == 0 {
             return None;
         }
-        let (columns, rows) = problem.fixed_columns(modes, dirs, onset);
-        // The onset wheels' rows and basis columns in contact space.
-        let basis: Vec<usize> = (0..f)
-            .flat_map(|k| [tx(wheels[k]), ty(wheels[k]), nz(wheels[k])])
-            .collect();
-        let k = &problem.k;
-        let mut g = SMatrix::<f64, 9, 9>::zeros();
-        let mut a = SVector::<f64, 9>::zeros();
-        for (p, &rho) in basis.iter().enumerate() {
-            a[p] = k[(rho, WALL)];
-            for (q, &b) in basis.iter().enumerate() {
-                g[(p, q)] = k[(rho, b)];
-            }
-        }
-        if !columns.is_empty() {
-            // Eliminate the fixed unknowns: red(z) = K z − C_f M_ff⁻¹ (K z)[rows_f].
-            let b = DMatrix::from_columns(&columns);
-            let c_f = k * &b;
-            let m_ff = DMatrix::from_fn(rows.len(), columns.len(), |r, j| c_f[(rows[r], j)]);
-            let lu = m_ff.lu();
-            let mut targets: Vec<usize> = vec![WALL];
-            targets.extend(&basis);
-            let rhs = DMatrix::from_fn(rows.len(), targets.len(), |r, j| k[(rows[r], targets[j])]);
-            let x = lu.solve(&rhs)?;
-            for (p, &rho) in basis.iter().enumerate() {
-                let row = c_f.row(rho);
-                a[p] -= (row * x.column(0))[0];
-                for q in 0..basis.len() {
-                    g[(p, q)] -= (row * x.column(q + 1))[0];
-                }
-            }
-        }
+        let (g, a) = reduce(problem, modes, dirs, onset, &wheels[..f])?;
         let mu = problem.mu;
         let conditions = ConditionPolynomials::fit(f, &|s| exact_conditions(f, mu, &g, &a, s));
         Some(Self {
@@ -210,7 +179,7 @@ impl OnsetSystem {
             s
         };
         let line = |theta: f64| self.eliminate(1, &with(theta, Vector2::zeros()));
-        let residual = |theta: f64, s0: Vector2<f64>| Some(self.condition(0, &with(theta, s0)));
+        let residual = |theta: f64, s0: Vector2<f64>| self.condition(0, &with(theta, s0));
         branch_roots(&line, &residual, self.samples)
             .into_iter()
             .map(|(theta, s0)| with(theta, s0))
@@ -222,33 +191,13 @@ impl OnsetSystem {
     /// line meets the circle, and for a barely loaded wheel that region is
     /// thinner than any grid), sampled on a grid of [`GRID_SAMPLES`]³ cells
     /// and solved by Newton's method in every cell where all three change
-    /// sign. The sampling costs a short sum per point: for each pair of
-    /// angles of wheels 1 and 2 the conditions are reduced to their
-    /// coefficients in wheel 0's direction once.
+    /// sign ([`Self::sign_grid`]).
     fn rays_of_three(&self) -> Vec<[Vector2<f64>; CHAINS]> {
         let n = self.grid;
         let step = std::f64::consts::TAU / n as f64;
-        let units: Vec<Vector2<f64>> = (0..n).map(|k| unit(k as f64 * step)).collect();
-        let bases: Vec<[f64; OWN_TERMS]> = units.iter().map(basis).collect();
+        let grid = self.sign_grid(n);
         let index = |i0: usize, i1: usize, i2: usize| (i0 * n + i1) * n + i2;
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-        // Per grid point, which conditions are ≤ 0 and which ≥ 0 (bits).
-        let mut grid = vec![(0u8, 0u8); n * n * n];
-        for i1 in 0..n {
-            for i2 in 0..n {
-                let s = [Vector2::zeros(), units[i1], units[i2]];
-                let p = [0, 1, 2].map(|j| self.conditions.partials(j, &s));
-                for i0 in 0..n {
-                    let mut signs = (0u8, 0u8);
-                    for (j, pj) in p.iter().enumerate() {
-                        let v: f64 = pj.iter().zip(&bases[i0]).map(|(c, b)| c * b).sum();
-                        signs.0 |= u8::from(v <= 0.0) << j;
-                        signs.1 |= u8::from(v >= 0.0) << j;
-                    }
-                    grid[index(i0, i1, i2)] = signs;
-                }
-            }
-        }
         let at = |t: Vector3<f64>| [unit(t.x), unit(t.y), unit(t.z)];
         let h = |t: Vector3<f64>| {
             let s = at(t);
@@ -286,6 +235,78 @@ impl OnsetSystem {
         }
         found
     }
+
+    /// The three conditions' signs at the `n³` grid points of the 3-torus,
+    /// indexed `(i0 n + i1) n + i2`: per point, bit `j` of the first byte
+    /// set where `h_j ≤ 0`, of the second where `h_j ≥ 0`. For each pair of
+    /// angles of wheels 1 and 2 the conditions are reduced once to their
+    /// coefficients in wheel 0's direction, so a point costs a short sum.
+    fn sign_grid(&self, n: usize) -> Vec<(u8, u8)> {
+        let step = std::f64::consts::TAU / n as f64;
+        let units: Vec<Vector2<f64>> = (0..n).map(|k| unit(k as f64 * step)).collect();
+        let bases: Vec<[f64; OWN_TERMS]> = units.iter().map(basis).collect();
+        let mut grid = vec![(0u8, 0u8); n * n * n];
+        for i1 in 0..n {
+            for i2 in 0..n {
+                let s = [Vector2::zeros(), units[i1], units[i2]];
+                let p = [0, 1, 2].map(|j| self.conditions.partials(j, &s));
+                for (i0, b0) in bases.iter().enumerate() {
+                    let mut signs = (0u8, 0u8);
+                    for (j, pj) in p.iter().enumerate() {
+                        let v: f64 = pj.iter().zip(b0).map(|(c, b)| c * b).sum();
+                        signs.0 |= u8::from(v <= 0.0) << j;
+                        signs.1 |= u8::from(v >= 0.0) << j;
+                    }
+                    grid[(i0 * n + i1) * n + i2] = signs;
+                }
+            }
+        }
+        grid
+    }
+}
+
+/// The reduced contact matrix and wall response of the onset `wheels`:
+/// every other unknown of `modes` (sticking wheels, wheels sliding along
+/// `dirs`, the hold) eliminated by a Schur complement. `None` if that
+/// elimination is singular.
+fn reduce(
+    problem: &Problem,
+    modes: &[Mode; CHAINS],
+    dirs: &[Vector2<f64>; CHAINS],
+    onset: &[bool; CHAINS],
+    wheels: &[usize],
+) -> Option<(SMatrix<f64, 9, 9>, SVector<f64, 9>)> {
+    let (columns, rows) = problem.fixed_columns(modes, dirs, onset);
+    // The onset wheels' rows and basis columns in contact space.
+    let basis: Vec<usize> = wheels.iter().flat_map(|&w| [tx(w), ty(w), nz(w)]).collect();
+    let k = &problem.k;
+    let mut g = SMatrix::<f64, 9, 9>::zeros();
+    let mut a = SVector::<f64, 9>::zeros();
+    for (p, &rho) in basis.iter().enumerate() {
+        a[p] = k[(rho, WALL)];
+        for (q, &b) in basis.iter().enumerate() {
+            g[(p, q)] = k[(rho, b)];
+        }
+    }
+    if !columns.is_empty() {
+        // Eliminate the fixed unknowns: red(z) = K z − C_f M_ff⁻¹ (K z)[rows_f].
+        let b = DMatrix::from_columns(&columns);
+        let c_f = k * &b;
+        let m_ff = DMatrix::from_fn(rows.len(), columns.len(), |r, j| c_f[(rows[r], j)]);
+        let lu = m_ff.lu();
+        let mut targets: Vec<usize> = vec![WALL];
+        targets.extend(&basis);
+        let rhs = DMatrix::from_fn(rows.len(), targets.len(), |r, j| k[(rows[r], targets[j])]);
+        let x = lu.solve(&rhs)?;
+        for (p, &rho) in basis.iter().enumerate() {
+            let row = c_f.row(rho);
+            a[p] -= (row * x.column(0))[0];
+            for q in 0..basis.len() {
+                g[(p, q)] -= (row * x.column(q + 1))[0];
+            }
+        }
+    }
+    Some((g, a))
 }
 
 /// The ray conditions `h_k(ŝ)` of the reduced problem `(g, a)` for the `f`
@@ -322,9 +343,15 @@ fn exact_conditions(
     h
 }
 
+/// Two three-wheel roots whose directions differ by less than this (unit
+/// vectors, per wheel) are one root reached from two cells: Newton's
+/// method settles to steps of 1e-13 rad, while distinct roots of these
+/// low-degree conditions lie degrees apart.
+const SAME_ROOT_TOLERANCE: f64 = 1e-9;
+
 /// Two direction sets are the same root.
 fn same_directions(a: &[Vector2<f64>; CHAINS], b: &[Vector2<f64>; CHAINS]) -> bool {
-    (0..CHAINS).all(|i| (a[i] - b[i]).norm() < 1e-9)
+    (0..CHAINS).all(|i| (a[i] - b[i]).norm() < SAME_ROOT_TOLERANCE)
 }
 
 /// `adj(m)`: `m · adj(m) = det(m) I`, by cofactors (no division).

@@ -8,7 +8,7 @@
 use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::onset::OnsetSystem;
-use super::{Root, Row, SpatialModel, Velocity};
+use super::{Root, Row, SpatialModel, Velocity, mode_name};
 use crate::kinematics::CHAINS;
 
 /// Rates (impulse per unit wall impulse) within this of a bound count as on
@@ -87,7 +87,7 @@ impl Rates {
 
     /// The mode's name, one letter per wheel.
     pub(super) fn name(&self) -> String {
-        self.modes.iter().map(|m| m.letter()).collect()
+        mode_name(self.modes.map(Mode::letter))
     }
 }
 
@@ -354,33 +354,41 @@ mod tests {
         }
     }
 
+    /// A pseudo-random hit at rest for the onset tests: steering, the
+    /// wall's direction, the contact `offset_m` along the bumper and up to
+    /// ±2 cm off its height, μ from `mu_min` to `mu_min + 1`. The robot is
+    /// at rest in contact space, so the zero-velocity tolerance (1e-12)
+    /// decides nothing.
+    fn random_problem(rng: &mut Stream, offset_m: f64, mu_min: f64) -> (Problem, [f64; 3], f64) {
+        let params = RobotParams::default();
+        let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
+        let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
+            unreachable!("valid parameters")
+        };
+        let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
+        let contact = SpatialWallContact {
+            point_in_body: nalgebra::Vector3::new(
+                0.3 * c - offset_m * s,
+                0.3 * s + offset_m * c,
+                0.04 * rng.next() - 0.02,
+            ),
+            normal_in_body: Vector2::new(-c, -s),
+            restitution: 0.8,
+        };
+        let mu = mu_min + rng.next();
+        let problem = Problem::new(&model, &model.wall_row(&contact), Root::Free, mu, 1e-12);
+        (problem, phi, mu)
+    }
+
     /// Scanned 8× finer (3× where three wheels start at once), the onset
     /// finds the same consistent rates in every mode of every wheel at
     /// rest: the scan's resolution hides no root.
     #[test]
     fn a_finer_onset_scan_finds_no_other_ray() {
-        let params = RobotParams::default();
         let mut rng = Stream(26);
         let mut rays = 0;
         for _ in 0..6 {
-            let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
-            let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
-                unreachable!("valid parameters")
-            };
-            let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
-            let normal = Vector2::new(-c, -s);
-            let contact = SpatialWallContact {
-                point_in_body: nalgebra::Vector3::new(
-                    0.3 * c - 0.05 * s,
-                    0.3 * s + 0.05 * c,
-                    0.04 * rng.next() - 0.02,
-                ),
-                normal_in_body: normal,
-                restitution: 0.8,
-            };
-            let mu = 0.1 + rng.next();
-            let wall = model.wall_row(&contact);
-            let problem = Problem::new(&model, &wall, Root::Free, mu, 1e-12);
+            let (problem, phi, mu) = random_problem(&mut rng, 0.05, 0.1);
             let at_rest = DVector::zeros(problem.rows);
             for code in 0..27usize {
                 let modes: [Mode; CHAINS] = std::array::from_fn(|i| {
@@ -446,22 +454,10 @@ mod tests {
     /// eliminated one direction, missing rays in about one in five.
     #[test]
     fn a_finer_scan_finds_no_ray_the_scan_misses() {
-        let params = RobotParams::default();
         let mut rng = Stream(2027);
         let mut rays = 0;
         for _ in 0..12 {
-            let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
-            let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
-                unreachable!("valid parameters")
-            };
-            let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
-            let contact = SpatialWallContact {
-                point_in_body: nalgebra::Vector3::new(0.3 * c, 0.3 * s, 0.04 * rng.next() - 0.02),
-                normal_in_body: Vector2::new(-c, -s),
-                restitution: 0.8,
-            };
-            let mu = 0.05 + rng.next();
-            let problem = Problem::new(&model, &model.wall_row(&contact), Root::Free, mu, 1e-12);
+            let (problem, phi, mu) = random_problem(&mut rng, 0.0, 0.05);
             for code in 1..8usize {
                 let modes: [Mode; CHAINS] =
                     std::array::from_fn(|i| match (code >> i & 1, rng.next() < 0.5) {

@@ -21,6 +21,11 @@ const NEWTON_STEP_RAD: f64 = 1e-13;
 /// of 200 and 40 gave the same impacts to the last digit).
 const NEWTON_ITERATIONS: usize = 40;
 
+/// The finite-difference step of Newton's Jacobian (rad): near the square
+/// root of f64's precision for conditions of order one, so the Jacobian is
+/// good to about 1e-7, which only slows the last steps to linear.
+const JACOBIAN_STEP_RAD: f64 = 1e-7;
+
 /// Wheel 0's condition with the other directions fixed, `u + v x + w y = 0`
 /// in its direction `(x, y)`: a line that meets the unit circle in two
 /// points (the two branches) where `v² + w² ≥ u²`.
@@ -118,7 +123,7 @@ fn bisect(h: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, h_lo: f64) -> f64 {
 /// is found from the discriminant's extremes between samples.
 pub(super) fn branch_roots(
     line: &dyn Fn(f64) -> Line,
-    residual: &dyn Fn(f64, Vector2<f64>) -> Option<f64>,
+    residual: &dyn Fn(f64, Vector2<f64>) -> f64,
     n: usize,
 ) -> Vec<(f64, Vector2<f64>)> {
     let d = |theta: f64| line(theta).discriminant();
@@ -132,7 +137,7 @@ pub(super) fn branch_roots(
         for sign in [1.0, -1.0] {
             let at = |theta: f64| {
                 let s0 = line(theta).direction(sign)?;
-                Some((s0, residual(theta, s0)?))
+                Some((s0, residual(theta, s0)))
             };
             let h = |theta: f64| at(theta).map_or(f64::NAN, |(_, h)| h);
             for theta in scan_roots(&h, n) {
@@ -164,7 +169,7 @@ fn loop_samples(width: f64, n: usize) -> usize {
 /// `n` values of `τ` and bisected.
 fn loop_roots(
     line: &dyn Fn(f64) -> Line,
-    residual: &dyn Fn(f64, Vector2<f64>) -> Option<f64>,
+    residual: &dyn Fn(f64, Vector2<f64>) -> f64,
     a: f64,
     b: f64,
     n: usize,
@@ -174,7 +179,7 @@ fn loop_roots(
         let l = line(theta);
         let r = tau.sin().signum() * l.discriminant().max(0.0).sqrt();
         let s0 = l.point(r)?;
-        Some((theta, s0, residual(theta, s0)?))
+        Some((theta, s0, residual(theta, s0)))
     };
     let h = |tau: f64| at(tau).map_or(f64::NAN, |(_, _, h)| h);
     scan_roots(&h, n)
@@ -253,13 +258,12 @@ pub(super) fn newton_3d(
     cell: f64,
 ) -> Option<Vector3<f64>> {
     let mut t = start;
-    let eps = 1e-7;
     for _ in 0..NEWTON_ITERATIONS {
         let value = h(t);
         let jac = Matrix3::from_fn(|r, c| {
             let mut d = Vector3::zeros();
-            d[c] = eps;
-            (h(t + d)[r] - value[r]) / eps
+            d[c] = JACOBIAN_STEP_RAD;
+            (h(t + d)[r] - value[r]) / JACOBIAN_STEP_RAD
         });
         let mut delta = jac.lu().solve(&(-value))?;
         if delta.norm() > cell {
