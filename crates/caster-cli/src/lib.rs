@@ -20,6 +20,7 @@ mod model_spatial;
 mod reproduce_cmd;
 mod run_cmd;
 mod sensitivity_cmd;
+mod subject_cmd;
 mod sweep_cmd;
 mod validate_cmd;
 
@@ -154,6 +155,8 @@ enum Command {
     Export(export_cmd::ExportArgs),
     /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
     Sweep(sweep_cmd::SweepArgs),
+    /// The subjects (`list`), and the subject protocol's conformance suite on an adapter (`check CMD…`).
+    Subject(subject_cmd::SubjectArgs),
 }
 
 /// Run the command line with `args` (the first is the program name).
@@ -185,7 +188,10 @@ where
         Command::Reproduce(r) => reproduce_cmd::run(&r, out),
         Command::Sweep(s) => sweep_cmd::run(&s, out),
         Command::Export(e) => export_cmd::run(&e, out),
+        Command::Subject(s) => subject_cmd::run(&s, out),
     };
+    // Idle child-process subjects are told `bye` and reaped before exiting.
+    caster_process::pool::drain();
     match result {
         Ok(()) => 0,
         Err(e) => {

@@ -59,9 +59,12 @@ pub struct ValidateArgs {
     /// not with `--model-only`).
     #[arg(long, value_enum, conflicts_with = "model_only")]
     start: Option<crate::run_cmd::StartArg>,
-    /// The subject under test: `all` (every subject that is built, each on
-    /// the scenes whose `[engine] subject` selects it) or one name
-    /// (`rapier-multibody`, `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`).
+    /// The subject under test: `all` (every subject that is built and
+    /// available, each on the scenes whose `[engine] subject` selects it),
+    /// one name (`rapier-multibody`, `rapier-impulse-joints`,
+    /// `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`;
+    /// `bullet` after `scripts/install-pybullet.sh`), or `list` to print
+    /// every subject and whether it is available here.
     #[arg(long, value_name = "NAME", default_value = "all")]
     subject: String,
 }
@@ -73,6 +76,9 @@ fn threads(args: &ValidateArgs) -> usize {
 
 /// Run `caster validate`.
 pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if args.subject == "list" {
+        return crate::subject_cmd::list(out);
+    }
     let params = match &args.params {
         None => RobotParams::default(),
         Some(p) => RobotParams::from_toml_file(p).map_err(|e| CliError::usage(e.to_string()))?,
@@ -141,18 +147,17 @@ fn refuse_unbuilt_subjects(
     args: &ValidateArgs,
     scenes: &[(String, caster_harness::Scene)],
 ) -> Result<(), CliError> {
-    let built = |scene: &caster_harness::Scene| {
-        caster_harness::SUBJECTS
-            .iter()
-            .any(|s| scene.engine.subject.includes(s))
-    };
+    let here = caster_harness::subjects();
+    let built =
+        |scene: &caster_harness::Scene| here.iter().any(|s| scene.engine.subject.includes(s));
     match scenes.iter().find(|(_, scene)| !built(scene)) {
         None => Ok(()),
         Some((id, _)) => Err(CliError::usage(format!(
-            "{}: `engine.subject` selects a subject this build does not have: build with \
-             `--features mujoco` after `scripts/install-mujoco.sh` (docs/engines.md); built: {}",
+            "{}: `engine.subject` selects a subject this build does not have or cannot run: build with \
+             `--features mujoco` after `scripts/install-mujoco.sh`, or run `scripts/install-pybullet.sh` \
+             (docs/engines.md); available: {}",
             args.dir.join(format!("{id}.toml")).display(),
-            caster_harness::SUBJECTS.join(", ")
+            here.join(", ")
         ))),
     }
 }

@@ -36,6 +36,7 @@ pub mod judge;
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
 pub mod predict;
+pub mod process;
 pub mod report;
 pub mod rest;
 pub mod run;
@@ -46,12 +47,14 @@ pub mod validation;
 
 pub use engine::{
     BuildSpec, DrawnSubject, EngineBounce, ForSubject, KNOWN_SUBJECTS, MUJOCO_NAME,
-    RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject, engine_bounce_of,
-    is_judged, measured_because, with_subject,
+    PROCESS_SUBJECTS, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject,
+    SubjectInfo, engine_bounce_of, is_judged, measured_because, subject_list, subjects,
+    with_subject,
 };
 pub use error::RunError;
 #[cfg(feature = "mujoco")]
 pub use mujoco::Mujoco;
+pub use process::{Adapter, Bullet, BulletAdapter, ProcessRecord, ProcessSubject};
 pub use report::{
     EngineReport, Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass,
     WallGeometry,

@@ -4,8 +4,8 @@
 use caster_model::ImpulseResult;
 use caster_sim::{EngineRecord, RestRecord, SimState};
 
-/// Every setting the subject's engine ran with: Rapier's record or
-/// MuJoCo's (serialized as the record itself).
+/// Every setting the subject's engine ran with: Rapier's record, MuJoCo's,
+/// or a child-process subject's (serialized as the record itself).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum EngineReport {
@@ -13,6 +13,8 @@ pub enum EngineReport {
     Rapier(EngineRecord),
     /// The MuJoCo subject's.
     Mujoco(caster_mujoco::MujocoRecord),
+    /// A child-process subject's: its handshake and its adapter's record.
+    Process(crate::process::ProcessRecord),
 }
 
 impl EngineReport {
@@ -23,6 +25,10 @@ impl EngineReport {
         match self {
             Self::Rapier(r) => format!("rapier: {} ({})", r.rapier, r.float),
             Self::Mujoco(m) => format!("mujoco: {} ({})", m.mujoco, m.loaded_from),
+            Self::Process(p) => format!(
+                "{}: {} (child process, protocol {}, {})",
+                p.engine, p.version, p.protocol, p.adapter
+            ),
         }
     }
 
@@ -32,6 +38,7 @@ impl EngineReport {
         match self {
             Self::Rapier(r) => r.settings.root,
             Self::Mujoco(m) => m.root,
+            Self::Process(p) => p.root,
         }
     }
 
@@ -41,6 +48,7 @@ impl EngineReport {
         match self {
             Self::Rapier(_) => &["rapier", "float"],
             Self::Mujoco(_) => &["mujoco", "loaded_from"],
+            Self::Process(_) => &["engine", "version", "protocol", "adapter"],
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use caster_sim::RootMode;
 
-use crate::engine::{EngineBounce, SUBJECTS, engine_bounce_of, is_judged};
+use crate::engine::{EngineBounce, KNOWN_SUBJECTS, engine_bounce_of, is_judged};
 use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
 use crate::validation::{ErrorStats, stats};
@@ -179,11 +179,11 @@ fn cell(row: &Row, bounce: EngineBounce, runs: &[&SceneReport]) -> String {
 }
 
 /// The engines table in Markdown: one column per subject that ran (in
-/// [`SUBJECTS`] order), one row per comparison (median / worst |error|),
+/// [`KNOWN_SUBJECTS`] order), one row per comparison (median / worst |error|),
 /// then the scenes of each group and the scenes within their tolerances.
 #[must_use]
 pub fn engines_table(scenes: &[SceneReport]) -> String {
-    let subjects: Vec<(&str, Vec<&SceneReport>)> = SUBJECTS
+    let subjects: Vec<(&str, Vec<&SceneReport>)> = KNOWN_SUBJECTS
         .iter()
         .map(|s| (*s, scenes.iter().filter(|r| r.subject == *s).collect()))
         .filter(|(_, runs): &(&str, Vec<&SceneReport>)| !runs.is_empty())

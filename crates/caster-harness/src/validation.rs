@@ -5,8 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::engine::{
-    EngineBounce, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject,
-    engine_bounce_of,
+    EngineBounce, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, Subject, engine_bounce_of,
 };
 use crate::report::SceneReport;
 use crate::rest::RestCache;
@@ -107,10 +106,10 @@ pub struct MeasuredSubject {
 pub struct ValidationReport {
     /// The summary over the judged subjects' scenes (the multibody's).
     pub summary: Summary,
-    /// Each measured subject's summary, in [`SUBJECTS`] order.
+    /// Each measured subject's summary, in [`crate::KNOWN_SUBJECTS`] order.
     pub measured: Vec<MeasuredSubject>,
     /// One report per scene and subject, in file-name order (subjects in
-    /// [`SUBJECTS`] order within a scene).
+    /// [`crate::subjects`] order within a scene).
     pub scenes: Vec<SceneReport>,
 }
 
@@ -124,7 +123,7 @@ impl ValidationReport {
             .filter(|r| crate::engine::is_judged(r.subject))
             .collect();
         let summary = Summary::of(&judged);
-        let measured = SUBJECTS
+        let measured = crate::KNOWN_SUBJECTS
             .iter()
             .filter(|s| !crate::engine::is_judged(s))
             .filter_map(|s| {
@@ -393,19 +392,26 @@ impl SubjectFilter {
         if name == "all" {
             return Ok(Self::All);
         }
-        if let Some(s) = SUBJECTS.iter().find(|s| **s == name) {
+        let here = crate::subjects();
+        if let Some(s) = here.iter().find(|s| **s == name) {
             return Ok(Self::Only(s));
+        }
+        if let Some(Err(why)) = crate::process::availability(name) {
+            return Err(format!(
+                "subject `{name}` is not available here: {why} (docs/engines.md); available: {}",
+                here.join(", ")
+            ));
         }
         if crate::KNOWN_SUBJECTS.contains(&name) {
             return Err(format!(
                 "subject `{name}` is not built: build with `--features mujoco` after \
                  `scripts/install-mujoco.sh` (docs/engines.md); built: {}",
-                SUBJECTS.join(", ")
+                here.join(", ")
             ));
         }
         Err(format!(
-            "unknown subject `{name}`: expected `all` or one of {}",
-            SUBJECTS.join(", ")
+            "unknown subject `{name}`: expected `all`, `list` or one of {}",
+            crate::KNOWN_SUBJECTS.join(", ")
         ))
     }
 
@@ -413,8 +419,9 @@ impl SubjectFilter {
     /// [`SUBJECTS`] order.
     fn jobs(self, scenes: &[(String, Scene)]) -> Vec<(usize, &'static str)> {
         let mut jobs = Vec::new();
+        let here = crate::subjects();
         for (i, (_, scene)) in scenes.iter().enumerate() {
-            for name in SUBJECTS {
+            for &name in &here {
                 let wanted = match self {
                     Self::All => true,
                     Self::Only(only) => only == name,
@@ -443,6 +450,7 @@ pub fn run_subjects(
     let urdf = RestCache::<RapierUrdfF32>::for_subject(scenes.len());
     #[cfg(feature = "mujoco")]
     let mujoco = RestCache::<crate::Mujoco>::for_subject(scenes.len());
+    let bullet = RestCache::<crate::process::Bullet>::for_subject(scenes.len());
     run_subjects_with(
         scenes,
         threads,
@@ -452,6 +460,7 @@ pub fn run_subjects(
             RapierUrdfF32::NAME => run_scene_cached(id, scene, &urdf),
             #[cfg(feature = "mujoco")]
             crate::MUJOCO_NAME => run_scene_cached(id, scene, &mujoco),
+            crate::process::BULLET_NAME => run_scene_cached(id, scene, &bullet),
             _ => run_scene_cached(id, scene, &multibody),
         },
     )

@@ -59,6 +59,9 @@ pub enum SubjectChoice {
     /// Only the robot compiled from its MJCF by MuJoCo (built with the
     /// cargo feature `mujoco`).
     Mujoco,
+    /// Only the robot loaded from its URDF by PyBullet, a child-process
+    /// subject (available after `scripts/install-pybullet.sh`).
+    Bullet,
 }
 
 impl SubjectChoice {
@@ -71,6 +74,7 @@ impl SubjectChoice {
             Self::RapierImpulseJoints => name == "rapier-impulse-joints",
             Self::RapierUrdfF32 => name == "rapier-urdf-f32",
             Self::Mujoco => name == "mujoco",
+            Self::Bullet => name == "bullet",
         }
     }
 

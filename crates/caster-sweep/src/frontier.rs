@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use caster_harness::validation::stats;
 use caster_harness::{
-    DrawnSubject, ForSubject, RestCache, SUBJECTS, Scene, SceneReport, run_scene_cached,
+    DrawnSubject, ForSubject, KNOWN_SUBJECTS, RestCache, Scene, SceneReport, run_scene_cached,
     with_subject,
 };
 use caster_plot::{Plot, Series};
@@ -93,7 +93,7 @@ pub fn frontier_scenes(all: &[(String, Scene)]) -> Result<Vec<(String, Scene)>, 
 #[must_use]
 pub fn frontier(scenes: &[(String, Scene)], dts: &[f64], repeats: usize) -> Vec<FrontierPoint> {
     let mut out = Vec::new();
-    for subject in SUBJECTS {
+    for subject in caster_harness::subjects() {
         for &dt in dts {
             let at_dt: Vec<(String, Scene)> = scenes
                 .iter()
@@ -243,8 +243,9 @@ pub fn to_markdown(points: &[FrontierPoint]) -> String {
         );
     }
     md += "\n";
-    let best: Vec<(&str, Option<&FrontierPoint>)> = SUBJECTS
+    let best: Vec<(&str, Option<&FrontierPoint>)> = KNOWN_SUBJECTS
         .iter()
+        .filter(|s| points.iter().any(|p| p.subject == **s))
         .map(|s| (*s, coarsest_accurate(points, s)))
         .collect();
     for (subject, p) in &best {
@@ -314,11 +315,12 @@ pub fn to_csv(points: &[FrontierPoint]) -> String {
 #[must_use]
 pub fn figure(points: &[FrontierPoint]) -> String {
     // One colour per subject: a subject added without one does not compile.
-    const COLOURS: [&str; caster_harness::KNOWN_SUBJECTS.len()] =
-        ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
-    let series = SUBJECTS
+    const COLOURS: [&str; KNOWN_SUBJECTS.len()] =
+        ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"];
+    let series = KNOWN_SUBJECTS
         .iter()
         .zip(COLOURS)
+        .filter(|(s, _)| points.iter().any(|p| p.subject == **s))
         .map(|(s, color)| Series {
             name: (*s).to_owned(),
             points: points

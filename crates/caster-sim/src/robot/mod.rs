@@ -64,6 +64,11 @@ pub enum SimError {
     /// An engine refused the robot's file (the loader's own message).
     #[error("the engine refused the robot: {0}")]
     Load(String),
+    /// A child-process subject's adapter failed (it timed out, exited,
+    /// wrote what is not the protocol, or refused a request): the
+    /// protocol's message, with the child's last stderr lines.
+    #[error("the child-process subject failed: {0}")]
+    Process(String),
     /// The robot cannot be placed at rest where it stands.
     #[error("cannot place the robot at rest: {0}")]
     Rest(RestFailure),

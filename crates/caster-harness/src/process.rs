@@ -1,0 +1,249 @@
+//! Child-process subjects: an engine the harness cannot link, run as an
+//! adapter process that speaks the subject protocol
+//! (`docs/subject-protocol.md`, `caster-process`). A subject is an
+//! [`Adapter`] (its name and how to start it); [`ProcessSubject`] is the
+//! engine boundary for any of them. The first is [`Bullet`]: PyBullet
+//! 3.2.7 through `adapters/bullet/caster_bullet.py`.
+//!
+//! Whether a child-process subject is available is known only at run
+//! time (its interpreter and engine may be missing): [`availability`]
+//! starts the adapter once and keeps its handshake or the reason it failed.
+
+use std::marker::PhantomData;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use caster_model::RobotParams;
+use caster_process::{AdapterCommand, Connection, ProcessRobot};
+use caster_sim::{
+    CombineRule, PairImpulse, Pose, RestRecord, SimError, SimState, WallMaterial, WheelShape,
+};
+use serde::Serialize;
+
+use crate::engine::{BuildSpec, DrawnSubject, EngineBounce, Subject};
+use crate::report::EngineReport;
+
+/// A child-process subject: its name and how its adapter starts.
+pub trait Adapter: Send + Sync + 'static {
+    /// The subject's name in reports.
+    const NAME: &'static str;
+    /// Who bounces in engine mode, said plainly in every report.
+    const ENGINE_BOUNCE_BY: &'static str;
+    /// The adapter's command line, or why it cannot be found here.
+    ///
+    /// # Errors
+    /// What is missing (the interpreter, the script), and how to install it.
+    fn command() -> Result<AdapterCommand, String>;
+}
+
+/// The subject run by adapter `A` as a child process.
+#[derive(Debug)]
+pub struct ProcessSubject<A> {
+    robot: ProcessRobot,
+    adapter: PhantomData<fn() -> A>,
+}
+
+impl<A> Clone for ProcessSubject<A> {
+    fn clone(&self) -> Self {
+        Self {
+            robot: self.robot.clone(),
+            adapter: PhantomData,
+        }
+    }
+}
+
+impl<A> ProcessSubject<A> {
+    /// The robot behind the protocol.
+    #[must_use]
+    pub fn robot(&self) -> &ProcessRobot {
+        &self.robot
+    }
+}
+
+/// A child-process subject's record: the handshake and every setting the
+/// adapter reports in force.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProcessRecord {
+    /// The engine (the adapter's handshake).
+    pub engine: String,
+    /// Its version.
+    pub version: String,
+    /// The adapter and its version.
+    pub adapter: String,
+    /// The protocol version spoken.
+    pub protocol: u32,
+    /// How the robot came to rest: `placed` from the engine's contact law,
+    /// or `settled` by stepping.
+    pub rest: String,
+    /// The root.
+    pub root: caster_sim::RootMode,
+    /// The adapter's `record` reply (engine name, version, every setting).
+    pub record: serde_json::Value,
+}
+
+impl<A: Adapter> DrawnSubject for ProcessSubject<A> {
+    fn params(&self) -> &RobotParams {
+        self.robot.params()
+    }
+    fn wheel_shape(&self) -> WheelShape {
+        self.robot.settings().wheel_shape
+    }
+    fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
+        self.robot.body_poses()
+    }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.robot.wheel_ground_impulses()
+    }
+}
+
+impl<A: Adapter> Subject for ProcessSubject<A> {
+    const NAME: &'static str = A::NAME;
+    const ENGINE_BOUNCE: EngineBounce = EngineBounce::Exact;
+    const ENGINE_BOUNCE_BY: &'static str = A::ENGINE_BOUNCE_BY;
+
+    fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
+        let command = A::command().map_err(SimError::Process)?;
+        let robot = ProcessRobot::build(
+            spec.robot,
+            spec.settings,
+            spec.placement,
+            spec.bumper_offset_m,
+            &command,
+        )?;
+        Ok(Self {
+            robot,
+            adapter: PhantomData,
+        })
+    }
+    fn step(&mut self) -> Result<(), SimError> {
+        self.robot.step()
+    }
+    fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+        self.robot.place_at_rest()
+    }
+    fn stop(&mut self) {
+        self.robot.stop();
+    }
+    fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+        self.robot.set_dt(dt_s)
+    }
+    fn time_s(&self) -> f64 {
+        self.robot.time_s()
+    }
+    fn state(&self) -> SimState {
+        self.robot.state()
+    }
+    fn kinetic_energy_j(&self) -> f64 {
+        self.robot.kinetic_energy_j()
+    }
+    fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3] {
+        self.robot.wheel_slip_m_per_s()
+    }
+    fn bumper_radius_m(&self) -> f64 {
+        self.robot.bumper_radius_m()
+    }
+    fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
+        self.robot.set_bumper_restitution(restitution, combine);
+    }
+    fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
+        self.robot.add_wall(point_m, normal_in_world, material);
+    }
+    fn wall_impulse(&self) -> PairImpulse {
+        self.robot.wall_impulse()
+    }
+    fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
+        self.robot.set_twist(twist_in_body);
+    }
+    fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+        self.robot.push_platform(impulse_in_world, point_in_world);
+    }
+    fn engine_record(&self) -> EngineReport {
+        let hello = self.robot.hello();
+        EngineReport::Process(ProcessRecord {
+            engine: hello.engine.clone(),
+            version: hello.version.clone(),
+            adapter: hello.adapter.clone(),
+            protocol: hello.protocol,
+            rest: hello.rest.clone(),
+            root: self.robot.settings().root,
+            record: self.robot.record().clone(),
+        })
+    }
+}
+
+/// The name of the Bullet subject.
+pub const BULLET_NAME: &str = "bullet";
+/// The PyBullet version the adapter is installed and measured at.
+pub const PYBULLET_VERSION: &str = "3.2.7";
+
+/// Bullet (PyBullet 3.2.7, Featherstone `btMultiBody`), through
+/// `adapters/bullet/caster_bullet.py`.
+#[derive(Debug, Clone, Copy)]
+pub struct BulletAdapter;
+
+/// The Bullet subject.
+pub type Bullet = ProcessSubject<BulletAdapter>;
+
+impl Adapter for BulletAdapter {
+    const NAME: &'static str = BULLET_NAME;
+    const ENGINE_BOUNCE_BY: &'static str = "the engine (Bullet's restitution: the wall's coefficient times the bumper's, a velocity target in the contact solve)";
+
+    /// `$CASTER_BULLET_PYTHON` (else `target/pybullet-3.2.7/bin/python`,
+    /// where `scripts/install-pybullet.sh` puts it) running
+    /// `$CASTER_BULLET_ADAPTER` (else the repository's
+    /// `adapters/bullet/caster_bullet.py`).
+    fn command() -> Result<AdapterCommand, String> {
+        let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let python = std::env::var_os("CASTER_BULLET_PYTHON").map_or_else(
+            || repo.join(format!("target/pybullet-{PYBULLET_VERSION}/bin/python")),
+            PathBuf::from,
+        );
+        let script = std::env::var_os("CASTER_BULLET_ADAPTER").map_or_else(
+            || repo.join("adapters/bullet/caster_bullet.py"),
+            PathBuf::from,
+        );
+        if !python.exists() {
+            return Err(format!(
+                "no Python with PyBullet {PYBULLET_VERSION} at {} (run scripts/install-pybullet.sh, or set CASTER_BULLET_PYTHON)",
+                python.display()
+            ));
+        }
+        if !script.exists() {
+            return Err(format!(
+                "no Bullet adapter at {} (set CASTER_BULLET_ADAPTER)",
+                script.display()
+            ));
+        }
+        let script = script.to_string_lossy().into_owned();
+        Ok(AdapterCommand::new(python, &["-u", &script]))
+    }
+}
+
+/// Whether the child-process subject `A` can run here: its handshake
+/// (engine and version), or why not. Found once per process.
+///
+/// # Errors
+/// Why the adapter cannot be started or greeted.
+pub fn availability_of<A: Adapter>(
+    cell: &'static OnceLock<Result<String, String>>,
+) -> Result<String, String> {
+    cell.get_or_init(|| {
+        let command = A::command()?;
+        let conn = Connection::start(&command).map_err(|e| e.to_string())?;
+        let h = conn.hello().clone();
+        caster_process::pool::give_back(conn);
+        Ok(format!("{} {}", h.engine, h.version))
+    })
+    .clone()
+}
+
+/// Whether the child-process subject called `name` can run here (`None`
+/// for a subject that is not a child process).
+#[must_use]
+pub fn availability(name: &str) -> Option<Result<String, String>> {
+    static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
+    match name {
+        BULLET_NAME => Some(availability_of::<BulletAdapter>(&BULLET)),
+        _ => None,
+    }
+}

@@ -1,0 +1,295 @@
+//! One adapter process: spawned, greeted, spoken to one request at a time
+//! with a deadline on every reply, its stderr's last lines kept, killed and
+//! reaped when dropped.
+
+use std::collections::VecDeque;
+use std::io::{BufRead, BufReader, Write};
+use std::path::PathBuf;
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::Duration;
+
+use crate::error::ProcessError;
+use crate::wire::{Hello, PROTOCOL_VERSION, Request};
+
+/// How long a reply may take by default (s). A step of the seven-body
+/// robot takes well under a millisecond in every engine measured; ten
+/// seconds leaves room for a loaded two-core machine and still ends a hung
+/// child in bounded time.
+pub const REPLY_TIMEOUT_S: f64 = 10.0;
+/// How long the first reply (the handshake: the interpreter starting and
+/// importing its engine) and a build may take by default (s).
+pub const START_TIMEOUT_S: f64 = 60.0;
+/// Lines of the child's stderr kept for error messages.
+pub const STDERR_LINES: usize = 12;
+/// How long a child that was told `bye` or lost its stdin may take to exit
+/// before it is killed.
+const EXIT_GRACE: Duration = Duration::from_millis(500);
+
+/// How to start an adapter and how long to wait for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdapterCommand {
+    /// The program.
+    pub program: PathBuf,
+    /// Its arguments.
+    pub args: Vec<String>,
+    /// Deadline of every reply but the handshake's and a build's.
+    pub reply_timeout: Duration,
+    /// Deadline of the handshake and of a build.
+    pub start_timeout: Duration,
+}
+
+impl AdapterCommand {
+    /// `program args…` with the default deadlines.
+    #[must_use]
+    pub fn new(program: impl Into<PathBuf>, args: &[&str]) -> Self {
+        Self {
+            program: program.into(),
+            args: args.iter().map(|s| (*s).to_owned()).collect(),
+            reply_timeout: Duration::from_secs_f64(REPLY_TIMEOUT_S),
+            start_timeout: Duration::from_secs_f64(START_TIMEOUT_S),
+        }
+    }
+
+    /// The same command with both deadlines set to `timeout`.
+    #[must_use]
+    pub fn with_timeout(mut self, timeout: Duration) -> Self {
+        self.reply_timeout = timeout;
+        self.start_timeout = timeout;
+        self
+    }
+
+    /// The command line, for messages and as the pool's key.
+    #[must_use]
+    pub fn display(&self) -> String {
+        let mut s = self.program.display().to_string();
+        for a in &self.args {
+            s.push(' ');
+            s.push_str(a);
+        }
+        s
+    }
+}
+
+/// A running adapter that has answered the handshake.
+#[derive(Debug)]
+pub struct Connection {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    lines: Receiver<std::io::Result<String>>,
+    stderr: Arc<Mutex<VecDeque<String>>>,
+    next_id: u64,
+    hello: Hello,
+    command: AdapterCommand,
+}
+
+impl Connection {
+    /// Start `command` and greet it.
+    ///
+    /// # Errors
+    /// It cannot be started, or its handshake fails (any [`ProcessError`]).
+    pub fn start(command: &AdapterCommand) -> Result<Self, ProcessError> {
+        let mut child = Command::new(&command.program)
+            .args(&command.args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| ProcessError::Spawn {
+                command: command.display(),
+                reason: e.to_string(),
+            })?;
+        let stdin = child.stdin.take();
+        let lines = child.stdout.take().map_or_else(
+            || mpsc::channel().1,
+            |out| {
+                let (tx, rx) = mpsc::channel();
+                std::thread::spawn(move || {
+                    for line in BufReader::new(out).lines() {
+                        if tx.send(line).is_err() {
+                            break;
+                        }
+                    }
+                });
+                rx
+            },
+        );
+        let stderr = Arc::new(Mutex::new(VecDeque::new()));
+        if let Some(err) = child.stderr.take() {
+            let tail = Arc::clone(&stderr);
+            std::thread::spawn(move || keep_tail(err, &tail));
+        }
+        let mut conn = Self {
+            child,
+            stdin,
+            lines,
+            stderr,
+            next_id: 0,
+            hello: Hello {
+                protocol: 0,
+                engine: String::new(),
+                version: String::new(),
+                adapter: String::new(),
+                roots: Vec::new(),
+                rest: String::new(),
+            },
+            command: command.clone(),
+        };
+        conn.hello = conn.handshake()?;
+        Ok(conn)
+    }
+
+    fn handshake(&mut self) -> Result<Hello, ProcessError> {
+        let reply = self.request(
+            &Request::Hello {
+                protocol: PROTOCOL_VERSION,
+            },
+            self.command.start_timeout,
+        )?;
+        let hello: Hello = crate::error::field(&reply, None, "hello", "the handshake")?;
+        if hello.protocol != PROTOCOL_VERSION {
+            return Err(ProcessError::Version {
+                expected: PROTOCOL_VERSION,
+                got: hello.protocol,
+            });
+        }
+        Ok(hello)
+    }
+
+    /// What the adapter said in the handshake.
+    #[must_use]
+    pub fn hello(&self) -> &Hello {
+        &self.hello
+    }
+
+    /// The command it was started with.
+    #[must_use]
+    pub fn command(&self) -> &AdapterCommand {
+        &self.command
+    }
+
+    /// Send `request` and wait up to `timeout` for its reply: the reply
+    /// object when `ok` is true.
+    ///
+    /// # Errors
+    /// Every failure of the protocol ([`ProcessError`]); after any but
+    /// [`ProcessError::Refused`] the connection must not be used again.
+    pub fn request(
+        &mut self,
+        request: &Request,
+        timeout: Duration,
+    ) -> Result<serde_json::Value, ProcessError> {
+        let op = request.op();
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut line = serde_json::to_string(&Envelope { id, request }).map_err(|e| {
+            ProcessError::BadReply {
+                op,
+                detail: format!("the request could not be written: {e}"),
+            }
+        })?;
+        line.push('\n');
+        let written = self
+            .stdin
+            .as_mut()
+            .map(|w| w.write_all(line.as_bytes()).and_then(|()| w.flush()));
+        if !matches!(written, Some(Ok(()))) {
+            return Err(self.exited(op));
+        }
+        let text = match self.lines.recv_timeout(timeout) {
+            Ok(Ok(text)) => text,
+            Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => return Err(self.exited(op)),
+            Err(RecvTimeoutError::Timeout) => {
+                return Err(ProcessError::Timeout {
+                    op,
+                    after_s: timeout.as_secs_f64(),
+                    stderr: self.stderr_tail(),
+                });
+            }
+        };
+        crate::error::parse_reply(&text, id, op, &|| self.stderr_tail())
+    }
+
+    /// The request's reply timeout for `op`.
+    #[must_use]
+    pub fn timeout_for(&self, request: &Request) -> Duration {
+        match request {
+            Request::Hello { .. } | Request::Build(_) | Request::Rest => self.command.start_timeout,
+            _ => self.command.reply_timeout,
+        }
+    }
+
+    /// The error for a child that stopped answering: its exit status once
+    /// it has one (waiting briefly), and its stderr.
+    fn exited(&mut self, op: &'static str) -> ProcessError {
+        let status = wait_briefly(&mut self.child)
+            .map_or_else(|| "still running".to_owned(), |s| s.to_string());
+        ProcessError::Exited {
+            op,
+            status,
+            stderr: self.stderr_tail(),
+        }
+    }
+
+    /// The last lines the child wrote to stderr, joined.
+    #[must_use]
+    pub fn stderr_tail(&self) -> String {
+        // Give the reader thread a moment to take what a dying child wrote.
+        std::thread::sleep(Duration::from_millis(20));
+        let lines = self.stderr.lock().unwrap_or_else(PoisonError::into_inner);
+        lines.iter().cloned().collect::<Vec<_>>().join("\n")
+    }
+
+    /// Say `bye`, give the child a moment to exit, then kill and reap it.
+    pub fn close(mut self) {
+        let timeout = Duration::from_millis(200);
+        let _ = self.request(&Request::Bye, timeout);
+    }
+}
+
+impl Drop for Connection {
+    fn drop(&mut self) {
+        drop(self.stdin.take());
+        if wait_briefly(&mut self.child).is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+/// The child's exit status if it exits within [`EXIT_GRACE`].
+fn wait_briefly(child: &mut Child) -> Option<std::process::ExitStatus> {
+    let step = Duration::from_millis(10);
+    let mut waited = Duration::ZERO;
+    loop {
+        if let Ok(Some(status)) = child.try_wait() {
+            return Some(status);
+        }
+        if waited >= EXIT_GRACE {
+            return None;
+        }
+        std::thread::sleep(step);
+        waited += step;
+    }
+}
+
+/// Keep the last [`STDERR_LINES`] lines of a stream.
+fn keep_tail(stream: impl std::io::Read, tail: &Mutex<VecDeque<String>>) {
+    for line in BufReader::new(stream).lines() {
+        let Ok(line) = line else { break };
+        let mut t = tail.lock().unwrap_or_else(PoisonError::into_inner);
+        if t.len() == STDERR_LINES {
+            t.pop_front();
+        }
+        t.push_back(line);
+    }
+}
+
+/// A request with its id, as written.
+#[derive(serde::Serialize)]
+struct Envelope<'a> {
+    id: u64,
+    #[serde(flatten)]
+    request: &'a Request,
+}

@@ -1,0 +1,27 @@
+//! The subject protocol, harness side (`docs/subject-protocol.md`): an
+//! engine the harness cannot link runs as a child process, an *adapter*,
+//! that speaks JSON lines over its stdin and stdout.
+//!
+//! - [`wire`]: the messages, version [`PROTOCOL_VERSION`].
+//! - [`Connection`]: one child, spawned, greeted, every reply awaited with
+//!   a deadline, its stderr's last lines kept for messages, killed and
+//!   reaped when dropped; [`ProcessError`], every way it can fail.
+//! - [`pool`]: idle children reused across scenes.
+//! - [`ProcessRobot`]: the robot the adapter simulates, built from the
+//!   exported URDF, driven and read as `caster-sim` drives and reads its own.
+//! - [`check`]: the conformance suite every adapter must pass.
+//!
+//! The harness's engine boundary wraps a [`ProcessRobot`] as a subject
+//! (`caster-harness`, `process.rs`); nothing here knows a scene.
+
+pub mod check;
+mod child;
+mod error;
+pub mod pool;
+mod robot;
+pub mod wire;
+
+pub use child::{AdapterCommand, Connection, REPLY_TIMEOUT_S, START_TIMEOUT_S, STDERR_LINES};
+pub use error::ProcessError;
+pub use robot::{BODIES, ProcessRobot, readings_finite};
+pub use wire::PROTOCOL_VERSION;

@@ -1,0 +1,576 @@
+//! The robot an adapter simulates, driven and read as `caster-sim` drives
+//! and reads its own: the state from the adapter's body frames and joint
+//! rates ([`SimState::from_reads`]), slip from the wheels' velocities, the
+//! impulses as the adapter reports them.
+//!
+//! A request that cannot report failure through its signature (setting a
+//! twist, placing a wall) keeps its error, and the next [`ProcessRobot::step`]
+//! returns it, so a scene ends with it instead of running on without the
+//! change.
+
+use std::sync::{Arc, Mutex, PoisonError};
+
+use caster_export::{ExportSpec, RobotDescription};
+use caster_model::RobotParams;
+use caster_model::kinematics::{CHAINS, chain_rates};
+use caster_sim::{
+    CombineRule, EngineSettings, PairImpulse, Placement, Pose, RestRecord, Rotation, SimError,
+    SimRobot, SimState, StateReads, WallMaterial,
+};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use crate::child::{AdapterCommand, Connection};
+use crate::error::{ProcessError, field};
+use crate::pool;
+use crate::wire::{
+    BuildRequest, Hello, Readings, Request, RestReply, Roles, RootPose, WallRequest,
+};
+
+/// The bodies every reading carries, in order: platform, links, wheels.
+pub const BODIES: [&str; 7] = [
+    "platform", "link_1", "link_2", "link_3", "wheel_1", "wheel_2", "wheel_3",
+];
+
+/// The robot in an adapter's engine, behind the subject protocol.
+#[derive(Debug)]
+pub struct ProcessRobot {
+    command: Arc<AdapterCommand>,
+    build: Arc<BuildRequest>,
+    /// The child, once connected (a clone starts without one).
+    conn: Mutex<Option<Connection>>,
+    /// The state a clone returns to when it connects.
+    restore: Option<serde_json::Value>,
+    hello: Hello,
+    record: serde_json::Value,
+    readings: Readings,
+    params: RobotParams,
+    settings: EngineSettings,
+    phi0_rad: [f64; CHAINS],
+    bumper_radius_m: f64,
+    bumper: (f64, CombineRule),
+    wall: Option<([f64; 2], [f64; 2], WallMaterial)>,
+    failed: Option<ProcessError>,
+}
+
+impl ProcessRobot {
+    /// Export the robot `caster-sim` would build from these inputs as URDF
+    /// and have the adapter `command` build it.
+    ///
+    /// # Errors
+    /// Invalid parameters or settings, or any failure of the adapter
+    /// ([`SimError::Process`] with the protocol's message).
+    pub fn build(
+        params: &RobotParams,
+        settings: &EngineSettings,
+        placement: &Placement,
+        bumper_centre_in_body_m: [f64; 2],
+        command: &AdapterCommand,
+    ) -> Result<Self, SimError> {
+        let spec = ExportSpec {
+            params,
+            settings,
+            placement,
+            bumper_centre_in_body_m,
+        };
+        let description = RobotDescription::new(&spec, "a child-process subject")?;
+        let build = build_request(&description, settings);
+        let mut robot = Self {
+            command: Arc::new(command.clone()),
+            build: Arc::new(build),
+            conn: Mutex::new(None),
+            restore: None,
+            hello: empty_hello(),
+            record: serde_json::Value::Null,
+            readings: Readings::default(),
+            params: *params,
+            settings: *settings,
+            phi0_rad: placement.phi_rad,
+            bumper_radius_m: SimRobot::bumper_radius(params, settings, bumper_centre_in_body_m),
+            bumper: (0.0, CombineRule::Max),
+            wall: None,
+            failed: None,
+        };
+        robot.connect().map_err(load)?;
+        if !robot.hello.roots.contains(&settings.root) {
+            return Err(SimError::Load(format!(
+                "{} {} cannot build a {:?} root (it builds {:?})",
+                robot.hello.engine, robot.hello.version, settings.root, robot.hello.roots
+            )));
+        }
+        robot.record = robot.call(&Request::Record).map_err(load)?;
+        Ok(robot)
+    }
+
+    /// A child with the robot built (and a clone's state restored).
+    fn connect(&mut self) -> Result<(), ProcessError> {
+        let mut conn = pool::take(&self.command)?;
+        let build = Request::Build(Box::new((*self.build).clone()));
+        let mut reply = conn.request(&build, conn.timeout_for(&build))?;
+        if let Some(state) = self.restore.take() {
+            let restore = Request::Restore { state };
+            reply = conn.request(&restore, conn.timeout_for(&restore))?;
+        }
+        self.hello = conn.hello().clone();
+        self.readings = field(&reply, Some("readings"), "build", "the readings")?;
+        *self.conn.get_mut().unwrap_or_else(PoisonError::into_inner) = Some(conn);
+        if self.wall.is_some() || self.bumper.0 != 0.0 {
+            self.send_wall()?;
+        }
+        Ok(())
+    }
+
+    /// Send `request` (connecting first if needed) and take its readings.
+    fn call(&mut self, request: &Request) -> Result<serde_json::Value, ProcessError> {
+        if self
+            .conn
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner)
+            .is_none()
+        {
+            self.connect()?;
+        }
+        let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
+        let Some(conn) = slot.as_mut() else {
+            return Err(ProcessError::BadReply {
+                op: request.op(),
+                detail: "no adapter connected".to_owned(),
+            });
+        };
+        let result = conn.request(request, conn.timeout_for(request));
+        match result {
+            Ok(reply) => {
+                if reply.get("readings").is_some() {
+                    self.readings = field(&reply, Some("readings"), request.op(), "the readings")?;
+                }
+                Ok(reply)
+            }
+            Err(e) => {
+                if !e.leaves_child_usable() {
+                    // Dropped: killed and reaped, never reused.
+                    slot.take();
+                }
+                Err(e)
+            }
+        }
+    }
+
+    /// Keep the first error of a request whose caller cannot take it.
+    fn keep(&mut self, result: Result<serde_json::Value, ProcessError>) {
+        if let Err(e) = result {
+            self.failed.get_or_insert(e);
+        }
+    }
+
+    /// What the adapter said in its handshake.
+    #[must_use]
+    pub fn hello(&self) -> &Hello {
+        &self.hello
+    }
+
+    /// The adapter's record of every setting in force (its `record` reply).
+    #[must_use]
+    pub fn record(&self) -> &serde_json::Value {
+        &self.record
+    }
+
+    /// The command the adapter runs as.
+    #[must_use]
+    pub fn command(&self) -> &AdapterCommand {
+        &self.command
+    }
+
+    /// The robot parameters it was built from.
+    #[must_use]
+    pub fn params(&self) -> &RobotParams {
+        &self.params
+    }
+
+    /// The engine settings in force.
+    #[must_use]
+    pub fn settings(&self) -> &EngineSettings {
+        &self.settings
+    }
+
+    /// The last readings.
+    #[must_use]
+    pub fn readings(&self) -> &Readings {
+        &self.readings
+    }
+
+    /// Advance one time step.
+    ///
+    /// # Errors
+    /// A kept error of an earlier request, the adapter's failure, or a
+    /// non-finite state ([`SimError::Diverged`]).
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_n(1)
+    }
+
+    /// Advance `n` time steps in one request.
+    ///
+    /// # Errors
+    /// As [`ProcessRobot::step`].
+    pub fn step_n(&mut self, n: u32) -> Result<(), SimError> {
+        if let Some(e) = self.failed.take() {
+            return Err(load(e));
+        }
+        self.call(&Request::Step { n }).map_err(load)?;
+        if !readings_finite(&self.readings) {
+            return Err(SimError::Diverged {
+                time_s: self.readings.time_s,
+                what: "a reading of the child-process subject",
+            });
+        }
+        Ok(())
+    }
+
+    /// Bring the robot to rest as the adapter does (it says how).
+    ///
+    /// # Errors
+    /// The adapter's failure.
+    pub fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+        let reply = self.call(&Request::Rest).map_err(load)?;
+        let rest: RestReply =
+            field(&reply, Some("rest"), "rest", "the rest record").map_err(load)?;
+        Ok(RestRecord {
+            contacts: Vec::new(),
+            platform_drop_m: rest.platform_drop_m,
+            platform_tilt_rad: rest.platform_tilt_rad,
+            warm_start_steps: rest.steps,
+        })
+    }
+
+    /// Every velocity to zero.
+    pub fn stop(&mut self) {
+        let r = self.call(&Request::Stop);
+        self.keep(r);
+    }
+
+    /// Change the time step.
+    ///
+    /// # Errors
+    /// An invalid time step, or the adapter's failure.
+    pub fn set_dt(&mut self, dt_s: f64) -> Result<(), SimError> {
+        let settings = EngineSettings {
+            dt_s,
+            ..self.settings
+        };
+        settings.validate()?;
+        self.call(&Request::SetDt { dt_s }).map_err(load)?;
+        self.settings = settings;
+        self.record = self.call(&Request::Record).map_err(load)?;
+        Ok(())
+    }
+
+    /// Simulated time (s).
+    #[must_use]
+    pub fn time_s(&self) -> f64 {
+        self.readings.time_s
+    }
+
+    fn body(&self, k: usize) -> Option<&crate::wire::BodyReading> {
+        self.readings.bodies.get(k)
+    }
+
+    fn rotation(&self, k: usize) -> UnitQuaternion<f64> {
+        let [x, y, z, w] = self
+            .body(k)
+            .map_or([0.0, 0.0, 0.0, 1.0], |b| b.orientation_xyzw);
+        UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
+    }
+
+    /// Platform heading `β` (rad): the body x axis's direction in the plane.
+    #[must_use]
+    pub fn heading_rad(&self) -> f64 {
+        let x = self.rotation(0) * Vector3::x();
+        x.y.atan2(x.x)
+    }
+
+    /// Steering angles `φ` (rad): the value at build plus the joint's position.
+    #[must_use]
+    pub fn phi_rad(&self) -> [f64; CHAINS] {
+        std::array::from_fn(|i| {
+            self.phi0_rad[i]
+                + self
+                    .readings
+                    .steering_rad
+                    .get(i)
+                    .copied()
+                    .unwrap_or(f64::NAN)
+        })
+    }
+
+    /// The 12 generalized velocities in the spatial model's coordinates.
+    #[must_use]
+    pub fn spatial_velocity(&self) -> [f64; 12] {
+        let Some(p) = self.body(0) else {
+            return [f64::NAN; 12];
+        };
+        let r = self.rotation(0).inverse();
+        let v = r * Vector3::from(p.velocity_m_per_s);
+        let w = r * Vector3::from(p.angular_velocity_rad_per_s);
+        let r = &self.readings;
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+        std::array::from_fn(|k| match k {
+            0..3 => v[k],
+            3..6 => w[k - 3],
+            6..9 => at(&r.steering_rate_rad_per_s, k - 6),
+            _ => at(&r.wheel_rate_rad_per_s, k - 9),
+        })
+    }
+
+    /// The state, as `caster_sim::SimRobot::state` reads it.
+    #[must_use]
+    pub fn state(&self) -> SimState {
+        let p = self.body(0).copied().unwrap_or(crate::wire::BodyReading {
+            position_m: [f64::NAN; 3],
+            orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
+            velocity_m_per_s: [f64::NAN; 3],
+            angular_velocity_rad_per_s: [f64::NAN; 3],
+        });
+        SimState::from_reads(&StateReads {
+            time_s: self.readings.time_s,
+            position_m: p.position_m,
+            heading_rad: self.heading_rad(),
+            velocity_of_c_in_world: p.velocity_m_per_s,
+            angular_velocity_in_world: p.angular_velocity_rad_per_s,
+            phi_rad: self.phi_rad(),
+            spatial_velocity: self.spatial_velocity(),
+        })
+    }
+
+    /// Kinetic energy, from the engine's own masses (J).
+    #[must_use]
+    pub fn kinetic_energy_j(&self) -> f64 {
+        self.readings.kinetic_energy_j
+    }
+
+    /// Horizontal slip velocity of each wheel's lowest material point (m/s).
+    #[must_use]
+    pub fn wheel_slip_m_per_s(&self) -> [[f64; 2]; CHAINS] {
+        std::array::from_fn(|i| {
+            self.body(1 + CHAINS + i).map_or([f64::NAN; 2], |b| {
+                let w = Vector3::from(b.angular_velocity_rad_per_s);
+                let v = Vector3::from(b.velocity_m_per_s)
+                    + w.cross(&Vector3::new(0.0, 0.0, -self.params.r_m));
+                [v.x, v.y]
+            })
+        })
+    }
+
+    /// Bumper radius (m).
+    #[must_use]
+    pub fn bumper_radius_m(&self) -> f64 {
+        self.bumper_radius_m
+    }
+
+    /// The bumper's restitution and how it combines with the wall's.
+    pub fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
+        self.bumper = (restitution, combine);
+        let r = self.send_wall();
+        self.keep(r);
+    }
+
+    /// Put a wall (a half-space) through `point_m` with inward normal `normal_in_world`.
+    pub fn add_wall(
+        &mut self,
+        point_m: [f64; 2],
+        normal_in_world: [f64; 2],
+        material: &WallMaterial,
+    ) {
+        self.wall = Some((point_m, normal_in_world, *material));
+        let r = self.send_wall();
+        self.keep(r);
+    }
+
+    /// The wall with the bumper's coefficients combined into it (the
+    /// bumper's friction is zero, as `caster-sim`'s).
+    fn send_wall(&mut self) -> Result<serde_json::Value, ProcessError> {
+        let (e_bumper, _) = self.bumper;
+        let wall = self.wall.map(|(point_m, normal_in_world, m)| WallRequest {
+            point_m,
+            normal_in_world,
+            restitution: m.restitution_combine.combine(e_bumper, m.restitution),
+            friction: m.friction_combine.combine(0.0, m.friction),
+        });
+        self.call(&Request::Wall { wall })
+    }
+
+    /// The last step's impulses between the bumper and the wall.
+    #[must_use]
+    pub fn wall_impulse(&self) -> PairImpulse {
+        self.readings.wall.into()
+    }
+
+    /// The last step's impulses between each wheel and the ground.
+    #[must_use]
+    pub fn wheel_ground_impulses(&self) -> [PairImpulse; CHAINS] {
+        std::array::from_fn(|i| {
+            self.readings
+                .wheels
+                .get(i)
+                .copied()
+                .unwrap_or_default()
+                .into()
+        })
+    }
+
+    /// Set the robot rolling with a body-frame twist: every joint rate from
+    /// Eqs. (13)–(15), as `caster_sim::SimRobot::set_twist` does.
+    pub fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
+        let u = Vector3::from(*twist_in_body);
+        let rates = chain_rates(&self.params, &self.phi_rad(), &u);
+        let (s, c) = self.heading_rad().sin_cos();
+        let inv = self.rotation(0).inverse();
+        let v = inv * Vector3::new(c * u.x - s * u.y, s * u.x + c * u.y, 0.0);
+        let w = inv * Vector3::new(0.0, 0.0, u.z);
+        let mut nu = vec![v.x, v.y, v.z, w.x, w.y, w.z];
+        nu.extend((0..CHAINS).map(|i| rates[i][2]));
+        nu.extend((0..CHAINS).map(|i| rates[i][1]));
+        let r = self.call(&Request::SetVelocity { nu });
+        self.keep(r);
+    }
+
+    /// Apply an impulse (N·s, world) at a world point of the platform
+    /// during the next step.
+    pub fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
+        let r = self.call(&Request::Push {
+            impulse_in_world,
+            point_in_world,
+        });
+        self.keep(r);
+    }
+
+    /// World poses `(platform, [link; 3], [wheel; 3])`.
+    #[must_use]
+    pub fn body_poses(&self) -> (Pose, [Pose; CHAINS], [Pose; CHAINS]) {
+        let pose = |k: usize| {
+            self.body(k).map_or(Pose::IDENTITY, |b| {
+                let [x, y, z, w] = b.orientation_xyzw;
+                Pose::from_parts(b.position_m.into(), Rotation::from_xyzw(x, y, z, w))
+            })
+        };
+        (
+            pose(0),
+            std::array::from_fn(|i| pose(1 + i)),
+            std::array::from_fn(|i| pose(1 + CHAINS + i)),
+        )
+    }
+
+    /// The state as the adapter saves it (for a copy to return to).
+    fn saved(&self) -> Result<serde_json::Value, ProcessError> {
+        let mut slot = self.conn.lock().unwrap_or_else(PoisonError::into_inner);
+        let Some(conn) = slot.as_mut() else {
+            return self.restore.clone().ok_or(ProcessError::BadReply {
+                op: "save",
+                detail: "no adapter connected and no saved state".to_owned(),
+            });
+        };
+        let reply = conn.request(&Request::Save, conn.timeout_for(&Request::Save));
+        if reply.as_ref().is_err_and(|e| !e.leaves_child_usable()) {
+            slot.take();
+        }
+        field(&reply?, Some("state"), "save", "the saved state")
+    }
+}
+
+impl Clone for ProcessRobot {
+    /// A copy in a child of its own: the state is saved now and restored
+    /// in the copy's child when it is first used (an idle child from the
+    /// pool, or a new one).
+    fn clone(&self) -> Self {
+        let (restore, failed) = match self.saved() {
+            Ok(state) => (Some(state), self.failed.clone()),
+            Err(e) => (None, Some(e)),
+        };
+        Self {
+            command: Arc::clone(&self.command),
+            build: Arc::clone(&self.build),
+            conn: Mutex::new(None),
+            restore,
+            hello: self.hello.clone(),
+            record: self.record.clone(),
+            readings: self.readings.clone(),
+            params: self.params,
+            settings: self.settings,
+            phi0_rad: self.phi0_rad,
+            bumper_radius_m: self.bumper_radius_m,
+            bumper: self.bumper,
+            wall: self.wall,
+            failed,
+        }
+    }
+}
+
+impl Drop for ProcessRobot {
+    /// A child that never failed goes back to the pool; one that did was
+    /// already dropped (killed and reaped).
+    fn drop(&mut self) {
+        let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
+        if let Some(conn) = slot.take() {
+            if self.failed.is_none() {
+                pool::give_back(conn);
+            }
+        }
+    }
+}
+
+/// The build request for an exported robot.
+fn build_request(d: &RobotDescription, settings: &EngineSettings) -> BuildRequest {
+    let names = |prefix: &str| (1..=CHAINS).map(|i| format!("{prefix}_{i}")).collect();
+    BuildRequest {
+        urdf: caster_export::to_urdf(d),
+        root: settings.root,
+        pose: RootPose {
+            position_m: d.root_position_m,
+            heading_rad: d.root_heading_rad,
+        },
+        dt_s: settings.dt_s,
+        gravity_m_per_s2: settings.gravity_m_per_s2,
+        ground_friction: settings.ground_friction(),
+        joint_damping: settings.joint_damping,
+        roles: Roles {
+            bumper: BODIES[0].to_owned(),
+            wheels: names("wheel"),
+        },
+        bodies: BODIES.iter().map(|s| (*s).to_owned()).collect(),
+        steering_joints: names("steer"),
+        wheel_joints: names("spin"),
+    }
+}
+
+fn empty_hello() -> Hello {
+    Hello {
+        protocol: 0,
+        engine: String::new(),
+        version: String::new(),
+        adapter: String::new(),
+        roots: Vec::new(),
+        rest: String::new(),
+    }
+}
+
+/// A protocol failure as the engine boundary's error.
+fn load(e: ProcessError) -> SimError {
+    SimError::Process(e.to_string())
+}
+
+/// Whether every number of a reading is finite.
+#[must_use]
+pub fn readings_finite(r: &Readings) -> bool {
+    let bodies = r.bodies.iter().all(|b| {
+        b.position_m
+            .iter()
+            .chain(&b.orientation_xyzw)
+            .chain(&b.velocity_m_per_s)
+            .chain(&b.angular_velocity_rad_per_s)
+            .all(|x| x.is_finite())
+    });
+    let joints = r
+        .steering_rad
+        .iter()
+        .chain(&r.steering_rate_rad_per_s)
+        .chain(&r.wheel_rate_rad_per_s)
+        .all(|x| x.is_finite());
+    bodies && joints && r.time_s.is_finite() && r.kinetic_energy_j.is_finite()
+}

@@ -1,0 +1,244 @@
+//! The messages of the subject protocol, version [`PROTOCOL_VERSION`]
+//! (`docs/subject-protocol.md`): one JSON object a line each way.
+//!
+//! A request is `{"id": n, "op": "...", ...}`; its reply is
+//! `{"id": n, "ok": true, ...}` or `{"id": n, "ok": false, "error": "..."}`.
+//! Every reply that follows a change of state carries the [`Readings`], so
+//! a read never needs a round trip of its own.
+
+use caster_sim::{PairImpulse, RootMode};
+use serde::{Deserialize, Serialize};
+
+/// The protocol version this harness speaks; `hello` must answer it.
+pub const PROTOCOL_VERSION: u32 = 1;
+
+/// A request, without its id (the [`crate::Connection`] numbers them).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "op", rename_all = "snake_case")]
+pub enum Request {
+    /// The handshake: the harness's protocol version.
+    Hello {
+        /// [`PROTOCOL_VERSION`].
+        protocol: u32,
+    },
+    /// Build (or rebuild: the world is reset) the robot from its URDF.
+    Build(Box<BuildRequest>),
+    /// Bring the robot, built touching the ground, to rest on its wheels
+    /// without advancing the clock.
+    Rest,
+    /// Advance `n` time steps.
+    Step {
+        /// Steps.
+        n: u32,
+    },
+    /// Set the generalized velocities (positions kept).
+    SetVelocity {
+        /// Platform frame origin's velocity and the platform's angular
+        /// velocity in the platform's frame, then each steering joint's
+        /// rate, then each wheel joint's (12 for the robot).
+        nu: Vec<f64>,
+    },
+    /// Every velocity to zero, positions kept.
+    Stop,
+    /// Change the time step.
+    SetDt {
+        /// Time step (s).
+        dt_s: f64,
+    },
+    /// Place, move or remove (`None`) the wall.
+    Wall {
+        /// The wall, or none.
+        wall: Option<WallRequest>,
+    },
+    /// Apply an impulse to the platform during the next step.
+    Push {
+        /// Impulse (N·s), world frame.
+        impulse_in_world: [f64; 3],
+        /// Where it acts, world frame (m).
+        point_in_world: [f64; 3],
+    },
+    /// Every engine setting in force.
+    Record,
+    /// The state, as an opaque value `restore` takes back.
+    Save,
+    /// Return to a saved state.
+    Restore {
+        /// What `save` gave.
+        state: serde_json::Value,
+    },
+    /// Exit (the reply comes first).
+    Bye,
+}
+
+impl Request {
+    /// The request's `op`, for messages.
+    #[must_use]
+    pub fn op(&self) -> &'static str {
+        match self {
+            Self::Hello { .. } => "hello",
+            Self::Build(_) => "build",
+            Self::Rest => "rest",
+            Self::Step { .. } => "step",
+            Self::SetVelocity { .. } => "set_velocity",
+            Self::Stop => "stop",
+            Self::SetDt { .. } => "set_dt",
+            Self::Wall { .. } => "wall",
+            Self::Push { .. } => "push",
+            Self::Record => "record",
+            Self::Save => "save",
+            Self::Restore { .. } => "restore",
+            Self::Bye => "bye",
+        }
+    }
+}
+
+/// Everything the adapter needs to build the robot.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BuildRequest {
+    /// The URDF text `caster export urdf` writes for this robot.
+    pub urdf: String,
+    /// Free 6-DoF platform, or held level (roll and pitch locked).
+    pub root: RootMode,
+    /// Where the platform frame starts.
+    pub pose: RootPose,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Gravity, along −z (m/s²).
+    pub gravity_m_per_s2: f64,
+    /// The wheel–ground friction coefficient, as the scene states it.
+    pub ground_friction: f64,
+    /// Viscous damping of every steering and wheel joint (N·m·s/rad).
+    pub joint_damping: f64,
+    /// Which links carry the bumper and the wheels (contact filtering).
+    pub roles: Roles,
+    /// The links whose poses and velocities every reading carries, in order.
+    pub bodies: Vec<String>,
+    /// The steering joints, chain by chain.
+    pub steering_joints: Vec<String>,
+    /// The wheel joints, chain by chain.
+    pub wheel_joints: Vec<String>,
+}
+
+/// The root link's starting pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RootPose {
+    /// The platform frame's origin (`C` at the steering-joint height), world (m).
+    pub position_m: [f64; 3],
+    /// Heading about z (rad).
+    pub heading_rad: f64,
+}
+
+/// Contact roles: the bumper touches only walls, each wheel only the ground.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Roles {
+    /// The link that carries the bumper.
+    pub bumper: String,
+    /// The wheel links.
+    pub wheels: Vec<String>,
+}
+
+/// The wall as the adapter builds it: a half-space and its coefficients,
+/// already combined with the bumper's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WallRequest {
+    /// A point of the wall's face (m).
+    pub point_m: [f64; 2],
+    /// Its inward normal (towards the robot), world.
+    pub normal_in_world: [f64; 2],
+    /// Coefficient of restitution of the bumper–wall contact.
+    pub restitution: f64,
+    /// Friction coefficient of the bumper–wall contact.
+    pub friction: f64,
+}
+
+/// The reply to `hello`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct Hello {
+    /// The adapter's protocol version.
+    pub protocol: u32,
+    /// The engine's name.
+    pub engine: String,
+    /// The engine's version.
+    pub version: String,
+    /// The adapter's own name and version.
+    #[serde(default)]
+    pub adapter: String,
+    /// The roots it can build (`free`, `held_level`).
+    #[serde(default)]
+    pub roots: Vec<RootMode>,
+    /// How it comes to rest: `placed` (from its contact law) or `settled`.
+    #[serde(default)]
+    pub rest: String,
+}
+
+/// A body's frame and its origin's velocity, world frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+pub struct BodyReading {
+    /// Frame origin (m).
+    pub position_m: [f64; 3],
+    /// Frame orientation, quaternion `(x, y, z, w)`.
+    pub orientation_xyzw: [f64; 4],
+    /// Velocity of the frame origin (m/s).
+    pub velocity_m_per_s: [f64; 3],
+    /// Angular velocity (rad/s).
+    pub angular_velocity_rad_per_s: [f64; 3],
+}
+
+/// The impulses of one step between two bodies (first: the robot's).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
+pub struct ImpulseReading {
+    /// Sum of the normal impulses (N·s).
+    pub normal_n_s: f64,
+    /// Sum of the tangential impulses' magnitudes (N·s).
+    pub tangential_n_s: f64,
+    /// Contact points that carried impulse.
+    pub points: usize,
+    /// The normal impulse on the robot's body, world (N·s).
+    pub normal_on_first_in_world: [f64; 3],
+}
+
+impl From<ImpulseReading> for PairImpulse {
+    fn from(r: ImpulseReading) -> Self {
+        Self {
+            normal_n_s: r.normal_n_s,
+            normal_on_first_in_world: r.normal_on_first_in_world,
+            tangential_n_s: r.tangential_n_s,
+            points: r.points,
+        }
+    }
+}
+
+/// What the adapter reads of its world after a request that changes it.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
+pub struct Readings {
+    /// Simulated time since the build (s).
+    pub time_s: f64,
+    /// The bodies of [`BuildRequest::bodies`], in that order.
+    pub bodies: Vec<BodyReading>,
+    /// Steering joint positions (rad, from the file's zero).
+    pub steering_rad: Vec<f64>,
+    /// Steering joint rates (rad/s).
+    pub steering_rate_rad_per_s: Vec<f64>,
+    /// Wheel joint rates (rad/s).
+    pub wheel_rate_rad_per_s: Vec<f64>,
+    /// Kinetic energy of every body, from the engine's own masses (J).
+    pub kinetic_energy_j: f64,
+    /// The last step's bumper–wall impulse.
+    pub wall: ImpulseReading,
+    /// The last step's wheel–ground impulses, wheel by wheel.
+    pub wheels: Vec<ImpulseReading>,
+}
+
+/// How the adapter came to rest (the reply to `rest`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct RestReply {
+    /// `placed` or `settled`.
+    pub method: String,
+    /// Steps it took (settled) or 0.
+    #[serde(default)]
+    pub steps: usize,
+    /// How far the platform went down (m).
+    pub platform_drop_m: f64,
+    /// Roll and pitch at rest (rad).
+    pub platform_tilt_rad: [f64; 2],
+}

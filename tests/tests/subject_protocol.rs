@@ -1,0 +1,197 @@
+//! The subject protocol's failure behaviour and conformance
+//! (`docs/subject-protocol.md`): every deliberately broken adapter ends as
+//! the protocol says (the reason and the child's stderr in the message,
+//! the child reaped, the other scenes unaffected), the conformance suite
+//! fails each of them with a named check, and passes the Bullet adapter
+//! where PyBullet is installed.
+
+use std::time::{Duration, Instant};
+
+use caster_harness::{Adapter, NoObserver, ProcessSubject, RapierMultibody, Scene, run_scene_on};
+use caster_model::RobotParams;
+use caster_process::check::check_adapter;
+use caster_process::{AdapterCommand, ProcessRobot};
+use caster_sim::{EngineSettings, Placement, RootMode};
+
+/// A deadline short enough for the tests, long enough for a loaded
+/// machine to start a small Rust binary and answer its handshake.
+const TEST_TIMEOUT: Duration = Duration::from_millis(1500);
+
+fn broken(mode: &str) -> AdapterCommand {
+    AdapterCommand::new(env!("CARGO_BIN_EXE_caster-broken-adapter"), &[mode])
+        .with_timeout(TEST_TIMEOUT)
+}
+
+fn build(command: &AdapterCommand) -> Result<ProcessRobot, String> {
+    let settings = EngineSettings {
+        root: RootMode::Free,
+        ..EngineSettings::default()
+    };
+    let placement = Placement {
+        position_m: [0.0, 0.0],
+        heading_rad: 0.0,
+        phi_rad: [0.0; 3],
+    };
+    ProcessRobot::build(
+        &RobotParams::default(),
+        &settings,
+        &placement,
+        [0.0, 0.0],
+        command,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Build with a broken adapter: the error, and how long it took.
+fn fails_with(mode: &str) -> (String, Duration) {
+    let start = Instant::now();
+    let err = build(&broken(mode))
+        .err()
+        .unwrap_or_else(|| panic!("mode {mode} built a robot"));
+    (err, start.elapsed())
+}
+
+#[test]
+fn a_crashing_adapter_ends_with_its_exit_status_and_stderr() {
+    let (err, _) = fails_with("crash");
+    assert!(err.contains("the adapter exited during `build`"), "{err}");
+    assert!(err.contains("exit status: 3"), "{err}");
+    assert!(
+        err.contains("crashing on purpose"),
+        "the child's stderr is in the message: {err}"
+    );
+}
+
+#[test]
+fn a_hanging_adapter_times_out_and_is_killed() {
+    let (err, took) = fails_with("hang");
+    assert!(err.contains("did not answer `build` within 1.5 s"), "{err}");
+    assert!(err.contains("hanging on purpose"), "{err}");
+    // The deadline, the kill and the reaping, with room for a loaded machine.
+    assert!(took < TEST_TIMEOUT * 4, "took {took:?}");
+}
+
+#[test]
+fn a_garbage_line_is_not_taken_for_a_reply() {
+    let (err, _) = fails_with("garbage");
+    assert!(err.contains("not a protocol reply"), "{err}");
+    assert!(
+        err.contains("this is not a protocol reply"),
+        "the line is quoted: {err}"
+    );
+}
+
+#[test]
+fn another_protocol_version_is_refused_at_the_handshake() {
+    let (err, _) = fails_with("version");
+    assert!(
+        err.contains("speaks protocol version 99; this harness speaks 1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_nan_in_a_reply_is_named() {
+    let (err, _) = fails_with("nan");
+    assert!(err.contains("non-finite number"), "{err}");
+}
+
+#[test]
+fn a_slow_adapter_times_out() {
+    let (err, took) = fails_with("slow");
+    assert!(err.contains("did not answer `build` within"), "{err}");
+    assert!(
+        took < Duration::from_secs(2) + TEST_TIMEOUT * 2,
+        "took {took:?}"
+    );
+}
+
+#[test]
+fn a_refusal_carries_the_adapters_reason() {
+    let (err, _) = fails_with("refuse");
+    assert!(
+        err.contains("the adapter refused `build`: refused on purpose"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_program_that_does_not_exist_cannot_be_started() {
+    let command = AdapterCommand::new("/nonexistent/adapter", &[]);
+    let err = build(&command).err().unwrap_or_default();
+    assert!(err.contains("could not be started"), "{err}");
+}
+
+#[test]
+fn the_conformance_suite_fails_every_broken_adapter_by_name() {
+    for (mode, first_failed) in [
+        ("crash", "rest-stays-at-rest"),
+        ("garbage", "handshake"),
+        ("version", "handshake"),
+        ("nan", "rest-stays-at-rest"),
+        ("refuse", "rest-stays-at-rest"),
+    ] {
+        let checks = check_adapter(&broken(mode));
+        let failed: Vec<&str> = checks
+            .iter()
+            .filter(|c| !c.passed)
+            .map(|c| c.name)
+            .collect();
+        assert_eq!(failed.first(), Some(&first_failed), "{mode}: {checks:?}");
+        assert!(
+            checks.iter().all(|c| !c.detail.is_empty()),
+            "{mode}: every check says why"
+        );
+    }
+}
+
+/// The crashing adapter as a subject of the harness.
+struct Crashing;
+impl Adapter for Crashing {
+    const NAME: &'static str = "crashing";
+    const ENGINE_BOUNCE_BY: &'static str = "nobody";
+    fn command() -> Result<AdapterCommand, String> {
+        Ok(broken("crash"))
+    }
+}
+
+const SCENE: &str = "freeroot-mu030-fig08-headon-harness";
+
+fn scene() -> Scene {
+    let path = caster_tests::scenes_dir().join(format!("{SCENE}.toml"));
+    Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_broken_subject_fails_its_scene_and_leaves_the_next_one_alone() {
+    let scene = scene();
+    let broken = run_scene_on::<ProcessSubject<Crashing>>(SCENE, &scene, &mut NoObserver);
+    assert!(!broken.passed);
+    let why = broken.failures.join("; ");
+    assert!(why.contains("the child-process subject failed"), "{why}");
+    assert!(why.contains("crashing on purpose"), "{why}");
+    let after = run_scene_on::<RapierMultibody>(SCENE, &scene, &mut NoObserver);
+    assert!(after.passed, "{:?}", after.failures);
+}
+
+#[test]
+fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
+    let command = match caster_harness::BulletAdapter::command() {
+        Ok(c) => c,
+        Err(why) => {
+            eprintln!("skipped: the bullet subject is not available here: {why}");
+            return;
+        }
+    };
+    let checks = check_adapter(&command);
+    for c in &checks {
+        eprintln!(
+            "{} {}: {}",
+            if c.passed { "pass" } else { "FAIL" },
+            c.name,
+            c.detail
+        );
+    }
+    assert!(checks.iter().all(|c| c.passed), "{checks:#?}");
+    assert!(checks.len() >= 5);
+}
