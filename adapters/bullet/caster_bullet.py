@@ -52,8 +52,19 @@ HOLD_LINK_INERTIA_KG_M2 = 1e-9
 # no placement from its contact law here, so it is stepped at rest with every
 # joint and the platform's horizontal motion held, the clock not advanced.
 REST_SETTLE_S = 0.1
-# The wall: a static plane (btStaticPlaneShape), a true half-space.
-PLANE = "plane"
+# Contacts are kept from this distance (m); Bullet's default is 0.02. A contact
+# found while the bodies are still apart gets the velocity target
+# `e·v − distance/dt` (btMultiBodyConstraintSolver::setupMultiBodyContactConstraint):
+# with the default the bounce is spent before the bodies touch, e = 0.8 gives
+# 0.50 on the robot's wall scenes and a ball sticks to the wall
+# (docs/upstream/bullet-speculative-contact-restitution.md). At 1e-4 m a
+# contact is found within one step of touching at every approach speed the
+# scenes use, and the bounce is the e it claims.
+CONTACT_BREAKING_THRESHOLD_M = 1e-4
+# No position correction inside a contact's velocity target: with Bullet's
+# 0.2, a bumper found 1 mm inside the wall leaves 0.2 m/s faster than e·v
+# (a ball at 1.5 m/s with e = 0.8 left at 1.398 m/s instead of 1.2).
+CONTACT_ERP = 0.0
 
 
 class Refused(Exception):
@@ -144,8 +155,9 @@ class World:
             "deterministicOverlappingPairs": 1,
             "restitutionVelocityThreshold": float(msg.get("restitution_velocity_threshold_m_per_s", 0.0)),
             "contactSlop": float(msg.get("contact_slop_m", 1e-5)),
+            "contactBreakingThreshold": CONTACT_BREAKING_THRESHOLD_M,
             "erp": 0.2,
-            "contactERP": 0.2,
+            "contactERP": CONTACT_ERP,
             "frictionERP": 0.2,
         }
 

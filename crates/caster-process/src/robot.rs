@@ -97,7 +97,7 @@ impl ProcessRobot {
                 robot.hello.engine, robot.hello.version, settings.root, robot.hello.roots
             )));
         }
-        robot.record = robot.call(&Request::Record).map_err(load)?;
+        robot.record = robot.fetch_record().map_err(load)?;
         Ok(robot)
     }
 
@@ -152,6 +152,12 @@ impl ProcessRobot {
                 Err(e)
             }
         }
+    }
+
+    /// The adapter's `record`: every setting in force.
+    fn fetch_record(&mut self) -> Result<serde_json::Value, ProcessError> {
+        let reply = self.call(&Request::Record)?;
+        field(&reply, Some("record"), "record", "the engine record")
     }
 
     /// Keep the first error of a request whose caller cannot take it.
@@ -258,7 +264,7 @@ impl ProcessRobot {
         settings.validate()?;
         self.call(&Request::SetDt { dt_s }).map_err(load)?;
         self.settings = settings;
-        self.record = self.call(&Request::Record).map_err(load)?;
+        self.record = self.fetch_record().map_err(load)?;
         Ok(())
     }
 
