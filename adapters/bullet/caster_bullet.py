@@ -62,8 +62,8 @@ REST_SETTLE_S = 0.1
 # scenes use, and the bounce is the e it claims.
 CONTACT_BREAKING_THRESHOLD_M = 1e-4
 # No position correction inside a contact's velocity target: with Bullet's
-# 0.2, a bumper found 1 mm inside the wall leaves 0.2 m/s faster than e·v
-# (a ball at 1.5 m/s with e = 0.8 left at 1.398 m/s instead of 1.2).
+# 0.2, a body found inside the wall leaves faster than e·v (the reproduction's
+# ball at 1.5 m/s with e = 0.8 leaves at 1.279 m/s instead of 1.2).
 CONTACT_ERP = 0.0
 
 

@@ -438,7 +438,7 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         .map(|r| r["subject"].as_str().unwrap())
         .collect();
     // (`mujoco` too when built with `--features mujoco`.)
-    assert_eq!(subjects, caster_harness::SUBJECTS);
+    assert_eq!(subjects, caster_harness::subjects());
     assert_eq!(v["summary"]["scenes"], 1);
     assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
     assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
@@ -460,10 +460,16 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(v["scenes"].as_array().unwrap().len(), 1);
     assert_eq!(v["scenes"][0]["subject"], "rapier-impulse-joints");
-    let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "bullet"]);
+    let o = caster(&[
+        "validate",
+        scenes.to_str().unwrap(),
+        "--subject",
+        "no-such-engine",
+    ]);
     assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
     assert!(
-        o.stderr.contains("unknown subject `bullet`") && o.stderr.contains("rapier-impulse-joints"),
+        o.stderr.contains("unknown subject `no-such-engine`")
+            && o.stderr.contains("rapier-impulse-joints"),
         "{}",
         o.stderr
     );
@@ -554,7 +560,10 @@ fn frontier_refuses_a_folder_without_its_scenes_and_bad_repeats() {
     assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
     assert!(o.stderr.contains("--repeats 0"), "{}", o.stderr);
     // The sensitivity study varies one named subject.
-    for (subject, says) in [("all", "name it"), ("bullet", "unknown subject `bullet`")] {
+    for (subject, says) in [
+        ("all", "name it"),
+        ("no-such-engine", "unknown subject `no-such-engine`"),
+    ] {
         let o = caster(&["sensitivity", dir.to_str().unwrap(), "--subject", subject]);
         assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
         assert!(o.stderr.contains(says), "{}", o.stderr);

@@ -179,6 +179,11 @@ fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
     let command = match caster_harness::BulletAdapter::command() {
         Ok(c) => c,
         Err(why) => {
+            // CI installs PyBullet and sets CASTER_REQUIRE_BULLET: there its absence fails.
+            assert!(
+                std::env::var_os("CASTER_REQUIRE_BULLET").is_none(),
+                "CASTER_REQUIRE_BULLET is set but the bullet subject is not available: {why}"
+            );
             eprintln!("skipped: the bullet subject is not available here: {why}");
             return;
         }
@@ -194,4 +199,51 @@ fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
     }
     assert!(checks.iter().all(|c| c.passed), "{checks:#?}");
     assert!(checks.len() >= 5);
+}
+
+#[test]
+fn subject_list_names_every_subject_with_its_availability() {
+    for args in [
+        &["subject", "list"][..],
+        &["validate", "--subject", "list"][..],
+    ] {
+        let o = caster_tests::caster(args);
+        assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+        for s in caster_harness::KNOWN_SUBJECTS {
+            assert!(o.stdout.contains(s), "{s} missing:\n{}", o.stdout);
+        }
+        assert!(
+            o.stdout.contains("judged") && o.stdout.contains("measured"),
+            "{}",
+            o.stdout
+        );
+        let bullet = o
+            .stdout
+            .lines()
+            .find(|l| l.contains("bullet"))
+            .unwrap_or_default();
+        let available = caster_harness::subjects().contains(&"bullet");
+        assert_eq!(bullet.contains("yes:"), available, "{bullet}");
+    }
+}
+
+#[test]
+fn subject_check_lists_what_a_broken_adapter_failed_and_exits_non_zero() {
+    let o = caster_tests::caster(&[
+        "subject",
+        "check",
+        env!("CARGO_BIN_EXE_caster-broken-adapter"),
+        "refuse",
+    ]);
+    assert_eq!(o.code, 1, "{}{}", o.stdout, o.stderr);
+    assert!(o.stdout.contains("pass  handshake"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("FAIL  rest-stays-at-rest"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stderr.contains("the adapter failed"), "{}", o.stderr);
+    let o = caster_tests::caster(&["subject", "check", "--timeout-s", "0", "x"]);
+    assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+    assert!(o.stderr.contains("--timeout-s 0"), "{}", o.stderr);
 }

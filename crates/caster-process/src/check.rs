@@ -264,7 +264,7 @@ fn deterministic(command: &AdapterCommand) -> Result<String, String> {
         let mut r = robot(command, RootMode::Free).map_err(|e| e.to_string())?;
         r.set_bumper_restitution(0.8, CombineRule::Max);
         r.add_wall(
-            [0.35, 0.0],
+            [0.2, 0.0],
             [-1.0, 0.0],
             &WallMaterial {
                 restitution: 0.8,

@@ -197,7 +197,10 @@ impl Connection {
         if !matches!(written, Some(Ok(()))) {
             return Err(self.exited(op));
         }
-        let text = match self.lines.recv_timeout(timeout) {
+        let sent = std::time::Instant::now();
+        let received = self.lines.recv_timeout(timeout);
+        let round_trip_s = sent.elapsed().as_secs_f64();
+        let text = match received {
             Ok(Ok(text)) => text,
             Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => return Err(self.exited(op)),
             Err(RecvTimeoutError::Timeout) => {
@@ -208,7 +211,10 @@ impl Connection {
                 });
             }
         };
-        crate::error::parse_reply(&text, id, op, &|| self.stderr_tail())
+        let reply = crate::error::parse_reply(&text, id, op, &|| self.stderr_tail())?;
+        let engine_s = reply.get("engine_s").and_then(serde_json::Value::as_f64);
+        crate::stats::add(round_trip_s, engine_s);
+        Ok(reply)
     }
 
     /// The request's reply timeout for `op`.

@@ -10,6 +10,7 @@
 //! - [`ProcessRobot`]: the robot the adapter simulates, built from the
 //!   exported URDF, driven and read as `caster-sim` drives and reads its own.
 //! - [`check`]: the conformance suite every adapter must pass.
+//! - [`stats`]: where a child-process subject's time goes.
 //!
 //! The harness's engine boundary wraps a [`ProcessRobot`] as a subject
 //! (`caster-harness`, `process.rs`); nothing here knows a scene.
@@ -19,6 +20,7 @@ mod child;
 mod error;
 pub mod pool;
 mod robot;
+pub mod stats;
 pub mod wire;
 
 pub use child::{AdapterCommand, Connection, REPLY_TIMEOUT_S, START_TIMEOUT_S, STDERR_LINES};
