@@ -16,6 +16,7 @@ mod export_cmd;
 mod frontier_cmd;
 mod junit;
 mod model_cmd;
+mod model_output;
 mod model_spatial;
 mod reproduce_cmd;
 mod run_cmd;

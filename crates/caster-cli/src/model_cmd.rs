@@ -11,6 +11,7 @@ use serde_json::json;
 
 use crate::CliError;
 use crate::args::{Common, pair, triple, wheels};
+use crate::model_output::{emit, header};
 
 /// Arguments of `caster model`.
 #[derive(Debug, Args)]
@@ -117,32 +118,6 @@ fn refused(e: &ModelError) -> CliError {
         ModelError::InvalidInput { .. } => CliError::usage(e.to_string()),
         _ => CliError::failed(e.to_string()),
     }
-}
-
-pub(crate) fn emit(
-    out: &mut dyn Write,
-    json: bool,
-    value: &serde_json::Value,
-    table: &str,
-) -> Result<(), CliError> {
-    if json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(value).map_err(|e| CliError::failed(e.to_string()))?
-        )?;
-    } else {
-        write!(out, "{table}")?;
-    }
-    Ok(())
-}
-
-pub(crate) fn header(common: &Common, what: &str) -> String {
-    let [a, b, c] = common.phi_deg;
-    format!(
-        "{what} at φ = ({a}°, {b}°, {c}°), formulation {}\n",
-        common.formulation
-    )
 }
 
 /// Run `caster model …`.

@@ -14,7 +14,7 @@ use serde_json::json;
 
 use crate::CliError;
 use crate::args::Common;
-use crate::model_cmd::{emit, header};
+use crate::model_output::{emit, header};
 
 /// The spatial model's options of `caster model impulse`.
 #[derive(Debug, Args)]

@@ -29,6 +29,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod engine;
 pub mod episode;
 pub mod error;
@@ -37,24 +38,28 @@ pub mod judge;
 pub mod mujoco;
 pub mod predict;
 pub mod process;
+pub mod registry;
 pub mod report;
 pub mod rest;
 pub mod run;
 pub mod scene;
 pub mod spatial;
+pub mod summary;
 pub mod table;
 pub mod validation;
 
 pub use engine::{
-    BuildSpec, DrawnSubject, EngineBounce, ForSubject, KNOWN_SUBJECTS, MUJOCO_NAME,
-    PROCESS_SUBJECTS, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, SUBJECTS, Subject,
-    SubjectInfo, engine_bounce_of, is_judged, measured_because, subject_list, subjects,
-    with_subject,
+    BuildSpec, DrawnSubject, EngineBounce, MUJOCO_NAME, RapierImpulseJoints, RapierMultibody,
+    RapierUrdfF32, Subject,
 };
 pub use error::RunError;
 #[cfg(feature = "mujoco")]
 pub use mujoco::Mujoco;
 pub use process::{Adapter, Bullet, BulletAdapter, ProcessRecord, ProcessSubject};
+pub use registry::{
+    ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
+    is_judged, measured_because, subject_list, subjects, with_subject,
+};
 pub use report::{
     EngineReport, Measured, Phase, Prediction, RestReport, SceneReport, StepRecord, TwoMass,
     WallGeometry,

@@ -14,11 +14,11 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use caster_model::RobotParams;
+pub use caster_process::ProcessRecord;
 use caster_process::{AdapterCommand, Connection, ProcessRobot};
 use caster_sim::{
     CombineRule, PairImpulse, Pose, RestRecord, SimError, SimState, WallMaterial, WheelShape,
 };
-use serde::Serialize;
 
 use crate::engine::{BuildSpec, DrawnSubject, EngineBounce, Subject};
 use crate::report::EngineReport;
@@ -58,27 +58,6 @@ impl<A> ProcessSubject<A> {
     pub fn robot(&self) -> &ProcessRobot {
         &self.robot
     }
-}
-
-/// A child-process subject's record: the handshake and every setting the
-/// adapter reports in force.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ProcessRecord {
-    /// The engine (the adapter's handshake).
-    pub engine: String,
-    /// Its version.
-    pub version: String,
-    /// The adapter and its version.
-    pub adapter: String,
-    /// The protocol version spoken.
-    pub protocol: u32,
-    /// How the robot came to rest: `placed` from the engine's contact law,
-    /// or `settled` by stepping.
-    pub rest: String,
-    /// The root.
-    pub root: caster_sim::RootMode,
-    /// The adapter's `record` reply (engine name, version, every setting).
-    pub record: serde_json::Value,
 }
 
 impl<A: Adapter> DrawnSubject for ProcessSubject<A> {
@@ -158,16 +137,7 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
         self.robot.push_platform(impulse_in_world, point_in_world);
     }
     fn engine_record(&self) -> EngineReport {
-        let hello = self.robot.hello();
-        EngineReport::Process(ProcessRecord {
-            engine: hello.engine.clone(),
-            version: hello.version.clone(),
-            adapter: hello.adapter.clone(),
-            protocol: hello.protocol,
-            rest: hello.rest.clone(),
-            root: self.robot.settings().root,
-            record: self.robot.record().clone(),
-        })
+        EngineReport::Process(self.robot.process_record())
     }
 }
 

@@ -14,7 +14,7 @@ pub enum EngineReport {
     /// The MuJoCo subject's.
     Mujoco(caster_mujoco::MujocoRecord),
     /// A child-process subject's: its handshake and its adapter's record.
-    Process(crate::process::ProcessRecord),
+    Process(caster_process::ProcessRecord),
 }
 
 impl EngineReport {

@@ -2,43 +2,10 @@
 //! side, over the same groups of scenes, written from the scene reports by
 //! `caster validate --engines-table FILE` (never by hand).
 
-use caster_sim::RootMode;
-
-use crate::engine::{EngineBounce, KNOWN_SUBJECTS, engine_bounce_of, is_judged};
+use crate::engine::EngineBounce;
+use crate::registry::{KNOWN_SUBJECTS, engine_bounce_of, is_judged};
 use crate::report::SceneReport;
-use crate::scene::RestitutionMode;
-use crate::validation::{ErrorStats, stats};
-
-/// A group of scenes: root and how the bounce is made (also the groups of
-/// the validation summary, `Summary::of`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Group {
-    /// Held level, plastic or harness bounce: against the exact model.
-    HeldExact,
-    /// Held level, the engine's own bounce.
-    HeldEngine,
-    /// Free root, plastic or harness bounce: against the spatial model.
-    FreeExact,
-    /// Free root, the engine's own bounce.
-    FreeEngine,
-}
-
-impl Group {
-    /// The group of a scene's report.
-    pub(crate) fn of(r: &SceneReport) -> Self {
-        let held = r
-            .engine
-            .as_ref()
-            .is_none_or(|e| e.root() == RootMode::HeldLevel);
-        let engine = r.restitution_mode == RestitutionMode::Engine;
-        match (held, engine) {
-            (true, false) => Self::HeldExact,
-            (true, true) => Self::HeldEngine,
-            (false, false) => Self::FreeExact,
-            (false, true) => Self::FreeEngine,
-        }
-    }
-}
+use crate::summary::{ErrorStats, Group, stats};
 
 /// Which error of a report a row reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

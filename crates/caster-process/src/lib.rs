@@ -25,5 +25,5 @@ pub mod wire;
 
 pub use child::{AdapterCommand, Connection, REPLY_TIMEOUT_S, START_TIMEOUT_S, STDERR_LINES};
 pub use error::ProcessError;
-pub use robot::{BODIES, ProcessRobot, readings_finite};
+pub use robot::{BODIES, ProcessRecord, ProcessRobot, readings_finite};
 pub use wire::PROTOCOL_VERSION;

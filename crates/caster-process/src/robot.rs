@@ -14,10 +14,10 @@ use caster_export::{ExportSpec, RobotDescription};
 use caster_model::RobotParams;
 use caster_model::kinematics::{CHAINS, chain_rates};
 use caster_sim::{
-    CombineRule, EngineSettings, PairImpulse, Placement, Pose, RestRecord, Rotation, SimError,
-    SimRobot, SimState, StateReads, WallMaterial,
+    CombineRule, EngineSettings, Placement, RestRecord, SimError, SimRobot, WallMaterial,
 };
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
+use serde::Serialize;
 
 use crate::child::{AdapterCommand, Connection};
 use crate::error::{ProcessError, field};
@@ -25,6 +25,31 @@ use crate::pool;
 use crate::wire::{
     BuildRequest, Hello, Readings, Request, RestReply, Roles, RootPose, WallRequest,
 };
+
+mod read;
+
+pub use read::readings_finite;
+
+/// A child-process subject's record: the handshake and every setting the
+/// adapter reports in force.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProcessRecord {
+    /// The engine (the adapter's handshake).
+    pub engine: String,
+    /// Its version.
+    pub version: String,
+    /// The adapter and its version.
+    pub adapter: String,
+    /// The protocol version spoken.
+    pub protocol: u32,
+    /// How the robot came to rest: `placed` from the engine's contact law,
+    /// or `settled` by stepping.
+    pub rest: String,
+    /// The root.
+    pub root: caster_sim::RootMode,
+    /// The adapter's `record` reply (engine name, version, every setting).
+    pub record: serde_json::Value,
+}
 
 /// The bodies every reading carries, in order: platform, links, wheels.
 pub const BODIES: [&str; 7] = [
@@ -173,6 +198,22 @@ impl ProcessRobot {
         &self.hello
     }
 
+    /// The record a report carries: the handshake, the root and the
+    /// adapter's record of every setting in force.
+    #[must_use]
+    pub fn process_record(&self) -> ProcessRecord {
+        let hello = &self.hello;
+        ProcessRecord {
+            engine: hello.engine.clone(),
+            version: hello.version.clone(),
+            adapter: hello.adapter.clone(),
+            protocol: hello.protocol,
+            rest: hello.rest.clone(),
+            root: self.settings.root,
+            record: self.record.clone(),
+        }
+    }
+
     /// The adapter's record of every setting in force (its `record` reply).
     #[must_use]
     pub fn record(&self) -> &serde_json::Value {
@@ -274,96 +315,6 @@ impl ProcessRobot {
         self.readings.time_s
     }
 
-    fn body(&self, k: usize) -> Option<&crate::wire::BodyReading> {
-        self.readings.bodies.get(k)
-    }
-
-    fn rotation(&self, k: usize) -> UnitQuaternion<f64> {
-        let [x, y, z, w] = self
-            .body(k)
-            .map_or([0.0, 0.0, 0.0, 1.0], |b| b.orientation_xyzw);
-        UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
-    }
-
-    /// Platform heading `β` (rad): the body x axis's direction in the plane.
-    #[must_use]
-    pub fn heading_rad(&self) -> f64 {
-        let x = self.rotation(0) * Vector3::x();
-        x.y.atan2(x.x)
-    }
-
-    /// Steering angles `φ` (rad): the value at build plus the joint's position.
-    #[must_use]
-    pub fn phi_rad(&self) -> [f64; CHAINS] {
-        std::array::from_fn(|i| {
-            self.phi0_rad[i]
-                + self
-                    .readings
-                    .steering_rad
-                    .get(i)
-                    .copied()
-                    .unwrap_or(f64::NAN)
-        })
-    }
-
-    /// The 12 generalized velocities in the spatial model's coordinates.
-    #[must_use]
-    pub fn spatial_velocity(&self) -> [f64; 12] {
-        let Some(p) = self.body(0) else {
-            return [f64::NAN; 12];
-        };
-        let r = self.rotation(0).inverse();
-        let v = r * Vector3::from(p.velocity_m_per_s);
-        let w = r * Vector3::from(p.angular_velocity_rad_per_s);
-        let r = &self.readings;
-        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(f64::NAN);
-        std::array::from_fn(|k| match k {
-            0..3 => v[k],
-            3..6 => w[k - 3],
-            6..9 => at(&r.steering_rate_rad_per_s, k - 6),
-            _ => at(&r.wheel_rate_rad_per_s, k - 9),
-        })
-    }
-
-    /// The state, as `caster_sim::SimRobot::state` reads it.
-    #[must_use]
-    pub fn state(&self) -> SimState {
-        let p = self.body(0).copied().unwrap_or(crate::wire::BodyReading {
-            position_m: [f64::NAN; 3],
-            orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
-            velocity_m_per_s: [f64::NAN; 3],
-            angular_velocity_rad_per_s: [f64::NAN; 3],
-        });
-        SimState::from_reads(&StateReads {
-            time_s: self.readings.time_s,
-            position_m: p.position_m,
-            heading_rad: self.heading_rad(),
-            velocity_of_c_in_world: p.velocity_m_per_s,
-            angular_velocity_in_world: p.angular_velocity_rad_per_s,
-            phi_rad: self.phi_rad(),
-            spatial_velocity: self.spatial_velocity(),
-        })
-    }
-
-    /// Kinetic energy, from the engine's own masses (J).
-    #[must_use]
-    pub fn kinetic_energy_j(&self) -> f64 {
-        self.readings.kinetic_energy_j
-    }
-
-    /// Horizontal slip velocity of each wheel's lowest material point (m/s).
-    #[must_use]
-    pub fn wheel_slip_m_per_s(&self) -> [[f64; 2]; CHAINS] {
-        std::array::from_fn(|i| {
-            self.body(1 + CHAINS + i).map_or([f64::NAN; 2], |b| {
-                let w = Vector3::from(b.angular_velocity_rad_per_s);
-                let v = Vector3::from(b.velocity_m_per_s)
-                    + w.cross(&Vector3::new(0.0, 0.0, -self.params.r_m));
-                [v.x, v.y]
-            })
-        })
-    }
-
     /// Bumper radius (m).
     #[must_use]
     pub fn bumper_radius_m(&self) -> f64 {
@@ -402,25 +353,6 @@ impl ProcessRobot {
         self.call(&Request::Wall { wall })
     }
 
-    /// The last step's impulses between the bumper and the wall.
-    #[must_use]
-    pub fn wall_impulse(&self) -> PairImpulse {
-        self.readings.wall.into()
-    }
-
-    /// The last step's impulses between each wheel and the ground.
-    #[must_use]
-    pub fn wheel_ground_impulses(&self) -> [PairImpulse; CHAINS] {
-        std::array::from_fn(|i| {
-            self.readings
-                .wheels
-                .get(i)
-                .copied()
-                .unwrap_or_default()
-                .into()
-        })
-    }
-
     /// Set the robot rolling with a body-frame twist: every joint rate from
     /// Eqs. (13)–(15), as `caster_sim::SimRobot::set_twist` does.
     pub fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
@@ -445,22 +377,6 @@ impl ProcessRobot {
             point_in_world,
         });
         self.keep(r);
-    }
-
-    /// World poses `(platform, [link; 3], [wheel; 3])`.
-    #[must_use]
-    pub fn body_poses(&self) -> (Pose, [Pose; CHAINS], [Pose; CHAINS]) {
-        let pose = |k: usize| {
-            self.body(k).map_or(Pose::IDENTITY, |b| {
-                let [x, y, z, w] = b.orientation_xyzw;
-                Pose::from_parts(b.position_m.into(), Rotation::from_xyzw(x, y, z, w))
-            })
-        };
-        (
-            pose(0),
-            std::array::from_fn(|i| pose(1 + i)),
-            std::array::from_fn(|i| pose(1 + CHAINS + i)),
-        )
     }
 
     /// The state as the adapter saves it (for a copy to return to).
@@ -513,10 +429,10 @@ impl Drop for ProcessRobot {
     /// already dropped (killed and reaped).
     fn drop(&mut self) {
         let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
-        if let Some(conn) = slot.take() {
-            if self.failed.is_none() {
-                pool::give_back(conn);
-            }
+        if let Some(conn) = slot.take()
+            && self.failed.is_none()
+        {
+            pool::give_back(conn);
         }
     }
 }
@@ -559,24 +475,4 @@ fn empty_hello() -> Hello {
 /// A protocol failure as the engine boundary's error.
 fn load(e: ProcessError) -> SimError {
     SimError::Process(e.to_string())
-}
-
-/// Whether every number of a reading is finite.
-#[must_use]
-pub fn readings_finite(r: &Readings) -> bool {
-    let bodies = r.bodies.iter().all(|b| {
-        b.position_m
-            .iter()
-            .chain(&b.orientation_xyzw)
-            .chain(&b.velocity_m_per_s)
-            .chain(&b.angular_velocity_rad_per_s)
-            .all(|x| x.is_finite())
-    });
-    let joints = r
-        .steering_rad
-        .iter()
-        .chain(&r.steering_rate_rad_per_s)
-        .chain(&r.wheel_rate_rad_per_s)
-        .all(|x| x.is_finite());
-    bodies && joints && r.time_s.is_finite() && r.kinetic_energy_j.is_finite()
 }

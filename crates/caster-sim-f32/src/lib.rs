@@ -25,7 +25,10 @@ use caster_sim::{CombineRule, EngineSettings, Placement, RootMode, SimError};
 use rapier3d::prelude::*;
 
 mod drive;
+mod load;
 mod read;
+
+use load::{Loaded, insert_ground, load, new_world, restore_inertia};
 
 /// How long the loaded robot is stepped at rest before a scene (s), without
 /// advancing the clock: it is loaded touching the ground, and Rapier's soft
@@ -392,142 +395,6 @@ impl std::fmt::Debug for UrdfRobot {
             .field("bumper_radius_m", &self.bumper_radius_m)
             .finish_non_exhaustive()
     }
-}
-
-/// What loading the URDF inserted: the seven bodies in description order,
-/// the bumper's and the wheels' colliders.
-struct Loaded {
-    bodies: [RigidBodyHandle; 7],
-    bumper: Vec<ColliderHandle>,
-    wheel_colliders: [ColliderHandle; CHAINS],
-}
-
-/// Load `urdf` into `world` as a multibody, placed at the description's root
-/// pose (the loader's `shift`).
-fn load(
-    world: &mut PhysicsWorld,
-    urdf: &str,
-    description: &RobotDescription,
-) -> Result<Loaded, SimError> {
-    let [x, y, z] = description.root_position_m;
-    let options = rapier3d_urdf::UrdfLoaderOptions {
-        shift: Pose::from_parts(
-            v3(x, y, z),
-            Rotation::from_rotation_z(description.root_heading_rad as Real),
-        ),
-        ..Default::default()
-    };
-    let (robot, _) = rapier3d_urdf::UrdfRobot::from_str(urdf, options, std::path::Path::new("."))
-        .map_err(|_| SimError::Joint("rapier3d-urdf refused the exported URDF"))?;
-    let handles = robot.insert_using_multibody_joints(
-        &mut world.bodies,
-        &mut world.colliders,
-        &mut world.multibody_joints,
-        rapier3d_urdf::UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-    );
-    let body = |k: usize| -> Result<RigidBodyHandle, SimError> {
-        handles
-            .links
-            .get(k)
-            .map(|l| l.body)
-            .ok_or(SimError::Joint("a URDF link is missing after loading"))
-    };
-    let collider = |k: usize| -> Result<ColliderHandle, SimError> {
-        handles
-            .links
-            .get(k)
-            .and_then(|l| l.colliders.first())
-            .map(|c| c.handle)
-            .ok_or(SimError::Joint(
-                "a URDF collision shape is missing after loading",
-            ))
-    };
-    if handles.joints.iter().any(|j| j.joint.is_none()) {
-        return Err(SimError::Joint(
-            "rapier refused a joint of the exported URDF",
-        ));
-    }
-    Ok(Loaded {
-        bodies: [
-            body(0)?,
-            body(1)?,
-            body(2)?,
-            body(3)?,
-            body(4)?,
-            body(5)?,
-            body(6)?,
-        ],
-        bumper: bumper_colliders(&handles, description)?,
-        wheel_colliders: [collider(4)?, collider(5)?, collider(6)?],
-    })
-}
-
-/// The platform's colliders, the bumper's parts, as many as the
-/// description has.
-fn bumper_colliders(
-    handles: &rapier3d_urdf::UrdfRobotHandles<Option<MultibodyJointHandle>>,
-    description: &RobotDescription,
-) -> Result<Vec<ColliderHandle>, SimError> {
-    let parts: Vec<ColliderHandle> = handles
-        .links
-        .first()
-        .map(|l| l.colliders.iter().map(|c| c.handle).collect())
-        .unwrap_or_default();
-    if parts.is_empty() || parts.len() != description.bodies[0].collisions.len() {
-        return Err(SimError::Joint(
-            "the URDF's bumper parts are not all on the platform after loading",
-        ));
-    }
-    Ok(parts)
-}
-
-/// Every body's mass properties from the file's `<inertial>` (mass, centre
-/// of mass, principal moments along the link's axes), replacing the
-/// loader's decomposition of the same tensor.
-fn restore_inertia(world: &mut PhysicsWorld, loaded: &Loaded, description: &RobotDescription) {
-    for (h, body) in loaded.bodies.iter().zip(&description.bodies) {
-        let i = &body.inertial;
-        let [cx, cy, cz] = i.com_in_body_m;
-        let [ix, iy, iz] = i.principal_inertia_kg_m2;
-        if let Some(rb) = world.bodies.get_mut(*h) {
-            rb.set_additional_mass_properties(
-                MassProperties::new(v3(cx, cy, cz), i.mass_kg as Real, v3(ix, iy, iz)),
-                false,
-            );
-        }
-    }
-}
-
-/// An empty f32 world with gravity and the integration parameters of
-/// `settings` (as `caster-sim`'s).
-fn new_world(settings: &EngineSettings) -> PhysicsWorld {
-    let mut world = PhysicsWorld::new();
-    world.gravity = v3(0.0, 0.0, -settings.gravity_m_per_s2);
-    let ip = &mut world.integration_parameters;
-    ip.dt = settings.dt_s as Real;
-    ip.num_solver_iterations = settings.substeps;
-    ip.num_internal_stabilization_iterations = settings.stabilization_iterations;
-    ip.num_internal_pgs_iterations = settings.pgs_iterations;
-    ip.contact_recycling = settings.contact_recycling;
-    world
-}
-
-/// The ground: top face at z = 0, touching only wheels (as `caster-sim`'s).
-fn insert_ground(world: &mut PhysicsWorld, settings: &EngineSettings) -> ColliderHandle {
-    world.insert_collider(
-        ColliderBuilder::cuboid(1000.0, 1000.0, 0.5)
-            .translation(v3(0.0, 0.0, -0.5))
-            .friction(settings.wheel_friction as Real)
-            .friction_combine_rule(combine(settings.friction_combine))
-            .restitution(0.0)
-            .restitution_combine_rule(CoefficientCombineRule::Min)
-            .collision_groups(InteractionGroups::new(
-                GROUND_GROUP,
-                WHEEL_GROUP,
-                InteractionTestMode::And,
-            )),
-        None,
-    )
 }
 
 fn multibody_mut_of(

@@ -13,8 +13,37 @@ use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::HalfSpace;
 use rapier3d_f64::prelude::*;
 
-use crate::SimRobot;
 use crate::settings::{BumperShape, EngineSettings, SettingsError};
+
+/// The ball bumper's radius: the farthest any wheel or link can reach from
+/// the bumper centre, at any steering angle, plus the clearance (m).
+#[must_use]
+pub fn ball_radius_m(
+    params: &RobotParams,
+    settings: &EngineSettings,
+    bumper_centre_in_body_m: [f64; 2],
+) -> f64 {
+    let wheel_extent = match settings.wheel_shape {
+        crate::WheelShape::Ball => params.r_m,
+        crate::WheelShape::Cylinder => params.r_m.hypot(0.5 * wheel_width_m(params)),
+    };
+    (0..CHAINS)
+        .map(|i| {
+            let [ax, ay] = params.steering_axis_in_body(i);
+            (ax - bumper_centre_in_body_m[0]).hypot(ay - bumper_centre_in_body_m[1])
+                + params.d_m
+                + wheel_extent
+        })
+        .fold(0.0, f64::max)
+        + settings.bumper_clearance_m
+}
+
+/// Cylinder wheel width: the paper gives none; `r` (a wheel as wide as its
+/// radius), documented in `docs/simulation.md`.
+#[must_use]
+pub fn wheel_width_m(params: &RobotParams) -> f64 {
+    params.r_m
+}
 
 /// How close (degrees) the wall's normal may come to an edge's normal of a
 /// rounded-triangle bumper. At an edge's normal the wall meets a whole
@@ -31,7 +60,7 @@ pub struct Bumper {
     /// height above the platform's height.
     pub centre_in_body_m: [f64; 3],
     /// The radius of its inscribed circle, the ball bumper's radius
-    /// [`SimRobot::bumper_radius`] (m).
+    /// [`ball_radius_m`] (m).
     pub radius_m: f64,
     /// Its outline.
     pub outline: Outline,
@@ -92,7 +121,7 @@ impl Bumper {
         settings: &EngineSettings,
         centre_in_body_m: [f64; 2],
     ) -> Result<Self, SettingsError> {
-        let radius_m = SimRobot::bumper_radius(params, settings, centre_in_body_m);
+        let radius_m = ball_radius_m(params, settings, centre_in_body_m);
         let outline = match settings.bumper {
             BumperShape::Ball => Outline::Ball,
             BumperShape::RoundedTriangle {

@@ -272,3 +272,33 @@ fn spatial(
     v[Column::SpatialSlipped.index()] = count(|w| w.slipped);
     Ok(())
 }
+
+impl SweepPlan {
+    /// Why `row` is not a row of this sweep, if it is not: a point number
+    /// beyond the sweep, or an input that is not its point's value bit for
+    /// bit (a file edited or damaged, or written by another sweep). Rows
+    /// read back from a journal or a shard's `points.csv` are checked with
+    /// it, so that no damaged row is merged or resumed as data.
+    #[must_use]
+    pub fn foreign_row(&self, row: &Row) -> Option<String> {
+        if row.point >= self.total {
+            return Some(format!(
+                "point {} is beyond the sweep's {} points",
+                row.point, self.total
+            ));
+        }
+        let p = self.point(row.point);
+        Input::ALL.into_iter().find_map(|input| {
+            let want = input.of(&p);
+            match row.get(Column::Input(input)) {
+                Some(got) if got.to_bits() == want.to_bits() => None,
+                got => Some(format!(
+                    "point {}'s {} is {} in the file, {want} in the sweep (the file was changed, or written by another sweep)",
+                    row.point,
+                    input.name(),
+                    got.map_or_else(|| "empty".to_owned(), |g| g.to_string())
+                )),
+            }
+        })
+    }
+}

@@ -12,6 +12,12 @@ use caster_sim::{Bumper, Outline, SimRobot, WheelShape};
 
 use crate::{Recorder, Sink, ViewerError, f32s};
 
+mod bumper;
+mod entry;
+
+use bumper::log_bumper;
+pub use entry::{record_scene, record_scene_on, rrd_path, subject_recording_name};
+
 /// Slip arrows: metres per m/s of slip.
 const SLIP_ARROW_SCALE_S: f64 = 1.0;
 /// Impulse arrows: metres per N·s.
@@ -475,152 +481,4 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
     fn extra_time_s(&self) -> f64 {
         self.extra_time_s
     }
-}
-
-/// Record one scene into a sink and return its report.
-///
-/// # Errors
-/// [`ViewerError::Rerun`] if the recording fails (the report is still
-/// computed: the scene's verdict never depends on the viewer).
-pub fn record_scene(
-    id: &str,
-    scene: &Scene,
-    sink: &Sink,
-    extra_time_s: f64,
-) -> (SceneReport, Result<(), ViewerError>) {
-    // the scene as run (its Debug form: floats shortest round-trip)
-    match Recorder::open(id, &format!("{scene:?}"), sink) {
-        Ok(rec) => {
-            let mut observer = SceneRecorder::new(rec, extra_time_s);
-            let report = caster_harness::run_scene_observed(id, scene, &mut observer);
-            (report, observer.close())
-        }
-        Err(e) => (caster_harness::run_scene(id, scene), Err(e)),
-    }
-}
-
-/// [`record_scene`] on the subject named `subject` (one of
-/// [`caster_harness::SUBJECTS`]; an unknown name records the multibody).
-/// The recording is named by [`subject_recording_name`].
-pub fn record_scene_on(
-    id: &str,
-    scene: &Scene,
-    subject: &str,
-    sink: &Sink,
-    extra_time_s: f64,
-) -> (SceneReport, Result<(), ViewerError>) {
-    if subject == RapierMultibody::NAME {
-        return record_scene(id, scene, sink, extra_time_s);
-    }
-    let name = subject_recording_name(id, subject);
-    let job = Record {
-        id,
-        scene,
-        name: &name,
-        sink,
-        extra_time_s,
-    };
-    caster_harness::with_subject(subject, job)
-}
-
-/// One scene recorded on the subject [`caster_harness::with_subject`] names.
-struct Record<'a> {
-    id: &'a str,
-    scene: &'a Scene,
-    name: &'a str,
-    sink: &'a Sink,
-    extra_time_s: f64,
-}
-
-impl ForSubject for Record<'_> {
-    type Out = (SceneReport, Result<(), ViewerError>);
-    fn run<S: DrawnSubject + 'static>(self) -> Self::Out {
-        match Recorder::open(self.name, &format!("{:?}", self.scene), self.sink) {
-            Ok(rec) => {
-                let mut observer = SceneRecorder::new(rec, self.extra_time_s);
-                let report = run_scene_on::<S>(self.id, self.scene, &mut observer);
-                (report, observer.close())
-            }
-            Err(e) => (
-                run_scene_on::<S>(self.id, self.scene, &mut NoObserver),
-                Err(e),
-            ),
-        }
-    }
-}
-
-/// A recording's (and its file's) name: the scene's id, with
-/// `@<subject>` for every subject but the multibody (whose recordings keep
-/// the scene's name, as before there were several subjects).
-#[must_use]
-pub fn subject_recording_name(scene_id: &str, subject: &str) -> String {
-    if subject == RapierMultibody::NAME {
-        scene_id.to_owned()
-    } else {
-        format!("{scene_id}@{subject}")
-    }
-}
-
-/// The `.rrd` path of a scene inside a folder.
-#[must_use]
-pub fn rrd_path(dir: &Path, scene_id: &str) -> PathBuf {
-    dir.join(format!("{scene_id}.rrd"))
-}
-
-/// The bumper in the platform's frame: the ball as a translucent ball, the
-/// rounded triangle as its outline at the bumper's height.
-fn log_bumper(rec: &rerun::RecordingStream, bumper: &Bumper) -> Result<(), ViewerError> {
-    let f = |x: f64| x as f32;
-    let [bx, by, bz] = bumper.centre_in_body_m;
-    let colour = rerun::Color::from_unmultiplied_rgba(80, 140, 220, 60);
-    match bumper.outline {
-        Outline::Ball => rec.log_static(
-            "world/robot/platform/bumper",
-            &rerun::Ellipsoids3D::from_centers_and_radii(
-                [[f(bx), f(by), 0.0]],
-                [f(bumper.radius_m)],
-            )
-            .with_colors([colour]),
-        )?,
-        Outline::RoundedTriangle {
-            corners_m,
-            corner_radius_m,
-        } => {
-            let outline = rounded_triangle_outline(&corners_m, corner_radius_m)
-                .into_iter()
-                .map(|[x, y]| [f(bx + x), f(by + y), f(bz)]);
-            rec.log_static(
-                "world/robot/platform/bumper",
-                &rerun::LineStrips3D::new([outline.collect::<Vec<_>>()])
-                    .with_colors([rerun::Color::from_rgb(80, 140, 220)]),
-            )?;
-        }
-    }
-    Ok(())
-}
-
-/// Points around a rounded triangle, closed: each corner's arc (over its
-/// normal cone, between its two edges' normals) then the straight edge to
-/// the next arc.
-fn rounded_triangle_outline(corners_m: &[[f64; 2]; 3], corner_radius_m: f64) -> Vec<[f64; 2]> {
-    const ARC_POINTS: usize = 12;
-    let mut points = Vec::with_capacity(3 * ARC_POINTS + 1);
-    for k in 0..3 {
-        let [cx, cy] = corners_m[k];
-        let [px, py] = corners_m[(k + 2) % 3];
-        let [nx, ny] = corners_m[(k + 1) % 3];
-        // Outward normals of the incoming and outgoing edges (counter-clockwise corners).
-        let start = (-(cx - px)).atan2(cy - py);
-        let end = (-(nx - cx)).atan2(ny - cy);
-        let sweep = (end - start).rem_euclid(std::f64::consts::TAU);
-        for j in 0..ARC_POINTS {
-            let a = start + sweep * j as f64 / (ARC_POINTS - 1) as f64;
-            points.push([
-                cx + corner_radius_m * a.cos(),
-                cy + corner_radius_m * a.sin(),
-            ]);
-        }
-    }
-    points.push(points[0]);
-    points
 }

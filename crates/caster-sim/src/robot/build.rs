@@ -12,33 +12,22 @@ impl SimRobot {
     }
 
     /// The bumper radius: the farthest any wheel or link can reach from the
-    /// bumper centre, at any steering angle, plus the clearance (m).
+    /// bumper centre, at any steering angle, plus the clearance (m)
+    /// (`bumper::ball_radius_m`).
     #[must_use]
     pub fn bumper_radius(
         params: &RobotParams,
         settings: &EngineSettings,
         bumper_centre_in_body_m: [f64; 2],
     ) -> f64 {
-        let wheel_extent = match settings.wheel_shape {
-            WheelShape::Ball => params.r_m,
-            WheelShape::Cylinder => params.r_m.hypot(0.5 * Self::wheel_width_m(params)),
-        };
-        (0..CHAINS)
-            .map(|i| {
-                let [ax, ay] = params.steering_axis_in_body(i);
-                (ax - bumper_centre_in_body_m[0]).hypot(ay - bumper_centre_in_body_m[1])
-                    + params.d_m
-                    + wheel_extent
-            })
-            .fold(0.0, f64::max)
-            + settings.bumper_clearance_m
+        crate::bumper::ball_radius_m(params, settings, bumper_centre_in_body_m)
     }
 
     /// Cylinder wheel width: the paper gives none; `r` (a wheel as wide as its
-    /// radius), documented in `docs/simulation.md`.
+    /// radius), documented in `docs/simulation.md` (`bumper::wheel_width_m`).
     #[must_use]
     pub fn wheel_width_m(params: &RobotParams) -> f64 {
-        params.r_m
+        crate::bumper::wheel_width_m(params)
     }
 
     /// Build the robot at rest at a placement, with the bumper centred at `C`.
