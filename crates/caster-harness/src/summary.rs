@@ -258,3 +258,42 @@ impl Summary {
         md
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A summary whose engine-bounce rows all have figures.
+    fn with_engine_rows() -> Summary {
+        let some = || stats([("s", 0.01)].into_iter());
+        let mut s = Summary::of(&[]);
+        s.engine_gap_to_exact = some();
+        s.engine_vs_two_mass = some();
+        s.free_root_engine_vs_spatial_two_mass = some();
+        s
+    }
+
+    /// A subject judged against the two-mass explanation reads the exact
+    /// row as its gap; one whose bounce claims e reads it as its reference,
+    /// and its two-mass rows say they are not.
+    #[test]
+    fn the_summary_marks_the_rows_that_are_not_the_subjects_reference() {
+        let s = with_engine_rows();
+        let rapier = s.to_markdown(EngineBounce::TwoMass);
+        assert!(
+            rapier.contains("sim vs exact impulse (the gap) |"),
+            "{rapier}"
+        );
+        assert!(!rapier.contains("not its reference"), "{rapier}");
+        let mujoco = s.to_markdown(EngineBounce::Exact);
+        assert!(
+            mujoco.contains("sim vs exact impulse (its reference) |"),
+            "{mujoco}"
+        );
+        assert_eq!(
+            mujoco.matches("(not its reference) |").count(),
+            2,
+            "{mujoco}"
+        );
+    }
+}

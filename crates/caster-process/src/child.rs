@@ -126,14 +126,7 @@ impl Connection {
             lines,
             stderr,
             next_id: 0,
-            hello: Hello {
-                protocol: 0,
-                engine: String::new(),
-                version: String::new(),
-                adapter: String::new(),
-                roots: Vec::new(),
-                rest: String::new(),
-            },
+            hello: Hello::default(),
             command: command.clone(),
         };
         conn.hello = conn.handshake()?;

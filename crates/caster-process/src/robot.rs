@@ -104,7 +104,7 @@ impl ProcessRobot {
             build: Arc::new(build),
             conn: Mutex::new(None),
             restore: None,
-            hello: empty_hello(),
+            hello: Hello::default(),
             record: serde_json::Value::Null,
             readings: Readings::default(),
             params: *params,
@@ -458,17 +458,6 @@ fn build_request(d: &RobotDescription, settings: &EngineSettings) -> BuildReques
         bodies: BODIES.iter().map(|s| (*s).to_owned()).collect(),
         steering_joints: names("steer"),
         wheel_joints: names("spin"),
-    }
-}
-
-fn empty_hello() -> Hello {
-    Hello {
-        protocol: 0,
-        engine: String::new(),
-        version: String::new(),
-        adapter: String::new(),
-        roots: Vec::new(),
-        rest: String::new(),
     }
 }
 

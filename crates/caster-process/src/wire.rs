@@ -152,7 +152,7 @@ pub struct WallRequest {
 }
 
 /// The reply to `hello`.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 pub struct Hello {
     /// The adapter's protocol version.
     pub protocol: u32,
