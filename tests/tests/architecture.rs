@@ -29,7 +29,8 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 /// Every crate's `src` folder.
 fn crate_sources() -> Vec<PathBuf> {
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(caster_tests::root().join("crates"))
-        .unwrap()
+        .into_iter()
+        .flatten()
         .filter_map(|e| e.ok().map(|e| e.path().join("src")))
         .filter(|p| p.is_dir())
         .collect();
@@ -64,13 +65,12 @@ fn no_library_file_is_longer_than_one_can_read_at_once() {
 /// The top-level module a file of `src` belongs to (`scene/bumper.rs` is
 /// `scene`; `lib.rs` is the crate root, `""`).
 fn top_module(src: &Path, file: &Path) -> String {
-    let rel = file.strip_prefix(src).unwrap();
-    let first = rel
-        .components()
-        .next()
-        .unwrap()
-        .as_os_str()
-        .to_string_lossy();
+    let first = file
+        .strip_prefix(src)
+        .ok()
+        .and_then(|rel| rel.components().next())
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .unwrap_or_default();
     let name = first.trim_end_matches(".rs").to_owned();
     if name == "lib" || name == "main" {
         String::new()
@@ -124,8 +124,8 @@ fn uses(
             out.insert(name);
         } else if let Some(m) = reexports.get(&name) {
             out.insert(m.clone());
-        } else if part.starts_with('{') {
-            let inner = part[1..].split('}').next().unwrap_or("");
+        } else if let Some(inner) = part.strip_prefix('{') {
+            let inner = inner.split('}').next().unwrap_or("");
             for n in inner.split(',') {
                 let n: String = n
                     .trim()

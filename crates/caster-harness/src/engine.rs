@@ -7,7 +7,7 @@
 //! ([`RapierImpulseJoints`]); the robot exported as URDF and loaded into
 //! Rapier's f32 build is a third ([`RapierUrdfF32`], `caster-sim-f32`).
 //! Another engine is another implementation of the trait, not a branch in
-//! the run; [`with_subject`] is where a name becomes a type. The state it reports ([`SimState`],
+//! the run; [`crate::with_subject`] is where a name becomes a type. The state it reports ([`SimState`],
 //! [`PairImpulse`]) is the engine's own measurement: nothing here computes
 //! it from the model.
 
