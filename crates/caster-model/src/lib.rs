@@ -3,7 +3,7 @@
 //! The analytic dynamics of the omnidirectional mobile robot with three active
 //! caster wheels, after Chung, Yi, Kim and Lee, "The Dynamic Modeling and
 //! Analysis for an Omnidirectional Mobile Robot with Three Caster Wheels"
-//! (the specification, in `shared/paper/`), and an independent constrained
+//! (the specification), and an independent constrained
 //! Lagrangian model to check it against.
 //!
 //! Conventions: SI units; angles in radians; the platform twist

@@ -28,6 +28,11 @@ pub const REST_HOLD_S: f64 = 0.2;
 /// inertias, exported to the adapter's file to 17 significant digits, so
 /// only rounding and the engine's own tilt at rest separate them.
 pub const ENERGY_REL_TOL: f64 = 1e-4;
+/// How far the twist read back after setting it may be from the one set
+/// (m/s, rad/s): setting and reading are exact conversions through the
+/// platform's rotation, so only rounding separates them; a held-level
+/// hold's 1e-6 kg links give 5e-10 (measured on Bullet).
+pub const TWIST_READBACK_TOL: f64 = 1e-9;
 /// Relative gap allowed between a plastic frictionless wall hit's impulse
 /// on one free body and `m·v`: rigid contact gives it exactly in one step;
 /// position correction after the hit and soft contact add a little.
@@ -183,9 +188,9 @@ fn twist_energy(command: &AdapterCommand, root: RootMode) -> Result<String, Stri
     let read = r.state().twist_in_body;
     let twist_gap = max_abs(&[read[0] - u[0], read[1] - u[1], read[2] - u[2]]);
     let what = format!(
-        "{root:?} root: engine {engine:.9} J, model {model:.9} J, relative gap {rel:.2e} (at most {ENERGY_REL_TOL:e}); twist read back within {twist_gap:.1e}"
+        "{root:?} root: engine {engine:.9} J, model {model:.9} J, relative gap {rel:.2e} (at most {ENERGY_REL_TOL:e}); twist read back within {twist_gap:.1e} (at most {TWIST_READBACK_TOL:e})"
     );
-    if rel <= ENERGY_REL_TOL && twist_gap <= 1e-9 {
+    if rel <= ENERGY_REL_TOL && twist_gap <= TWIST_READBACK_TOL {
         Ok(what)
     } else {
         Err(what)

@@ -23,6 +23,12 @@ pub const REPLY_TIMEOUT_S: f64 = 10.0;
 pub const START_TIMEOUT_S: f64 = 60.0;
 /// Lines of the child's stderr kept for error messages.
 pub const STDERR_LINES: usize = 12;
+/// How long the stderr reader may take to collect a failing child's last
+/// lines before they are put in the error (asked for only on an error).
+const STDERR_SETTLE: Duration = Duration::from_millis(20);
+/// How long `bye` may take to be answered before the child is killed: a
+/// child that is closing has nothing left to do.
+const BYE_TIMEOUT: Duration = Duration::from_millis(200);
 /// How long a child that was told `bye` or lost its stdin may take to exit
 /// before it is killed.
 const EXIT_GRACE: Duration = Duration::from_millis(500);
@@ -235,15 +241,14 @@ impl Connection {
     #[must_use]
     pub fn stderr_tail(&self) -> String {
         // Give the reader thread a moment to take what a dying child wrote.
-        std::thread::sleep(Duration::from_millis(20));
+        std::thread::sleep(STDERR_SETTLE);
         let lines = self.stderr.lock().unwrap_or_else(PoisonError::into_inner);
         lines.iter().cloned().collect::<Vec<_>>().join("\n")
     }
 
     /// Say `bye`, give the child a moment to exit, then kill and reap it.
     pub fn close(mut self) {
-        let timeout = Duration::from_millis(200);
-        let _ = self.request(&Request::Bye, timeout);
+        let _ = self.request(&Request::Bye, BYE_TIMEOUT);
     }
 }
 
