@@ -13,7 +13,7 @@
 
 use std::fmt::Write;
 
-use caster_harness::SceneReport;
+use caster_registry::SceneReport;
 
 /// `x` to `digits` significant digits, in positional notation; `|x| < floor`
 /// prints as `0`.
@@ -174,7 +174,7 @@ fn predictions(t: &mut String, r: &SceneReport) {
 /// fate, the velocity after.
 fn spatial(
     t: &mut String,
-    s: &caster_harness::spatial::SpatialPrediction,
+    s: &caster_registry::spatial::SpatialPrediction,
     err: Option<f64>,
     relaxed_err: Option<f64>,
 ) {
@@ -227,7 +227,7 @@ fn spatial(
 }
 
 /// What the engine measured.
-fn measured(t: &mut String, s: &caster_harness::Measured) {
+fn measured(t: &mut String, s: &caster_registry::Measured) {
     let _ = writeln!(t, "sim:");
     let _ = writeln!(t, "  impulse_n_s: {}", big(s.impulse_n_s));
     let _ = writeln!(t, "  engine_impulse_n_s: {}", big(s.engine_impulse_n_s));

@@ -395,7 +395,7 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     // The engines table has a column per subject that ran, and its first
     // cell is the summary's held-level figure, computed apart.
     let table = std::fs::read_to_string(&table).unwrap();
-    for s in caster_harness::SUBJECTS {
+    for s in caster_registry::SUBJECTS {
         assert!(table.contains(&format!("`{s}`")), "{table}");
     }
     let stats = &v["summary"]["exact_impulse"];
@@ -438,7 +438,7 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         .map(|r| r["subject"].as_str().unwrap())
         .collect();
     // (`mujoco` too when built with `--features mujoco`.)
-    assert_eq!(subjects, caster_harness::subjects());
+    assert_eq!(subjects, caster_registry::subjects());
     assert_eq!(v["summary"]["scenes"], 1);
     assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
     assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
@@ -475,7 +475,7 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     );
     // A subject the harness knows but this build leaves out says how to
     // build it, asked for by name or by a scene.
-    if !caster_harness::SUBJECTS.contains(&"mujoco") {
+    if !caster_registry::SUBJECTS.contains(&"mujoco") {
         let o = caster(&["validate", scenes.to_str().unwrap(), "--subject", "mujoco"]);
         assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
         assert!(

@@ -3,7 +3,7 @@
 //! worker thread or several, and in a fresh process.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_harness::{Scene, load_scenes, run_scene, run_scenes};
+use caster_registry::{Scene, load_scenes, run_scene, run_scenes};
 use caster_tests::scenes_dir;
 
 /// One scene of each restitution mode, and one that spins the robot.

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use std::sync::{LazyLock, mpsc};
 use std::time::Duration;
 
-use caster_harness::Scene;
-use caster_harness::scene::budget::Work;
+use caster_registry::Scene;
+use caster_registry::scene::budget::Work;
 use caster_sweep::{MAX_POINTS, SweepPlan};
 use proptest::prelude::*;
 

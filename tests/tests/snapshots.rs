@@ -1,5 +1,5 @@
 //! Every scene's report on every subject, rounded to the digits stated in
-//! `caster_harness::snapshot`, is kept under `snapshots/<scene>.snap` (the
+//! `caster_registry::snapshot`, is kept under `snapshots/<scene>.snap` (the
 //! multibody's) and `snapshots/<scene>@<subject>.snap` (the others'): a
 //! change to the model, the engine version or an engine setting that moves
 //! any number shows as a snapshot difference. The scene's own tolerances
@@ -8,8 +8,8 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use caster_harness::validation::scene_label;
-use caster_harness::{Subject, SubjectFilter, is_judged, load_scenes, run_subjects};
+use caster_registry::validation::scene_label;
+use caster_registry::{Subject, SubjectFilter, is_judged, load_scenes, run_subjects};
 use caster_tests::snapshot::snapshot_text;
 use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
 
@@ -57,9 +57,9 @@ fn every_scene_matches_its_snapshot_and_passes() {
 fn no_snapshot_file_is_unreferenced_or_pending() {
     let mut expected: Vec<String> = Vec::new();
     for (id, scene) in load_scenes(&scenes_dir()).unwrap() {
-        for subject in caster_harness::KNOWN_SUBJECTS {
+        for subject in caster_registry::KNOWN_SUBJECTS {
             if scene.engine.subject.includes(subject) {
-                let label = if subject == caster_harness::RapierMultibody::NAME {
+                let label = if subject == caster_registry::RapierMultibody::NAME {
                     id.clone()
                 } else {
                     format!("{id}@{subject}")

@@ -7,10 +7,10 @@
 
 use std::time::{Duration, Instant};
 
-use caster_harness::{Adapter, NoObserver, ProcessSubject, RapierMultibody, Scene, run_scene_on};
 use caster_model::RobotParams;
 use caster_process::check::check_adapter;
 use caster_process::{AdapterCommand, ProcessRobot};
+use caster_registry::{Adapter, NoObserver, ProcessSubject, RapierMultibody, Scene, run_scene_on};
 use caster_sim::{EngineSettings, Placement, RootMode};
 
 /// A deadline short enough for the tests, long enough for a loaded
@@ -176,7 +176,7 @@ fn a_broken_subject_fails_its_scene_and_leaves_the_next_one_alone() {
 
 #[test]
 fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
-    let command = match caster_harness::BulletAdapter::command() {
+    let command = match caster_registry::BulletAdapter::command() {
         Ok(c) => c,
         Err(why) => {
             // CI installs PyBullet and sets CASTER_REQUIRE_BULLET: there its absence fails.
@@ -209,7 +209,7 @@ fn subject_list_names_every_subject_with_its_availability() {
     ] {
         let o = caster_tests::caster(args);
         assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
-        for s in caster_harness::KNOWN_SUBJECTS {
+        for s in caster_registry::KNOWN_SUBJECTS {
             assert!(o.stdout.contains(s), "{s} missing:\n{}", o.stdout);
         }
         assert!(
@@ -222,7 +222,7 @@ fn subject_list_names_every_subject_with_its_availability() {
             .lines()
             .find(|l| l.contains("bullet"))
             .unwrap_or_default();
-        let available = caster_harness::subjects().contains(&"bullet");
+        let available = caster_registry::subjects().contains(&"bullet");
         assert_eq!(bullet.contains("yes:"), available, "{bullet}");
     }
 }

@@ -6,8 +6,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use caster_export::{ExportSpec, Format, RobotDescription};
-use caster_harness::{RestSpec, Scene};
 use caster_model::RobotParams;
+use caster_registry::{RestSpec, Scene};
 use caster_sim::{EngineSettings, Placement};
 use clap::{Args, ValueEnum};
 

@@ -43,7 +43,7 @@ pub fn run(args: &FrontierArgs, out: &mut dyn Write) -> Result<(), CliError> {
             args.repeats
         )));
     }
-    let all = caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
+    let all = caster_registry::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let scenes = frontier_scenes(&all).map_err(|e| CliError::usage(e.to_string()))?;
     let points = frontier(&scenes, &FRONTIER_DT_S, args.repeats);
     let md = to_markdown(&points);

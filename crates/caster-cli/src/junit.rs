@@ -9,9 +9,9 @@
 
 use std::fmt::Write as _;
 
-use caster_harness::validation::MEDIAN_IMPULSE_REL_TARGET;
-use caster_harness::{SceneReport, ValidationReport};
 use caster_model::crosscheck::Check;
+use caster_registry::validation::MEDIAN_IMPULSE_REL_TARGET;
+use caster_registry::{SceneReport, ValidationReport};
 
 /// One test case.
 struct Case {
@@ -84,7 +84,7 @@ fn scene_case(r: &SceneReport) -> Case {
         ),
     ];
     Case {
-        name: caster_harness::validation::scene_label(r),
+        name: caster_registry::validation::scene_label(r),
         classname: "caster.scenes",
         properties: properties
             .into_iter()
@@ -195,7 +195,7 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
         .map(|r| {
             r.scenes
                 .iter()
-                .filter(|s| caster_harness::is_judged(s.subject))
+                .filter(|s| caster_registry::is_judged(s.subject))
                 .map(scene_case)
                 .collect()
         })
@@ -244,7 +244,7 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
             .scenes
             .iter()
             .map(|s| s.subject)
-            .filter(|s| caster_harness::is_judged(s))
+            .filter(|s| caster_registry::is_judged(s))
             .collect();
         subjects.sort_unstable();
         subjects.dedup();

@@ -82,7 +82,7 @@ impl CliError {
 
     /// A scene or sweep file that cannot be read or used: bad input.
     #[must_use]
-    pub fn from_scene(e: caster_harness::SceneError) -> Self {
+    pub fn from_scene(e: caster_registry::SceneError) -> Self {
         Self::usage(e.to_string())
     }
 

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{Measured, Scene, SceneReport, Start, SubjectFilter, run_scene_as, scene_id};
+use caster_registry::{Measured, Scene, SceneReport, Start, SubjectFilter, run_scene_as, scene_id};
 use clap::Args;
 
 use crate::CliError;

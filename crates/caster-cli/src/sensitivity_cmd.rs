@@ -28,16 +28,16 @@ pub struct SensitivityArgs {
 
 /// Run `caster sensitivity`.
 pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let subject = match caster_harness::SubjectFilter::from_name(&args.subject) {
-        Ok(caster_harness::SubjectFilter::Only(name)) => name,
-        Ok(caster_harness::SubjectFilter::All) => {
+    let subject = match caster_registry::SubjectFilter::from_name(&args.subject) {
+        Ok(caster_registry::SubjectFilter::Only(name)) => name,
+        Ok(caster_registry::SubjectFilter::All) => {
             return Err(CliError::usage(
                 "--subject all: the study varies one subject's settings; name it".to_owned(),
             ));
         }
         Err(e) => return Err(CliError::usage(format!("--subject: {e}"))),
     };
-    let scenes = caster_harness::load_scenes(&args.dir).map_err(CliError::from_scene)?;
+    let scenes = caster_registry::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let threads = crate::args::threads_or_all(args.threads);
     let rows = caster_sweep::sensitivity::study(
         &scenes,

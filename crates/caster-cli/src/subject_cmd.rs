@@ -52,7 +52,7 @@ pub fn list(out: &mut dyn Write) -> Result<(), CliError> {
         "  {:<22} {:<36} {:<9} available",
         "subject", "engine", "status"
     )?;
-    for s in caster_harness::subject_list() {
+    for s in caster_registry::subject_list() {
         let status = if s.judged { "judged" } else { "measured" };
         let available = match &s.available {
             Ok(how) => format!("yes: {how}"),

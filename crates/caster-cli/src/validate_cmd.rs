@@ -10,11 +10,11 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_harness::{
-    SceneReport, SubjectFilter, ValidationReport, load_scenes, run_subjects, run_subjects_with,
-};
 use caster_model::RobotParams;
 use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks_on};
+use caster_registry::{
+    SceneReport, SubjectFilter, ValidationReport, load_scenes, run_subjects, run_subjects_with,
+};
 use clap::Args;
 
 use crate::{CliError, create_dir, write_file};
@@ -90,7 +90,7 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let report = if args.model_only {
         None
     } else {
-        Some(ValidationReport::new(scene_reports(args)?))
+        Some(caster_registry::validation_report(scene_reports(args)?))
     };
     if let Some(r) = &report {
         writeln!(
@@ -145,11 +145,11 @@ fn print_checks(checks: &[Check], out: &mut dyn Write) -> Result<(), CliError> {
 /// leaves out would run on nothing: say so, and how to build it.
 fn refuse_unbuilt_subjects(
     args: &ValidateArgs,
-    scenes: &[(String, caster_harness::Scene)],
+    scenes: &[(String, caster_registry::Scene)],
 ) -> Result<(), CliError> {
-    let here = caster_harness::subjects();
+    let here = caster_registry::subjects();
     let built =
-        |scene: &caster_harness::Scene| here.iter().any(|s| scene.engine.subject.includes(s));
+        |scene: &caster_registry::Scene| here.iter().any(|s| scene.engine.subject.includes(s));
     match scenes.iter().find(|(_, scene)| !built(scene)) {
         None => Ok(()),
         Some((id, _)) => Err(CliError::usage(format!(
@@ -257,7 +257,7 @@ fn engines_table_file(args: &ValidateArgs, r: &ValidationReport) -> String {
          or spatial model: `docs/engines.md`); \"k of n\": the error exists for k of the group's n scenes.\n\n{}",
         args.dir.display(),
         caster_sim::RAPIER_VERSION,
-        caster_harness::engines_table(&r.scenes)
+        caster_registry::engines_table(&r.scenes, &caster_registry::known_facts())
     )
 }
 

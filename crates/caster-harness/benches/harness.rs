@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use caster_harness::{
+use caster_registry::{
     NoObserver, Phase, RapierImpulseJoints, RapierMultibody, RapierUrdfF32, RestCache, Scene,
     SceneObserver, Start, StepRecord, Subject, SubjectFilter, load_scenes, run_scene,
     run_scene_cached, run_scene_observed, run_scene_on, run_scenes, run_subjects,
@@ -30,7 +30,7 @@ fn root() -> &'static Path {
 #[derive(Default)]
 struct Steps(usize);
 
-impl SceneObserver for Steps {
+impl SceneObserver<RapierMultibody> for Steps {
     fn step(&mut self, _robot: &RapierMultibody, step: &StepRecord) {
         if step.phase != Phase::Settle {
             self.0 += 1;
@@ -96,7 +96,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("end_to_end_settled", |b| {
         b.iter(|| run_scene(SCENE, &settled));
     });
-    let cache = RestCache::new(1);
+    let cache = RestCache::<RapierMultibody>::for_subject(1);
     let _ = run_scene_cached(SCENE, &scene, &cache);
     g.bench_function("from_robot_at_rest", |b| {
         b.iter(|| run_scene_cached(SCENE, &scene, &cache));
@@ -125,7 +125,7 @@ fn bench(c: &mut Criterion) {
     subject_rows::<RapierImpulseJoints>(&mut g, &scene);
     subject_rows::<RapierUrdfF32>(&mut g, &scene);
     #[cfg(feature = "mujoco")]
-    subject_rows::<caster_harness::Mujoco>(&mut g, &scene);
+    subject_rows::<caster_registry::Mujoco>(&mut g, &scene);
     g.finish();
 
     let mut g = c.benchmark_group("validate");

@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use caster_harness::{Mujoco, NoObserver, Scene, run_scene_on};
+use caster_registry::{Mujoco, NoObserver, Scene, run_scene_on};
 
 /// The wheel frictions of `--mu-series`.
 pub const MU_SERIES: [f64; 7] = [0.0, 0.1, 0.3, 0.6, 1.0, 1.5, 1000.0];

@@ -13,7 +13,7 @@
 
 use std::time::Instant;
 
-use caster_harness::{Bullet, NoObserver, load_scenes, run_scene_on};
+use caster_registry::{Bullet, NoObserver, load_scenes, run_scene_on};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -21,7 +21,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    if let Some(Err(why)) = caster_harness::process::availability("bullet") {
+    if let Some(Err(why)) = caster_registry::bullet::availability("bullet") {
         eprintln!("the bullet subject is not available: {why}");
         std::process::exit(2);
     }

@@ -5,7 +5,7 @@
 //!
 //! `cargo run -p caster-harness --features mujoco --example trace_mujoco -- scenes/fig08-headon-plastic.toml`
 
-use caster_harness::{Mujoco, Scene, SceneObserver, StepRecord, Subject, run_scene_on};
+use caster_registry::{Mujoco, Scene, SceneObserver, StepRecord, Subject, run_scene_on};
 
 struct Print;
 

@@ -10,7 +10,7 @@
 //! engine bounces inside the step). The machine is pure: it sees one
 //! [`Observation`] per step and says what to do; the run owns the engine.
 
-use caster_sim::{PairImpulse, SimState};
+use caster_subject::{PairImpulse, SimState};
 
 use crate::scene::RestitutionMode;
 

@@ -2,7 +2,7 @@
 //! its message the report's failure line; the other scenes of a run go on.
 
 use caster_model::ModelError;
-use caster_sim::SimError;
+use caster_subject::SimError;
 
 /// Kinetic energy may not grow beyond this factor during a run: nothing in
 /// a scene adds energy, so more is a diverging simulation or a bounce that

@@ -2,10 +2,10 @@
 //! measured and what was predicted. One failure line per check not met;
 //! a non-finite error always fails its check.
 
-use crate::engine::EngineBounce;
 use crate::predict::{Errors, Predictions, rel};
 use crate::report::Measured;
 use crate::scene::{RestitutionMode, Tolerances};
+use caster_subject::EngineBounce;
 
 /// `|x| <= tol`, and false for NaN: a non-finite result must fail its check.
 fn within(x: f64, tol: f64) -> bool {

@@ -84,7 +84,7 @@ pub fn predict(
 /// pitch) it is the planar `wᵀu`.
 #[must_use]
 pub fn contact_normal_velocity(
-    state: &caster_sim::SimState,
+    state: &caster_subject::SimState,
     contact: &WallContact,
     bumper_above_c_m: f64,
 ) -> f64 {

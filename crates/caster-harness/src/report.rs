@@ -2,56 +2,9 @@
 //! engine did, the errors between them and the verdict.
 
 use caster_model::ImpulseResult;
-use caster_sim::{EngineRecord, RestRecord, SimState};
+pub use caster_subject::EngineReport;
+use caster_subject::{RestRecord, SimState, SubjectFacts};
 
-/// Every setting the subject's engine ran with: Rapier's record, MuJoCo's,
-/// or a child-process subject's (serialized as the record itself).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum EngineReport {
-    /// A Rapier subject's.
-    Rapier(EngineRecord),
-    /// The MuJoCo subject's.
-    Mujoco(caster_mujoco::MujocoRecord),
-    /// A child-process subject's: its handshake and its adapter's record.
-    Process(caster_process::ProcessRecord),
-}
-
-impl EngineReport {
-    /// The engine and its build, one line: `rapier: 0.36.1 (f64, …)` or
-    /// `mujoco: 3.17.0 (…)`.
-    #[must_use]
-    pub fn headline(&self) -> String {
-        match self {
-            Self::Rapier(r) => format!("rapier: {} ({})", r.rapier, r.float),
-            Self::Mujoco(m) => format!("mujoco: {} ({})", m.mujoco, m.loaded_from),
-            Self::Process(p) => format!(
-                "{}: {} (child process, protocol {}, {})",
-                p.engine, p.version, p.protocol, p.adapter
-            ),
-        }
-    }
-
-    /// Whether the root was free or held level.
-    #[must_use]
-    pub fn root(&self) -> caster_sim::RootMode {
-        match self {
-            Self::Rapier(r) => r.settings.root,
-            Self::Mujoco(m) => m.root,
-            Self::Process(p) => p.root,
-        }
-    }
-
-    /// The keys [`EngineReport::headline`] already shows.
-    #[must_use]
-    pub fn headline_keys(&self) -> &'static [&'static str] {
-        match self {
-            Self::Rapier(_) => &["rapier", "float"],
-            Self::Mujoco(_) => &["mujoco", "loaded_from"],
-            Self::Process(_) => &["engine", "version", "protocol", "adapter"],
-        }
-    }
-}
 use serde::Serialize;
 
 use crate::scene::{RestitutionMode, Scene, Start};
@@ -67,7 +20,7 @@ pub struct WallGeometry {
     pub contact_in_body_m: [f64; 2],
     /// The bumper: its centre, radius (the inscribed circle's) and outline.
     #[serde(skip)]
-    pub bumper: caster_sim::Bumper,
+    pub bumper: caster_subject::Bumper,
 }
 
 /// The phase of a scene.
@@ -195,8 +148,12 @@ pub struct RestReport {
 pub struct SceneReport {
     /// The scene id (file stem).
     pub scene: String,
-    /// The engine under test ([`crate::Subject::NAME`]).
+    /// The engine under test ([`caster_subject::Subject::NAME`]).
     pub subject: &'static str,
+    /// Whether the subject's verdicts decide the exit status
+    /// ([`caster_subject::Subject::JUDGED`]; not serialized).
+    #[serde(skip)]
+    pub judged: bool,
     /// What the scene is judged by (its `[tolerances]`).
     pub tolerances: crate::scene::Tolerances,
     /// The scene's description.
@@ -263,13 +220,14 @@ impl SceneReport {
     pub fn initial(
         id: &str,
         scene: &Scene,
-        subject: &'static str,
+        facts: &SubjectFacts,
         engine_bounce_by: &'static str,
     ) -> Self {
         let mode = scene.mode();
         Self {
             scene: id.to_owned(),
-            subject,
+            subject: facts.name,
+            judged: facts.judged,
             tolerances: scene.tolerances,
             description: scene.description.clone(),
             passed: false,

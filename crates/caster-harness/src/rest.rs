@@ -15,14 +15,14 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use caster_model::RobotParams;
-use caster_mujoco::MujocoSettings;
-use caster_sim::{EngineSettings, Placement, RestRecord};
+use caster_subject::MujocoSettings;
+use caster_subject::{EngineSettings, Placement, RestRecord};
 use serde::Serialize;
 
-use crate::engine::{BuildSpec, Subject};
 use crate::error::RunError;
 use crate::scene::{Scene, Start};
-use caster_sim::steps::steps_in;
+use caster_subject::steps::steps_in;
+use caster_subject::{BuildSpec, Subject};
 
 /// How the robot comes to rest, with what that reads.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -156,19 +156,11 @@ struct Slots<S> {
 /// the most recent `capacity` keys. Safe to share between threads: a key
 /// comes to rest once, others wait for it.
 #[derive(Debug)]
-pub struct RestCache<S = crate::engine::RapierMultibody> {
+pub struct RestCache<S> {
     entries: Mutex<Slots<S>>,
     capacity: usize,
     hits: AtomicUsize,
     misses: AtomicUsize,
-}
-
-impl RestCache {
-    /// A cache of at most `capacity` Rapier robots at rest (at least one).
-    #[must_use]
-    pub fn new(capacity: usize) -> Self {
-        Self::for_subject(capacity)
-    }
 }
 
 impl<S: Subject> RestCache<S> {

@@ -16,10 +16,9 @@
 
 use caster_model::WallContact;
 use caster_model::planar::rotate;
-use caster_sim::{CombineRule, RootMode, WallMaterial};
+use caster_subject::{CombineRule, RootMode, WallMaterial};
 use nalgebra::{Vector2, Vector3};
 
-use crate::engine::{RapierMultibody, Subject};
 use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
@@ -30,12 +29,13 @@ use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
 use crate::scene::{RestitutionMode, Scene};
 use crate::spatial::predict_spatial;
-use caster_sim::Bumper;
-use caster_sim::steps::{steps_in, steps_within};
+use caster_subject::Bumper;
+use caster_subject::steps::{steps_in, steps_within};
+use caster_subject::{Subject, SubjectFacts};
 
 /// What happens in a scene, step by step: for recordings (the viewer crate
 /// implements it; the harness knows nothing of any viewer).
-pub trait SceneObserver<S = RapierMultibody> {
+pub trait SceneObserver<S> {
     /// Called once the robot is built and the wall is known, before rolling.
     fn setup(&mut self, _robot: &S, _scene: &Scene, _wall: &WallGeometry) {}
     /// Called after every engine step.
@@ -55,45 +55,16 @@ pub struct NoObserver;
 
 impl<S> SceneObserver<S> for NoObserver {}
 
-/// Run one scene on the Rapier multibody. Never panics on a bad
-/// simulation: a divergence, energy growth or a missing impact ends the
-/// scene as failed with the reason.
-#[must_use]
-pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
-    run_scene_on::<RapierMultibody>(id, scene, &mut NoObserver)
-}
-
-/// Run one scene on the subject named `subject` ([`crate::with_subject`]).
-#[must_use]
-pub fn run_scene_as(id: &str, scene: &Scene, subject: &str) -> SceneReport {
-    struct Plain<'a>(&'a str, &'a Scene);
-    impl crate::ForSubject for Plain<'_> {
-        type Out = SceneReport;
-        fn run<S: crate::DrawnSubject + 'static>(self) -> SceneReport {
-            run_scene_on::<S>(self.0, self.1, &mut NoObserver)
-        }
-    }
-    crate::with_subject(subject, Plain(id, scene))
-}
-
-/// [`run_scene`], telling `observer` about every step (settling's included).
-#[must_use]
-pub fn run_scene_observed(
-    id: &str,
-    scene: &Scene,
-    observer: &mut dyn SceneObserver,
-) -> SceneReport {
-    run_scene_on::<RapierMultibody>(id, scene, observer)
-}
-
 /// One scene on any [`Subject`], telling `observer` about every step.
+/// Never panics on a bad simulation: a divergence, energy growth or a
+/// missing impact ends the scene as failed with the reason.
 #[must_use]
 pub fn run_scene_on<S: Subject>(
     id: &str,
     scene: &Scene,
     observer: &mut dyn SceneObserver<S>,
 ) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene, S::NAME, S::ENGINE_BOUNCE_BY);
+    let mut report = SceneReport::initial(id, scene, &SubjectFacts::of::<S>(), S::ENGINE_BOUNCE_BY);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }
@@ -111,12 +82,12 @@ pub fn run_scene_on<S: Subject>(
     }
 }
 
-/// [`run_scene`] from a robot at rest out of `cache`: the same report, bit
+/// [`run_scene_on`] from a robot at rest out of `cache`: the same report, bit
 /// for bit (a copy continues exactly as the original would), without
 /// coming to rest again for every scene that shares a configuration.
 #[must_use]
 pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
-    let mut report = SceneReport::initial(id, scene, S::NAME, S::ENGINE_BOUNCE_BY);
+    let mut report = SceneReport::initial(id, scene, &SubjectFacts::of::<S>(), S::ENGINE_BOUNCE_BY);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
     }

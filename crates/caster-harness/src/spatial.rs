@@ -7,7 +7,7 @@ use caster_model::spatial::{
     relaxed,
 };
 use caster_model::{RobotParams, WallContact};
-use caster_sim::{EngineSettings, SimState};
+use caster_subject::{EngineSettings, SimState};
 use nalgebra::Vector3;
 use serde::Serialize;
 

@@ -1,12 +1,12 @@
 //! The validation summary: error statistics over groups of scenes (root ×
 //! bounce), the targets on their medians, and the summary's table.
 
-use caster_sim::RootMode;
+use caster_subject::RootMode;
 use serde::Serialize;
 
-use crate::engine::EngineBounce;
 use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
+use caster_subject::EngineBounce;
 
 /// A group of scenes: root and how the bounce is made (also the groups of
 /// the validation summary, `Summary::of`).

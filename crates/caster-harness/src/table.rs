@@ -2,10 +2,10 @@
 //! side, over the same groups of scenes, written from the scene reports by
 //! `caster validate --engines-table FILE` (never by hand).
 
-use crate::engine::EngineBounce;
-use crate::registry::{KNOWN_SUBJECTS, engine_bounce_of, is_judged};
 use crate::report::SceneReport;
 use crate::summary::{ErrorStats, Group, stats};
+use caster_subject::EngineBounce;
+use caster_subject::SubjectFacts;
 
 /// Which error of a report a row reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -146,27 +146,28 @@ fn cell(row: &Row, bounce: EngineBounce, runs: &[&SceneReport]) -> String {
 }
 
 /// The engines table in Markdown: one column per subject that ran (in
-/// [`KNOWN_SUBJECTS`] order), one row per comparison (median / worst |error|),
-/// then the scenes of each group and the scenes within their tolerances.
+/// the order of `known`, the registry's), one row per comparison (median /
+/// worst |error|), then the scenes of each group and the scenes within
+/// their tolerances.
 #[must_use]
-pub fn engines_table(scenes: &[SceneReport]) -> String {
-    let subjects: Vec<(&str, Vec<&SceneReport>)> = KNOWN_SUBJECTS
+pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
+    let subjects: Vec<(&SubjectFacts, Vec<&SceneReport>)> = known
         .iter()
-        .map(|s| (*s, scenes.iter().filter(|r| r.subject == *s).collect()))
-        .filter(|(_, runs): &(&str, Vec<&SceneReport>)| !runs.is_empty())
+        .map(|f| (f, scenes.iter().filter(|r| r.subject == f.name).collect()))
+        .filter(|(_, runs): &(&SubjectFacts, Vec<&SceneReport>)| !runs.is_empty())
         .collect();
     let mut md = String::from("| comparison |");
-    for (s, _) in &subjects {
-        let status = if is_judged(s) { "judged" } else { "measured" };
-        md += &format!(" `{s}` ({status}): median / worst |");
+    for (f, _) in &subjects {
+        let status = if f.judged { "judged" } else { "measured" };
+        md += &format!(" `{}` ({status}): median / worst |", f.name);
     }
     md += "\n|---|";
     md += &"---|".repeat(subjects.len());
     md += "\n";
     for row in &ROWS {
         md += &format!("| {} |", row.label);
-        for (s, runs) in &subjects {
-            md += &format!(" {} |", cell(row, engine_bounce_of(s), runs));
+        for (f, runs) in &subjects {
+            md += &format!(" {} |", cell(row, f.engine_bounce, runs));
         }
         md += "\n";
     }
@@ -202,7 +203,7 @@ pub fn engines_table(scenes: &[SceneReport]) -> String {
 /// A row of counts, one per subject.
 fn count_row(
     label: &str,
-    subjects: &[(&str, Vec<&SceneReport>)],
+    subjects: &[(&SubjectFacts, Vec<&SceneReport>)],
     count: impl Fn(&[&SceneReport]) -> String,
 ) -> String {
     let mut md = format!("| {label} |");

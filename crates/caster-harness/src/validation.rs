@@ -6,17 +6,15 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::engine::{RapierMultibody, Subject};
-use crate::registry::engine_bounce_of;
+use caster_subject::{EngineBounce, SubjectFacts};
+
 use crate::report::SceneReport;
 use crate::scene::{Scene, SceneError, scene_files};
 
-pub use crate::batch::{
-    SubjectFilter, run_scenes, run_scenes_with, run_subjects, run_subjects_with,
-};
+pub use crate::batch::{in_parallel, run_scenes_on, run_scenes_with};
 pub use crate::summary::{ErrorStats, MEDIAN_IMPULSE_REL_TARGET, Summary, stats};
 
-/// A measured (not judged) subject's summary ([`crate::is_judged`]).
+/// A measured (not judged) subject's summary ([`caster_subject::Subject::JUDGED`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct MeasuredSubject {
     /// The subject.
@@ -32,40 +30,60 @@ pub struct MeasuredSubject {
 pub struct ValidationReport {
     /// The summary over the judged subjects' scenes (the multibody's).
     pub summary: Summary,
-    /// Each measured subject's summary, in [`crate::KNOWN_SUBJECTS`] order.
+    /// Each measured subject's summary, in the registry's order.
     pub measured: Vec<MeasuredSubject>,
     /// One report per scene and subject, in file-name order (subjects in
-    /// [`crate::subjects`] order within a scene).
+    /// the registry's order within a scene).
     pub scenes: Vec<SceneReport>,
+    /// How the judged subjects' own bounce is judged (for the summary's
+    /// table; the first judged subject's, the multibody's).
+    #[serde(skip)]
+    judged_bounce: EngineBounce,
+    /// How each measured subject's own bounce is judged, by name.
+    #[serde(skip)]
+    bounces: Vec<(&'static str, EngineBounce)>,
 }
 
 impl ValidationReport {
     /// Summarize scene reports: the judged subjects' into the summary, each
-    /// measured subject's into its own.
+    /// measured subject's into its own, in the order of `known` (the
+    /// registry's subjects, built or not).
     #[must_use]
-    pub fn new(scenes: Vec<SceneReport>) -> Self {
-        let judged: Vec<&SceneReport> = scenes
-            .iter()
-            .filter(|r| crate::registry::is_judged(r.subject))
-            .collect();
+    pub fn new(scenes: Vec<SceneReport>, known: &[SubjectFacts]) -> Self {
+        let judged: Vec<&SceneReport> = scenes.iter().filter(|r| r.judged).collect();
         let summary = Summary::of(&judged);
-        let measured = crate::KNOWN_SUBJECTS
+        let measured = known
             .iter()
-            .filter(|s| !crate::registry::is_judged(s))
-            .filter_map(|s| {
-                let runs: Vec<&SceneReport> = scenes.iter().filter(|r| r.subject == *s).collect();
+            .filter(|f| !f.judged)
+            .filter_map(|f| {
+                let runs: Vec<&SceneReport> =
+                    scenes.iter().filter(|r| r.subject == f.name).collect();
                 (!runs.is_empty()).then(|| MeasuredSubject {
-                    subject: s,
-                    because: crate::registry::measured_because(s).unwrap_or("measured"),
+                    subject: f.name,
+                    because: f.measured_because.unwrap_or("measured"),
                     summary: Summary::of(&runs),
                 })
             })
             .collect();
+        let judged_bounce = known
+            .iter()
+            .find(|f| f.judged)
+            .map_or(EngineBounce::TwoMass, |f| f.engine_bounce);
         Self {
             summary,
             measured,
             scenes,
+            judged_bounce,
+            bounces: known.iter().map(|f| (f.name, f.engine_bounce)).collect(),
         }
+    }
+
+    /// How subject `name`'s own bounce is judged.
+    fn bounce_of(&self, name: &str) -> EngineBounce {
+        self.bounces
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(EngineBounce::TwoMass, |(_, b)| *b)
     }
 }
 
@@ -112,23 +130,23 @@ impl ValidationReport {
         }
         let s = &self.summary;
         md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
-        md += &s.to_markdown(RapierMultibody::ENGINE_BOUNCE);
+        md += &s.to_markdown(self.judged_bounce);
         for m in &self.measured {
             md += &format!(
                 "\n`{}` ({}): {} of {} scenes within the targets.\n\n",
                 m.subject, m.because, m.summary.passed, m.summary.scenes
             );
-            md += &m.summary.to_markdown(engine_bounce_of(m.subject));
+            md += &m.summary.to_markdown(self.bounce_of(m.subject));
         }
         md
     }
 }
 
 /// A scene's name in tables: its id, with `@<subject>` for every subject
-/// but the multibody.
+/// but the judged one (the multibody).
 #[must_use]
 pub fn scene_label(r: &SceneReport) -> String {
-    if r.subject == RapierMultibody::NAME {
+    if r.judged {
         r.scene.clone()
     } else {
         format!("{}@{}", r.scene, r.subject)

@@ -7,7 +7,7 @@
 //! the first step the wall carries an impulse).
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_harness::{
+use caster_registry::{
     NoObserver, RapierMultibody, Scene, SceneReport, Subject, run_scene, run_scene_on,
 };
 use caster_sim::{CombineRule, PairImpulse, RestRecord, SimError, SimState, WallMaterial};
@@ -33,7 +33,7 @@ impl<const FAULT: u8> Faulty<FAULT> {
 impl<const FAULT: u8> Subject for Faulty<FAULT> {
     const NAME: &'static str = "faulty-rapier-multibody";
 
-    fn build(spec: &caster_harness::BuildSpec<'_>) -> Result<Self, SimError> {
+    fn build(spec: &caster_registry::BuildSpec<'_>) -> Result<Self, SimError> {
         Ok(Self {
             inner: RapierMultibody::build(spec)?,
             touched: false,
@@ -95,7 +95,7 @@ impl<const FAULT: u8> Subject for Faulty<FAULT> {
     fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
         self.inner.push_platform(impulse_in_world, point_in_world);
     }
-    fn engine_record(&self) -> caster_harness::EngineReport {
+    fn engine_record(&self) -> caster_registry::EngineReport {
         self.inner.engine_record()
     }
 }

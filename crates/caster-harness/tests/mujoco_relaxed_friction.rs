@@ -12,7 +12,7 @@ mod example;
 
 use std::path::Path;
 
-use caster_harness::Scene;
+use caster_registry::Scene;
 use example::{MU_SERIES, compressions};
 
 /// MuJoCo against the relaxed law's hard limit: what is left is MuJoCo's

@@ -5,14 +5,14 @@
 //! changes with everything settling reads and with nothing else.
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_harness::engine::EngineBounce;
-use caster_harness::episode::{Action, Episode, Observation, Rules, Snapshot};
-use caster_harness::judge::judge;
-use caster_harness::predict::{Predictions, compare, predict};
-use caster_harness::scene::DEFAULT_SETTLE_S;
-use caster_harness::scene::{RestitutionMode, Scene, Tolerances};
-use caster_harness::{Measured, RestSpec, Start};
 use caster_model::{RobotParams, WallContact};
+use caster_registry::EngineBounce;
+use caster_registry::episode::{Action, Episode, Observation, Rules, Snapshot};
+use caster_registry::judge::judge;
+use caster_registry::predict::{Predictions, compare, predict};
+use caster_registry::scene::DEFAULT_SETTLE_S;
+use caster_registry::scene::{RestitutionMode, Scene, Tolerances};
+use caster_registry::{Measured, RestSpec, Start};
 use caster_sim::{ChainState, PairImpulse, SimState};
 use nalgebra::{Vector2, Vector3};
 
@@ -368,7 +368,7 @@ fn the_placement_key_changes_with_what_placement_reads_and_with_nothing_else() {
 /// at `C`'s height they agree.
 #[test]
 fn the_contact_velocity_is_read_at_the_bumper_height() {
-    use caster_harness::predict::contact_normal_velocity;
+    use caster_registry::predict::contact_normal_velocity;
     let mut state = snapshot(0.0, 1.0).state;
     state.spatial_velocity = [1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let contact = WallContact {

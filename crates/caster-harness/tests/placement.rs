@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use caster_harness::{Scene, SceneReport, Start, load_scenes, run_scenes};
+use caster_registry::{Scene, SceneReport, Start, load_scenes, run_scenes};
 use caster_sim::RootMode;
 use nalgebra::Vector3;
 

@@ -5,7 +5,7 @@
 //! wheels-sliding mass (the two-mass explanation).
 #![expect(clippy::unwrap_used)] // tests unwrap: a panic is the failure report
 
-use caster_harness::{RestitutionMode, Scene, run_scene};
+use caster_registry::{RestitutionMode, Scene, run_scene};
 
 const BASE: &str =
     "description = \"test\"\n[approach]\nphi_deg = [0, 0, 0]\nspeed_m_per_s = 1.0\n[wall]\n";
@@ -82,7 +82,7 @@ fn bad_scene_files_name_file_line_column_and_key() {
 
 #[test]
 fn the_run_table_says_how_the_robot_comes_to_rest() {
-    use caster_harness::Start;
+    use caster_registry::Start;
     let placed = scene("restitution = 0.0\n");
     assert_eq!(placed.run.start, Start::Place, "placing is the default");
     let settled = Scene::from_toml_str(
@@ -131,7 +131,7 @@ fn the_run_table_says_how_the_robot_comes_to_rest() {
 #[test]
 fn every_shipped_scene_parses() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
-    let scenes = caster_harness::load_scenes(&dir).unwrap();
+    let scenes = caster_registry::load_scenes(&dir).unwrap();
     assert!(scenes.len() >= 40, "{} scenes", scenes.len());
     for (id, s) in &scenes {
         // no scene holds expected numbers: only setup and tolerances
@@ -237,7 +237,7 @@ fn the_same_scene_gives_the_same_report_bit_for_bit() {
 /// settled the shared robot.
 #[test]
 fn a_shared_settled_robot_gives_the_same_reports_bit_for_bit() {
-    use caster_harness::{RestCache, rest_key, run_scene_cached};
+    use caster_registry::{RapierMultibody, RestCache, rest_key, run_scene_cached};
     let walls = [
         "restitution = 0.8\nrestitution_mode = \"engine\"\nincidence_deg = 20.0\n",
         "restitution = 0.8\nrestitution_mode = \"harness\"\n",
@@ -255,7 +255,7 @@ fn a_shared_settled_robot_gives_the_same_reports_bit_for_bit() {
         key,
         "the bumper offset is part of the key"
     );
-    let cache = RestCache::new(4);
+    let cache = RestCache::<RapierMultibody>::for_subject(4);
     for (i, s) in scenes.iter().chain([&offcentre]).enumerate() {
         let id = format!("s{i}");
         let fresh = serde_json::to_string(&run_scene(&id, s)).unwrap();
@@ -315,16 +315,16 @@ fn the_mujoco_table_reaches_no_rapier_subject_and_is_checked_by_key() {
 #[cfg(feature = "mujoco")]
 #[test]
 fn the_mujoco_table_is_in_force_on_mujoco() {
-    use caster_harness::{Mujoco, NoObserver, run_scene_on};
+    use caster_registry::{Mujoco, NoObserver, run_scene_on};
     let plain = scene("restitution = 0.0\n");
     let mut soft = plain.clone();
     soft.mujoco.wall_timeconst_steps = 8.0;
     let run = |s: &Scene| run_scene_on::<Mujoco>("s", s, &mut NoObserver);
     let (a, b) = (run(&plain), run(&soft));
-    let impulse = |r: &caster_harness::SceneReport| r.sim.as_ref().unwrap().impulse_n_s;
+    let impulse = |r: &caster_registry::SceneReport| r.sim.as_ref().unwrap().impulse_n_s;
     let (ja, jb) = (impulse(&a), impulse(&b));
     assert!(ja != jb, "{ja} N·s either way");
-    let record = |r: &caster_harness::SceneReport| serde_json::to_string(&r.engine).unwrap();
+    let record = |r: &caster_registry::SceneReport| serde_json::to_string(&r.engine).unwrap();
     assert!(
         record(&a).contains("\"wall_solref\":[-0.0,-4000.0]"),
         "{}",

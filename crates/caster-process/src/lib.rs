@@ -21,9 +21,11 @@ mod error;
 pub mod pool;
 mod robot;
 pub mod stats;
+mod subject;
 pub mod wire;
 
 pub use child::{AdapterCommand, Connection, REPLY_TIMEOUT_S, START_TIMEOUT_S, STDERR_LINES};
 pub use error::ProcessError;
 pub use robot::{BODIES, ProcessRecord, ProcessRobot, readings_finite};
+pub use subject::{Adapter, ProcessSubject, availability_of};
 pub use wire::PROTOCOL_VERSION;

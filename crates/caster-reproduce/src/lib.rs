@@ -21,7 +21,7 @@ use caster_sim::{EngineSettings, Placement, SimError, SimRobot};
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use caster_harness::{Scene, SceneReport, run_scenes};
+use caster_registry::{Scene, SceneReport, run_scenes};
 
 /// Duration of the circular motion (s), Eq. (63).
 pub const CIRCLE_DURATION_S: f64 = 60.0;

@@ -27,6 +27,9 @@ use rapier3d::prelude::*;
 mod drive;
 mod load;
 mod read;
+mod subject;
+
+pub use subject::RapierUrdfF32;
 
 use load::{Loaded, insert_ground, load, new_world, restore_inertia};
 

@@ -7,25 +7,29 @@
 //! physics are explicit in [`EngineSettings`]. See `docs/simulation.md`.
 #![warn(missing_docs)]
 
-pub mod bumper;
 pub mod robot;
-pub mod settings;
-pub mod steps;
+pub mod subject;
 
-pub use bumper::{Bumper, Outline};
-pub use robot::{
-    ChainState, EngineRecord, IMPULSE_REST_SETTLE_S, PLACE_CYLINDER, PairImpulse, Placement,
-    RAPIER_VERSION, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
-    SimError, SimRobot, SimState, StateReads, WallMaterial,
-};
-pub use settings::{
+pub use caster_subject::{Bumper, Outline};
+pub use caster_subject::{
     BumperShape, CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice,
     WheelShape,
 };
+pub use caster_subject::{
+    ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,
+    SimError, SimState, StateReads, WallMaterial,
+};
+/// The boundary's modules, where the rest of this crate's users found them.
+pub use caster_subject::{bumper, settings, steps};
+pub use robot::{
+    EngineRecord, IMPULSE_REST_SETTLE_S, RAPIER_VERSION, REST_BALANCE_TOL, REST_WARM_START_STEPS,
+    SimRobot,
+};
+pub use subject::{RapierImpulseJoints, RapierMultibody};
 
+/// The engine's pose type (glam `DPose3`), re-exported for drawing.
+pub use caster_subject::Pose;
+/// The engine's rotation type (glam `DQuat`), re-exported for drawing.
+pub use caster_subject::Rotation;
 /// The engine's collider handle (the bumper's, a wall's).
 pub use rapier3d_f64::geometry::ColliderHandle;
-/// The engine's pose type (glam `DPose3`), re-exported for drawing.
-pub use rapier3d_f64::math::Pose;
-/// The engine's rotation type (glam `DQuat`), re-exported for drawing.
-pub use rapier3d_f64::math::Rotation;

@@ -3,7 +3,7 @@
 //! together) or the disk and ourselves. The command line maps the first to
 //! exit code 2 and the second to 3.
 
-use caster_harness::SceneError;
+use caster_registry::SceneError;
 
 /// A sweep that cannot run, or shards that cannot be merged.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

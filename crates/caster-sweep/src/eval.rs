@@ -9,9 +9,9 @@ use caster_model::{WallContact, WheelDynamics};
 use caster_sim::{RootMode, SimRobot};
 use nalgebra::{Vector2, Vector3};
 
-use caster_harness::scene::{normal_in_body, travel_in_body, wall_touch};
-use caster_harness::spatial::predict_at;
-use caster_harness::{RestCache, run_scene_cached};
+use caster_registry::scene::{normal_in_body, travel_in_body, wall_touch};
+use caster_registry::spatial::predict_at;
+use caster_registry::{RapierMultibody, RestCache, run_scene_cached};
 
 use crate::column::{COLUMN_COUNT, COLUMNS, Column};
 use crate::error::RowError;
@@ -140,7 +140,7 @@ impl Row {
 /// Evaluate one point: the analytic comparison always, the engine scene
 /// for `compare = "engine"` (robots at rest shared through `cache`).
 #[must_use]
-pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &RestCache) -> Row {
+pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &RestCache<RapierMultibody>) -> Row {
     let mut values = [None; COLUMN_COUNT];
     for input in Input::ALL {
         values[input.index()] = Some(input.of(p));

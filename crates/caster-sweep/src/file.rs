@@ -2,10 +2,10 @@
 //! the axes, and the robot, wall, engine and tolerances every point shares.
 //! Format: `docs/sweeps.md`.
 
-use caster_harness::scene::{
+use caster_model::RobotParams;
+use caster_registry::scene::{
     RestitutionMode, RunLimits, Tolerances, default_gap_steps, finite2, nonnegative, positive,
 };
-use caster_model::RobotParams;
 use caster_sim::EngineSettings;
 use serde::{Deserialize, Serialize};
 

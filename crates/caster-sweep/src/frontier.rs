@@ -10,12 +10,12 @@
 
 use std::time::Instant;
 
-use caster_harness::validation::stats;
-use caster_harness::{
+use caster_plot::{Plot, Series};
+use caster_registry::validation::stats;
+use caster_registry::{
     DrawnSubject, ForSubject, KNOWN_SUBJECTS, RestCache, Scene, SceneReport, run_scene_cached,
     with_subject,
 };
-use caster_plot::{Plot, Series};
 
 /// The twelve scenes: Figs. 8–11 head-on plastic, head-on with the
 /// harness's bounce, and 45° oblique with the harness's bounce, all judged
@@ -93,7 +93,7 @@ pub fn frontier_scenes(all: &[(String, Scene)]) -> Result<Vec<(String, Scene)>, 
 #[must_use]
 pub fn frontier(scenes: &[(String, Scene)], dts: &[f64], repeats: usize) -> Vec<FrontierPoint> {
     let mut out = Vec::new();
-    for subject in caster_harness::subjects() {
+    for subject in caster_registry::subjects() {
         for &dt in dts {
             let at_dt: Vec<(String, Scene)> = scenes
                 .iter()

@@ -144,7 +144,7 @@ impl Input {
             Self::WheelFriction => engine.wheel_friction,
             Self::ImpactStep => engine.dt_s,
             Self::Speed => 1.0,
-            Self::Restitution => caster_harness::scene::DEFAULT_RESTITUTION,
+            Self::Restitution => caster_registry::scene::DEFAULT_RESTITUTION,
             Self::BumperHeight => robot.bumper_contact_height_m(),
             Self::PlatformComHeight => robot.platform_height_m() + robot.platform_com_offset_m(),
         }

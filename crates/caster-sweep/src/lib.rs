@@ -29,7 +29,7 @@ mod run;
 pub mod sensitivity;
 mod shard;
 
-use caster_harness::scene::SceneError;
+use caster_registry::scene::SceneError;
 
 pub use axis::Axis;
 pub use column::{COLUMN_COUNT, COLUMNS, Column};
@@ -68,7 +68,7 @@ pub fn fingerprint(text: &str) -> String {
 /// Every `*.toml` sweep directly in `dir`, sorted.
 ///
 /// # Errors
-/// As [`caster_harness::scene_files`].
+/// As [`caster_registry::scene_files`].
 pub fn sweep_files(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, SceneError> {
-    caster_harness::scene_files(dir)
+    caster_registry::scene_files(dir)
 }

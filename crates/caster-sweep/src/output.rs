@@ -51,7 +51,7 @@ fn free_root(plan: &SweepPlan) -> bool {
 }
 
 fn engine_bounces(plan: &SweepPlan) -> bool {
-    plan.sweep.wall.restitution_mode == Some(caster_harness::RestitutionMode::Engine)
+    plan.sweep.wall.restitution_mode == Some(caster_registry::RestitutionMode::Engine)
 }
 
 /// The metrics drawn as heat maps and in the recording.

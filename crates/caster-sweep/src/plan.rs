@@ -1,11 +1,11 @@
 //! A checked sweep: the file parsed, every axis resolved and checked
 //! against its input's domain, the points numbered.
 
-use caster_harness::scene::{
+use caster_model::RobotParams;
+use caster_registry::scene::{
     Approach, RestitutionMode, Scene, SceneError, Wall, check_robot_and_engine, error_at,
     parse_located,
 };
-use caster_model::RobotParams;
 use caster_sim::{EngineSettings, RootMode};
 
 use crate::point::SplitMix64;
@@ -84,7 +84,7 @@ impl SweepPlan {
         Self::from_toml_str(
             &text,
             &path.display().to_string(),
-            &caster_harness::scene_id(path),
+            &caster_registry::scene_id(path),
         )
     }
 

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use caster_harness::RestCache;
+use caster_registry::{RapierMultibody, RestCache};
 
 use crate::error::SweepError;
 use crate::eval::csv_header;
@@ -220,7 +220,7 @@ fn work(
     opts: &RunOptions<'_>,
     done: &[bool],
     cursor: &AtomicU64,
-    cache: &RestCache,
+    cache: &RestCache<RapierMultibody>,
     tx: &std::sync::mpsc::Sender<Row>,
 ) {
     let (shard, group) = (opts.shard, plan.group_size());
@@ -303,7 +303,7 @@ pub fn run_sweep(
     let resumed = rows.len() as u64;
     let mut journal = Journal::open(&path, good_len, plan, opts.shard)?;
     // each thread works through one group at a time: one robot per thread
-    let cache = RestCache::new(2 * opts.threads.max(1) + 2);
+    let cache = RestCache::<RapierMultibody>::for_subject(2 * opts.threads.max(1) + 2);
     let cursor = AtomicU64::new(0);
     let (mut evaluated, mut io_error) = (0, None);
     progress(resumed, size, 0);

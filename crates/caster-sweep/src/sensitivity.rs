@@ -3,8 +3,9 @@
 
 use caster_sim::RootMode;
 
-use caster_harness::validation::{ErrorStats, SubjectFilter, run_subjects, stats};
-use caster_harness::{RestitutionMode, Scene, SceneReport};
+use caster_registry::validation::{ErrorStats, stats};
+use caster_registry::{RestitutionMode, Scene, SceneReport};
+use caster_registry::{SubjectFilter, run_subjects};
 
 /// One engine setting changed (or none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,7 +81,7 @@ impl Change {
                 | Self::MujocoImpratio(_)
                 | Self::MujocoNoslipIterations(_)
         );
-        let mujoco = subject == caster_harness::MUJOCO_NAME;
+        let mujoco = subject == caster_registry::MUJOCO_NAME;
         if mujoco { !rapier_solver } else { !mujoco_only }
     }
 
@@ -176,7 +177,7 @@ pub struct SensitivityRow {
 }
 
 /// Run every scene under every variation on `subject` (a name of
-/// `caster_harness::SUBJECTS`), on the scenes that select it.
+/// `caster_registry::SUBJECTS`), on the scenes that select it.
 #[must_use]
 pub fn study(
     scenes: &[(String, Scene)],
@@ -259,7 +260,7 @@ mod tests {
         let rapier = variations_for("rapier-multibody");
         assert_eq!(rapier.len(), all - 9);
         assert!(rapier.iter().all(|v| !v.label.starts_with("mujoco.")));
-        let mujoco = variations_for(caster_harness::MUJOCO_NAME);
+        let mujoco = variations_for(caster_registry::MUJOCO_NAME);
         assert_eq!(mujoco.len(), all - 9);
         assert!(mujoco.iter().all(|v| !v.label.starts_with("substeps")));
         assert_eq!(

@@ -7,13 +7,13 @@
 
 use std::path::Path;
 
-use caster_harness::{SubjectFilter, load_scenes, run_subjects};
+use caster_registry::{SubjectFilter, load_scenes, run_subjects};
 use caster_sweep::frontier::{
     FRONTIER_SCENES, FRONTIER_WORST_TARGET, FrontierError, coarsest_accurate, frontier,
     frontier_scenes, to_csv, to_markdown,
 };
 
-fn scenes() -> Vec<(String, caster_harness::Scene)> {
+fn scenes() -> Vec<(String, caster_registry::Scene)> {
     let all = load_scenes(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")).unwrap();
     frontier_scenes(&all).unwrap()
 }
@@ -31,7 +31,7 @@ fn the_twelve_scenes_are_shipped_and_a_missing_one_is_named() {
 fn a_point_is_its_scenes_reports() {
     let two: Vec<_> = scenes().into_iter().take(2).collect();
     let points = frontier(&two, &[2.5e-4], 1);
-    assert_eq!(points.len(), caster_harness::subjects().len());
+    assert_eq!(points.len(), caster_registry::subjects().len());
     let reports = run_subjects(&two, 1, SubjectFilter::All);
     for p in &points {
         let mine: Vec<f64> = reports

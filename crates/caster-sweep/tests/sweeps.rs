@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use caster_harness::{RestCache, Scene, run_scene};
+use caster_registry::{RapierMultibody, RestCache, Scene, run_scene};
 use caster_sweep::{
     Column, JOURNAL_FILE, RunOptions, Shard, Status, SweepPlan, merge_outputs, run_sweep,
     write_outputs,
@@ -492,9 +492,9 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
         assert!(report.passed, "{:?}", report.failures);
     }
     // a cache shared by the group's points: one settle per configuration
-    let cache = RestCache::new(4);
+    let cache = RestCache::<RapierMultibody>::for_subject(4);
     for i in 0..4 {
-        let _ = caster_harness::run_scene_cached("p", &p.scene_at(&p.point(i)), &cache);
+        let _ = caster_registry::run_scene_cached("p", &p.scene_at(&p.point(i)), &cache);
     }
     assert_eq!((cache.misses(), cache.hits()), (2, 2));
 }

@@ -5,7 +5,7 @@
 //! conventions (Z up, a `sim_time` timeline and a `step` sequence, named
 //! plots under `plots/`, a default blueprint shipped inside the recording);
 //! [`SceneRecorder`] observes a wall-collision scene
-//! ([`caster_harness::SceneObserver`]) and logs the robot in 3D, the contact
+//! ([`caster_registry::SceneObserver`]) and logs the robot in 3D, the contact
 //! and the impulses (simulated and predicted side by side), the time series
 //! and the verdict. Trajectory and sweep runs use [`Recorder`] directly.
 //!

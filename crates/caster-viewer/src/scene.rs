@@ -1,10 +1,10 @@
 //! Recording a wall-collision scene: [`SceneRecorder`] observes the run
-//! (a [`caster_harness::SceneObserver`]) and logs the robot in 3D, the
+//! (a [`caster_registry::SceneObserver`]) and logs the robot in 3D, the
 //! contact and the impulses, the time series and the verdict.
 
 use std::path::{Path, PathBuf};
 
-use caster_harness::{
+use caster_registry::{
     DrawnSubject, ForSubject, NoObserver, Phase, RapierMultibody, Scene, SceneObserver,
     SceneReport, StepRecord, Subject, WallGeometry, run_scene_on,
 };
@@ -37,7 +37,7 @@ fn pose_transform(pose: &caster_sim::Pose) -> rerun::Transform3D {
 }
 
 /// Records one wall-collision scene: attach it to
-/// [`caster_harness::run_scene_observed`].
+/// [`caster_registry::run_scene_observed`].
 #[derive(Debug)]
 pub struct SceneRecorder {
     rec: Recorder,
@@ -395,7 +395,7 @@ impl SceneRecorder {
     fn log_spatial<S: DrawnSubject>(
         &mut self,
         robot: &S,
-        s: &caster_harness::spatial::SpatialPrediction,
+        s: &caster_registry::spatial::SpatialPrediction,
         rel: Option<f64>,
     ) -> Result<(), ViewerError> {
         let i = &s.impact;

@@ -15,7 +15,7 @@ use std::os::unix::process::CommandExt;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use caster_harness::Scene;
+use caster_registry::Scene;
 use caster_viewer::{Sink, record_scene};
 use rerun::log::Chunk;
 

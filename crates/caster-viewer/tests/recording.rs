@@ -5,7 +5,7 @@
 
 use std::collections::BTreeSet;
 
-use caster_harness::{Scene, run_scene_observed};
+use caster_registry::{Scene, run_scene_observed};
 use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene};
 use rerun::log::{Chunk, LogMsg};
 

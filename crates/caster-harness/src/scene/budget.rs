@@ -11,8 +11,8 @@
 //! (4 × (1 + 4) = 20 iterations) takes 65 µs, so an iteration costs about
 //! 3.3 µs and [`MAX_SCENE_ITERATIONS`] is about a minute of work.
 
-use caster_sim::EngineSettings;
-use caster_sim::steps::{steps_in, steps_within};
+use caster_subject::EngineSettings;
+use caster_subject::steps::{steps_in, steps_within};
 
 use super::{RunLimits, Start};
 

@@ -2,7 +2,7 @@
 //! table, its defaults and its checks against the engine settings (the
 //! bounds and the work budget are in [`super::budget`]).
 
-use caster_sim::EngineSettings;
+use caster_subject::EngineSettings;
 use serde::{Deserialize, Serialize};
 
 use super::budget;
@@ -96,7 +96,7 @@ impl RunLimits {
     /// and time limit within their bounds ([`budget::MAX_SETTLE_S`],
     /// [`budget::MAX_TIME_LIMIT_S`]), settling keys only when the robot
     /// settles (a placed scene would silently ignore them), cylinder wheels
-    /// never placed (`caster_sim::PLACE_CYLINDER`), and the scene's worst
+    /// never placed (`caster_subject::PLACE_CYLINDER`), and the scene's worst
     /// case within its work budget ([`budget::Work::check`]).
     ///
     /// # Errors
@@ -118,7 +118,7 @@ impl RunLimits {
             (
                 "settle_dt_s",
                 self.settle_dt_s,
-                caster_sim::settings::MAX_DT_S,
+                caster_subject::settings::MAX_DT_S,
             ),
             (
                 "time_limit_s",
@@ -150,7 +150,7 @@ impl RunLimits {
         if self.start == Start::Settle {
             return Ok(());
         }
-        if engine.wheel_shape == caster_sim::WheelShape::Cylinder {
+        if engine.wheel_shape == caster_subject::WheelShape::Cylinder {
             return Err(error_at(
                 text,
                 origin,
@@ -158,7 +158,7 @@ impl RunLimits {
                 "wheel_shape",
                 format!(
                     "engine.wheel_shape = \"cylinder\": {}",
-                    caster_sim::PLACE_CYLINDER
+                    caster_subject::PLACE_CYLINDER
                 ),
             ));
         }

@@ -11,9 +11,9 @@ use std::path::Path;
 
 use caster_model::RobotParams;
 use caster_model::planar::rotate;
-use caster_mujoco::MujocoSettings;
-use caster_sim::EngineSettings;
-use caster_sim::bumper::{Bumper, TouchError, WallTouch};
+use caster_subject::EngineSettings;
+use caster_subject::MujocoSettings;
+use caster_subject::bumper::{Bumper, TouchError, WallTouch};
 use serde::{Deserialize, Serialize};
 
 pub use limits::{DEFAULT_SETTLE_DT_S, DEFAULT_SETTLE_S, RunLimits, Start};
@@ -83,7 +83,7 @@ pub fn normal_in_body(direction_deg: f64, incidence_deg: f64) -> [f64; 2] {
 /// Where a wall of inward normal `normal_in_body` first touches the bumper
 /// a robot built from `robot` and `engine` carries at `bumper_offset_m`:
 /// parry's contact query against the wall's half-space
-/// ([`caster_sim::Bumper::wall_touch`]), the same bumper every subject builds.
+/// ([`caster_subject::Bumper::wall_touch`]), the same bumper every subject builds.
 ///
 /// # Errors
 /// The bumper's shape cannot be built, or the wall would meet a whole edge.
@@ -102,7 +102,7 @@ pub fn wall_touch(
 pub enum BumperError {
     /// The bumper's setting does not fit the robot.
     #[error("engine.{} = {}: expected {}", .0.field, .0.value, .0.expected)]
-    Shape(#[from] caster_sim::SettingsError),
+    Shape(#[from] caster_subject::SettingsError),
     /// The wall would meet an edge, or parry found no contact.
     #[error(transparent)]
     Touch(#[from] TouchError),

@@ -262,16 +262,3 @@ impl SimRobot {
         }
     }
 }
-
-/// Contact coefficients of a wall.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WallMaterial {
-    /// Restitution coefficient.
-    pub restitution: f64,
-    /// How the wall's and the bumper's restitution combine.
-    pub restitution_combine: crate::settings::CombineRule,
-    /// Friction coefficient.
-    pub friction: f64,
-    /// How the wall's and the bumper's friction combine.
-    pub friction_combine: crate::settings::CombineRule,
-}

@@ -24,7 +24,7 @@ use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 use crate::bumper::Bumper;
-use crate::settings::{EngineSettings, Joints, RootMode, SettingsError, WheelShape};
+use crate::settings::{EngineSettings, Joints, RootMode, WheelShape};
 
 mod build;
 mod drive;
@@ -33,12 +33,13 @@ mod read;
 mod record;
 mod rest;
 
-pub use drive::WallMaterial;
+pub use caster_subject::{
+    ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,
+    SimError, SimState, StateReads, WallMaterial,
+};
 pub use impulse::IMPULSE_REST_SETTLE_S;
 pub use record::{EngineRecord, RAPIER_VERSION};
-pub use rest::{
-    PLACE_CYLINDER, REST_BALANCE_TOL, REST_WARM_START_STEPS, RestContact, RestFailure, RestRecord,
-};
+pub use rest::{REST_BALANCE_TOL, REST_WARM_START_STEPS};
 
 /// Collision group of the ground.
 const GROUND_GROUP: Group = Group::GROUP_1;
@@ -49,50 +50,6 @@ const WHEEL_GROUP: Group = Group::GROUP_3;
 /// Collision group of the bumper.
 const BUMPER_GROUP: Group = Group::GROUP_4;
 
-/// What can go wrong building or driving the simulated robot.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SimError {
-    /// Robot parameters out of range.
-    #[error(transparent)]
-    Params(#[from] caster_model::ParamsError),
-    /// Engine settings out of range.
-    #[error(transparent)]
-    Settings(#[from] SettingsError),
-    /// Rapier refused a joint (it would close a loop).
-    #[error("rapier refused the multibody joint {0}")]
-    Joint(&'static str),
-    /// An engine refused the robot's file (the loader's own message).
-    #[error("the engine refused the robot: {0}")]
-    Load(String),
-    /// A child-process subject's adapter failed (it timed out, exited,
-    /// wrote what is not the protocol, or refused a request): the
-    /// protocol's message, with the child's last stderr lines.
-    #[error("the child-process subject failed: {0}")]
-    Process(String),
-    /// The robot cannot be placed at rest where it stands.
-    #[error("cannot place the robot at rest: {0}")]
-    Rest(RestFailure),
-    /// The simulation produced a non-finite number.
-    #[error("the simulation diverged at t = {time_s} s: {what} is not finite")]
-    Diverged {
-        /// Simulated time.
-        time_s: f64,
-        /// Which quantity.
-        what: &'static str,
-    },
-}
-
-/// Where the robot starts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Placement {
-    /// Platform centre `C` in the world, (m).
-    pub position_m: [f64; 2],
-    /// Platform heading `β` (rad).
-    pub heading_rad: f64,
-    /// Steering angles `φ` (rad).
-    pub phi_rad: [f64; CHAINS],
-}
-
 /// Indices into the multibody's generalized velocity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct DofLayout {
@@ -100,118 +57,6 @@ struct DofLayout {
     platform: usize,
     steer: [usize; CHAINS],
     spin: [usize; CHAINS],
-}
-
-/// One chain's state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ChainState {
-    /// Steering angle `φ` (rad, accumulated, not wrapped).
-    pub phi_rad: f64,
-    /// `η̇ = ω − φ̇` (rad/s).
-    pub eta_dot: f64,
-    /// Wheel spin rate `θ̇` (rad/s).
-    pub theta_dot: f64,
-    /// Steering rate `φ̇` (rad/s).
-    pub phi_dot: f64,
-}
-
-/// The state read back from the engine.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SimState {
-    /// Simulated time (s).
-    pub time_s: f64,
-    /// Platform centre in the world `(x, y, z)` (m).
-    pub position_m: [f64; 3],
-    /// Platform heading `β` (rad).
-    pub heading_rad: f64,
-    /// Platform twist `(v_x, v_y, ω)`, body frame, from the generalized velocities.
-    pub twist_in_body: [f64; 3],
-    /// Platform vertical velocity (m/s).
-    pub vertical_velocity_m_per_s: f64,
-    /// Each chain.
-    pub chains: [ChainState; CHAINS],
-    /// All 12 generalized velocities in the spatial model's coordinates
-    /// ([`SimRobot::spatial_velocity`]).
-    pub spatial_velocity: [f64; 12],
-}
-
-/// What an engine reads of its robot, from which [`SimState`] follows.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StateReads {
-    /// Simulated time (s).
-    pub time_s: f64,
-    /// Platform centre `C` in the world (m).
-    pub position_m: [f64; 3],
-    /// Platform heading `β` (rad).
-    pub heading_rad: f64,
-    /// Velocity of `C`, world frame (m/s).
-    pub velocity_of_c_in_world: [f64; 3],
-    /// Platform angular velocity, world frame (rad/s).
-    pub angular_velocity_in_world: [f64; 3],
-    /// Steering angles `φ` (rad).
-    pub phi_rad: [f64; CHAINS],
-    /// The 12 spatial velocities (platform body frame, then `φ̇`, `θ̇`).
-    pub spatial_velocity: [f64; 12],
-}
-
-impl SimState {
-    /// The state from an engine's reads: the planar twist is `C`'s velocity
-    /// turned into the heading's frame and the yaw rate; each chain's
-    /// `η̇ = ω − φ̇` (every subject reads its state this way).
-    #[must_use]
-    pub fn from_reads(r: &StateReads) -> Self {
-        let (s, c) = r.heading_rad.sin_cos();
-        let [vx, vy, vz] = r.velocity_of_c_in_world;
-        let twist = [
-            c * vx + s * vy,
-            -s * vx + c * vy,
-            r.angular_velocity_in_world[2],
-        ];
-        let nu = r.spatial_velocity;
-        let chains = std::array::from_fn(|i| ChainState {
-            phi_rad: r.phi_rad[i],
-            eta_dot: twist[2] - nu[6 + i],
-            theta_dot: nu[9 + i],
-            phi_dot: nu[6 + i],
-        });
-        Self {
-            time_s: r.time_s,
-            position_m: r.position_m,
-            heading_rad: r.heading_rad,
-            twist_in_body: twist,
-            vertical_velocity_m_per_s: vz,
-            chains,
-            spatial_velocity: nu,
-        }
-    }
-}
-
-/// Normal and tangential impulse of one step between two colliders.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PairImpulse {
-    /// Sum of the normal impulses (N·s, ≥ 0).
-    pub normal_n_s: f64,
-    /// The impulse on the first collider's body, world frame (N·s), normal part.
-    pub normal_on_first_in_world: [f64; 3],
-    /// Sum of the magnitudes of the tangential (friction) impulses (N·s).
-    pub tangential_n_s: f64,
-    /// Number of contact points that carried impulse.
-    pub points: usize,
-}
-
-/// Impulses on several colliders of one body against the same other (a
-/// bumper made of several parts against a wall) add up.
-impl std::iter::Sum for PairImpulse {
-    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
-        iter.fold(Self::default(), |a, b| Self {
-            normal_n_s: a.normal_n_s + b.normal_n_s,
-            normal_on_first_in_world: std::array::from_fn(|k| {
-                a.normal_on_first_in_world[k] + b.normal_on_first_in_world[k]
-            }),
-            tangential_n_s: a.tangential_n_s + b.tangential_n_s,
-            points: a.points + b.points,
-        })
-    }
 }
 
 /// The robot in a Rapier world.
@@ -434,5 +279,23 @@ impl SimRobot {
                 .expect("link in multibody");
             self.phi0_rad[i] + mb.link(id).expect("link exists").joint().coords()[3]
         })
+    }
+}
+
+/// A combine rule in Rapier's terms.
+pub(crate) trait ToRapier {
+    /// Rapier's rule of the same name.
+    fn to_rapier(self) -> CoefficientCombineRule;
+}
+
+impl ToRapier for crate::settings::CombineRule {
+    fn to_rapier(self) -> CoefficientCombineRule {
+        use crate::settings::CombineRule as R;
+        match self {
+            R::Average => CoefficientCombineRule::Average,
+            R::Min => CoefficientCombineRule::Min,
+            R::Multiply => CoefficientCombineRule::Multiply,
+            R::Max => CoefficientCombineRule::Max,
+        }
     }
 }

@@ -57,58 +57,6 @@ pub const REST_BALANCE_TOL: f64 = 1e-8;
 /// a 0.3 s settle is still 2e-7 m off (`tests/rest.rs` checks the bounds).
 pub const REST_WARM_START_STEPS: usize = 4;
 
-/// Why cylinder wheels are not placed: Rapier gives a lying cylinder three
-/// contact points along its lowest line, off the vertical below the axle,
-/// sharing the load unevenly; this model of the rest state does not cover
-/// them.
-pub const PLACE_CYLINDER: &str = "placement models ball wheels; a cylinder's line contact is not modelled: let the robot settle instead (run.start = \"settle\")";
-
-/// Why a robot cannot be placed at rest.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum RestFailure {
-    /// Cylinder wheels: their line contact is not modelled ([`PLACE_CYLINDER`]).
-    #[error("{PLACE_CYLINDER}")]
-    CylinderWheels,
-    /// The engine's generalized mass matrix cannot be inverted.
-    #[error("the mass matrix is singular")]
-    SingularMass,
-    /// The rest equations have no unique solution (e.g. collinear wheels).
-    #[error("the wheels cannot support the robot (singular support)")]
-    SingularSupport,
-    /// A wheel's load came out negative or not a number.
-    #[error("a wheel would have to pull on the ground")]
-    WheelPulls,
-    /// Gravity does work on a coordinate the wheels cannot balance.
-    #[error("the weight is not balanced by the wheels alone")]
-    Unbalanced,
-}
-
-/// One ground contact point at rest.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct RestContact {
-    /// The wheel it belongs to.
-    pub wheel: usize,
-    /// Normal force it carries (N).
-    pub normal_force_n: f64,
-    /// Its penetration into the ground (m, positive in penetration).
-    pub penetration_m: f64,
-    /// The engine's projected mass at the point, `1/(J M⁻¹ Jᵀ)` (kg).
-    pub projected_mass_kg: f64,
-}
-
-/// What placing at rest computed: recorded with the scene.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct RestRecord {
-    /// The contact points, wheel by wheel.
-    pub contacts: Vec<RestContact>,
-    /// How far the platform was lowered from the touching pose (m).
-    pub platform_drop_m: f64,
-    /// Roll and pitch it was turned by (rad; zero with the root held level).
-    pub platform_tilt_rad: [f64; 2],
-    /// Steps taken at rest afterwards for the warm start.
-    pub warm_start_steps: usize,
-}
-
 /// The solution of the rest equations.
 struct Rest {
     /// Normal force at each point (N).

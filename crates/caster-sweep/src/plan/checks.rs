@@ -187,7 +187,7 @@ pub(super) fn check_sweep_work(
     at: &At<'_>,
 ) -> Result<(), SceneError> {
     let worst = worst_engine(&sweep.engine, axes);
-    match caster_harness::scene::budget::Work::of(&sweep.run, &worst).check() {
+    match caster_registry::scene::budget::Work::of(&sweep.run, &worst).check() {
         Ok(()) => Ok(()),
         Err(over) => Err(at(
             "axes",

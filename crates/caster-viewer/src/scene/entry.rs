@@ -19,15 +19,15 @@ pub fn record_scene(
     match Recorder::open(id, &format!("{scene:?}"), sink) {
         Ok(rec) => {
             let mut observer = SceneRecorder::new(rec, extra_time_s);
-            let report = caster_harness::run_scene_observed(id, scene, &mut observer);
+            let report = caster_registry::run_scene_observed(id, scene, &mut observer);
             (report, observer.close())
         }
-        Err(e) => (caster_harness::run_scene(id, scene), Err(e)),
+        Err(e) => (caster_registry::run_scene(id, scene), Err(e)),
     }
 }
 
 /// [`record_scene`] on the subject named `subject` (one of
-/// [`caster_harness::SUBJECTS`]; an unknown name records the multibody).
+/// [`caster_registry::SUBJECTS`]; an unknown name records the multibody).
 /// The recording is named by [`subject_recording_name`].
 pub fn record_scene_on(
     id: &str,
@@ -47,10 +47,10 @@ pub fn record_scene_on(
         sink,
         extra_time_s,
     };
-    caster_harness::with_subject(subject, job)
+    caster_registry::with_subject(subject, job)
 }
 
-/// One scene recorded on the subject [`caster_harness::with_subject`] names.
+/// One scene recorded on the subject [`caster_registry::with_subject`] names.
 struct Record<'a> {
     id: &'a str,
     scene: &'a Scene,

@@ -3,10 +3,12 @@
 //! ([`with_subject`]), which are judged and why the others are not, and
 //! the list `caster subject list` prints.
 
-use crate::engine::{
-    DrawnSubject, EngineBounce, MUJOCO_NAME, RapierImpulseJoints, RapierMultibody, RapierUrdfF32,
-    Subject,
-};
+use caster_mujoco::MUJOCO_NAME;
+use caster_sim::{RapierImpulseJoints, RapierMultibody};
+use caster_sim_f32::RapierUrdfF32;
+use caster_subject::{DrawnSubject, EngineBounce, Subject, SubjectFacts};
+
+use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 
 /// Every subject the harness knows, built or not, available or not.
 pub const KNOWN_SUBJECTS: [&str; 5] = [
@@ -14,7 +16,7 @@ pub const KNOWN_SUBJECTS: [&str; 5] = [
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
     MUJOCO_NAME,
-    crate::process::BULLET_NAME,
+    BULLET_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -35,11 +37,11 @@ pub const SUBJECTS: [&str; 4] = [
 ];
 
 /// The child-process subjects the harness knows (available or not).
-pub const PROCESS_SUBJECTS: [&str; 1] = [crate::process::BULLET_NAME];
+pub const PROCESS_SUBJECTS: [&str; 1] = [BULLET_NAME];
 
 /// Every subject that can run here, in the order runs use: the built
 /// in-process ones ([`SUBJECTS`]), then each child-process subject whose
-/// adapter answered its handshake ([`crate::process::availability`],
+/// adapter answered its handshake ([`crate::bullet::availability`],
 /// found once per process).
 #[must_use]
 pub fn subjects() -> Vec<&'static str> {
@@ -47,7 +49,7 @@ pub fn subjects() -> Vec<&'static str> {
     out.extend(
         PROCESS_SUBJECTS
             .iter()
-            .filter(|s| matches!(crate::process::availability(s), Some(Ok(_)))),
+            .filter(|s| matches!(crate::bullet::availability(s), Some(Ok(_)))),
     );
     out
 }
@@ -82,9 +84,9 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                         Err("not built: build with `--features mujoco` after `scripts/install-mujoco.sh`".to_owned())
                     },
                 ),
-                _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {
+                _ if PROCESS_SUBJECTS.contains(&name) => match crate::bullet::availability(name) {
                     Some(Ok(engine)) => (engine, Ok("child process (docs/subject-protocol.md)".to_owned())),
-                    Some(Err(why)) => (format!("pybullet {}", crate::process::PYBULLET_VERSION), Err(why)),
+                    Some(Err(why)) => (format!("pybullet {}", PYBULLET_VERSION), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
                 RapierUrdfF32::NAME => (format!("{rapier} (f32, from the URDF)"), Ok("in process".to_owned())),
@@ -115,10 +117,10 @@ pub trait ForSubject {
 pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     #[cfg(feature = "mujoco")]
     if name == MUJOCO_NAME {
-        return f.run::<crate::mujoco::Mujoco>();
+        return f.run::<caster_mujoco::Mujoco>();
     }
-    if name == crate::process::BULLET_NAME {
-        return f.run::<crate::process::Bullet>();
+    if name == BULLET_NAME {
+        return f.run::<Bullet>();
     }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()
@@ -129,46 +131,95 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
 }
 
+/// The facts of the subject named `name` ([`with_subject`]'s pick; any
+/// other name is the multibody's). Known whether or not it is built: an
+/// unbuilt MuJoCo is the multibody's type here, so its facts are its own.
+#[must_use]
+pub fn facts_of(name: &str) -> SubjectFacts {
+    /// The facts of the subject [`with_subject`] picks.
+    struct FactsOf;
+    impl ForSubject for FactsOf {
+        type Out = SubjectFacts;
+        fn run<S: DrawnSubject + 'static>(self) -> SubjectFacts {
+            SubjectFacts::of::<S>()
+        }
+    }
+    if name == MUJOCO_NAME && !SUBJECTS.contains(&MUJOCO_NAME) {
+        return MUJOCO_FACTS;
+    }
+    with_subject(name, FactsOf)
+}
+
+/// The MuJoCo subject's facts, for a build without it (its reports can
+/// still be read, and its snapshots recognised); a test checks them
+/// against the built subject's.
+const MUJOCO_FACTS: SubjectFacts = SubjectFacts {
+    name: MUJOCO_NAME,
+    engine_bounce: EngineBounce::Exact,
+    judged: false,
+    measured_because: Some(caster_mujoco::MUJOCO_MEASURED_BECAUSE),
+};
+
+/// Every known subject's facts, in [`KNOWN_SUBJECTS`] order: what the
+/// harness's summaries and tables take.
+#[must_use]
+pub fn known_facts() -> Vec<SubjectFacts> {
+    KNOWN_SUBJECTS.iter().map(|n| facts_of(n)).collect()
+}
+
 /// What the subject named `name` has its own bounce judged against
 /// ([`Subject::ENGINE_BOUNCE`]; any other name is the multibody's).
 #[must_use]
 pub fn engine_bounce_of(name: &str) -> EngineBounce {
-    /// The constant of the subject [`with_subject`] picks.
-    struct BounceOf;
-    impl ForSubject for BounceOf {
-        type Out = EngineBounce;
-        fn run<S: DrawnSubject + 'static>(self) -> EngineBounce {
-            S::ENGINE_BOUNCE
-        }
-    }
-    with_subject(name, BounceOf)
+    facts_of(name).engine_bounce
 }
 
-/// Whether a subject's verdicts decide `caster validate`'s exit status.
-/// A measured subject runs every scene, is snapshotted, summarized and
-/// reported scene by scene with its failures, but a failure is its
-/// measured gap, not a broken build (`docs/engines.md` gives the cause).
+/// Whether a subject's verdicts decide `caster validate`'s exit status
+/// ([`Subject::JUDGED`]). A measured subject runs every scene, is
+/// snapshotted, summarized and reported scene by scene with its failures,
+/// but a failure is its measured gap, not a broken build
+/// (`docs/engines.md` gives the cause).
 #[must_use]
 pub fn is_judged(subject: &str) -> bool {
-    subject == RapierMultibody::NAME
+    KNOWN_SUBJECTS.contains(&subject) && facts_of(subject).judged
 }
 
-/// Why a measured subject is not judged, for reports.
+/// Why a measured subject is not judged, for reports
+/// ([`Subject::MEASURED_BECAUSE`]).
 #[must_use]
 pub fn measured_because(subject: &str) -> Option<&'static str> {
-    match subject {
-        RapierImpulseJoints::NAME => Some(
-            "measured, not judged: Rapier's impulse joints do not converge through the 0.05 kg steering link in a one-step impact (the wheels slide; the error moves from -20 % to +3 % with the solver's iterations; docs/engines.md)",
-        ),
-        MUJOCO_NAME => Some(
-            "measured, not judged: MuJoCo's contacts are soft and it has no coefficient of restitution (the bounce is a spring-damper whose damping ratio is mapped from e); docs/engines.md gives its gaps and their causes",
-        ),
-        crate::process::BULLET_NAME => Some(
-            "measured, not judged: Bullet runs as a child process (PyBullet 3.2.7); its rigid contacts are solved with position correction and a velocity-threshold restitution, and its gaps and their causes are in docs/engines.md",
-        ),
-        RapierUrdfF32::NAME => Some(
-            "measured, not judged: within every target on the shipped scenes (docs/engines.md), but only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's",
-        ),
-        _ => None,
+    if !KNOWN_SUBJECTS.contains(&subject) {
+        return None;
+    }
+    facts_of(subject).measured_because
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_known_subject_has_its_own_facts_and_only_the_multibody_is_judged() {
+        let facts = known_facts();
+        let names: Vec<&str> = facts.iter().map(|f| f.name).collect();
+        assert_eq!(names, KNOWN_SUBJECTS);
+        let judged: Vec<&str> = facts.iter().filter(|f| f.judged).map(|f| f.name).collect();
+        assert_eq!(judged, [RapierMultibody::NAME]);
+        for f in facts.iter().filter(|f| !f.judged) {
+            let why = f.measured_because.unwrap_or_default();
+            assert!(why.starts_with("measured, not judged"), "{}: {why}", f.name);
+        }
+    }
+
+    #[test]
+    fn a_name_outside_the_registry_is_neither_judged_nor_explained() {
+        assert!(!is_judged("no-such-engine"));
+        assert_eq!(measured_because("no-such-engine"), None);
+    }
+
+    #[cfg(feature = "mujoco")]
+    #[test]
+    fn mujoco_facts_known_without_the_engine_are_the_built_subjects() {
+        assert_eq!(MUJOCO_FACTS, SubjectFacts::of::<caster_mujoco::Mujoco>());
     }
 }

@@ -1,44 +1,30 @@
-//! The `mujoco` subject (cargo feature `mujoco`): the robot exported as
-//! MJCF and compiled by MuJoCo 3.17.0 (`caster-mujoco`), with MuJoCo's
-//! contact settings of the scene's `[mujoco]` table
-//! ([`caster_mujoco::MujocoSettings`], its defaults when left out).
+//! The robot of this crate as a subject of the engine boundary
+//! ([`caster_subject::Subject`]): `rapier-urdf-f32`, measured.
 
 use caster_model::RobotParams;
-use caster_mujoco::MujocoRobot;
-use caster_sim::{
-    CombineRule, PairImpulse, Pose, RestRecord, SimError, SimState, WallMaterial, WheelShape,
+use caster_subject::{
+    BuildSpec, CombineRule, DrawnSubject, EngineReport, PairImpulse, Pose, RestRecord, SimError,
+    SimState, Subject, WallMaterial, WheelShape,
 };
 
-use crate::engine::{BuildSpec, DrawnSubject, EngineBounce, MUJOCO_NAME, Subject};
-use crate::report::EngineReport;
+use crate::UrdfRobot;
 
-/// The robot in MuJoCo, with the wall it hits.
-///
-/// Re-making the model for the wall or a restitution cannot fail for a
-/// model that compiled (the sizes do not change); if it ever does, the
-/// error is kept and returned by the next [`Subject::step`], so a scene
-/// ends with it instead of running on without the change.
+/// The robot exported as URDF and loaded by `rapier3d-urdf` into Rapier's
+/// f32 build as a multibody (`caster-sim-f32`), with the wall it hits.
 #[derive(Debug, Clone)]
-pub struct Mujoco {
-    robot: MujocoRobot,
-    failed: Option<String>,
+pub struct RapierUrdfF32 {
+    robot: UrdfRobot,
 }
 
-impl Mujoco {
+impl RapierUrdfF32 {
     /// The engine's robot.
     #[must_use]
-    pub fn robot(&self) -> &MujocoRobot {
+    pub fn robot(&self) -> &UrdfRobot {
         &self.robot
-    }
-
-    fn keep(&mut self, result: Result<(), SimError>) {
-        if let Err(e) = result {
-            self.failed.get_or_insert_with(|| e.to_string());
-        }
     }
 }
 
-impl DrawnSubject for Mujoco {
+impl DrawnSubject for RapierUrdfF32 {
     fn params(&self) -> &RobotParams {
         self.robot.params()
     }
@@ -53,29 +39,20 @@ impl DrawnSubject for Mujoco {
     }
 }
 
-impl Subject for Mujoco {
-    const NAME: &'static str = MUJOCO_NAME;
-    const ENGINE_BOUNCE: EngineBounce = EngineBounce::Exact;
-    const ENGINE_BOUNCE_BY: &'static str =
-        "the engine (MuJoCo's wall contact, a spring-damper with the damping ratio mapped from e)";
+impl Subject for RapierUrdfF32 {
+    const NAME: &'static str = "rapier-urdf-f32";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: within every target on the shipped scenes (docs/engines.md), but only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's";
 
     fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
-        let robot = MujocoRobot::build(
+        let robot = UrdfRobot::build(
             spec.robot,
             spec.settings,
             spec.placement,
             spec.bumper_offset_m,
-            spec.mujoco,
         )?;
-        Ok(Self {
-            robot,
-            failed: None,
-        })
+        Ok(Self { robot })
     }
     fn step(&mut self) -> Result<(), SimError> {
-        if let Some(e) = self.failed.take() {
-            return Err(SimError::Load(e));
-        }
         self.robot.step()
     }
     fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
@@ -103,12 +80,10 @@ impl Subject for Mujoco {
         self.robot.bumper_radius_m()
     }
     fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
-        let result = self.robot.set_bumper_restitution(restitution, combine);
-        self.keep(result);
+        self.robot.set_bumper_restitution(restitution, combine);
     }
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
-        let result = self.robot.add_wall(point_m, normal_in_world, material);
-        self.keep(result);
+        self.robot.add_wall(point_m, normal_in_world, material);
     }
     fn wall_impulse(&self) -> PairImpulse {
         self.robot.wall_impulse()
@@ -120,6 +95,6 @@ impl Subject for Mujoco {
         self.robot.push_platform(impulse_in_world, point_in_world);
     }
     fn engine_record(&self) -> EngineReport {
-        EngineReport::Mujoco(self.robot.engine_record())
+        EngineReport::of(&self.robot.engine_record())
     }
 }

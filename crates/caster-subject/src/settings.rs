@@ -97,7 +97,7 @@ pub enum WheelShape {
 
 /// The bumper's outline seen from above: the `[engine] bumper` key. Either
 /// shape touches only walls, at the bumper height, and contains the ball of
-/// [`crate::SimRobot::bumper_radius`] (so no wheel or link reaches a wall
+/// `caster-sim`'s `SimRobot::bumper_radius` (so no wheel or link reaches a wall
 /// first); `docs/engines.md`, "The bumper".
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
@@ -167,16 +167,6 @@ impl CombineRule {
     #[must_use]
     pub fn of_equal(self, x: f64) -> f64 {
         self.combine(x, x)
-    }
-
-    pub(crate) fn to_rapier(self) -> rapier3d_f64::prelude::CoefficientCombineRule {
-        use rapier3d_f64::prelude::CoefficientCombineRule as C;
-        match self {
-            Self::Average => C::Average,
-            Self::Min => C::Min,
-            Self::Multiply => C::Multiply,
-            Self::Max => C::Max,
-        }
     }
 }
 

@@ -1,27 +1,39 @@
-//! Child-process subjects: an engine the harness cannot link, run as an
-//! adapter process that speaks the subject protocol
-//! (`docs/subject-protocol.md`, `caster-process`). A subject is an
+//! Child-process subjects as subjects of the engine boundary: an engine
+//! the harness cannot link, run as an adapter process that speaks the
+//! subject protocol (`docs/subject-protocol.md`). A subject is an
 //! [`Adapter`] (its name and how to start it); [`ProcessSubject`] is the
-//! engine boundary for any of them. The first is [`Bullet`]: PyBullet
-//! 3.2.7 through `adapters/bullet/caster_bullet.py`.
+//! [`Subject`] for any of them. The first is Bullet (PyBullet 3.2.7
+//! through `adapters/bullet/caster_bullet.py`), declared in the registry.
 //!
 //! Whether a child-process subject is available is known only at run
-//! time (its interpreter and engine may be missing): [`availability`]
+//! time (its interpreter and engine may be missing): [`availability_of`]
 //! starts the adapter once and keeps its handshake or the reason it failed.
 
 use std::marker::PhantomData;
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use caster_model::RobotParams;
-pub use caster_process::ProcessRecord;
-use caster_process::{AdapterCommand, Connection, ProcessRobot};
-use caster_sim::{
-    CombineRule, PairImpulse, Pose, RestRecord, SimError, SimState, WallMaterial, WheelShape,
+use caster_subject::{
+    BuildSpec, CombineRule, DrawnSubject, EngineBounce, EngineReport, PairImpulse, Pose,
+    RestRecord, SettingsRecord, SimError, SimState, Subject, WallMaterial, WheelShape,
 };
 
-use crate::engine::{BuildSpec, DrawnSubject, EngineBounce, Subject};
-use crate::report::EngineReport;
+use crate::{AdapterCommand, Connection, ProcessRecord, ProcessRobot};
+
+impl SettingsRecord for ProcessRecord {
+    fn headline(&self) -> String {
+        format!(
+            "{}: {} (child process, protocol {}, {})",
+            self.engine, self.version, self.protocol, self.adapter
+        )
+    }
+    fn headline_keys(&self) -> &'static [&'static str] {
+        &["engine", "version", "protocol", "adapter"]
+    }
+    fn root(&self) -> caster_subject::RootMode {
+        self.root
+    }
+}
 
 /// A child-process subject: its name and how its adapter starts.
 pub trait Adapter: Send + Sync + 'static {
@@ -29,6 +41,9 @@ pub trait Adapter: Send + Sync + 'static {
     const NAME: &'static str;
     /// Who bounces in engine mode, said plainly in every report.
     const ENGINE_BOUNCE_BY: &'static str;
+    /// Why it is measured, not judged (every child-process subject is).
+    const MEASURED_BECAUSE: &'static str =
+        "measured, not judged: a child-process subject (docs/subject-protocol.md)";
     /// The adapter's command line, or why it cannot be found here.
     ///
     /// # Errors
@@ -79,6 +94,7 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
     const NAME: &'static str = A::NAME;
     const ENGINE_BOUNCE: EngineBounce = EngineBounce::Exact;
     const ENGINE_BOUNCE_BY: &'static str = A::ENGINE_BOUNCE_BY;
+    const MEASURED_BECAUSE: &'static str = A::MEASURED_BECAUSE;
 
     fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
         let command = A::command().map_err(SimError::Process)?;
@@ -137,55 +153,7 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
         self.robot.push_platform(impulse_in_world, point_in_world);
     }
     fn engine_record(&self) -> EngineReport {
-        EngineReport::Process(self.robot.process_record())
-    }
-}
-
-/// The name of the Bullet subject.
-pub const BULLET_NAME: &str = "bullet";
-/// The PyBullet version the adapter is installed and measured at.
-pub const PYBULLET_VERSION: &str = "3.2.7";
-
-/// Bullet (PyBullet 3.2.7, Featherstone `btMultiBody`), through
-/// `adapters/bullet/caster_bullet.py`.
-#[derive(Debug, Clone, Copy)]
-pub struct BulletAdapter;
-
-/// The Bullet subject.
-pub type Bullet = ProcessSubject<BulletAdapter>;
-
-impl Adapter for BulletAdapter {
-    const NAME: &'static str = BULLET_NAME;
-    const ENGINE_BOUNCE_BY: &'static str = "the engine (Bullet's restitution: the wall's coefficient times the bumper's, a velocity target in the contact solve)";
-
-    /// `$CASTER_BULLET_PYTHON` (else `target/pybullet-3.2.7/bin/python`,
-    /// where `scripts/install-pybullet.sh` puts it) running
-    /// `$CASTER_BULLET_ADAPTER` (else the repository's
-    /// `adapters/bullet/caster_bullet.py`).
-    fn command() -> Result<AdapterCommand, String> {
-        let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-        let python = std::env::var_os("CASTER_BULLET_PYTHON").map_or_else(
-            || repo.join(format!("target/pybullet-{PYBULLET_VERSION}/bin/python")),
-            PathBuf::from,
-        );
-        let script = std::env::var_os("CASTER_BULLET_ADAPTER").map_or_else(
-            || repo.join("adapters/bullet/caster_bullet.py"),
-            PathBuf::from,
-        );
-        if !python.exists() {
-            return Err(format!(
-                "no Python with PyBullet {PYBULLET_VERSION} at {} (run scripts/install-pybullet.sh, or set CASTER_BULLET_PYTHON)",
-                python.display()
-            ));
-        }
-        if !script.exists() {
-            return Err(format!(
-                "no Bullet adapter at {} (set CASTER_BULLET_ADAPTER)",
-                script.display()
-            ));
-        }
-        let script = script.to_string_lossy().into_owned();
-        Ok(AdapterCommand::new(python, &["-u", &script]))
+        EngineReport::of(&self.robot.process_record())
     }
 }
 
@@ -201,19 +169,8 @@ pub fn availability_of<A: Adapter>(
         let command = A::command()?;
         let conn = Connection::start(&command).map_err(|e| e.to_string())?;
         let h = conn.hello().clone();
-        caster_process::pool::give_back(conn);
+        crate::pool::give_back(conn);
         Ok(format!("{} {}", h.engine, h.version))
     })
     .clone()
-}
-
-/// Whether the child-process subject called `name` can run here (`None`
-/// for a subject that is not a child process).
-#[must_use]
-pub fn availability(name: &str) -> Option<Result<String, String>> {
-    static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
-    match name {
-        BULLET_NAME => Some(availability_of::<BulletAdapter>(&BULLET)),
-        _ => None,
-    }
 }

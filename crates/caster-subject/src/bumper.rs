@@ -9,9 +9,9 @@
 
 use caster_model::RobotParams;
 use caster_model::kinematics::CHAINS;
-use rapier3d_f64::parry::query;
-use rapier3d_f64::parry::shape::HalfSpace;
-use rapier3d_f64::prelude::*;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query;
+use parry3d_f64::shape::{HalfSpace, SharedShape};
 
 use crate::settings::{BumperShape, EngineSettings, SettingsError};
 

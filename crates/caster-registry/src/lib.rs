@@ -1,0 +1,49 @@
+//! # caster-registry
+//!
+//! The subjects by name, in one place above the harness: every engine the
+//! project knows ([`KNOWN_SUBJECTS`]), which are built and which answer
+//! here ([`subjects`], [`subject_list`]), a name turned into its type
+//! ([`with_subject`]), whether each is judged and why not, and scenes run
+//! on subjects named at run time ([`run_subjects`], [`run_scene_as`]).
+//!
+//! The harness (`caster-harness`) runs a scene on any
+//! [`caster_subject::Subject`] and depends on no engine; each engine is a
+//! crate that implements the trait (`caster-sim`, `caster-sim-f32`,
+//! `caster-mujoco`, `caster-process` for child processes). This crate is
+//! where they meet. Adding an engine is a crate with a `Subject` (or, for
+//! an engine without Rust bindings, an adapter speaking the subject
+//! protocol and an [`caster_process::Adapter`] like [`bullet::BulletAdapter`]),
+//! and a line here; the harness does not change.
+//!
+//! Everything of the harness is re-exported, so that the tools above (the
+//! CLI, sweeps, the viewer, the reproduction) name one crate.
+#![warn(missing_docs)]
+
+pub mod bullet;
+pub mod registry;
+pub mod run;
+
+pub use caster_harness::*;
+pub use caster_mujoco::MUJOCO_NAME;
+#[cfg(feature = "mujoco")]
+pub use caster_mujoco::Mujoco;
+pub use caster_process::{Adapter, ProcessRecord, ProcessSubject};
+pub use caster_sim::{RapierImpulseJoints, RapierMultibody};
+pub use caster_sim_f32::RapierUrdfF32;
+
+pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
+pub use registry::{
+    ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
+    facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,
+};
+pub use run::{
+    SubjectFilter, run_scene, run_scene_as, run_scene_observed, run_scenes, run_subjects,
+    run_subjects_with,
+};
+
+/// The validation report of scene reports, summarized by the known
+/// subjects' facts ([`ValidationReport::new`] with [`known_facts`]).
+#[must_use]
+pub fn validation_report(scenes: Vec<SceneReport>) -> ValidationReport {
+    ValidationReport::new(scenes, &known_facts())
+}
