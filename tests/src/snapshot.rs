@@ -130,6 +130,9 @@ fn rest(t: &mut String, r: &SceneReport) {
         let loads: Vec<String> = p.contacts.iter().map(|c| rate(c.normal_force_n)).collect();
         let _ = writeln!(t, "  wheel_loads_n: [{}]", loads.join(", "));
         let _ = writeln!(t, "  platform_drop_m: {}", sig(p.platform_drop_m, 5, 1e-12));
+        if let Some(s) = p.settled_in_place_s {
+            let _ = writeln!(t, "  settled_in_place_s: {}", sig(s, 5, 1e-12));
+        }
     }
 }
 

@@ -135,14 +135,25 @@ pub fn table(r: &SceneReport) -> String {
 fn rest_line(r: &SceneReport) -> String {
     match (&r.rest.placed, r.rest.settle_s) {
         (Some(p), _) => {
+            let how = match p.settled_in_place_s {
+                None => "placed".to_owned(),
+                Some(s) if p.contacts.is_empty() => {
+                    format!("settled in place by the subject for {s} s")
+                }
+                Some(s) => format!("placed, then settled in place by the subject for {s} s"),
+            };
             let loads: Vec<String> = p
                 .contacts
                 .iter()
                 .map(|c| format!("{:.3}", c.normal_force_n))
                 .collect();
+            let loads = if loads.is_empty() {
+                String::new()
+            } else {
+                format!("wheel loads {} N, ", loads.join(", "))
+            };
             format!(
-                "  at rest: placed (wheel loads {} N, platform {:.3e} m below touching)\n",
-                loads.join(", "),
+                "  at rest: {how} ({loads}platform {:.3e} m below touching)\n",
                 p.platform_drop_m
             )
         }

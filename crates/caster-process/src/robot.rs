@@ -284,6 +284,8 @@ impl ProcessRobot {
             platform_drop_m: rest.platform_drop_m,
             platform_tilt_rad: rest.platform_tilt_rad,
             warm_start_steps: rest.steps,
+            settled_in_place_s: (rest.method == "settled")
+                .then_some(rest.steps as f64 * self.settings.dt_s),
         })
     }
 

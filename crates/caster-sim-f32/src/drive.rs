@@ -29,7 +29,7 @@ impl UrdfRobot {
         self.check_finite()
     }
 
-    fn check_finite(&self) -> Result<(), SimError> {
+    pub(crate) fn check_finite(&self) -> Result<(), SimError> {
         if self
             .multibody()
             .generalized_velocity()
@@ -49,14 +49,29 @@ impl UrdfRobot {
         self.multibody_mut().generalized_velocity_mut().fill(0.0);
     }
 
-    /// Bring the loaded robot (built touching the ground) to rest: step it
-    /// at rest for [`F32_REST_SETTLE_S`] without advancing the clock, then
-    /// stop it. What the settle did is recorded; no contact law is solved
-    /// here (the f64 robot's placement solve reads its own engine).
+    /// Bring the loaded robot (built touching the ground) to rest: placed
+    /// from the engine's contact law on ball wheels (`rest.rs`, the f64
+    /// multibody's method), settled in place ([`UrdfRobot::settle_in_place`])
+    /// on cylinders, whose line contact the placement does not model.
+    ///
+    /// # Errors
+    /// [`SimError::Rest`] if it cannot rest where it stands;
+    /// [`SimError::Diverged`].
+    pub fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+        match self.settings.wheel_shape {
+            caster_sim::WheelShape::Ball => self.place_from_contact_law(),
+            caster_sim::WheelShape::Cylinder => self.settle_in_place(),
+        }
+    }
+
+    /// Step the robot at rest for [`F32_REST_SETTLE_S`] without advancing
+    /// the clock, then stop it: how cylinder wheels come to rest, and the
+    /// reference the placement is checked against. What the settle did is
+    /// recorded.
     ///
     /// # Errors
     /// [`SimError::Diverged`].
-    pub fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
+    pub fn settle_in_place(&mut self) -> Result<RestRecord, SimError> {
         let height = self.body_pose(self.platform).translation.z;
         let steps = caster_sim::steps::steps_in(F32_REST_SETTLE_S, self.settings.dt_s);
         for _ in 0..steps {
@@ -71,6 +86,7 @@ impl UrdfRobot {
             platform_drop_m: f64::from(height - pose.translation.z),
             platform_tilt_rad: [(-tilt[1]).atan2(tilt[2]), tilt[0].atan2(tilt[2])],
             warm_start_steps: usize::try_from(steps).unwrap_or(usize::MAX),
+            settled_in_place_s: Some(F32_REST_SETTLE_S),
         })
     }
 

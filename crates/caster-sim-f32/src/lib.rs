@@ -27,6 +27,9 @@ use rapier3d::prelude::*;
 mod drive;
 mod load;
 mod read;
+mod rest;
+
+pub use rest::F32_REST_BALANCE_TOL;
 mod subject;
 
 pub use subject::RapierUrdfF32;

@@ -41,7 +41,7 @@ impl DrawnSubject for RapierUrdfF32 {
 
 impl Subject for RapierUrdfF32 {
     const NAME: &'static str = "rapier-urdf-f32";
-    const MEASURED_BECAUSE: &'static str = "measured, not judged: within every target on the shipped scenes (docs/engines.md), but only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: placed at rest as the multibody is, it follows the multibody within thousandths of a per cent but on the free-root Fig. 8 head-on scenes (docs/engines.md), and meets its targets only with its inertia re-set from the file after loading (rapier3d-urdf permutes the steering link's principal axes: docs/upstream/parry-small-inertia-eigenvectors.md); the run's verdict stays the multibody's";
 
     fn build(spec: &BuildSpec<'_>) -> Result<Self, SimError> {
         let robot = UrdfRobot::build(

@@ -20,6 +20,15 @@ const SLIP_TOL: f64 = 2e-5;
 /// (m): f32 positions near 0.07 m carry 1e-8 m; a robot still sinking onto
 /// its soft contacts moves 1e-5 m per step.
 const REST_DRIFT_TOL: f64 = 1e-6;
+/// The placed height against the f64 multibody placed at rest (m): the
+/// same solve of the same contact springs, from the engine's f32 readings
+/// (positions near 0.07 m carry 1e-8 m, Jacobians and masses 6e-8
+/// relative); a wrong projected mass or compliance is off by microns.
+const PLACED_HEIGHT_TOL: f64 = 1e-7;
+/// Each wheel's placed load against the f64 robot's, relative: f32 masses
+/// and Jacobians (6e-8 relative) in the same solve; measured 4e-8 on the
+/// fig08 free-root scene (28.939973 N against 28.939973 N).
+const PLACED_LOAD_REL_TOL: f64 = 1e-6;
 /// The settled height against the f64 multibody placed at rest, held level
 /// (m): both sink onto the same contact springs (23 µm at Table 1), one by a
 /// solve in f64, the other by settling in f32; measured 0.2 µm apart.
@@ -83,39 +92,91 @@ proptest! {
     }
 }
 
-/// Brought to rest, it stands where the f64 multibody placed at rest stands,
-/// and the next step leaves it there.
+/// Placed at rest, it stands where the f64 multibody placed at rest stands
+/// (the same contact law, solved from the f32 engine's readings); settled
+/// instead, it comes to the same rest within the settle's own creep; and
+/// either way the next step leaves it there.
 #[test]
 fn at_rest_it_stands_where_the_f64_robot_does_and_stays() {
     let params = RobotParams::default();
     for root in [RootMode::HeldLevel, RootMode::Free] {
         let s = settings(root);
         let p = placement([0.3, -0.7, 1.2], 0.4);
-        let mut robot = UrdfRobot::build(&params, &s, &p, [0.0, 0.0]).unwrap();
-        let record = robot.place_at_rest().unwrap();
         let mut reference = SimRobot::new(&params, &s, &p).unwrap();
         reference.place_at_rest().unwrap();
-        let z = robot.state().position_m[2];
         let z_ref = reference.state().position_m[2];
-        let tol = match root {
+        let settled_tol = match root {
             RootMode::HeldLevel => REST_HEIGHT_TOL,
             RootMode::Free => REST_HEIGHT_FREE_TOL,
         };
+        for (how, tol) in [("placed", PLACED_HEIGHT_TOL), ("settled", settled_tol)] {
+            let mut robot = UrdfRobot::build(&params, &s, &p, [0.0, 0.0]).unwrap();
+            let record = if how == "placed" {
+                robot.place_at_rest().unwrap()
+            } else {
+                robot.settle_in_place().unwrap()
+            };
+            let z = robot.state().position_m[2];
+            assert!(
+                (z - z_ref).abs() < tol,
+                "{root:?} {how}: at {z} m, the f64 robot at {z_ref} m (dropped {} m)",
+                record.platform_drop_m
+            );
+            let before = robot.state().position_m;
+            robot.step().unwrap();
+            let after = robot.state().position_m;
+            let moved = (0..3)
+                .map(|k| (after[k] - before[k]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                moved < REST_DRIFT_TOL,
+                "{root:?} {how}: moved {moved:e} m in a step at rest"
+            );
+        }
+    }
+}
+
+/// Placed, the wheels carry the robot's weight; with a free root each
+/// carries the load the f64 multibody's placement gives it (the loads are
+/// the rest equations' solution, not a reading). Held level the loads
+/// follow each point's projected mass, which the two robots' holds make
+/// differ (the f32 one a generic joint from a fixed anchor, measured 1.6e-4
+/// apart at these angles), so there only the sum is the weight.
+#[test]
+fn placed_the_wheels_carry_the_weight_as_the_f64_robots_do() {
+    let params = RobotParams::default();
+    let mass_kg = params.platform_mass_kg + 3.0 * (params.link_mass_kg + params.wheel_mass_kg);
+    for root in [RootMode::HeldLevel, RootMode::Free] {
+        let s = settings(root);
+        let weight_n = mass_kg * s.gravity_m_per_s2;
+        let p = placement([0.3, -0.7, 1.2], 0.4);
+        let record = UrdfRobot::build(&params, &s, &p, [0.0, 0.0])
+            .unwrap()
+            .place_at_rest()
+            .unwrap();
+        assert_eq!(record.contacts.len(), 3, "{root:?}");
+        let total: f64 = record.contacts.iter().map(|c| c.normal_force_n).sum();
         assert!(
-            (z - z_ref).abs() < tol,
-            "{root:?}: settled at {z} m, the f64 robot at {z_ref} m (dropped {} m)",
-            record.platform_drop_m
+            (total - weight_n).abs() / weight_n < PLACED_LOAD_REL_TOL,
+            "{root:?}: the wheels carry {total} N of {weight_n} N"
         );
-        let before = robot.state().position_m;
-        robot.step().unwrap();
-        let after = robot.state().position_m;
-        let moved = (0..3)
-            .map(|k| (after[k] - before[k]).abs())
-            .fold(0.0, f64::max);
-        assert!(
-            moved < REST_DRIFT_TOL,
-            "{root:?}: moved {moved:e} m in a step at rest"
-        );
+        if root == RootMode::HeldLevel {
+            continue;
+        }
+        let reference = SimRobot::new(&params, &s, &p)
+            .unwrap()
+            .place_at_rest()
+            .unwrap();
+        for (c, r) in record.contacts.iter().zip(&reference.contacts) {
+            let rel = (c.normal_force_n - r.normal_force_n).abs() / r.normal_force_n;
+            assert!(
+                rel < PLACED_LOAD_REL_TOL,
+                "{root:?} wheel {}: {} N against the f64 robot's {} N",
+                c.wheel,
+                c.normal_force_n,
+                r.normal_force_n
+            );
+        }
     }
 }
 

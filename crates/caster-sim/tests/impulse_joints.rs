@@ -7,7 +7,9 @@
 
 use caster_model::RobotParams;
 use caster_model::kinematics::{CasterSense, steering_for_translation};
-use caster_sim::{EngineSettings, Joints, Placement, RootMode, SimRobot};
+use caster_sim::{
+    EngineSettings, IMPULSE_SETTLE_COARSE_DT_S, Joints, Placement, RootMode, SimRobot,
+};
 
 /// Joint violation at placement (m/s, rad/s): rounding of velocities of
 /// order 10–100 rad/s × 0.025 m.
@@ -35,6 +37,16 @@ const REST_STEP_DRIFT_M: f64 = 1e-10;
 /// down the slope, as on the multibody (`tests/rest.rs`); measured up to
 /// 2.0e-9 m in the first step.
 const REST_STEP_DRIFT_FREE_M: f64 = 1e-8;
+/// The same at a step finer than 1 ms (m), either root: the sag is stepped
+/// at 1 ms (`IMPULSE_SETTLE_COARSE_DT_S`) and its balance there is not
+/// quite the finer step's, which the 0.05 s at the scene's step
+/// (`IMPULSE_SETTLE_FINE_S`) does not wholly recover (it converges with a
+/// time constant of about 0.3 s). Measured at 0.25 ms, held level: 3.9e-9
+/// m in the next step, 3.0e-9 after 0.1 s at the scene's step, 1.7e-9
+/// after 0.2 s, within 1e-10 after the whole 1 s there. The speed-up is
+/// 3.5× on the 105 scenes (`docs/performance.md`); the wall impulses move
+/// by 4.3e-5 (median) against this subject's −20 % to +3 % gap.
+const REST_STEP_DRIFT_COARSE_M: f64 = 1e-8;
 
 fn settings(root: RootMode) -> EngineSettings {
     EngineSettings {
@@ -75,15 +87,25 @@ fn set_rolling_no_joint_lets_motion_through() {
 }
 
 /// Placed at rest, the three wheels carry the weight (statics), and the
-/// next step leaves the robot where it was.
+/// next step leaves the robot where it was: at the default 1 ms step, and
+/// at the scenes' 0.25 ms, where the settle's sag is stepped at 1 ms
+/// (`IMPULSE_SETTLE_COARSE_DT_S`) and finished at the scene's step.
 #[test]
 fn placed_at_rest_the_wheels_carry_the_weight_and_it_stays() {
     let params = RobotParams::default();
     let weight = (params.platform_mass_kg + 3.0 * (params.link_mass_kg + params.wheel_mass_kg))
         * EngineSettings::default().gravity_m_per_s2;
-    for root in [RootMode::HeldLevel, RootMode::Free] {
+    let steps = [EngineSettings::default().dt_s, 0.25e-3];
+    for (root, dt_s) in [RootMode::HeldLevel, RootMode::Free]
+        .into_iter()
+        .flat_map(|root| steps.map(|dt_s| (root, dt_s)))
+    {
         for phi in [[0.0, 0.0, 0.0], [0.3, -0.7, 1.2], [1.5, 2.5, -2.0]] {
-            let mut r = robot(&settings(root), phi, 0.4);
+            let s = EngineSettings {
+                dt_s,
+                ..settings(root)
+            };
+            let mut r = robot(&s, phi, 0.4);
             let rec = r.place_at_rest().unwrap();
             let total: f64 = rec.contacts.iter().map(|c| c.normal_force_n).sum();
             assert!(
@@ -97,10 +119,14 @@ fn placed_at_rest_the_wheels_carry_the_weight_and_it_stays() {
                 .map(|i| (after[i] - before[i]).abs())
                 .fold(0.0, f64::max);
             let bound = match root {
+                _ if dt_s < IMPULSE_SETTLE_COARSE_DT_S => REST_STEP_DRIFT_COARSE_M,
                 RootMode::HeldLevel => REST_STEP_DRIFT_M,
                 RootMode::Free => REST_STEP_DRIFT_FREE_M,
             };
-            assert!(drift <= bound, "{root:?} {phi:?}: moved {drift:e} m");
+            assert!(
+                drift <= bound,
+                "{root:?} {phi:?} dt {dt_s} s: moved {drift:e} m"
+            );
         }
     }
 }

@@ -78,6 +78,19 @@ impl SubjectChoice {
         }
     }
 
+    /// The one subject chosen, by name (`None` for every subject).
+    #[must_use]
+    pub fn name(self) -> Option<&'static str> {
+        match self {
+            Self::All => None,
+            Self::RapierMultibody => Some("rapier-multibody"),
+            Self::RapierImpulseJoints => Some("rapier-impulse-joints"),
+            Self::RapierUrdfF32 => Some("rapier-urdf-f32"),
+            Self::Mujoco => Some("mujoco"),
+            Self::Bullet => Some("bullet"),
+        }
+    }
+
     /// The default choice (for `skip_serializing_if`).
     #[must_use]
     pub fn is_all(&self) -> bool {

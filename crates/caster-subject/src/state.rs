@@ -229,4 +229,12 @@ pub struct RestRecord {
     pub platform_tilt_rad: [f64; 2],
     /// Steps taken at rest afterwards for the warm start.
     pub warm_start_steps: usize,
+    /// Simulated time the engine was stepped at rest, without advancing
+    /// the clock, after or instead of a solve (s): `None` for a robot placed
+    /// from the contact law alone. A subject that cannot place its robot
+    /// (MuJoCo, a child process without a contact-law placement, cylinder
+    /// wheels) or whose joints must sag (impulse joints) says so here, and
+    /// the report says it was settled, not placed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settled_in_place_s: Option<f64>,
 }

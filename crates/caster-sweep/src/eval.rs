@@ -11,7 +11,7 @@ use nalgebra::{Vector2, Vector3};
 
 use caster_registry::scene::{normal_in_body, travel_in_body, wall_touch};
 use caster_registry::spatial::predict_at;
-use caster_registry::{RapierMultibody, RestCache, run_scene_cached};
+use caster_registry::{RestCache, Subject, run_scene_cached};
 
 use crate::column::{COLUMN_COUNT, COLUMNS, Column};
 use crate::error::RowError;
@@ -138,9 +138,10 @@ impl Row {
 }
 
 /// Evaluate one point: the analytic comparison always, the engine scene
-/// for `compare = "engine"` (robots at rest shared through `cache`).
+/// on subject `S` for `compare = "engine"` (robots at rest shared through
+/// `cache`).
 #[must_use]
-pub fn evaluate(plan: &SweepPlan, p: &Point, cache: &RestCache<RapierMultibody>) -> Row {
+pub fn evaluate<S: Subject>(plan: &SweepPlan, p: &Point, cache: &RestCache<S>) -> Row {
     let mut values = [None; COLUMN_COUNT];
     for input in Input::ALL {
         values[input.index()] = Some(input.of(p));

@@ -35,6 +35,17 @@ mod checks;
 use checks::{check_engine_sweep, check_sweep_work, count_points, resolve_axes};
 
 impl SweepPlan {
+    /// The subject the sweep's engine points run on: the one its
+    /// `engine.subject` names, the judged multibody when left out.
+    #[must_use]
+    pub fn subject(&self) -> &'static str {
+        self.sweep
+            .engine
+            .subject
+            .name()
+            .unwrap_or("rapier-multibody")
+    }
+
     /// Parse and check a sweep file's text; `origin` names it in errors,
     /// `name` is the sweep's name (its file stem).
     ///
@@ -45,14 +56,11 @@ impl SweepPlan {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
-        // Sweeps run on the multibody alone: a scene's subject choice
-        // would silently not apply.
-        if !sweep.engine.subject.is_all() && !sweep.engine.subject.includes("rapier-multibody") {
-            return Err(at(
-                "engine",
-                "subject",
-                "engine.subject: sweeps run on rapier-multibody only; leave the key out (or \"rapier-multibody\"), and run other subjects' scenes with `caster validate --subject`".to_owned(),
-            ));
+        // A sweep runs on one subject: the one `engine.subject` names, the
+        // multibody when it is left out. One that is not built or not
+        // available here is refused before any point runs.
+        if let Some(why) = subject_unavailable(sweep.engine.subject) {
+            return Err(at("engine", "subject", why));
         }
         sweep.run.check(&sweep.engine, text, origin)?;
         // A random sample's count needs no axes: checked first, as the
@@ -300,4 +308,14 @@ impl SweepPlan {
         toml::to_string(&self.scene_at(p))
             .map_err(|e| SweepError::Internal(format!("cannot write the scene: {e}")))
     }
+}
+
+/// Why a sweep cannot run on the subject `choice` names here (not built,
+/// its adapter not answering, unknown), as the registry says it; `None`
+/// when it can (every subject, `all`, means the multibody).
+fn subject_unavailable(choice: caster_sim::SubjectChoice) -> Option<String> {
+    let name = choice.name()?;
+    caster_registry::SubjectFilter::from_name(name)
+        .err()
+        .map(|why| format!("engine.subject: {why}"))
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use caster_registry::{RapierMultibody, RestCache};
+use caster_registry::{DrawnSubject, ForSubject, RestCache, Subject, with_subject};
 
 use crate::error::SweepError;
 use crate::eval::csv_header;
@@ -215,12 +215,12 @@ fn resume(
 /// A worker: take one group of points at a time (its points share a
 /// robot at rest) and send each point not yet done, until the shard is
 /// dealt out or the run is cancelled.
-fn work(
+fn work<S: Subject>(
     plan: &SweepPlan,
     opts: &RunOptions<'_>,
     done: &[bool],
     cursor: &AtomicU64,
-    cache: &RestCache<RapierMultibody>,
+    cache: &RestCache<S>,
     tx: &std::sync::mpsc::Sender<Row>,
 ) {
     let (shard, group) = (opts.shard, plan.group_size());
@@ -284,6 +284,48 @@ fn collect(
     (evaluated, io_error)
 }
 
+/// What the workers and the collector share, run on the sweep's subject
+/// ([`SweepPlan::subject`], named through the registry).
+struct Shared<'a, 'o, 'p> {
+    plan: &'a SweepPlan,
+    opts: &'a RunOptions<'o>,
+    done: &'a [bool],
+    journal: &'a mut Journal,
+    rows: &'a mut Vec<Row>,
+    progress: &'p mut dyn FnMut(u64, u64, u64),
+    resumed_of: (u64, u64),
+}
+
+impl ForSubject for Shared<'_, '_, '_> {
+    /// Points evaluated, the first write error, the rest cache's (hits, misses).
+    type Out = (u64, Option<SweepError>, (usize, usize));
+    fn run<S: DrawnSubject + 'static>(self) -> Self::Out {
+        let Self {
+            plan,
+            opts,
+            done,
+            journal,
+            rows,
+            progress,
+            resumed_of,
+        } = self;
+        // each thread works through one group at a time: one robot per thread
+        let cache = RestCache::<S>::for_subject(2 * opts.threads.max(1) + 2);
+        let cursor = AtomicU64::new(0);
+        let (tx, rx) = std::sync::mpsc::channel::<Row>();
+        std::thread::scope(|s| {
+            for _ in 0..opts.threads.max(1) {
+                let tx = tx.clone();
+                let (cursor, cache) = (&cursor, &cache);
+                s.spawn(move || work(plan, opts, done, cursor, cache, &tx));
+            }
+            drop(tx);
+            let (evaluated, error) = collect(&rx, journal, rows, opts, progress, resumed_of);
+            (evaluated, error, (cache.hits(), cache.misses()))
+        })
+    }
+}
+
 /// Run `plan`'s shard: resume from the journal, evaluate the rest on
 /// `threads` threads, append each row to the journal. `progress(done, of,
 /// evaluated_now)` is called as rows arrive (and every 100 ms).
@@ -302,29 +344,19 @@ pub fn run_sweep(
     let (mut rows, done, good_len) = resume(plan, opts, &path)?;
     let resumed = rows.len() as u64;
     let mut journal = Journal::open(&path, good_len, plan, opts.shard)?;
-    // each thread works through one group at a time: one robot per thread
-    let cache = RestCache::<RapierMultibody>::for_subject(2 * opts.threads.max(1) + 2);
-    let cursor = AtomicU64::new(0);
-    let (mut evaluated, mut io_error) = (0, None);
+    let (mut evaluated, mut io_error, mut hits) = (0, None, (0, 0));
     progress(resumed, size, 0);
     if resumed < size {
-        let (tx, rx) = std::sync::mpsc::channel::<Row>();
-        std::thread::scope(|s| {
-            for _ in 0..opts.threads.max(1) {
-                let tx = tx.clone();
-                let (cursor, cache, done) = (&cursor, &cache, &done);
-                s.spawn(move || work(plan, opts, done, cursor, cache, &tx));
-            }
-            drop(tx);
-            (evaluated, io_error) = collect(
-                &rx,
-                &mut journal,
-                &mut rows,
-                opts,
-                progress,
-                (resumed, size),
-            );
-        });
+        let shared = Shared {
+            plan,
+            opts,
+            done: &done,
+            journal: &mut journal,
+            rows: &mut rows,
+            progress,
+            resumed_of: (resumed, size),
+        };
+        (evaluated, io_error, hits) = with_subject(plan.subject(), shared);
     }
     journal.flush()?;
     if let Some(e) = io_error {
@@ -337,7 +369,7 @@ pub fn run_sweep(
         shard_size: size,
         resumed,
         evaluated,
-        rest_hits: cache.hits(),
-        rest_misses: cache.misses(),
+        rest_hits: hits.0,
+        rest_misses: hits.1,
     })
 }

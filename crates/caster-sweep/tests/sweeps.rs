@@ -499,6 +499,41 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
     assert_eq!((cache.misses(), cache.hits()), (2, 2));
 }
 
+/// A sweep runs on the subject its `engine.subject` names: each engine row
+/// is that subject's scene report, bit for bit; a subject that cannot run
+/// here is refused at the key before any point runs.
+#[test]
+fn a_sweep_runs_on_the_subject_its_engine_table_names() {
+    let p = plan(&format!("{ENGINE}subject = \"rapier-impulse-joints\"\n"));
+    assert_eq!(p.subject(), "rapier-impulse-joints");
+    assert_eq!(plan(ENGINE).subject(), "rapier-multibody");
+    let rows = run(&p, &tmp("engine-impulse"), Shard::WHOLE, 2);
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        let scene = p.scene_at(&p.point(r.point));
+        let report = caster_registry::run_scene_as("point", &scene, "rapier-impulse-joints");
+        assert_eq!(report.subject, "rapier-impulse-joints");
+        assert_eq!(
+            r.get(Column::SimRel).map(f64::to_bits),
+            report.impulse_rel_error.map(f64::to_bits)
+        );
+        let multibody = run_scene("point", &scene);
+        assert_ne!(
+            r.get(Column::SimRel).map(f64::to_bits),
+            multibody.impulse_rel_error.map(f64::to_bits),
+            "the row is the multibody's"
+        );
+    }
+    let here = caster_registry::subjects();
+    for name in caster_registry::KNOWN_SUBJECTS
+        .iter()
+        .filter(|n| !here.contains(n))
+    {
+        let e = err(&format!("{ENGINE}subject = \"{name}\"\n"));
+        assert!(e.contains("engine.subject") && e.contains(name), "{e}");
+    }
+}
+
 /// The impulse is linear in the approach velocity (Eq. 62), so relative
 /// errors cannot depend on the speed: the summary's per-value breakdown
 /// shows the same worst error at 0.5 and 1 m/s, and different ones at the

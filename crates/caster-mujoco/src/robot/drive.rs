@@ -79,6 +79,7 @@ impl MujocoRobot {
             platform_drop_m: height - self.data.xpos()[self.ids.platform][2],
             platform_tilt_rad: [(-z[1]).atan2(z[2]), z[0].atan2(z[2])],
             warm_start_steps: usize::try_from(steps).unwrap_or(usize::MAX),
+            settled_in_place_s: Some(MUJOCO_REST_SETTLE_S),
         })
     }
 

@@ -28,7 +28,9 @@
 //! are rigid motions of the whole robot about `C`: the height, and with a
 //! free root roll and pitch. The joints are not rigid, so the placed robot
 //! is then stepped at rest ([`IMPULSE_REST_SETTLE_S`]) for the chain to sag
-//! to its resting residual, without advancing the clock.
+//! to its resting residual, without advancing the clock: at 1 ms
+//! ([`IMPULSE_SETTLE_COARSE_DT_S`]) when the scene's step is finer, then
+//! [`IMPULSE_SETTLE_FINE_S`] at its own.
 
 use super::*;
 use nalgebra::{DMatrix, DVector};
@@ -45,6 +47,22 @@ const REST_SUPPORT_SOLVES: usize = 2;
 /// first step, m/s or rad/s) before settling; measured, the shudder is down
 /// to 2e-6 after 1 s and the height changes by 2e-15 m per step after it.
 pub const IMPULSE_REST_SETTLE_S: f64 = 1.0;
+
+/// The time step of the settle's first part (s), when the scene's is
+/// finer: the sag is a static balance of soft joint and contact rows whose
+/// stiffness, like the contact's (`rest.rs`), does not depend on the step,
+/// so it is reached at 1 ms as at 31.25 µs in a thirty-second of the steps.
+/// Measured over the 105 shipped scenes against the whole settle at the
+/// scene's step: wall impulse changed by 4.3e-5 median, 0.31 % at worst
+/// (`freeroot-mu000-fig11-oblique30-harness`), against this subject's
+/// own gap of −20 % to +3 %; no verdict changed (`docs/performance.md`).
+pub const IMPULSE_SETTLE_COARSE_DT_S: f64 = 0.001;
+
+/// The settle's last part, at the scene's own step (s): long enough that
+/// the contact and joint impulses the next step starts from are the
+/// scene step's (each step brings them about ten times closer, `rest.rs`),
+/// fifty 1 ms steps and more at finer steps.
+pub const IMPULSE_SETTLE_FINE_S: f64 = 0.05;
 
 impl SimRobot {
     /// `φ` of each chain from the link's and platform's poses.
@@ -192,11 +210,8 @@ impl SimRobot {
             contacts,
             platform_drop_m: -total[0] + (height - self.platform_pose().translation.z),
             platform_tilt_rad: [total[1], total[2]],
-            warm_start_steps: usize::try_from(crate::steps::steps_in(
-                IMPULSE_REST_SETTLE_S,
-                self.settings.dt_s,
-            ))
-            .unwrap_or(usize::MAX),
+            warm_start_steps: usize::try_from(self.settle_steps()).unwrap_or(usize::MAX),
+            settled_in_place_s: Some(IMPULSE_REST_SETTLE_S),
         };
         self.check_finite_impulse()?;
         Ok(record)
@@ -206,11 +221,27 @@ impl SimRobot {
     /// advancing the clock, then stop it: the joints sag to their resting
     /// residual and every contact and joint holds its resting impulse.
     fn settle_in_place(&mut self) -> Result<(), SimError> {
-        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S, self.settings.dt_s) {
+        let dt = self.settings.dt_s;
+        let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(dt);
+        self.world.integration_parameters.dt = coarse_dt;
+        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S - IMPULSE_SETTLE_FINE_S, coarse_dt)
+        {
+            self.world.step();
+        }
+        self.world.integration_parameters.dt = dt;
+        for _ in 0..crate::steps::steps_in(IMPULSE_SETTLE_FINE_S, dt) {
             self.world.step();
         }
         self.stop();
         self.check_finite_impulse()
+    }
+
+    /// The steps [`SimRobot::settle_in_place`] takes, coarse and fine.
+    fn settle_steps(&self) -> u64 {
+        let dt = self.settings.dt_s;
+        let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(dt);
+        crate::steps::steps_in(IMPULSE_REST_SETTLE_S - IMPULSE_SETTLE_FINE_S, coarse_dt)
+            + crate::steps::steps_in(IMPULSE_SETTLE_FINE_S, dt)
     }
 
     /// One solve of the rest equations over the whole robot's rigid

@@ -37,9 +37,11 @@ pub use caster_subject::{
     ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,
     SimError, SimState, StateReads, WallMaterial,
 };
-pub use impulse::IMPULSE_REST_SETTLE_S;
+pub use impulse::{IMPULSE_REST_SETTLE_S, IMPULSE_SETTLE_COARSE_DT_S, IMPULSE_SETTLE_FINE_S};
 pub use record::{EngineRecord, RAPIER_VERSION};
-pub use rest::{REST_BALANCE_TOL, REST_WARM_START_STEPS};
+pub use rest::{
+    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, solve_rest_equations,
+};
 
 /// Collision group of the ground.
 const GROUND_GROUP: Group = Group::GROUP_1;

@@ -58,25 +58,28 @@ pub const REST_BALANCE_TOL: f64 = 1e-8;
 pub const REST_WARM_START_STEPS: usize = 4;
 
 /// The solution of the rest equations.
-struct Rest {
+#[derive(Debug, Clone, PartialEq)]
+pub struct RestSolution {
     /// Normal force at each point (N).
-    forces_n: Vec<f64>,
+    pub forces_n: Vec<f64>,
     /// The engine's projected mass at each point (kg).
-    projected_mass_kg: Vec<f64>,
+    pub projected_mass_kg: Vec<f64>,
     /// Displacement of the support coordinates.
-    dq: Vec<f64>,
+    pub dq: Vec<f64>,
     /// The largest generalized force the wheels leave unbalanced on the
     /// other coordinates (N or N·m).
-    unbalanced_n: f64,
+    pub unbalanced_n: f64,
 }
 
 /// A ground contact of the touching pose, as the solve needs it.
-struct Point {
-    wheel: usize,
+#[derive(Debug, Clone, PartialEq)]
+pub struct RestPoint {
+    /// The wheel it belongs to.
+    pub wheel: usize,
     /// Separation at the touching pose (m, negative in penetration).
-    dist_m: f64,
+    pub dist_m: f64,
     /// Normal-velocity row: `n·v_point = row·q̇`.
-    row: DVector<f64>,
+    pub row: DVector<f64>,
 }
 
 impl SimRobot {
@@ -154,14 +157,14 @@ impl SimRobot {
     /// its separation and normal-velocity row. Geometry, not the narrow
     /// phase: Rapier's collision update before a world's first step leaves
     /// its islands empty, and nothing would move.
-    fn ground_points(&self) -> Vec<Point> {
+    fn ground_points(&self) -> Vec<RestPoint> {
         let n = Vector::Z;
         self.wheels
             .iter()
             .enumerate()
             .map(|(wheel, &body)| {
                 let point = self.body_pose(body).translation - n * self.params.r_m;
-                Point {
+                RestPoint {
                     wheel,
                     dist_m: point.z,
                     row: self.point_row(body, point, n),
@@ -249,43 +252,18 @@ impl SimRobot {
 
     /// Solve the rest equations for the point forces and the support
     /// displacement, and say how far the other coordinates are from balance.
-    fn solve_rest(&self, points: &[Point], support: &[usize]) -> Result<Rest, SimError> {
-        let mass = self.mass_matrix();
-        let inv = mass
-            .clone()
-            .try_inverse()
-            .ok_or(SimError::Rest(RestFailure::SingularMass))?;
-        let (k, s) = (points.len(), support.len());
-        let mut a = DMatrix::zeros(k + s, k + s);
-        let mut rhs = DVector::zeros(k + s);
-        let gravity = self.gravity_force();
-        let projected_mass_kg: Vec<f64> = points
-            .iter()
-            .map(|p| 1.0 / (p.row.transpose() * &inv * &p.row)[(0, 0)])
-            .collect();
-        for (i, p) in points.iter().enumerate() {
-            a[(i, i)] = self.compliance_m_per_n(projected_mass_kg[i]);
-            for (j, &dof) in support.iter().enumerate() {
-                a[(i, k + j)] = p.row[dof];
-                a[(k + j, i)] = p.row[dof];
-            }
-            rhs[i] = -p.dist_m;
-        }
-        for (j, &dof) in support.iter().enumerate() {
-            rhs[k + j] = -gravity[dof];
-        }
-        let (forces, x) = solve_springs(a, &rhs, k)?;
-        let mut residual = gravity;
-        for (p, f) in points.iter().zip(&forces) {
-            residual += &p.row * *f;
-        }
-        let unbalanced_n = residual.amax();
-        Ok(Rest {
-            forces_n: forces,
-            projected_mass_kg,
-            dq: (0..s).map(|j| x[k + j]).collect(),
-            unbalanced_n,
-        })
+    fn solve_rest(
+        &self,
+        points: &[RestPoint],
+        support: &[usize],
+    ) -> Result<RestSolution, SimError> {
+        solve_rest_equations(
+            self.mass_matrix(),
+            self.gravity_force(),
+            points,
+            support,
+            &|r| self.compliance_m_per_n(r),
+        )
     }
 
     /// Move the generalized coordinates by `disp` and the bodies with them.
@@ -298,18 +276,80 @@ impl SimRobot {
         Ok(())
     }
 
-    fn rest_record(&self, points: &[Point], rest: &Rest) -> RestRecord {
+    fn rest_record(&self, points: &[RestPoint], rest: &RestSolution) -> RestRecord {
+        rest.record(points, &|r| self.compliance_m_per_n(r))
+    }
+}
+
+/// The rest equations of any engine whose ground contact at rest is a
+/// spring of compliance `compliance(r)` at a point of projected mass `r`
+/// (the module docs): from the generalized mass matrix, the generalized
+/// gravity force, the touching pose's points and the support coordinates,
+/// the point forces, the support displacement and how far the other
+/// coordinates are from balance. The f64 multibody and the f32 one
+/// (`caster-sim-f32`) both solve theirs here.
+///
+/// # Errors
+/// A singular mass matrix or support, or a point that would pull.
+pub fn solve_rest_equations(
+    mass: DMatrix<f64>,
+    gravity: DVector<f64>,
+    points: &[RestPoint],
+    support: &[usize],
+    compliance: &dyn Fn(f64) -> f64,
+) -> Result<RestSolution, SimError> {
+    let inv = mass
+        .try_inverse()
+        .ok_or(SimError::Rest(RestFailure::SingularMass))?;
+    let (k, s) = (points.len(), support.len());
+    let mut a = DMatrix::zeros(k + s, k + s);
+    let mut rhs = DVector::zeros(k + s);
+    let projected_mass_kg: Vec<f64> = points
+        .iter()
+        .map(|p| 1.0 / (p.row.transpose() * &inv * &p.row)[(0, 0)])
+        .collect();
+    for (i, p) in points.iter().enumerate() {
+        a[(i, i)] = compliance(projected_mass_kg[i]);
+        for (j, &dof) in support.iter().enumerate() {
+            a[(i, k + j)] = p.row[dof];
+            a[(k + j, i)] = p.row[dof];
+        }
+        rhs[i] = -p.dist_m;
+    }
+    for (j, &dof) in support.iter().enumerate() {
+        rhs[k + j] = -gravity[dof];
+    }
+    let (forces, x) = solve_springs(a, &rhs, k)?;
+    let mut residual = gravity;
+    for (p, f) in points.iter().zip(&forces) {
+        residual += &p.row * *f;
+    }
+    Ok(RestSolution {
+        forces_n: forces,
+        projected_mass_kg,
+        dq: (0..s).map(|j| x[k + j]).collect(),
+        unbalanced_n: residual.amax(),
+    })
+}
+
+impl RestSolution {
+    /// What placing computed, for the scene's record: each point's force,
+    /// penetration (`force × compliance(r)`) and projected mass, the
+    /// platform's drop and tilt (the support displacement), and the
+    /// [`REST_WARM_START_STEPS`] that follow.
+    #[must_use]
+    pub fn record(&self, points: &[RestPoint], compliance: &dyn Fn(f64) -> f64) -> RestRecord {
         let contacts = points
             .iter()
-            .zip(rest.forces_n.iter().zip(&rest.projected_mass_kg))
+            .zip(self.forces_n.iter().zip(&self.projected_mass_kg))
             .map(|(p, (&f, &r))| RestContact {
                 wheel: p.wheel,
                 normal_force_n: f,
-                penetration_m: f * self.compliance_m_per_n(r),
+                penetration_m: f * compliance(r),
                 projected_mass_kg: r,
             })
             .collect();
-        let dq = &rest.dq;
+        let dq = &self.dq;
         RestRecord {
             contacts,
             platform_drop_m: -dq[0],
@@ -319,6 +359,7 @@ impl SimRobot {
                 [0.0, 0.0]
             },
             warm_start_steps: REST_WARM_START_STEPS,
+            settled_in_place_s: None,
         }
     }
 }
