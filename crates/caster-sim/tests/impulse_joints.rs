@@ -37,15 +37,15 @@ const REST_STEP_DRIFT_M: f64 = 1e-10;
 /// down the slope, as on the multibody (`tests/rest.rs`); measured up to
 /// 2.0e-9 m in the first step.
 const REST_STEP_DRIFT_FREE_M: f64 = 1e-8;
-/// The same at a step finer than 1 ms (m), either root: the sag is stepped
+/// The same at a step finer than 1 ms (m), either root: the sag is settled
 /// at 1 ms (`IMPULSE_SETTLE_COARSE_DT_S`) and its balance there is not
-/// quite the finer step's, which the 0.05 s at the scene's step
-/// (`IMPULSE_SETTLE_FINE_S`) does not wholly recover (it converges with a
-/// time constant of about 0.3 s). Measured at 0.25 ms, held level: 3.9e-9
-/// m in the next step, 3.0e-9 after 0.1 s at the scene's step, 1.7e-9
-/// after 0.2 s, within 1e-10 after the whole 1 s there. The speed-up is
-/// 3.5× on the 105 scenes (`docs/performance.md`); the wall impulses move
-/// by 4.3e-5 (median) against this subject's −20 % to +3 % gap.
+/// quite the finer step's, which the 50 steps at the scene's step
+/// (`IMPULSE_SETTLE_FINE_STEPS`) do not recover (it converges with a time
+/// constant of about 0.3 s). Measured at 0.25 ms, held level, with 0.05 s
+/// at the scene's step: 3.9e-9 m in the next step (3.0e-9 after 0.1 s
+/// there, 1.7e-9 after 0.2 s, within 1e-10 after a whole 1 s there). The
+/// settle costs a quarter of what it did (`docs/performance.md`); the wall
+/// impulses move by 5.1e-5 (median) against this subject's −20 % to +3 % gap.
 const REST_STEP_DRIFT_COARSE_M: f64 = 1e-8;
 
 fn settings(root: RootMode) -> EngineSettings {

@@ -29,8 +29,9 @@
 //! free root roll and pitch. The joints are not rigid, so the placed robot
 //! is then stepped at rest ([`IMPULSE_REST_SETTLE_S`]) for the chain to sag
 //! to its resting residual, without advancing the clock: at 1 ms
-//! ([`IMPULSE_SETTLE_COARSE_DT_S`]) when the scene's step is finer, then
-//! [`IMPULSE_SETTLE_FINE_S`] at its own.
+//! ([`IMPULSE_SETTLE_COARSE_DT_S`]) when the scene's step is finer and with
+//! one stabilization iteration, then [`IMPULSE_SETTLE_FINE_STEPS`] at the
+//! scene's own step and settings.
 
 use super::*;
 use nalgebra::{DMatrix, DVector};
@@ -48,21 +49,29 @@ const REST_SUPPORT_SOLVES: usize = 2;
 /// to 2e-6 after 1 s and the height changes by 2e-15 m per step after it.
 pub const IMPULSE_REST_SETTLE_S: f64 = 1.0;
 
-/// The time step of the settle's first part (s), when the scene's is
-/// finer: the sag is a static balance of soft joint and contact rows whose
-/// stiffness, like the contact's (`rest.rs`), does not depend on the step,
-/// so it is reached at 1 ms as at 31.25 µs in a thirty-second of the steps.
-/// Measured over the 105 shipped scenes against the whole settle at the
-/// scene's step: wall impulse changed by 4.3e-5 median, 0.31 % at worst
-/// (`freeroot-mu000-fig11-oblique30-harness`), against this subject's
-/// own gap of −20 % to +3 %; no verdict changed (`docs/performance.md`).
+/// The time step of the settle (s), when the scene's is finer: the sag is
+/// a static balance of soft joint and contact rows, reached at 1 ms in a
+/// fraction of the steps. Its balance depends on the solver's substep a
+/// little (a settle at 4 ms moved wall impulses by up to 21 %, a different
+/// rest), so the settle ends with [`IMPULSE_SETTLE_FINE_STEPS`] at the
+/// scene's own step. Measured over the 105 shipped scenes against the
+/// whole settle at the scene's step and settings: wall impulses moved by
+/// 5.1e-5 median, 0.40 % at worst (`freeroot-mu000-fig11-oblique30-harness`),
+/// against this subject's own gap of −20 % to +3 %; no verdict changed
+/// (`docs/performance.md`).
 pub const IMPULSE_SETTLE_COARSE_DT_S: f64 = 0.001;
 
-/// The settle's last part, at the scene's own step (s): long enough that
-/// the contact and joint impulses the next step starts from are the
-/// scene step's (each step brings them about ten times closer, `rest.rs`),
-/// fifty 1 ms steps and more at finer steps.
-pub const IMPULSE_SETTLE_FINE_S: f64 = 0.05;
+/// The solver's stabilization iterations while the sag settles: the
+/// balance is a fixed point of the steps, whatever the iterations within
+/// one (16, the scenes' setting, and 1 gave wall impulses 4.9e-7 apart at
+/// the median over the 105 scenes, 0.07 % at worst), and a step costs about
+/// half as much with one.
+pub const IMPULSE_SETTLE_STABILIZATION_ITERATIONS: usize = 1;
+
+/// Steps at the scene's own step and settings that end the settle, so that
+/// the contact and joint impulses the next step starts from are the scene
+/// step's (each step brings them about ten times closer, `rest.rs`).
+pub const IMPULSE_SETTLE_FINE_STEPS: u64 = 50;
 
 impl SimRobot {
     /// `φ` of each chain from the link's and platform's poses.
@@ -223,13 +232,17 @@ impl SimRobot {
     fn settle_in_place(&mut self) -> Result<(), SimError> {
         let dt = self.settings.dt_s;
         let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(dt);
-        self.world.integration_parameters.dt = coarse_dt;
-        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S - IMPULSE_SETTLE_FINE_S, coarse_dt)
-        {
+        let ip = &mut self.world.integration_parameters;
+        let stabilization = ip.num_internal_stabilization_iterations;
+        ip.num_internal_stabilization_iterations = IMPULSE_SETTLE_STABILIZATION_ITERATIONS;
+        ip.dt = coarse_dt;
+        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S, coarse_dt) {
             self.world.step();
         }
-        self.world.integration_parameters.dt = dt;
-        for _ in 0..crate::steps::steps_in(IMPULSE_SETTLE_FINE_S, dt) {
+        let ip = &mut self.world.integration_parameters;
+        ip.num_internal_stabilization_iterations = stabilization;
+        ip.dt = dt;
+        for _ in 0..IMPULSE_SETTLE_FINE_STEPS {
             self.world.step();
         }
         self.stop();
@@ -238,10 +251,8 @@ impl SimRobot {
 
     /// The steps [`SimRobot::settle_in_place`] takes, coarse and fine.
     fn settle_steps(&self) -> u64 {
-        let dt = self.settings.dt_s;
-        let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(dt);
-        crate::steps::steps_in(IMPULSE_REST_SETTLE_S - IMPULSE_SETTLE_FINE_S, coarse_dt)
-            + crate::steps::steps_in(IMPULSE_SETTLE_FINE_S, dt)
+        let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(self.settings.dt_s);
+        crate::steps::steps_in(IMPULSE_REST_SETTLE_S, coarse_dt) + IMPULSE_SETTLE_FINE_STEPS
     }
 
     /// One solve of the rest equations over the whole robot's rigid

@@ -37,7 +37,10 @@ pub use caster_subject::{
     ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,
     SimError, SimState, StateReads, WallMaterial,
 };
-pub use impulse::{IMPULSE_REST_SETTLE_S, IMPULSE_SETTLE_COARSE_DT_S, IMPULSE_SETTLE_FINE_S};
+pub use impulse::{
+    IMPULSE_REST_SETTLE_S, IMPULSE_SETTLE_COARSE_DT_S, IMPULSE_SETTLE_FINE_STEPS,
+    IMPULSE_SETTLE_STABILIZATION_ITERATIONS,
+};
 pub use record::{EngineRecord, RAPIER_VERSION};
 pub use rest::{
     REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, solve_rest_equations,
