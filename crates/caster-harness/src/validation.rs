@@ -35,13 +35,10 @@ pub struct ValidationReport {
     /// One report per scene and subject, in file-name order (subjects in
     /// the registry's order within a scene).
     pub scenes: Vec<SceneReport>,
-    /// How the judged subjects' own bounce is judged (for the summary's
-    /// table; the first judged subject's, the multibody's).
+    /// The known subjects' facts it was summarized by (for the tables:
+    /// how each subject's own bounce is judged).
     #[serde(skip)]
-    judged_bounce: EngineBounce,
-    /// How each measured subject's own bounce is judged, by name.
-    #[serde(skip)]
-    bounces: Vec<(&'static str, EngineBounce)>,
+    known: Vec<SubjectFacts>,
 }
 
 impl ValidationReport {
@@ -65,25 +62,21 @@ impl ValidationReport {
                 })
             })
             .collect();
-        let judged_bounce = known
-            .iter()
-            .find(|f| f.judged)
-            .map_or(EngineBounce::TwoMass, |f| f.engine_bounce);
         Self {
             summary,
             measured,
             scenes,
-            judged_bounce,
-            bounces: known.iter().map(|f| (f.name, f.engine_bounce)).collect(),
+            known: known.to_vec(),
         }
     }
 
-    /// How subject `name`'s own bounce is judged.
-    fn bounce_of(&self, name: &str) -> EngineBounce {
-        self.bounces
+    /// How the first subject `pick` chooses has its own bounce judged (the
+    /// multibody's, Rapier's two-mass explanation, when none does).
+    fn bounce_of(&self, pick: impl Fn(&SubjectFacts) -> bool) -> EngineBounce {
+        self.known
             .iter()
-            .find(|(n, _)| *n == name)
-            .map_or(EngineBounce::TwoMass, |(_, b)| *b)
+            .find(|f| pick(f))
+            .map_or(EngineBounce::TwoMass, |f| f.engine_bounce)
     }
 }
 
@@ -130,13 +123,15 @@ impl ValidationReport {
         }
         let s = &self.summary;
         md += &format!("\n{} of {} scenes passed.\n\n", s.passed, s.scenes);
-        md += &s.to_markdown(self.judged_bounce);
+        md += &s.to_markdown(self.bounce_of(|f| f.judged));
         for m in &self.measured {
             md += &format!(
                 "\n`{}` ({}): {} of {} scenes within the targets.\n\n",
                 m.subject, m.because, m.summary.passed, m.summary.scenes
             );
-            md += &m.summary.to_markdown(self.bounce_of(m.subject));
+            md += &m
+                .summary
+                .to_markdown(self.bounce_of(|f| f.name == m.subject));
         }
         md
     }

@@ -26,8 +26,8 @@ const REST_DRIFT_TOL: f64 = 1e-6;
 /// relative); a wrong projected mass or compliance is off by microns.
 const PLACED_HEIGHT_TOL: f64 = 1e-7;
 /// Each wheel's placed load against the f64 robot's, relative: f32 masses
-/// and Jacobians (6e-8 relative) in the same solve; measured 4e-8 on the
-/// fig08 free-root scene (28.939973 N against 28.939973 N).
+/// and Jacobians (6e-8 relative) in the same solve; measured 3.3e-8 on the
+/// fig08 free-root scene (28.9399735 N against 28.9399725 N).
 const PLACED_LOAD_REL_TOL: f64 = 1e-6;
 /// The settled height against the f64 multibody placed at rest, held level
 /// (m): both sink onto the same contact springs (23 µm at Table 1), one by a

@@ -41,9 +41,10 @@ const REST_STEP_DRIFT_FREE_M: f64 = 1e-8;
 /// at 1 ms (`IMPULSE_SETTLE_COARSE_DT_S`) and its balance there is not
 /// quite the finer step's, which the 50 steps at the scene's step
 /// (`IMPULSE_SETTLE_FINE_STEPS`) do not recover (it converges with a time
-/// constant of about 0.3 s). Measured at 0.25 ms, held level, with 0.05 s
-/// at the scene's step: 3.9e-9 m in the next step (3.0e-9 after 0.1 s
-/// there, 1.7e-9 after 0.2 s, within 1e-10 after a whole 1 s there). The
+/// constant of about 0.3 s). Measured at 0.25 ms over these angles: up to
+/// 4.4e-9 m in the next step held level, 7.6e-9 m with a free root (with
+/// 0.05 s at the scene's step instead of 50 steps, held level: 3.9e-9; 3.0e-9
+/// after 0.1 s there, 1.7e-9 after 0.2 s, within 1e-10 after a whole 1 s). The
 /// settle costs a quarter of what it did (`docs/performance.md`); the wall
 /// impulses move by 5.1e-5 (median) against this subject's −20 % to +3 % gap.
 const REST_STEP_DRIFT_COARSE_M: f64 = 1e-8;

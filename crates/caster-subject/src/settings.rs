@@ -68,14 +68,7 @@ impl SubjectChoice {
     /// Whether the subject called `name` runs.
     #[must_use]
     pub fn includes(self, name: &str) -> bool {
-        match self {
-            Self::All => true,
-            Self::RapierMultibody => name == "rapier-multibody",
-            Self::RapierImpulseJoints => name == "rapier-impulse-joints",
-            Self::RapierUrdfF32 => name == "rapier-urdf-f32",
-            Self::Mujoco => name == "mujoco",
-            Self::Bullet => name == "bullet",
-        }
+        self.name().is_none_or(|chosen| chosen == name)
     }
 
     /// The one subject chosen, by name (`None` for every subject).
