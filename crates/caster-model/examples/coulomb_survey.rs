@@ -7,6 +7,9 @@
 //! cargo run --release -p caster-model --example coulomb_survey -- 3000
 //! ```
 //!
+//! It also prints a digest of every solved impact, to show that a change
+//! meant to be exact (a faster onset scan) leaves every impact unchanged.
+//!
 //! The configurations are the property test's (`tests/coulomb_onset.rs`):
 //! steering, travel direction, yaw rate ±1 rad/s, the wall's incidence
 //! ±1.2 rad, the contact ±10 cm off the bumper's centre line, the bumper
@@ -40,6 +43,25 @@ impl Stream {
 
     fn between(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next()
+    }
+}
+
+/// FNV-1a over bytes: a digest of the solved impacts' debug text (which
+/// prints every float shortest round-trip, so equal text is equal bits),
+/// to compare two builds of the model.
+struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
     }
 }
 
@@ -120,6 +142,7 @@ fn main() {
     let mut multi_phase = 0;
     let mut slowest = (0.0f64, String::new());
     let mut times: Vec<f64> = Vec::with_capacity(count);
+    let mut digest = Fnv1a::default();
     for _ in 0..count {
         let hit = draw(&mut rng);
         let start = Instant::now();
@@ -128,6 +151,7 @@ fn main() {
         times.push(seconds);
         let key = match &result {
             Ok(s) => {
+                digest.write(format!("{s:?}").as_bytes());
                 multi_phase += usize::from(s.modes.len() != 1);
                 for (law, value) in s.residuals.by_law() {
                     let w = worst.entry(law.name()).or_insert(0.0);
@@ -150,6 +174,10 @@ fn main() {
         println!("  {n:>6}  {what}");
     }
     println!("  {multi_phase:>6}  solved with more than one mode");
+    println!(
+        "digest of every solved impact (equal digests: equal impacts, bit for bit): {:016x}",
+        digest.0
+    );
     println!("largest residual of each law (tolerance {RESIDUAL_TOLERANCE:e}):");
     for (law, value) in &worst {
         println!("  {law:<20} {value:.2e}");

@@ -35,6 +35,12 @@ pub(super) struct ConditionPolynomials {
     coefficients: [[f64; MAX_TERMS]; CHAINS],
 }
 
+/// A condition's sums over axis 2 ([`ConditionPolynomials::rows`]).
+pub(super) type Rows = [f64; ROW_TERMS];
+
+/// The most terms a condition has in wheels 0 and 1 together, `6 · 3`.
+const ROW_TERMS: usize = OWN_TERMS * OTHER_TERMS;
+
 /// The most coefficients a condition has: three wheels, `6 · 3 · 3`.
 const MAX_TERMS: usize = OWN_TERMS * OTHER_TERMS * OTHER_TERMS;
 
@@ -98,11 +104,14 @@ impl ConditionPolynomials {
         }
     }
 
+    /// How many of wheel 0's basis terms condition `j` has.
+    pub(super) fn own_terms(&self, j: usize) -> usize {
+        self.sizes[j][0]
+    }
+
     /// Condition `j` at directions `s` (any vectors).
     pub(super) fn value(&self, j: usize, s: &[Vector2<f64>; CHAINS]) -> f64 {
-        let b0 = basis(&s[0]);
-        let p = self.partials(j, s);
-        (0..self.sizes[j][0]).map(|i| p[i] * b0[i]).sum()
+        self.value_from_partials(j, &self.partials(j, s), &basis(&s[0]))
     }
 
     /// Condition `j` (not wheel 0's own) as the line `u + v x + w y = 0` in
@@ -116,22 +125,54 @@ impl ConditionPolynomials {
     /// Condition `j`'s coefficients of wheel 0's basis terms ([`basis`]),
     /// every other axis summed at `s` (zero beyond the condition's terms).
     pub(super) fn partials(&self, j: usize, s: &[Vector2<f64>; CHAINS]) -> [f64; OWN_TERMS] {
+        self.contract_rows(j, &self.rows(j, &basis(&s[2])), &basis(&s[1]))
+    }
+
+    /// Condition `j` with axis 2 summed at its basis values `b2`:
+    /// `rows[o n1 + i1]` for wheel 0's term `o` and wheel 1's term `i1`
+    /// (`n1` the condition's terms of wheel 1). What a move of wheel 1's
+    /// direction alone leaves unchanged.
+    pub(super) fn rows(&self, j: usize, b2: &[f64; OWN_TERMS]) -> Rows {
         let [n0, n1, n2] = self.sizes[j];
-        let (b1, b2) = (basis(&s[1]), basis(&s[2]));
         let c = &self.coefficients[j];
+        let mut rows = [0.0; ROW_TERMS];
+        for (out, terms) in rows.iter_mut().zip(c.chunks_exact(n2)).take(n0 * n1) {
+            let mut row = 0.0;
+            for (c, b) in terms.iter().zip(b2) {
+                row += c * b;
+            }
+            *out = row;
+        }
+        rows
+    }
+
+    /// [`Self::partials`] from condition `j`'s [`Self::rows`] and wheel 1's
+    /// basis values `b1`.
+    pub(super) fn contract_rows(
+        &self,
+        j: usize,
+        rows: &Rows,
+        b1: &[f64; OWN_TERMS],
+    ) -> [f64; OWN_TERMS] {
+        let [n0, n1, _] = self.sizes[j];
         let mut out = [0.0; OWN_TERMS];
-        let mut flat = 0;
-        for o in out.iter_mut().take(n0) {
-            for b1 in b1.iter().take(n1) {
-                let mut row = 0.0;
-                for b2 in b2.iter().take(n2) {
-                    row += c[flat] * b2;
-                    flat += 1;
-                }
-                *o += row * b1;
+        for (o, r) in out.iter_mut().zip(rows.chunks_exact(n1)).take(n0) {
+            for (row, b) in r.iter().zip(b1) {
+                *o += row * b;
             }
         }
         out
+    }
+
+    /// Condition `j` from its [`Self::partials`] `p` and wheel 0's basis
+    /// values `b0`.
+    pub(super) fn value_from_partials(
+        &self,
+        j: usize,
+        p: &[f64; OWN_TERMS],
+        b0: &[f64; OWN_TERMS],
+    ) -> f64 {
+        (0..self.sizes[j][0]).map(|i| p[i] * b0[i]).sum()
     }
 
     /// Every condition at `s` (zero beyond `f`).

@@ -250,21 +250,38 @@ fn golden_maximum(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// Conditions on the 3-torus that Newton's method can evaluate cheaply
+/// where only one angle moved: a point keeps what it was computed from.
+pub(super) trait TorusConditions {
+    /// The conditions at one point and what they were computed from.
+    type Point;
+    /// The point at angles `t`.
+    fn point(&self, t: Vector3<f64>) -> Self::Point;
+    /// The conditions at `point`.
+    fn value(point: &Self::Point) -> Vector3<f64>;
+    /// The conditions at angles `t`, reusing what `from`'s angles equal to
+    /// `t`'s determine (the same numbers as [`Self::point`]'s, bit for bit).
+    fn moved(&self, from: &Self::Point, t: Vector3<f64>) -> Vector3<f64>;
+}
+
 /// Newton's method for a zero of `h` on the 3-torus from `start`, steps
-/// capped at `cell`; `None` if it does not settle.
-pub(super) fn newton_3d(
-    h: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
+/// capped at `cell`; `None` if it does not settle. The Jacobian is by
+/// forward differences, one column per angle.
+pub(super) fn newton_3d<H: TorusConditions>(
+    h: &H,
     start: Vector3<f64>,
     cell: f64,
 ) -> Option<Vector3<f64>> {
     let mut t = start;
     for _ in 0..NEWTON_ITERATIONS {
-        let value = h(t);
-        let jac = Matrix3::from_fn(|r, c| {
+        let here = h.point(t);
+        let value = H::value(&here);
+        let columns: [Vector3<f64>; 3] = std::array::from_fn(|c| {
             let mut d = Vector3::zeros();
             d[c] = JACOBIAN_STEP_RAD;
-            (h(t + d)[r] - value[r]) / JACOBIAN_STEP_RAD
+            h.moved(&here, t + d)
         });
+        let jac = Matrix3::from_fn(|r, c| (columns[c][r] - value[r]) / JACOBIAN_STEP_RAD);
         let mut delta = jac.lu().solve(&(-value))?;
         if delta.norm() > cell {
             delta *= cell / delta.norm();
