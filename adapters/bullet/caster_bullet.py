@@ -18,15 +18,17 @@ bodies' coefficients (friction clamped to 10 by Bullet), the restitution
 velocity threshold.
 """
 
+import base64
 import json
 import math
 import os
+import struct
 import sys
 import tempfile
 import time
 
 PROTOCOL = 1
-ADAPTER = "caster_bullet.py 1"
+ADAPTER = "caster_bullet.py 2"
 
 # Bullet's C++ code prints to the process's stdout (its build time at import,
 # warnings while loading): the protocol gets a stdout of its own, a copy of
@@ -40,6 +42,9 @@ import pybullet as pb  # noqa: E402
 from importlib.metadata import version as _version  # noqa: E402
 
 ENGINE_VERSION = _version("pybullet")
+
+# Whether the harness asked for packed readings in `hello`.
+PACKED = False
 
 # Bullet multiplies the two bodies' friction coefficients and clamps the
 # product to 10 (btManifoldResult::calculateCombinedFriction, MAX_FRICTION).
@@ -455,13 +460,36 @@ def finite(x):
     return True
 
 
+def flatten(readings):
+    """Every number of the readings, in the protocol's packed order."""
+    v = [readings["time_s"]]
+    for b in readings["bodies"]:
+        v += b["position_m"] + b["orientation_xyzw"] + b["velocity_m_per_s"] \
+            + b["angular_velocity_rad_per_s"]
+    v += readings["steering_rad"] + readings["steering_rate_rad_per_s"] \
+        + readings["wheel_rate_rad_per_s"]
+    v.append(readings["kinetic_energy_j"])
+    for i in [readings["wall"]] + readings["wheels"]:
+        v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"]
+    return v
+
+
+def pack(numbers):
+    """The protocol's packed readings: the numbers as little-endian doubles
+    in base64 (exact, and about a ninth of the cost of writing them as
+    decimal JSON)."""
+    return base64.b64encode(struct.pack("<%dd" % len(numbers), *numbers)).decode("ascii")
+
+
 def handle(world, msg):
     """One request: returns (world, reply body)."""
     op = msg.get("op")
     if op == "hello":
+        global PACKED
+        PACKED = bool(msg.get("packed_readings", False))
         return world, {"protocol": PROTOCOL, "engine": "pybullet", "version": ENGINE_VERSION,
                        "adapter": ADAPTER, "roots": ["free", "held_level"],
-                       "rest": "settled"}
+                       "rest": "settled", "packed_readings": PACKED}
     if op == "build":
         if world is not None:
             world.close()
@@ -487,8 +515,9 @@ def handle(world, msg):
         pb.setPhysicsEngineParameter(fixedTimeStep=world.dt, physicsClientId=world.client)
         return world, {}
     if op == "wall":
+        # Placing a wall moves nothing: no readings (the protocol's `wall`).
         world.set_wall(msg)
-        return world, {"readings": world.readings()}
+        return world, {}
     if op == "push":
         world.push = ([j / world.dt for j in msg["impulse_in_world"]], list(msg["point_in_world"]))
         return world, {}
@@ -504,6 +533,7 @@ def handle(world, msg):
 
 def main():
     world = None
+    engine_s = 0.0
     for line in sys.stdin:
         if not line.strip():
             continue
@@ -517,15 +547,21 @@ def main():
                 PROTOCOL_OUT.flush()
                 break
             world, body = handle(world, msg)
-            if not finite(body):
+            # The engine's time ends here: checking and writing the reply is
+            # the protocol's.
+            engine_s = time.perf_counter() - started
+            numbers = flatten(body.pop("readings")) if PACKED and "readings" in body else []
+            if not (all(map(math.isfinite, numbers)) and finite(body)):
                 raise Refused("the engine's state is not finite (NaN or infinity)")
+            if numbers:
+                body["readings_packed"] = pack(numbers)
             reply = {"id": rid, "ok": True}
             reply.update(body)
         except Refused as e:
             reply = {"id": rid, "ok": False, "error": str(e)}
         except (KeyError, TypeError, ValueError) as e:
             reply = {"id": rid, "ok": False, "error": "bad request: %s: %s" % (type(e).__name__, e)}
-        reply["engine_s"] = time.perf_counter() - started
+        reply["engine_s"] = engine_s if reply["ok"] else time.perf_counter() - started
         PROTOCOL_OUT.write(json.dumps(reply, allow_nan=False) + "\n")
         PROTOCOL_OUT.flush()
     if world is not None:

@@ -247,3 +247,89 @@ fn subject_check_lists_what_a_broken_adapter_failed_and_exits_non_zero() {
     assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
     assert!(o.stderr.contains("--timeout-s 0"), "{}", o.stderr);
 }
+
+/// A request sent ahead (pipelined) is answered in order, and its failure
+/// comes with the next request's reply, named by its own `op`: here the
+/// adapter refuses everything after the handshake, and the wait for
+/// `record` returns the refusal of the `set_dt` sent before it.
+#[test]
+fn a_deferred_requests_failure_comes_with_the_next_reply_and_names_it() {
+    use caster_process::Connection;
+    use caster_process::wire::Request;
+    let mut conn = Connection::start(&broken("refuse")).unwrap_or_else(|e| panic!("{e}"));
+    conn.defer(&Request::SetDt { dt_s: 1e-3 })
+        .unwrap_or_else(|e| panic!("{e}"));
+    let err = conn
+        .request(&Request::Record, TEST_TIMEOUT)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(err.contains("`set_dt`"), "{err}");
+    assert!(err.contains("refused on purpose"), "{err}");
+}
+
+/// Packed readings are the JSON readings, bit for bit: the same Bullet
+/// robot placed at rest, set rolling and stepped reads the same numbers
+/// whichever form the adapter sends (where PyBullet is installed).
+#[test]
+fn bullet_readings_are_the_same_packed_and_as_json() {
+    let Ok(command) = caster_registry::BulletAdapter::command() else {
+        assert!(
+            std::env::var_os("CASTER_REQUIRE_BULLET").is_none(),
+            "CASTER_REQUIRE_BULLET is set but the bullet subject is not available"
+        );
+        eprintln!("skipped: the bullet subject is not available here");
+        return;
+    };
+    let run = |packed: bool| {
+        let mut robot =
+            build(&command.clone().with_packed_readings(packed)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(robot.hello().packed_readings, packed);
+        robot.place_at_rest().unwrap_or_else(|e| panic!("{e}"));
+        robot.set_twist(&[0.3, -0.1, 0.2]);
+        robot.step_n(20).unwrap_or_else(|e| panic!("{e}"));
+        format!("{:?}", robot.readings())
+    };
+    let (packed, json) = (run(true), run(false));
+    assert!(packed.contains("bodies"), "{packed}");
+    assert_eq!(packed, json);
+}
+
+/// `caster sensitivity --subject bullet` varies the settings that reach
+/// Bullet and only those: its table has the scenes as stated and a time
+/// step varied, over every scene given, and no row of Rapier's solver
+/// settings, which the adapter is never sent (where PyBullet is installed;
+/// elsewhere it is refused, exit 2, saying why).
+#[test]
+fn sensitivity_on_bullet_varies_only_what_reaches_bullet() {
+    let dir = std::env::temp_dir().join(format!("caster-sens-bullet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let from = caster_tests::scenes_dir().join(format!("{SCENE}.toml"));
+    std::fs::copy(&from, dir.join(format!("{SCENE}.toml"))).unwrap_or_else(|e| panic!("{e}"));
+    let dir_arg = dir.to_string_lossy().into_owned();
+    let o = caster_tests::caster(&["sensitivity", &dir_arg, "--subject", "bullet"]);
+    std::fs::remove_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    if !caster_registry::subjects().contains(&"bullet") {
+        assert!(
+            std::env::var_os("CASTER_REQUIRE_BULLET").is_none(),
+            "CASTER_REQUIRE_BULLET is set but the bullet subject is not available"
+        );
+        assert_eq!(o.code, 2, "{}{}", o.stdout, o.stderr);
+        assert!(o.stderr.contains("not available"), "{}", o.stderr);
+        return;
+    }
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let rows: Vec<&str> = o.stdout.lines().filter(|l| l.starts_with("| ")).collect();
+    let row = |label: &str| rows.iter().find(|l| l.starts_with(&format!("| {label} |")));
+    for label in ["as the scenes state", "dt_s = 0.001"] {
+        let r = row(label).unwrap_or_else(|| panic!("no `{label}` row:\n{}", o.stdout));
+        assert!(r.contains("/1 |"), "one scene run: {r}");
+    }
+    for rapier_only in ["substeps", "stabilization_iterations", "pgs_iterations"] {
+        assert!(
+            !rows.iter().any(|l| l.contains(rapier_only)),
+            "{rapier_only} varied on bullet:\n{}",
+            o.stdout
+        );
+    }
+}

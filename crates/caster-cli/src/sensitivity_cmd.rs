@@ -21,7 +21,9 @@ pub struct SensitivityArgs {
     #[arg(long, value_parser = crate::args::thread_count)]
     threads: Option<usize>,
     /// The subject whose settings are varied (`rapier-multibody`,
-    /// `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`).
+    /// `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with
+    /// `--features mujoco`; `bullet` after `scripts/install-pybullet.sh`).
+    /// Only the settings that reach its engine are varied.
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
 }

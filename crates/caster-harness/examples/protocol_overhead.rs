@@ -46,6 +46,7 @@ fn main() {
         Vec::new(),
         Vec::new(),
     );
+    let mut round_trips = Vec::new();
     for (id, scene) in &scenes {
         let start = Instant::now();
         let _ = run_scene_on::<Bullet>(id, scene, &mut NoObserver);
@@ -54,9 +55,10 @@ fn main() {
         wall.push(w * 1e3);
         engine.push(s.engine_s * 1e3);
         beyond.push((w - s.engine_s) * 1e3);
-        per_request.push(s.overhead_s() / s.requests.max(1) as f64 * 1e6);
+        per_request.push(s.overhead_s() / s.round_trips.max(1) as f64 * 1e6);
         pipe.push(s.overhead_s() * 1e3);
         requests.push(s.requests as f64);
+        round_trips.push(s.round_trips as f64);
     }
     println!(
         "{} scenes on bullet, from scratch, one thread (medians over scenes):",
@@ -66,12 +68,16 @@ fn main() {
     println!("  Bullet's own time per scene   {:8.2} ms", median(engine));
     println!("  beyond the engine per scene   {:8.2} ms", median(beyond));
     println!(
-        "  of which the protocol's        {:8.2} ms (round trips less the engine's time)",
+        "  of which the protocol's        {:8.2} ms (waits for replies less the engine's time)",
         median(pipe)
     );
     println!("  requests per scene            {:8.0}", median(requests));
     println!(
-        "  round trip beyond the engine  {:8.1} µs per request",
+        "  round trips per scene         {:8.0} (requests sent ahead are answered with the next)",
+        median(round_trips)
+    );
+    println!(
+        "  round trip beyond the engine  {:8.1} µs per round trip",
         median(per_request)
     );
     caster_process::pool::drain();

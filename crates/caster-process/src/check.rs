@@ -10,7 +10,7 @@ use caster_sim::{CombineRule, EngineSettings, Placement, RootMode, SimError, Wal
 use nalgebra::Vector3;
 
 use crate::child::{AdapterCommand, Connection};
-use crate::error::{ProcessError, field};
+use crate::error::ProcessError;
 use crate::robot::ProcessRobot;
 use crate::wire::{BuildRequest, Readings, Request, Roles, RootPose, WallRequest};
 
@@ -245,8 +245,9 @@ fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
     let mut total = 0.0;
     for _ in 0..100 {
         let reply = send(&Request::Step { n: 1 })?;
-        let readings: Readings =
-            field(&reply, Some("readings"), "step", "the readings").map_err(text)?;
+        let readings: Readings = crate::packed::readings_of(&reply, "step", 1, 0)
+            .map_err(text)?
+            .ok_or_else(|| "a `step` reply without readings".to_owned())?;
         total += readings.wall.normal_n_s;
     }
     c.close();

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex, PoisonError};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use crate::error::ProcessError;
 use crate::wire::{Hello, PROTOCOL_VERSION, Request};
@@ -44,6 +44,9 @@ pub struct AdapterCommand {
     pub reply_timeout: Duration,
     /// Deadline of the handshake and of a build.
     pub start_timeout: Duration,
+    /// Offer packed readings in the handshake (`crate::packed`; the
+    /// adapter may decline). On unless a test compares the two forms.
+    pub packed_readings: bool,
 }
 
 impl AdapterCommand {
@@ -55,6 +58,7 @@ impl AdapterCommand {
             args: args.iter().map(|s| (*s).to_owned()).collect(),
             reply_timeout: Duration::from_secs_f64(REPLY_TIMEOUT_S),
             start_timeout: Duration::from_secs_f64(START_TIMEOUT_S),
+            packed_readings: true,
         }
     }
 
@@ -63,6 +67,13 @@ impl AdapterCommand {
     pub fn with_timeout(mut self, timeout: Duration) -> Self {
         self.reply_timeout = timeout;
         self.start_timeout = timeout;
+        self
+    }
+
+    /// The same command, offering packed readings or not.
+    #[must_use]
+    pub fn with_packed_readings(mut self, packed: bool) -> Self {
+        self.packed_readings = packed;
         self
     }
 
@@ -78,6 +89,16 @@ impl AdapterCommand {
     }
 }
 
+/// A request sent whose reply is still to be read.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    id: u64,
+    op: &'static str,
+    /// How long its reply may take from `sent`.
+    timeout: Duration,
+    sent: Instant,
+}
+
 /// A running adapter that has answered the handshake.
 #[derive(Debug)]
 pub struct Connection {
@@ -86,6 +107,8 @@ pub struct Connection {
     lines: Receiver<std::io::Result<String>>,
     stderr: Arc<Mutex<VecDeque<String>>>,
     next_id: u64,
+    /// Requests sent whose replies are still to be read, oldest first.
+    pending: VecDeque<Pending>,
     hello: Hello,
     command: AdapterCommand,
 }
@@ -132,6 +155,7 @@ impl Connection {
             lines,
             stderr,
             next_id: 0,
+            pending: VecDeque::new(),
             hello: Hello::default(),
             command: command.clone(),
         };
@@ -143,6 +167,7 @@ impl Connection {
         let reply = self.request(
             &Request::Hello {
                 protocol: PROTOCOL_VERSION,
+                packed_readings: self.command.packed_readings,
             },
             self.command.start_timeout,
         )?;
@@ -169,16 +194,79 @@ impl Connection {
     }
 
     /// Send `request` and wait up to `timeout` for its reply: the reply
-    /// object when `ok` is true.
+    /// object when `ok` is true. Replies to requests sent with
+    /// [`Self::defer`] are read first, in order.
     ///
     /// # Errors
-    /// Every failure of the protocol ([`ProcessError`]); after any but
+    /// Every failure of the protocol ([`ProcessError`]), a deferred
+    /// request's included (it names that request); after any but
     /// [`ProcessError::Refused`] the connection must not be used again.
     pub fn request(
         &mut self,
         request: &Request,
         timeout: Duration,
     ) -> Result<serde_json::Value, ProcessError> {
+        let mut replies = self.request_all(request, timeout)?;
+        replies
+            .pop()
+            .map(|(_, reply)| reply)
+            .ok_or(ProcessError::BadReply {
+                op: request.op(),
+                detail: "no reply".to_owned(),
+            })
+    }
+
+    /// [`Self::request`], returning the deferred requests' replies too,
+    /// each with its request's `op`, in the order sent, this request's last.
+    ///
+    /// # Errors
+    /// As [`Self::request`].
+    pub fn request_all(
+        &mut self,
+        request: &Request,
+        timeout: Duration,
+    ) -> Result<Vec<(&'static str, serde_json::Value)>, ProcessError> {
+        self.send(request, timeout)?;
+        let started = Instant::now();
+        let mut replies = Vec::with_capacity(self.pending.len());
+        while let Some(pending) = self.pending.pop_front() {
+            replies.push((pending.op, self.receive(&pending)?));
+        }
+        let engine_s = replies.iter().try_fold(0.0, |sum, (_, r)| {
+            r.get("engine_s")
+                .and_then(serde_json::Value::as_f64)
+                .map(|e| sum + e)
+        });
+        crate::stats::add(started.elapsed().as_secs_f64(), replies.len(), engine_s);
+        Ok(replies)
+    }
+
+    /// Send `request` without waiting for its reply (pipelining): the
+    /// adapter answers requests in order, so the reply is read, and any
+    /// failure it reports returned, by the next [`Self::request`]. For a
+    /// request whose reply the caller does not need before its next one.
+    ///
+    /// # Errors
+    /// The request could not be written (the child has exited).
+    pub fn defer(&mut self, request: &Request) -> Result<(), ProcessError> {
+        let timeout = self.timeout_for(request);
+        self.send(request, timeout)
+    }
+
+    /// Read every reply still due (of requests sent with [`Self::defer`]),
+    /// so that the connection can serve another robot.
+    ///
+    /// # Errors
+    /// As [`Self::request`]: the first failure among them.
+    pub fn finish_pending(&mut self) -> Result<(), ProcessError> {
+        while let Some(pending) = self.pending.pop_front() {
+            self.receive(&pending)?;
+        }
+        Ok(())
+    }
+
+    /// Write `request` and remember that its reply is due.
+    fn send(&mut self, request: &Request, timeout: Duration) -> Result<(), ProcessError> {
         let op = request.op();
         self.next_id += 1;
         let id = self.next_id;
@@ -194,15 +282,35 @@ impl Connection {
             .as_mut()
             .map(|w| w.write_all(line.as_bytes()).and_then(|()| w.flush()));
         if !matches!(written, Some(Ok(()))) {
+            self.pending.clear();
             return Err(self.exited(op));
         }
-        let sent = std::time::Instant::now();
-        let received = self.lines.recv_timeout(timeout);
-        let round_trip_s = sent.elapsed().as_secs_f64();
-        let text = match received {
+        self.pending.push_back(Pending {
+            id,
+            op,
+            timeout,
+            sent: Instant::now(),
+        });
+        Ok(())
+    }
+
+    /// Read the reply of `pending` (its deadline counted from its sending).
+    fn receive(&mut self, pending: &Pending) -> Result<serde_json::Value, ProcessError> {
+        let Pending {
+            id,
+            op,
+            timeout,
+            sent,
+        } = *pending;
+        let left = timeout.saturating_sub(sent.elapsed());
+        let text = match self.lines.recv_timeout(left) {
             Ok(Ok(text)) => text,
-            Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => return Err(self.exited(op)),
+            Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
+                self.pending.clear();
+                return Err(self.exited(op));
+            }
             Err(RecvTimeoutError::Timeout) => {
+                self.pending.clear();
                 return Err(ProcessError::Timeout {
                     op,
                     after_s: timeout.as_secs_f64(),
@@ -210,13 +318,13 @@ impl Connection {
                 });
             }
         };
-        let reply = crate::error::parse_reply(&text, id, op, &|| self.stderr_tail())?;
-        let engine_s = reply.get("engine_s").and_then(serde_json::Value::as_f64);
-        crate::stats::add(round_trip_s, engine_s);
-        Ok(reply)
+        let reply = crate::error::parse_reply(&text, id, op, &|| self.stderr_tail());
+        if reply.is_err() {
+            self.pending.clear();
+        }
+        reply
     }
 
-    /// The request's reply timeout for `op`.
     #[must_use]
     pub fn timeout_for(&self, request: &Request) -> Duration {
         match request {

@@ -18,6 +18,7 @@
 pub mod check;
 mod child;
 mod error;
+pub mod packed;
 pub mod pool;
 mod robot;
 pub mod stats;

@@ -26,6 +26,7 @@ use crate::wire::{
     BuildRequest, Hello, Readings, Request, RestReply, Roles, RootPose, WallRequest,
 };
 
+mod link;
 mod read;
 
 pub use read::readings_finite;
@@ -126,67 +127,8 @@ impl ProcessRobot {
         Ok(robot)
     }
 
-    /// A child with the robot built (and a clone's state restored).
-    fn connect(&mut self) -> Result<(), ProcessError> {
-        let mut conn = pool::take(&self.command)?;
-        let build = Request::Build(Box::new((*self.build).clone()));
-        let mut reply = conn.request(&build, conn.timeout_for(&build))?;
-        if let Some(state) = self.restore.take() {
-            let restore = Request::Restore { state };
-            reply = conn.request(&restore, conn.timeout_for(&restore))?;
-        }
-        self.hello = conn.hello().clone();
-        self.readings = field(&reply, Some("readings"), "build", "the readings")?;
-        *self.conn.get_mut().unwrap_or_else(PoisonError::into_inner) = Some(conn);
-        if self.wall.is_some() || self.bumper.0 != 0.0 {
-            self.send_wall()?;
-        }
-        Ok(())
-    }
-
-    /// Send `request` (connecting first if needed) and take its readings.
-    fn call(&mut self, request: &Request) -> Result<serde_json::Value, ProcessError> {
-        if self
-            .conn
-            .get_mut()
-            .unwrap_or_else(PoisonError::into_inner)
-            .is_none()
-        {
-            self.connect()?;
-        }
-        let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
-        let Some(conn) = slot.as_mut() else {
-            return Err(ProcessError::BadReply {
-                op: request.op(),
-                detail: "no adapter connected".to_owned(),
-            });
-        };
-        let result = conn.request(request, conn.timeout_for(request));
-        match result {
-            Ok(reply) => {
-                if reply.get("readings").is_some() {
-                    self.readings = field(&reply, Some("readings"), request.op(), "the readings")?;
-                }
-                Ok(reply)
-            }
-            Err(e) => {
-                if !e.leaves_child_usable() {
-                    // Dropped: killed and reaped, never reused.
-                    slot.take();
-                }
-                Err(e)
-            }
-        }
-    }
-
-    /// The adapter's `record`: every setting in force.
-    fn fetch_record(&mut self) -> Result<serde_json::Value, ProcessError> {
-        let reply = self.call(&Request::Record)?;
-        field(&reply, Some("record"), "record", "the engine record")
-    }
-
     /// Keep the first error of a request whose caller cannot take it.
-    fn keep(&mut self, result: Result<serde_json::Value, ProcessError>) {
+    fn keep<T>(&mut self, result: Result<T, ProcessError>) {
         if let Err(e) = result {
             self.failed.get_or_insert(e);
         }
@@ -305,7 +247,7 @@ impl ProcessRobot {
             ..self.settings
         };
         settings.validate()?;
-        self.call(&Request::SetDt { dt_s }).map_err(load)?;
+        self.defer(&Request::SetDt { dt_s }).map_err(load)?;
         self.settings = settings;
         self.record = self.fetch_record().map_err(load)?;
         Ok(())
@@ -326,8 +268,12 @@ impl ProcessRobot {
     /// The bumper's restitution and how it combines with the wall's.
     pub fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
         self.bumper = (restitution, combine);
-        let r = self.send_wall();
-        self.keep(r);
+        // The bumper's coefficients reach the adapter combined into the
+        // wall's: without a wall there is nothing to send.
+        if self.wall.is_some() {
+            let r = self.send_wall();
+            self.keep(r);
+        }
     }
 
     /// Put a wall (a half-space) through `point_m` with inward normal `normal_in_world`.
@@ -344,7 +290,7 @@ impl ProcessRobot {
 
     /// The wall with the bumper's coefficients combined into it (the
     /// bumper's friction is zero, as `caster-sim`'s).
-    fn send_wall(&mut self) -> Result<serde_json::Value, ProcessError> {
+    fn send_wall(&mut self) -> Result<(), ProcessError> {
         let (e_bumper, _) = self.bumper;
         let wall = self.wall.map(|(point_m, normal_in_world, m)| WallRequest {
             point_m,
@@ -352,7 +298,7 @@ impl ProcessRobot {
             restitution: m.restitution_combine.combine(e_bumper, m.restitution),
             friction: m.friction_combine.combine(0.0, m.friction),
         });
-        self.call(&Request::Wall { wall })
+        self.defer(&Request::Wall { wall })
     }
 
     /// Set the robot rolling with a body-frame twist: every joint rate from
@@ -374,27 +320,11 @@ impl ProcessRobot {
     /// Apply an impulse (N·s, world) at a world point of the platform
     /// during the next step.
     pub fn push_platform(&mut self, impulse_in_world: [f64; 3], point_in_world: [f64; 3]) {
-        let r = self.call(&Request::Push {
+        let r = self.defer(&Request::Push {
             impulse_in_world,
             point_in_world,
         });
         self.keep(r);
-    }
-
-    /// The state as the adapter saves it (for a copy to return to).
-    fn saved(&self) -> Result<serde_json::Value, ProcessError> {
-        let mut slot = self.conn.lock().unwrap_or_else(PoisonError::into_inner);
-        let Some(conn) = slot.as_mut() else {
-            return self.restore.clone().ok_or(ProcessError::BadReply {
-                op: "save",
-                detail: "no adapter connected and no saved state".to_owned(),
-            });
-        };
-        let reply = conn.request(&Request::Save, conn.timeout_for(&Request::Save));
-        if reply.as_ref().is_err_and(|e| !e.leaves_child_usable()) {
-            slot.take();
-        }
-        field(&reply?, Some("state"), "save", "the saved state")
     }
 }
 
@@ -431,8 +361,9 @@ impl Drop for ProcessRobot {
     /// already dropped (killed and reaped).
     fn drop(&mut self) {
         let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
-        if let Some(conn) = slot.take()
+        if let Some(mut conn) = slot.take()
             && self.failed.is_none()
+            && conn.finish_pending().is_ok()
         {
             pool::give_back(conn);
         }

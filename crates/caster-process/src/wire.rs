@@ -16,10 +16,13 @@ pub const PROTOCOL_VERSION: u32 = 1;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "op", rename_all = "snake_case")]
 pub enum Request {
-    /// The handshake: the harness's protocol version.
+    /// The handshake: the harness's protocol version, and that it takes
+    /// packed readings (`crate::packed`).
     Hello {
         /// [`PROTOCOL_VERSION`].
         protocol: u32,
+        /// The harness takes `readings_packed` in place of `readings`.
+        packed_readings: bool,
     },
     /// Build (or rebuild: the world is reset) the robot from its URDF.
     Build(Box<BuildRequest>),
@@ -169,6 +172,10 @@ pub struct Hello {
     /// How it comes to rest: `placed` (from its contact law) or `settled`.
     #[serde(default)]
     pub rest: String,
+    /// It sends packed readings (`readings_packed`) from now on; an adapter
+    /// that does not know them leaves this out and sends `readings`.
+    #[serde(default)]
+    pub packed_readings: bool,
 }
 
 /// A body's frame and its origin's velocity, world frame.

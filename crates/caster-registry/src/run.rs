@@ -146,11 +146,41 @@ where
     F: Fn(&str, &Scene, &'static str) -> SceneReport + Sync,
 {
     let jobs = filter.jobs(scenes);
-    caster_harness::in_parallel(jobs.len(), threads, |k| {
-        let (i, subject) = jobs[k];
+    let order = first_rests_first(scenes, &jobs);
+    let mut reports = caster_harness::in_parallel(jobs.len(), threads, |k| {
+        let (i, subject) = jobs[order[k]];
         let (id, scene) = &scenes[i];
         run(id, scene, subject)
-    })
+    });
+    // Back to the jobs' order (scene-major): the report does not depend on
+    // the schedule.
+    let mut by_job: Vec<Option<SceneReport>> = vec![None; jobs.len()];
+    for (k, report) in order.iter().zip(reports.drain(..)) {
+        by_job[*k] = Some(report);
+    }
+    by_job.into_iter().flatten().collect()
+}
+
+/// The order to run `jobs` in: each (subject, configuration at rest)'s
+/// first scene before any second one, and so on, each round in the jobs'
+/// order. Scenes that share a robot at rest wait for the one bringing it to
+/// rest ([`RestCache`]); run next to each other on two threads, one of
+/// them would idle while the other settles.
+fn first_rests_first(scenes: &[(String, Scene)], jobs: &[(usize, &'static str)]) -> Vec<usize> {
+    let mut seen: std::collections::HashMap<(String, &str), usize> =
+        std::collections::HashMap::new();
+    let mut ranked: Vec<(usize, usize)> = jobs
+        .iter()
+        .enumerate()
+        .map(|(k, &(i, subject))| {
+            let key = caster_harness::RestSpec::of(&scenes[i].1).key();
+            let rank = seen.entry((key, subject)).or_insert(0);
+            *rank += 1;
+            (*rank, k)
+        })
+        .collect();
+    ranked.sort_unstable();
+    ranked.into_iter().map(|(_, k)| k).collect()
 }
 
 /// Run scenes on the Rapier multibody on `threads` threads, sharing robots

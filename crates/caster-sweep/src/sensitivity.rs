@@ -1,6 +1,7 @@
 //! The sensitivity study of `docs/validation.md`: every scene re-run with one
 //! engine setting changed at a time, summarized as error statistics.
 
+use caster_registry::Subject;
 use caster_sim::RootMode;
 
 use caster_registry::validation::{ErrorStats, stats};
@@ -63,9 +64,11 @@ impl Change {
     }
 
     /// Whether the change reaches `subject`'s engine: Rapier's solver
-    /// settings (substeps, stabilization and PGS iterations) do not reach
-    /// MuJoCo, and MuJoCo's own (`caster_mujoco::MujocoSettings`, a scene's
-    /// `[mujoco]` table) reach only MuJoCo.
+    /// settings (substeps, stabilization and PGS iterations) reach only the
+    /// Rapier subjects (not MuJoCo, nor a child-process engine such as
+    /// Bullet, whose adapter is sent no such setting), and MuJoCo's own
+    /// (`caster_mujoco::MujocoSettings`, a scene's `[mujoco]` table) reach
+    /// only MuJoCo.
     #[must_use]
     pub fn applies_to(self, subject: &str) -> bool {
         let rapier_solver = matches!(
@@ -81,8 +84,14 @@ impl Change {
                 | Self::MujocoImpratio(_)
                 | Self::MujocoNoslipIterations(_)
         );
+        let rapier = [
+            caster_registry::RapierMultibody::NAME,
+            caster_registry::RapierImpulseJoints::NAME,
+            caster_registry::RapierUrdfF32::NAME,
+        ]
+        .contains(&subject);
         let mujoco = subject == caster_registry::MUJOCO_NAME;
-        if mujoco { !rapier_solver } else { !mujoco_only }
+        (rapier || !rapier_solver) && (mujoco || !mujoco_only)
     }
 
     /// How the study's table names it.
