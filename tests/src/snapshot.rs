@@ -93,6 +93,7 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         big(r.normal_in_body[0]),
         big(r.normal_in_body[1])
     );
+    reference(&mut t, r);
     rest(&mut t, r);
     predictions(&mut t, r);
     if let Some(s) = &r.sim {
@@ -137,6 +138,29 @@ fn rest(t: &mut String, r: &SceneReport) {
 }
 
 /// The errors, the exact and incomplete predictions and the two-mass explanation.
+/// What the scene is judged against, first: its impulse and twist, and
+/// the simulated impulse's error from it.
+fn reference(t: &mut String, r: &SceneReport) {
+    let Some(j) = &r.reference else {
+        return;
+    };
+    let _ = writeln!(t, "reference:");
+    let _ = writeln!(t, "  impulse: {} {}", j.impulse_model, big(j.impulse_n_s));
+    let sim = r.sim.as_ref().map(|s| j.impulse_rel_error(s.impulse_n_s));
+    let _ = writeln!(t, "  sim_vs_reference: {}", pct(sim));
+    let judged = if j.twist_judged {
+        "judged"
+    } else {
+        "not judged"
+    };
+    let _ = writeln!(
+        t,
+        "  twist_after: {} {} ({judged})",
+        j.twist_model,
+        rates3(j.twist_after)
+    );
+}
+
 fn predictions(t: &mut String, r: &SceneReport) {
     let _ = writeln!(t, "errors:");
     let _ = writeln!(t, "  sim_vs_exact: {}", pct(r.impulse_rel_error));

@@ -571,6 +571,49 @@ fn frontier_refuses_a_folder_without_its_scenes_and_bad_repeats() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `caster run` shows first what a scene is judged against: for a free
+/// root the spatial model, its impulse and twist, with the simulated
+/// error from it; the planar model comes after, named as the planar model.
+#[test]
+fn run_shows_a_free_root_scenes_own_reference_first() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/freeroot-mu060-fig09-oblique30-harness.toml"
+    );
+    let o = caster(&["run", scene]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    let at = |prefix: &str| {
+        lines
+            .iter()
+            .position(|l| l.trim_start().starts_with(prefix))
+            .unwrap_or_else(|| panic!("no line `{prefix}`:\n{}", o.stdout))
+    };
+    let judged = at("judged against:");
+    assert!(
+        lines[judged].contains("the impulse by the spatial model (Coulomb μ = 0.6)"),
+        "{}",
+        lines[judged]
+    );
+    let reference = at("impulse, reference (N·s)");
+    let planar = at("impulse, planar model (N·s)");
+    assert!(judged < reference && reference < planar, "{}", o.stdout);
+    assert!(at("twist after, reference") < planar, "{}", o.stdout);
+    assert!(!o.stdout.contains("exact model"), "{}", o.stdout);
+    // The reference line's impulse is the spatial model's, as the JSON says.
+    let json = std::env::temp_dir().join(format!("caster-ref-{}.json", std::process::id()));
+    let o = caster(&["run", scene, "--json", json.to_str().unwrap()]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    std::fs::remove_file(&json).unwrap();
+    assert_eq!(v["reference"]["impulse_model"], "the spatial model");
+    assert_eq!(
+        v["reference"]["impulse_n_s"], v["spatial"]["wall_impulse_n_s"],
+        "{}",
+        v["reference"]
+    );
+}
+
 /// `caster run` prints one scene's table and exits 0 when it passes; a scene
 /// file with an out-of-range value exits 2 naming file, line and key.
 #[test]

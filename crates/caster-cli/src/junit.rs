@@ -69,7 +69,26 @@ fn check_case(c: &Check) -> Case {
 
 fn scene_case(r: &SceneReport) -> Case {
     let t = &r.tolerances;
+    let reference = r.reference.as_ref();
     let properties = [
+        // What the scene is judged against, first; `impulse_rel_error`
+        // below is against the planar exact model whatever the root.
+        (
+            "reference",
+            reference.map_or_else(|| "none".to_owned(), |j| j.impulse_model.to_owned()),
+        ),
+        (
+            "reference_impulse_n_s",
+            number(reference.map(|j| j.impulse_n_s)),
+        ),
+        (
+            "impulse_rel_error_vs_reference",
+            number(
+                reference
+                    .zip(r.sim.as_ref())
+                    .map(|(j, s)| j.impulse_rel_error(s.impulse_n_s)),
+            ),
+        ),
         ("restitution_mode", r.restitution_mode.name().to_owned()),
         ("bounce_applied_by", r.bounce_applied_by.to_owned()),
         ("impulse_rel_error", number(r.impulse_rel_error)),

@@ -114,6 +114,7 @@ pub fn table(r: &SceneReport) -> String {
         r.restitution, r.restitution_mode, r.bounce_applied_by
     );
     t += &rest_line(r);
+    t += &reference_lines(r);
     t += &impulse_lines(r);
     t += &spatial_lines(r);
     t += &twist_lines(r);
@@ -162,16 +163,63 @@ fn rest_line(r: &SceneReport) -> String {
     }
 }
 
-/// The impulses: exact, without wheels, two-mass, simulated, and its parts.
+/// What the scene is judged against, first: the impulse's reference and
+/// the twist's, each with the simulated one's error from it.
+fn reference_lines(r: &SceneReport) -> String {
+    let Some(j) = &r.reference else {
+        return String::new();
+    };
+    let sim = r.sim.as_ref();
+    let law = spatial_law(r).map_or_else(String::new, |l| format!(" ({l})"));
+    let mut t = format!(
+        "  judged against: the impulse by {}{law}, the twist by {}{}\n",
+        j.impulse_model,
+        j.twist_model,
+        if j.twist_judged { "" } else { " (not judged)" }
+    );
+    t += &format!(
+        "  {:<44} {:>14.6}  (simulated {} from it)\n",
+        "impulse, reference (N·s)",
+        j.impulse_n_s,
+        p(sim.map(|s| j.impulse_rel_error(s.impulse_n_s)))
+    );
+    t += &format!(
+        "  {:<44} {}  (simulated {}, error {})\n",
+        "twist after, reference",
+        v3(Some(j.twist_after)),
+        v3(sim.map(|s| s.twist_after)),
+        r.twist_rel_error
+            .map_or_else(|| "—".to_owned(), |v| format!("{:.4} %", v * 100.0))
+    );
+    t
+}
+
+/// What the planar impact model is called for `r`: the exact model held
+/// level, where it is the reference; the planar model for a free root,
+/// where the spatial model is.
+fn planar(r: &SceneReport) -> &'static str {
+    if r.spatial.is_some() {
+        "planar model"
+    } else {
+        "exact model"
+    }
+}
+
+/// The impulses: exact (planar), without wheels, two-mass, simulated, and its parts.
 fn impulse_lines(r: &SceneReport) -> String {
     let sim = r.sim.as_ref();
+    let from = if r.spatial.is_some() {
+        "planar"
+    } else {
+        "exact"
+    };
     let mut t = format!(
         "  {:<44} {:>14}\n",
-        "impulse, exact model (N·s)",
+        format!("impulse, {} (N·s)", planar(r)),
         f(r.analytic.as_ref().map(|a| a.impulse_n_s))
     );
     t += &format!(
-        "  {:<44} {:>14}  ({} from exact)\n",
+        "  {:<44} {:>14}  ({} from {from})\n",
         "impulse, without wheel dynamics (N·s)",
         f(r.incomplete.as_ref().map(|a| a.impulse_n_s)),
         p(r.incomplete_rel_error)
@@ -182,7 +230,7 @@ fn impulse_lines(r: &SceneReport) -> String {
         f(r.two_mass.as_ref().map(|a| a.impulse_n_s))
     );
     t += &format!(
-        "  {:<44} {:>14}  ({} from exact, {} from two-mass)\n",
+        "  {:<44} {:>14}  ({} from {from}, {} from two-mass)\n",
         "impulse, simulated (N·s)",
         f(sim.map(|s| s.impulse_n_s)),
         p(r.impulse_rel_error),
@@ -198,10 +246,15 @@ fn impulse_lines(r: &SceneReport) -> String {
             "tangential impulse at the wall (N·s)", s.tangential_impulse_n_s
         );
         t += &format!(
-            "  {:<44} {:>14.6}  ({} from contacts)\n",
+            "  {:<44} {:>14.6}  ({} from contacts{})\n",
             "impulse from the momentum change (N·s)",
             s.momentum_impulse_n_s,
-            p(r.momentum_rel_error)
+            p(r.momentum_rel_error),
+            if r.spatial.is_some() {
+                "; the planar balance, which a free root's ground impulses break: not judged"
+            } else {
+                ""
+            }
         );
         t += &format!(
             "  {:<44} {}\n",
@@ -212,16 +265,21 @@ fn impulse_lines(r: &SceneReport) -> String {
     t
 }
 
+/// The spatial model's friction law, for a free root.
+fn spatial_law(r: &SceneReport) -> Option<String> {
+    r.spatial.as_ref().map(|s| match s.impact.law {
+        caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
+        caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
+    })
+}
+
 /// The spatial model's prediction for a free root: the reference there.
 fn spatial_lines(r: &SceneReport) -> String {
     let Some(s) = &r.spatial else {
         return String::new();
     };
     let i = &s.impact;
-    let law = match i.law {
-        caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
-        caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
-    };
+    let law = spatial_law(r).unwrap_or_default();
     let fates: Vec<&str> = i.wheels.iter().map(|w| w.fate()).collect();
     let two_mass = &s.two_mass;
     let bounce = r
@@ -248,11 +306,11 @@ fn spatial_lines(r: &SceneReport) -> String {
 fn twist_lines(r: &SceneReport) -> String {
     let mut t = format!(
         "  {:<44} {}\n",
-        "twist after, exact model",
+        format!("twist after, {}", planar(r)),
         v3(r.analytic.as_ref().map(|a| a.twist_after))
     );
     t += &format!(
-        "  {:<44} {}  (error {})\n",
+        "  {:<44} {}  (error {} from the reference)\n",
         "twist after, simulated",
         v3(r.sim.as_ref().map(|s| s.twist_after)),
         r.twist_rel_error

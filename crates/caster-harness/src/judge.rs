@@ -3,7 +3,7 @@
 //! a non-finite error always fails its check.
 
 use crate::predict::{Errors, Predictions, rel};
-use crate::report::Measured;
+use crate::report::{Measured, Reference};
 use crate::scene::{RestitutionMode, Tolerances};
 use caster_subject::EngineBounce;
 
@@ -12,11 +12,24 @@ fn within(x: f64, tol: f64) -> bool {
     x.abs() <= tol
 }
 
-/// The impulse's reference: for a held-level root the two-mass explanation
-/// when Rapier bounces and the exact (planar) model otherwise; for a free
-/// root the spatial model's two-mass explanation and the spatial model.
-fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'static str) {
-    match (mode, &predicted.spatial) {
+/// What a scene is judged against: the impulse's reference, for a
+/// held-level root the two-mass explanation when the engine bounces and the
+/// exact (planar) model otherwise, for a free root the spatial model's
+/// two-mass explanation and the spatial model; the twist's, the exact model
+/// held level and the spatial model free, judged unless the engine bounces.
+/// A subject whose own bounce claims `e` ([`EngineBounce::Exact`]) is
+/// judged in engine mode as the harness's bounce is.
+#[must_use]
+pub fn reference(
+    mode: RestitutionMode,
+    bounce: EngineBounce,
+    predicted: &Predictions,
+) -> Reference {
+    let mode = match (mode, bounce) {
+        (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
+        _ => mode,
+    };
+    let (impulse_n_s, impulse_model) = match (mode, &predicted.spatial) {
         (RestitutionMode::Engine, Some(spatial)) => (
             spatial.two_mass.impulse_n_s,
             "the spatial two-mass explanation",
@@ -26,6 +39,17 @@ fn impulse_reference(mode: RestitutionMode, predicted: &Predictions) -> (f64, &'
         }
         (_, Some(spatial)) => (spatial.impact.wall_impulse_n_s, "the spatial model"),
         (_, None) => (predicted.exact.impulse_n_s, "the exact model"),
+    };
+    let (twist_after, twist_model) = match &predicted.spatial {
+        Some(spatial) => (spatial.impact.twist_after, "the spatial model"),
+        None => (predicted.exact.twist_after, "the exact model"),
+    };
+    Reference {
+        impulse_model,
+        impulse_n_s,
+        twist_model,
+        twist_after,
+        twist_judged: mode != RestitutionMode::Engine,
     }
 }
 
@@ -42,13 +66,14 @@ pub fn judge(
     predicted: &Predictions,
     errors: &Errors,
 ) -> Vec<String> {
+    let judged = self::reference(mode, bounce, predicted);
     let mode = match (mode, bounce) {
         (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
         _ => mode,
     };
     let mut failures = Vec::new();
     let total = measured.impulse_n_s;
-    let (reference, name) = impulse_reference(mode, predicted);
+    let (reference, name) = (judged.impulse_n_s, judged.impulse_model);
     let impulse_err = rel(total, reference);
     if !within(impulse_err, tol.impulse_rel) {
         failures.push(format!(
@@ -57,7 +82,7 @@ pub fn judge(
             tol.impulse_rel * 100.0
         ));
     }
-    if mode != RestitutionMode::Engine {
+    if judged.twist_judged {
         if !within(errors.twist_rel, tol.twist_rel) {
             failures.push(format!(
                 "post-impact twist is {:.4} % of |v_C⁻| from the {} model's (ω scaled by the bumper radius); tolerance {} %",

@@ -143,6 +143,32 @@ pub struct RestReport {
     pub placed: Option<RestRecord>,
 }
 
+/// What a scene is judged against: its impulse's reference and its
+/// twist's, each named as the views name it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Reference {
+    /// The impulse's reference: `the exact model`, `the spatial model`, or
+    /// the (spatial) two-mass explanation when the engine bounces.
+    pub impulse_model: &'static str,
+    /// Its impulse (N·s).
+    pub impulse_n_s: f64,
+    /// The twist's reference: `the exact model` or `the spatial model`.
+    pub twist_model: &'static str,
+    /// Its twist after the impact, body frame.
+    pub twist_after: [f64; 3],
+    /// Whether the twist is judged (not when the engine's own bounce is
+    /// judged against a two-mass explanation).
+    pub twist_judged: bool,
+}
+
+impl Reference {
+    /// The simulated impulse's relative error from the reference.
+    #[must_use]
+    pub fn impulse_rel_error(&self, simulated_n_s: f64) -> f64 {
+        (simulated_n_s - self.impulse_n_s) / self.impulse_n_s
+    }
+}
+
 /// Everything reported for one scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneReport {
@@ -193,6 +219,10 @@ pub struct SceneReport {
     /// The spatial model's prediction (free root only; `docs/spatial.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial: Option<crate::spatial::SpatialPrediction>,
+    /// What the scene is judged against (`crate::judge::reference`), once
+    /// it ran: the first thing every view of the scene shows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Reference>,
     /// `(J_sim − J_spatial)/J_spatial` (free root only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial_rel_error: Option<f64>,
@@ -249,6 +279,7 @@ impl SceneReport {
             twist_rel_error: None,
             momentum_rel_error: None,
             spatial: None,
+            reference: None,
             spatial_rel_error: None,
             relaxed_rel_error: None,
             contact_in_body_m: [0.0; 2],

@@ -361,6 +361,11 @@ impl<'a, S: Subject> Run<'a, S> {
             &predicted,
             &errors,
         );
+        report.reference = Some(crate::judge::reference(
+            scene.mode(),
+            S::ENGINE_BOUNCE,
+            &predicted,
+        ));
         report.impulse_rel_error = Some(errors.impulse_rel);
         report.incomplete_rel_error = Some(errors.incomplete_rel);
         report.two_mass_rel_error = Some(errors.two_mass_rel);

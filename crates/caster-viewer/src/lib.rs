@@ -16,11 +16,11 @@
 //! | `world/ground`, `world/wall` | static geometry |
 //! | `world/robot/platform`, `…/platform/body`, `…/platform/bumper` | platform pose per step, its disc and bumper |
 //! | `world/robot/link_{1,2,3}`, `world/robot/wheel_{1,2,3}` (`…/shape`) | each body's pose per step, its shape |
-//! | `world/contact/point`, `world/contact/impulse_sim`, `world/contact/impulse_exact` | the wall contact and the impulse arrows |
+//! | `world/contact/point`, `world/contact/impulse_sim`, `world/contact/impulse_reference`, `world/contact/impulse_exact` | the wall contact and the impulse arrows: simulated, the scene's reference (the model it is judged against), the planar exact model where that is not the reference |
 //! | `world/slip/wheel_{1,2,3}` | each wheel's contact slip velocity (arrow, 1 m per m/s) |
-//! | `plots/twist/{vx,vy,wz}_{sim,exact}`, `plots/twist_error/{vx,vy,wz}` | platform twist, body frame |
+//! | `plots/twist/{vx,vy,wz}_{sim,reference}`, `plots/twist_error/{vx,vy,wz}` | platform twist, body frame, simulated and the reference's (spatial for a free root), and their difference |
 //! | `plots/joint_rates/chain_{1,2,3}/{eta_dot,theta_dot,phi_dot}` | joint rates |
-//! | `plots/wall_impulse/{step,cumulative,exact}` | wall impulse per step, summed, predicted |
+//! | `plots/wall_impulse/{step,cumulative,reference,exact,spatial}` | wall impulse per step, summed, the reference's, the planar exact model's, the spatial model's (free root) |
 //! | `plots/energy/kinetic` | kinetic energy of the seven bodies |
 //! | `log/verdict` | the scene's verdict with its key numbers |
 #![warn(missing_docs)]
@@ -108,7 +108,7 @@ pub fn default_blueprint() -> Blueprint {
             TimeSeriesView::new("twist (body frame)")
                 .with_origin("/plots/twist")
                 .into(),
-            TimeSeriesView::new("twist error, sim − exact")
+            TimeSeriesView::new("twist error, sim − reference")
                 .with_origin("/plots/twist_error")
                 .into(),
             TimeSeriesView::new("joint rates")

@@ -14,6 +14,7 @@ use crate::{Recorder, Sink, ViewerError, f32s};
 
 mod bumper;
 mod entry;
+mod verdict;
 
 use bumper::log_bumper;
 pub use entry::{record_scene, record_scene_on, rrd_path, subject_recording_name};
@@ -42,7 +43,8 @@ fn pose_transform(pose: &caster_sim::Pose) -> rerun::Transform3D {
 pub struct SceneRecorder {
     rec: Recorder,
     wall: Option<WallGeometry>,
-    exact_twist_after: Option<[f64; 3]>,
+    /// The twist after the impact of the model the scene is judged against.
+    reference_twist_after: Option<[f64; 3]>,
     cumulative_impulse_n_s: f64,
     extra_time_s: f64,
     /// The first error rerun reported, if any (logging never stops the run).
@@ -57,7 +59,7 @@ impl SceneRecorder {
         Self {
             rec,
             wall: None,
-            exact_twist_after: None,
+            reference_twist_after: None,
             cumulative_impulse_n_s: 0.0,
             extra_time_s,
             error: None,
@@ -155,15 +157,16 @@ impl SceneRecorder {
             ("plots/twist/vx_sim", "v_x sim (m/s)"),
             ("plots/twist/vy_sim", "v_y sim (m/s)"),
             ("plots/twist/wz_sim", "ω sim (rad/s)"),
-            ("plots/twist/vx_exact", "v_x exact (m/s)"),
-            ("plots/twist/vy_exact", "v_y exact (m/s)"),
-            ("plots/twist/wz_exact", "ω exact (rad/s)"),
-            ("plots/twist_error/vx", "v_x sim − exact (m/s)"),
-            ("plots/twist_error/vy", "v_y sim − exact (m/s)"),
-            ("plots/twist_error/wz", "ω sim − exact (rad/s)"),
+            ("plots/twist/vx_reference", "v_x reference (m/s)"),
+            ("plots/twist/vy_reference", "v_y reference (m/s)"),
+            ("plots/twist/wz_reference", "ω reference (rad/s)"),
+            ("plots/twist_error/vx", "v_x sim − reference (m/s)"),
+            ("plots/twist_error/vy", "v_y sim − reference (m/s)"),
+            ("plots/twist_error/wz", "ω sim − reference (rad/s)"),
             ("plots/wall_impulse/step", "wall impulse per step (N·s)"),
             ("plots/wall_impulse/cumulative", "wall impulse summed (N·s)"),
-            ("plots/wall_impulse/exact", "exact model (N·s)"),
+            ("plots/wall_impulse/reference", "reference (N·s)"),
+            ("plots/wall_impulse/exact", "exact planar model (N·s)"),
             ("plots/energy/kinetic", "kinetic energy (J)"),
         ] {
             self.rec.name_series(path, name)?;
@@ -312,134 +315,16 @@ impl SceneRecorder {
                     .with_colors([rerun::Color::from_rgb(230, 60, 60)]),
             )?;
         }
-        if let (Some(exact), Phase::After) = (self.exact_twist_after, step.phase) {
+        if let (Some(reference), Phase::After) = (self.reference_twist_after, step.phase) {
             for (k, (sim, ex)) in ["vx", "vy", "wz"]
                 .iter()
-                .zip(s.twist_in_body.iter().zip(exact))
+                .zip(s.twist_in_body.iter().zip(reference))
             {
-                self.rec.scalar(&format!("plots/twist/{k}_exact"), ex)?;
+                self.rec.scalar(&format!("plots/twist/{k}_reference"), ex)?;
                 self.rec
                     .scalar(&format!("plots/twist_error/{k}"), sim - ex)?;
             }
         }
-        Ok(())
-    }
-
-    /// Logged at the time of the impact's end (the last step logged).
-    fn log_verdict<S: DrawnSubject>(
-        &mut self,
-        robot: &S,
-        r: &SceneReport,
-    ) -> Result<(), ViewerError> {
-        let rec = self.rec.stream();
-        if let (Some(exact), Some(wall)) = (&r.analytic, &self.wall) {
-            // The predicted impulse beside the simulated one, at the contact.
-            let c = contact_in_world(robot, &robot.state(), wall);
-            let [nx, ny] = wall.normal_in_world;
-            let len = exact.impulse_n_s * IMPULSE_ARROW_M_PER_N_S;
-            rec.log_static(
-                "world/contact/impulse_exact",
-                &rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
-                    .with_origins([f32s([c[0], c[1], c[2] + 0.01])])
-                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
-                    .with_labels([format!("exact {:.4} N·s", exact.impulse_n_s)]),
-            )?;
-            rec.log_static(
-                "plots/wall_impulse/exact",
-                &rerun::Scalars::single(exact.impulse_n_s),
-            )?;
-        }
-        if let Some(s) = &r.spatial {
-            self.log_spatial(robot, s, r.spatial_rel_error)?;
-        }
-        let pct =
-            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
-        let text = format!(
-            "{} {}: e = {} ({}, bounce by {}); impulse exact {} N·s, sim {} N·s ({} from exact, {} from two-mass); incomplete model {} from exact; twist error {}; e_eff {}{}",
-            r.scene,
-            if r.passed { "PASS" } else { "FAIL" },
-            r.restitution,
-            r.restitution_mode,
-            r.bounce_applied_by,
-            r.analytic
-                .as_ref()
-                .map_or_else(|| "—".to_owned(), |a| format!("{:.5}", a.impulse_n_s)),
-            r.sim
-                .as_ref()
-                .map_or_else(|| "—".to_owned(), |s| format!("{:.5}", s.impulse_n_s)),
-            pct(r.impulse_rel_error),
-            pct(r.two_mass_rel_error),
-            pct(r.incomplete_rel_error),
-            r.twist_rel_error
-                .map_or_else(|| "—".to_owned(), |v| format!("{:.3} %", v * 100.0)),
-            r.sim.as_ref().map_or_else(
-                || "—".to_owned(),
-                |s| format!("{:.4}", s.effective_restitution)
-            ),
-            if r.failures.is_empty() {
-                String::new()
-            } else {
-                format!("; failures: {}", r.failures.join("; "))
-            },
-        );
-        self.rec.text("log/verdict", &text, r.passed)?;
-        Ok(())
-    }
-}
-
-impl SceneRecorder {
-    /// The spatial model's prediction (free root): its wall impulse beside
-    /// the others, each wheel's predicted ground impulse as an arrow at its
-    /// wheel (none for a wheel it lifts), and a line saying which wheels
-    /// lift and slip.
-    fn log_spatial<S: DrawnSubject>(
-        &mut self,
-        robot: &S,
-        s: &caster_registry::spatial::SpatialPrediction,
-        rel: Option<f64>,
-    ) -> Result<(), ViewerError> {
-        let i = &s.impact;
-        self.rec.stream().log_static(
-            "plots/wall_impulse/spatial",
-            &rerun::Scalars::single(i.wall_impulse_n_s),
-        )?;
-        let (_, _, wheels) = robot.body_poses();
-        // Body frame at impact to world: the platform is level then.
-        let heading = robot.state().heading_rad;
-        for (k, (w, pose)) in i.wheels.iter().zip(wheels).enumerate() {
-            let [tx, ty] = caster_model::planar::rotate(heading, w.tangential_n_s);
-            let p = [tx, ty, w.normal_n_s];
-            let len = IMPULSE_ARROW_M_PER_N_S;
-            let fate = w.fate();
-            self.rec.stream().log_static(
-                format!("world/ground_impulse_spatial/wheel_{}", k + 1),
-                &rerun::Arrows3D::from_vectors([f32s([p[0] * len, p[1] * len, p[2] * len])])
-                    .with_origins([f32s([pose.translation.x, pose.translation.y, 0.0])])
-                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
-                    .with_labels([format!("wheel {}: {fate}, {:.4} N·s", k + 1, w.normal_n_s)]),
-            )?;
-        }
-        let fates: Vec<String> = i
-            .wheels
-            .iter()
-            .enumerate()
-            .map(|(k, w)| {
-                let fate = w.fate();
-                format!("wheel {} {fate}", k + 1)
-            })
-            .collect();
-        let law = match s.law {
-            caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
-            caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
-        };
-        let text = format!(
-            "spatial model ({law}): wall impulse {:.5} N·s, sim {} from it; modes {}; {}",
-            i.wall_impulse_n_s,
-            rel.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0)),
-            i.modes.join(" → "),
-            fates.join(", ")
-        );
-        self.rec.text("log/spatial", &text, true)?;
         Ok(())
     }
 }
@@ -473,7 +358,11 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
     }
 
     fn finish(&mut self, robot: &S, report: &SceneReport) {
-        self.exact_twist_after = report.analytic.as_ref().map(|a| a.twist_after);
+        self.reference_twist_after = report
+            .reference
+            .as_ref()
+            .map(|j| j.twist_after)
+            .or_else(|| report.analytic.as_ref().map(|a| a.twist_after));
         let r = self.log_verdict(robot, report);
         self.keep(r);
     }

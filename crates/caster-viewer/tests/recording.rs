@@ -10,7 +10,7 @@ use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene}
 use rerun::log::{Chunk, LogMsg};
 
 mod common;
-use common::{chunks, decode, recording_names, scalars};
+use common::{chunks, decode, recording_names, scalars, texts};
 
 const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 /// A wheel the spatial model lifts rises (after the impact) by more than
@@ -58,10 +58,10 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
         "/world/robot/wheel_3/shape",
         "/world/contact/point",
         "/world/contact/impulse_sim",
-        "/world/contact/impulse_exact",
+        "/world/contact/impulse_reference",
         "/world/slip/wheel_2",
         "/plots/twist/vx_sim",
-        "/plots/twist/vx_exact",
+        "/plots/twist/vx_reference",
         "/plots/twist_error/wz",
         "/plots/joint_rates/chain_2/theta_dot",
         "/plots/wall_impulse/cumulative",
@@ -89,9 +89,23 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
         "recorded {last} vs report {}",
         sim.impulse_n_s
     );
-    // and the predicted impulse is logged beside it
-    let exact = scalars(&chunks, "plots/wall_impulse/exact");
-    assert_eq!(exact, vec![report.analytic.as_ref().unwrap().impulse_n_s]);
+    // and the predicted impulse is logged beside it: held level, the
+    // reference is the exact model, drawn once (no second, planar arrow)
+    let exact = report.analytic.as_ref().unwrap().impulse_n_s;
+    assert_eq!(
+        scalars(&chunks, "plots/wall_impulse/reference"),
+        vec![exact]
+    );
+    assert_eq!(scalars(&chunks, "plots/wall_impulse/exact"), vec![exact]);
+    assert!(!paths.contains("/world/contact/impulse_exact"), "{paths:?}");
+    assert_eq!(
+        texts(
+            &chunks,
+            "world/contact/impulse_reference",
+            "Arrows3D:labels"
+        ),
+        vec![format!("reference: the exact model {exact:.4} N·s")]
+    );
 }
 
 /// A free root on real friction: the recording holds each wheel's ground
@@ -134,6 +148,39 @@ fn a_free_root_recording_shows_the_ground_impulses_and_the_lifted_wheel() {
     assert_eq!(
         scalars(&chunks, "plots/wall_impulse/spatial"),
         vec![spatial.impact.wall_impulse_n_s]
+    );
+    // The scene is judged against the spatial model: that is the reference
+    // the recording draws and labels, its twist the one the twist error is
+    // taken from; the planar model is drawn as what it is.
+    let reference = spatial.impact.wall_impulse_n_s;
+    assert_eq!(
+        scalars(&chunks, "plots/wall_impulse/reference"),
+        vec![reference]
+    );
+    assert_eq!(
+        texts(
+            &chunks,
+            "world/contact/impulse_reference",
+            "Arrows3D:labels"
+        ),
+        vec![format!("reference: the spatial model {reference:.4} N·s")]
+    );
+    let planar = report.analytic.as_ref().unwrap().impulse_n_s;
+    assert_eq!(
+        texts(&chunks, "world/contact/impulse_exact", "Arrows3D:labels"),
+        vec![format!("planar exact model {planar:.4} N·s")]
+    );
+    let twist = scalars(&chunks, "plots/twist/wz_reference");
+    assert!(
+        !twist.is_empty() && twist.iter().all(|w| *w == spatial.impact.twist_after[2]),
+        "{twist:?}"
+    );
+    let verdict = texts(&chunks, "log/verdict", "TextLog:text");
+    assert!(
+        verdict
+            .iter()
+            .any(|t| t.contains("judged against the spatial model")),
+        "{verdict:?}"
     );
     // Fig. 8 head-on along y: the model lifts chain 3, the wall-side wheel,
     // and keeps chains 1 and 2 on the ground.

@@ -5,6 +5,7 @@
 use std::sync::PoisonError;
 
 use super::ProcessRobot;
+use crate::child::Connection;
 use crate::error::{ProcessError, field};
 use crate::wire::Request;
 use crate::{packed, pool};
@@ -47,8 +48,8 @@ impl ProcessRobot {
         Ok(())
     }
 
-    /// Send `request` (connecting first if needed) and take its readings.
-    pub(super) fn call(&mut self, request: &Request) -> Result<serde_json::Value, ProcessError> {
+    /// The connection's slot, connected first if it was not.
+    fn connected(&mut self) -> Result<&mut Option<Connection>, ProcessError> {
         if self
             .conn
             .get_mut()
@@ -57,7 +58,12 @@ impl ProcessRobot {
         {
             self.connect()?;
         }
-        let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
+        Ok(self.conn.get_mut().unwrap_or_else(PoisonError::into_inner))
+    }
+
+    /// Send `request` (connecting first if needed) and take its readings.
+    pub(super) fn call(&mut self, request: &Request) -> Result<serde_json::Value, ProcessError> {
+        let slot = self.connected()?;
         let Some(conn) = slot.as_mut() else {
             return Err(ProcessError::BadReply {
                 op: request.op(),
@@ -85,25 +91,17 @@ impl ProcessRobot {
     }
 
     /// Send a request whose reply the caller does not need before its
-    /// next request (`set_dt`, `wall` and `push`, which reply nothing but
-    /// success; readings an older adapter sends with `wall` are those
-    /// before it, the robot not having moved) without waiting for it: its reply, readings and
+    /// next request without waiting for it: its reply, readings and
     /// failure included, comes with the next request's, which saves a
-    /// round trip.
+    /// round trip. For `set_dt`, `wall` and `push`, which reply nothing but
+    /// success (readings an older adapter sends with `wall` are those
+    /// before it: the robot did not move).
     pub(super) fn defer(&mut self, request: &Request) -> Result<(), ProcessError> {
         debug_assert!(matches!(
             request,
             Request::SetDt { .. } | Request::Push { .. } | Request::Wall { .. }
         ));
-        if self
-            .conn
-            .get_mut()
-            .unwrap_or_else(PoisonError::into_inner)
-            .is_none()
-        {
-            self.connect()?;
-        }
-        let slot = self.conn.get_mut().unwrap_or_else(PoisonError::into_inner);
+        let slot = self.connected()?;
         let result = slot.as_mut().map_or(Ok(()), |conn| conn.defer(request));
         if result.is_err() {
             slot.take();

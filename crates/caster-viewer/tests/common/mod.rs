@@ -50,3 +50,21 @@ pub fn recording_names(chunks: &[Chunk]) -> Vec<String> {
         })
         .collect()
 }
+
+/// The texts of component `component` (e.g. `Arrows3D:labels`,
+/// `TextLog:text`) at entity `path`.
+pub fn texts(chunks: &[Chunk], path: &str, component: &'static str) -> Vec<String> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == format!("/{path}"))
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Text>(component.into())
+                .flat_map(|t| {
+                    t.iter()
+                        .map(|x| x.as_ref().to_owned())
+                        .collect::<Vec<String>>()
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}

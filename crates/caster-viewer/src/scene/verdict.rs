@@ -1,0 +1,166 @@
+//! The scene's verdict in the recording, logged at the impact's end: its
+//! reference (the model the scene is judged against) beside the simulated
+//! impulse, the planar exact model where that is not the reference, the
+//! spatial model's prediction for a free root, and the verdict line.
+
+use caster_registry::{DrawnSubject, SceneReport};
+
+use super::{IMPULSE_ARROW_M_PER_N_S, SceneRecorder, contact_in_world};
+use crate::{ViewerError, f32s};
+
+impl SceneRecorder {
+    /// Logged at the time of the impact's end (the last step logged).
+    pub(super) fn log_verdict<S: DrawnSubject>(
+        &mut self,
+        robot: &S,
+        r: &SceneReport,
+    ) -> Result<(), ViewerError> {
+        let rec = self.rec.stream();
+        if let Some(wall) = &self.wall {
+            // The scene's reference beside the simulated impulse, at the
+            // contact; the planar exact model too where it is not the
+            // reference (a free root, or the engine's own bounce).
+            let c = contact_in_world(robot, &robot.state(), wall);
+            let [nx, ny] = wall.normal_in_world;
+            let arrow = |impulse_n_s: f64, lift: f64, rgb: (u8, u8, u8), label: String| {
+                let len = impulse_n_s * IMPULSE_ARROW_M_PER_N_S;
+                rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
+                    .with_origins([f32s([c[0], c[1], c[2] + lift])])
+                    .with_colors([rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2)])
+                    .with_labels([label])
+            };
+            if let Some(j) = &r.reference {
+                let label = format!("reference: {} {:.4} N·s", j.impulse_model, j.impulse_n_s);
+                rec.log_static(
+                    "world/contact/impulse_reference",
+                    &arrow(j.impulse_n_s, 0.01, (60, 200, 90), label),
+                )?;
+                rec.log_static(
+                    "plots/wall_impulse/reference",
+                    &rerun::Scalars::single(j.impulse_n_s),
+                )?;
+            }
+            let planar_is_reference = r
+                .reference
+                .as_ref()
+                .is_some_and(|j| j.impulse_model == "the exact model");
+            if let (Some(exact), false) = (&r.analytic, planar_is_reference) {
+                let label = format!("planar exact model {:.4} N·s", exact.impulse_n_s);
+                rec.log_static(
+                    "world/contact/impulse_exact",
+                    &arrow(exact.impulse_n_s, 0.02, (150, 150, 150), label),
+                )?;
+            }
+            if let Some(exact) = &r.analytic {
+                rec.log_static(
+                    "plots/wall_impulse/exact",
+                    &rerun::Scalars::single(exact.impulse_n_s),
+                )?;
+            }
+        }
+        if let Some(s) = &r.spatial {
+            self.log_spatial(robot, s, r.spatial_rel_error)?;
+        }
+        let pct =
+            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
+        let reference = r.reference.as_ref().map_or_else(
+            || "—".to_owned(),
+            |j| {
+                let sim = r.sim.as_ref().map(|s| j.impulse_rel_error(s.impulse_n_s));
+                format!(
+                    "judged against {} ({:.5} N·s, sim {} from it)",
+                    j.impulse_model,
+                    j.impulse_n_s,
+                    pct(sim)
+                )
+            },
+        );
+        let text = format!(
+            "{} {}: {reference}; e = {} ({}, bounce by {}); impulse planar exact {} N·s, sim {} N·s ({} from planar exact, {} from two-mass); incomplete model {} from planar exact; twist error {} from the reference; e_eff {}{}",
+            r.scene,
+            if r.passed { "PASS" } else { "FAIL" },
+            r.restitution,
+            r.restitution_mode,
+            r.bounce_applied_by,
+            r.analytic
+                .as_ref()
+                .map_or_else(|| "—".to_owned(), |a| format!("{:.5}", a.impulse_n_s)),
+            r.sim
+                .as_ref()
+                .map_or_else(|| "—".to_owned(), |s| format!("{:.5}", s.impulse_n_s)),
+            pct(r.impulse_rel_error),
+            pct(r.two_mass_rel_error),
+            pct(r.incomplete_rel_error),
+            r.twist_rel_error
+                .map_or_else(|| "—".to_owned(), |v| format!("{:.3} %", v * 100.0)),
+            r.sim.as_ref().map_or_else(
+                || "—".to_owned(),
+                |s| format!("{:.4}", s.effective_restitution)
+            ),
+            if r.failures.is_empty() {
+                String::new()
+            } else {
+                format!("; failures: {}", r.failures.join("; "))
+            },
+        );
+        self.rec.text("log/verdict", &text, r.passed)?;
+        Ok(())
+    }
+}
+
+impl SceneRecorder {
+    /// The spatial model's prediction (free root): its wall impulse beside
+    /// the others, each wheel's predicted ground impulse as an arrow at its
+    /// wheel (none for a wheel it lifts), and a line saying which wheels
+    /// lift and slip.
+    fn log_spatial<S: DrawnSubject>(
+        &mut self,
+        robot: &S,
+        s: &caster_registry::spatial::SpatialPrediction,
+        rel: Option<f64>,
+    ) -> Result<(), ViewerError> {
+        let i = &s.impact;
+        self.rec.stream().log_static(
+            "plots/wall_impulse/spatial",
+            &rerun::Scalars::single(i.wall_impulse_n_s),
+        )?;
+        let (_, _, wheels) = robot.body_poses();
+        // Body frame at impact to world: the platform is level then.
+        let heading = robot.state().heading_rad;
+        for (k, (w, pose)) in i.wheels.iter().zip(wheels).enumerate() {
+            let [tx, ty] = caster_model::planar::rotate(heading, w.tangential_n_s);
+            let p = [tx, ty, w.normal_n_s];
+            let len = IMPULSE_ARROW_M_PER_N_S;
+            let fate = w.fate();
+            self.rec.stream().log_static(
+                format!("world/ground_impulse_spatial/wheel_{}", k + 1),
+                &rerun::Arrows3D::from_vectors([f32s([p[0] * len, p[1] * len, p[2] * len])])
+                    .with_origins([f32s([pose.translation.x, pose.translation.y, 0.0])])
+                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
+                    .with_labels([format!("wheel {}: {fate}, {:.4} N·s", k + 1, w.normal_n_s)]),
+            )?;
+        }
+        let fates: Vec<String> = i
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(k, w)| {
+                let fate = w.fate();
+                format!("wheel {} {fate}", k + 1)
+            })
+            .collect();
+        let law = match s.law {
+            caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
+            caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
+        };
+        let text = format!(
+            "spatial model ({law}): wall impulse {:.5} N·s, sim {} from it; modes {}; {}",
+            i.wall_impulse_n_s,
+            rel.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0)),
+            i.modes.join(" → "),
+            fates.join(", ")
+        );
+        self.rec.text("log/spatial", &text, true)?;
+        Ok(())
+    }
+}
