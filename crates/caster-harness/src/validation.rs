@@ -97,17 +97,23 @@ impl ValidationReport {
             |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3}", v * 100.0));
         let num = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{v:.4}"));
         let mut md = String::new();
-        md += "| scene | mode | e | J exact (N·s) | J sim (N·s) | sim vs exact (%) | J incomplete vs exact (%) | sim vs two-mass (%) | twist err (%) | e_eff | result |\n";
-        md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        md += "| scene | mode | e | judged against | J reference (N·s) | J sim (N·s) | sim vs reference (%) | J planar exact (N·s) | sim vs planar exact (%) | J incomplete vs planar exact (%) | sim vs two-mass (%) | twist err vs reference (%) | e_eff | result |\n";
+        md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for r in &self.scenes {
             let sim = r.sim.as_ref();
+            let reference = r.reference.as_ref();
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 scene_label(r),
                 r.restitution_mode.name(),
                 r.restitution,
-                num(r.analytic.as_ref().map(|a| a.impulse_n_s)),
+                reference.map_or("—", |j| j.impulse_model),
+                num(reference.map(|j| j.impulse_n_s)),
                 num(sim.map(|s| s.impulse_n_s)),
+                pct(reference
+                    .zip(sim)
+                    .map(|(j, s)| j.impulse_rel_error(s.impulse_n_s))),
+                num(r.analytic.as_ref().map(|a| a.impulse_n_s)),
                 pct(r.impulse_rel_error),
                 pct(r.incomplete_rel_error),
                 pct(r.two_mass_rel_error),
