@@ -606,7 +606,7 @@ fn run_shows_a_free_root_scenes_own_reference_first() {
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     std::fs::remove_file(&json).unwrap();
-    assert_eq!(v["reference"]["impulse_model"], "the spatial model");
+    assert_eq!(v["reference"]["impulse_model"], "spatial");
     assert_eq!(
         v["reference"]["impulse_n_s"], v["spatial"]["wall_impulse_n_s"],
         "{}",

@@ -75,7 +75,7 @@ fn scene_case(r: &SceneReport) -> Case {
         // below is against the planar exact model whatever the root.
         (
             "reference",
-            reference.map_or_else(|| "none".to_owned(), |j| j.impulse_model.to_owned()),
+            reference.map_or_else(|| "none".to_owned(), |j| j.impulse_model.to_string()),
         ),
         (
             "reference_impulse_n_s",

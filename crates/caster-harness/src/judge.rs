@@ -3,7 +3,7 @@
 //! a non-finite error always fails its check.
 
 use crate::predict::{Errors, Predictions, rel};
-use crate::report::{Measured, Reference};
+use crate::report::{Measured, Reference, ReferenceModel};
 use crate::scene::{RestitutionMode, Tolerances};
 use caster_subject::EngineBounce;
 
@@ -30,19 +30,18 @@ pub fn reference(
         _ => mode,
     };
     let (impulse_n_s, impulse_model) = match (mode, &predicted.spatial) {
-        (RestitutionMode::Engine, Some(spatial)) => (
-            spatial.two_mass.impulse_n_s,
-            "the spatial two-mass explanation",
-        ),
-        (RestitutionMode::Engine, None) => {
-            (predicted.two_mass.impulse_n_s, "the two-mass explanation")
+        (RestitutionMode::Engine, Some(spatial)) => {
+            (spatial.two_mass.impulse_n_s, ReferenceModel::SpatialTwoMass)
         }
-        (_, Some(spatial)) => (spatial.impact.wall_impulse_n_s, "the spatial model"),
-        (_, None) => (predicted.exact.impulse_n_s, "the exact model"),
+        (RestitutionMode::Engine, None) => {
+            (predicted.two_mass.impulse_n_s, ReferenceModel::TwoMass)
+        }
+        (_, Some(spatial)) => (spatial.impact.wall_impulse_n_s, ReferenceModel::Spatial),
+        (_, None) => (predicted.exact.impulse_n_s, ReferenceModel::Exact),
     };
     let (twist_after, twist_model) = match &predicted.spatial {
-        Some(spatial) => (spatial.impact.twist_after, "the spatial model"),
-        None => (predicted.exact.twist_after, "the exact model"),
+        Some(spatial) => (spatial.impact.twist_after, ReferenceModel::Spatial),
+        None => (predicted.exact.twist_after, ReferenceModel::Exact),
     };
     Reference {
         impulse_model,

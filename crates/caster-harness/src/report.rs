@@ -143,17 +143,43 @@ pub struct RestReport {
     pub placed: Option<RestRecord>,
 }
 
+/// A model a scene can be judged against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceModel {
+    /// The exact planar model (Eq. 62).
+    Exact,
+    /// The spatial model (a free root).
+    Spatial,
+    /// The two-mass explanation of an engine's own bounce (held level).
+    TwoMass,
+    /// The spatial model's two-mass explanation (a free root).
+    SpatialTwoMass,
+}
+
+impl std::fmt::Display for ReferenceModel {
+    /// As every view names it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Exact => "the exact model",
+            Self::Spatial => "the spatial model",
+            Self::TwoMass => "the two-mass explanation",
+            Self::SpatialTwoMass => "the spatial two-mass explanation",
+        })
+    }
+}
+
 /// What a scene is judged against: its impulse's reference and its
-/// twist's, each named as the views name it.
+/// twist's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Reference {
-    /// The impulse's reference: `the exact model`, `the spatial model`, or
-    /// the (spatial) two-mass explanation when the engine bounces.
-    pub impulse_model: &'static str,
+    /// The impulse's reference: the exact or the spatial model, or the
+    /// (spatial) two-mass explanation when the engine bounces.
+    pub impulse_model: ReferenceModel,
     /// Its impulse (N·s).
     pub impulse_n_s: f64,
-    /// The twist's reference: `the exact model` or `the spatial model`.
-    pub twist_model: &'static str,
+    /// The twist's reference: the exact or the spatial model.
+    pub twist_model: ReferenceModel,
     /// Its twist after the impact, body frame.
     pub twist_after: [f64; 3],
     /// Whether the twist is judged (not when the engine's own bounce is

@@ -107,7 +107,7 @@ impl ValidationReport {
                 scene_label(r),
                 r.restitution_mode.name(),
                 r.restitution,
-                reference.map_or("—", |j| j.impulse_model),
+                reference.map_or_else(|| "—".to_owned(), |j| j.impulse_model.to_string()),
                 num(reference.map(|j| j.impulse_n_s)),
                 num(sim.map(|s| s.impulse_n_s)),
                 pct(reference

@@ -3,7 +3,7 @@
 //! impulse, the planar exact model where that is not the reference, the
 //! spatial model's prediction for a free root, and the verdict line.
 
-use caster_registry::{DrawnSubject, SceneReport};
+use caster_registry::{DrawnSubject, ReferenceModel, SceneReport};
 
 use super::{IMPULSE_ARROW_M_PER_N_S, SceneRecorder, contact_in_world};
 use crate::{ViewerError, f32s};
@@ -43,7 +43,7 @@ impl SceneRecorder {
             let planar_is_reference = r
                 .reference
                 .as_ref()
-                .is_some_and(|j| j.impulse_model == "the exact model");
+                .is_some_and(|j| j.impulse_model == ReferenceModel::Exact);
             if let (Some(exact), false) = (&r.analytic, planar_is_reference) {
                 let label = format!("planar exact model {:.4} N·s", exact.impulse_n_s);
                 rec.log_static(
