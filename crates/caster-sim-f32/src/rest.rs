@@ -15,7 +15,7 @@
 
 use caster_sim::{
     REST_WARM_START_STEPS, RestFailure, RestPoint, RestRecord, RestSolution, SimError,
-    solve_rest_equations,
+    rest_compliance_m_per_n, solve_rest_equations,
 };
 use nalgebra::{DMatrix, DVector, Matrix3};
 use rapier3d::prelude::*;
@@ -177,7 +177,12 @@ impl UrdfRobot {
                 .num_solver_iterations
                 .max(1) as Real;
         let soft = &self.world.integration_parameters.static_contact_softness;
-        f64::from(h) * f64::from(soft.cfm_coeff(h)) / (r * f64::from(soft.erp_inv_dt(h)))
+        rest_compliance_m_per_n(
+            f64::from(h),
+            f64::from(soft.cfm_coeff(h)),
+            f64::from(soft.erp_inv_dt(h)),
+            r,
+        )
     }
 
     /// Solve the rest equations (`caster_sim::solve_rest_equations`).

@@ -43,7 +43,8 @@ pub use impulse::{
 };
 pub use record::{EngineRecord, RAPIER_VERSION};
 pub use rest::{
-    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, solve_rest_equations,
+    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, rest_compliance_m_per_n,
+    solve_rest_equations,
 };
 
 /// Collision group of the ground.

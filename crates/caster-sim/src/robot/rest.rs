@@ -242,12 +242,12 @@ impl SimRobot {
         ip.dt / ip.num_solver_iterations.max(1) as f64
     }
 
-    /// The ground's rest compliance at a point of projected mass `r`:
-    /// `h·cfm_coeff/(r·erp_inv_dt)` (m/N), from the engine's own softness.
+    /// The ground's rest compliance at a point of projected mass `r` (m/N),
+    /// from the engine's own softness ([`rest_compliance_m_per_n`]).
     pub(super) fn compliance_m_per_n(&self, r: f64) -> f64 {
         let h = self.substep_s();
         let soft = &self.world.integration_parameters.static_contact_softness;
-        h * soft.cfm_coeff(h) / (r * soft.erp_inv_dt(h))
+        rest_compliance_m_per_n(h, soft.cfm_coeff(h), soft.erp_inv_dt(h), r)
     }
 
     /// Solve the rest equations for the point forces and the support
@@ -279,6 +279,21 @@ impl SimRobot {
     fn rest_record(&self, points: &[RestPoint], rest: &RestSolution) -> RestRecord {
         rest.record(points, &|r| self.compliance_m_per_n(r))
     }
+}
+
+/// A soft contact's compliance at rest, `h·cfm_coeff/(r·erp_inv_dt)` (m/N):
+/// substep `h` (s), the softness's `cfm_coeff` and `erp_inv_dt` (1/s) at
+/// that substep, and the point's projected mass `r` (kg) (the module docs
+/// derive it). Every Rapier robot placed at rest reads its ground this way,
+/// the f32 one (`caster-sim-f32`) with its own f32 softness widened.
+#[must_use]
+pub fn rest_compliance_m_per_n(
+    h_s: f64,
+    cfm_coeff: f64,
+    erp_inv_dt_per_s: f64,
+    projected_mass_kg: f64,
+) -> f64 {
+    h_s * cfm_coeff / (projected_mass_kg * erp_inv_dt_per_s)
 }
 
 /// The rest equations of any engine whose ground contact at rest is a
