@@ -6,6 +6,7 @@ use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, Write};
 use std::path::PathBuf;
 use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
@@ -26,6 +27,12 @@ pub const STDERR_LINES: usize = 12;
 /// How long the stderr reader may take to collect a failing child's last
 /// lines before they are put in the error (asked for only on an error).
 const STDERR_SETTLE: Duration = Duration::from_millis(20);
+/// How long the stderr reader may take to reach the end of an exited
+/// child's stderr, so that all of its last lines are in the error: the
+/// 20 ms settle alone missed them on a loaded machine (the crashing
+/// adapter's test, run beside the whole suite). A child that left its
+/// stderr open to a process of its own is waited for no longer than this.
+const STDERR_EOF_WAIT: Duration = Duration::from_secs(2);
 /// How long `bye` may take to be answered before the child is killed: a
 /// child that is closing has nothing left to do.
 const BYE_TIMEOUT: Duration = Duration::from_millis(200);
@@ -106,6 +113,8 @@ pub struct Connection {
     stdin: Option<ChildStdin>,
     lines: Receiver<std::io::Result<String>>,
     stderr: Arc<Mutex<VecDeque<String>>>,
+    /// Set by the stderr reader when the child's stderr has ended.
+    stderr_ended: Arc<AtomicBool>,
     next_id: u64,
     /// Requests sent whose replies are still to be read, oldest first.
     pending: VecDeque<Pending>,
@@ -145,15 +154,22 @@ impl Connection {
             },
         );
         let stderr = Arc::new(Mutex::new(VecDeque::new()));
+        let stderr_ended = Arc::new(AtomicBool::new(false));
         if let Some(err) = child.stderr.take() {
-            let tail = Arc::clone(&stderr);
-            std::thread::spawn(move || keep_tail(err, &tail));
+            let (tail, ended) = (Arc::clone(&stderr), Arc::clone(&stderr_ended));
+            std::thread::spawn(move || {
+                keep_tail(err, &tail);
+                ended.store(true, Ordering::Release);
+            });
+        } else {
+            stderr_ended.store(true, Ordering::Release);
         }
         let mut conn = Self {
             child,
             stdin,
             lines,
             stderr,
+            stderr_ended,
             next_id: 0,
             pending: VecDeque::new(),
             hello: Hello::default(),
@@ -282,8 +298,10 @@ impl Connection {
             .as_mut()
             .map(|w| w.write_all(line.as_bytes()).and_then(|()| w.flush()));
         if !matches!(written, Some(Ok(()))) {
+            // The child stopped before answering the oldest request due.
+            let unanswered = self.pending.front().map_or(op, |p| p.op);
             self.pending.clear();
-            return Err(self.exited(op));
+            return Err(self.exited(unanswered));
         }
         self.pending.push_back(Pending {
             id,
@@ -336,12 +354,24 @@ impl Connection {
     /// The error for a child that stopped answering: its exit status once
     /// it has one (waiting briefly), and its stderr.
     fn exited(&mut self, op: &'static str) -> ProcessError {
-        let status = wait_briefly(&mut self.child)
-            .map_or_else(|| "still running".to_owned(), |s| s.to_string());
+        let status = wait_briefly(&mut self.child);
+        if status.is_some() {
+            self.wait_for_stderr_end();
+        }
+        let status = status.map_or_else(|| "still running".to_owned(), |s| s.to_string());
         ProcessError::Exited {
             op,
             status,
             stderr: self.stderr_tail(),
+        }
+    }
+
+    /// Wait, up to [`STDERR_EOF_WAIT`], for the reader to take the rest of
+    /// an exited child's stderr.
+    fn wait_for_stderr_end(&self) {
+        let start = Instant::now();
+        while !self.stderr_ended.load(Ordering::Acquire) && start.elapsed() < STDERR_EOF_WAIT {
+            std::thread::sleep(Duration::from_millis(1));
         }
     }
 

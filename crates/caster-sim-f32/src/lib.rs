@@ -38,8 +38,8 @@ use load::{Loaded, insert_ground, load, new_world, restore_inertia};
 
 /// How long the loaded robot is stepped at rest before a scene (s), without
 /// advancing the clock: it is loaded touching the ground, and Rapier's soft
-/// contacts carry the weight only once sunk (`docs/simulation.md`). As long
-/// as the impulse-joint robot's settle (`caster_sim::IMPULSE_REST_SETTLE_S`);
+/// contacts carry the weight only once sunk (`docs/simulation.md`). Only a
+/// robot on cylinder wheels settles (ball wheels are placed, `rest.rs`);
 /// measured in `tests/urdf_f32.rs`, a step at rest afterwards moves the
 /// platform by less than `REST_DRIFT_TOL` there.
 pub const F32_REST_SETTLE_S: f64 = 1.0;

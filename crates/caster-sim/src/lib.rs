@@ -22,10 +22,10 @@ pub use caster_subject::{
 /// The boundary's modules, where the rest of this crate's users found them.
 pub use caster_subject::{bumper, settings, steps};
 pub use robot::{
-    EngineRecord, IMPULSE_REST_SETTLE_S, IMPULSE_SETTLE_COARSE_DT_S, IMPULSE_SETTLE_FINE_STEPS,
-    IMPULSE_SETTLE_STABILIZATION_ITERATIONS, RAPIER_VERSION, REST_BALANCE_TOL,
-    REST_WARM_START_STEPS, RestPoint, RestSolution, SimRobot, rest_compliance_m_per_n,
-    solve_rest_equations,
+    EngineRecord, IMPULSE_REST_SETTLE_S, IMPULSE_SAG_S, IMPULSE_SETTLE_COARSE_DT_S,
+    IMPULSE_SETTLE_FINE_STEPS, IMPULSE_SETTLE_STABILIZATION_ITERATIONS, RAPIER_VERSION,
+    REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, SimRobot,
+    rest_compliance_m_per_n, solve_rest_equations,
 };
 pub use subject::{RapierImpulseJoints, RapierMultibody};
 

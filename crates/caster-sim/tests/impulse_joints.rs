@@ -29,9 +29,10 @@ const ROLLING_JOINT_BOUND: f64 = 0.2;
 /// Wheel loads at rest against the weight, relative (three springs, one solve).
 const STATICS_REL_TOL: f64 = 1e-12;
 /// After placement the next step at rest moves the platform by less than
-/// this (m), held level: measured 1.1e-11 m (the settle in place has not
-/// quite converged after 1 s); a placement that left the chain out of
-/// balance moves it by 1e-5 m in one step.
+/// this (m), held level: measured 1.1e-11 m, the same after 0.1 s of sag,
+/// a second placement and 0.1 s more as after a whole 1 s of settling; a
+/// placement that left the chain out of balance moves it by 1e-5 m in one
+/// step.
 const REST_STEP_DRIFT_M: f64 = 1e-10;
 /// The same with a free root (m): it rests tilted and its casters creep
 /// down the slope, as on the multibody (`tests/rest.rs`); measured up to
@@ -44,9 +45,10 @@ const REST_STEP_DRIFT_FREE_M: f64 = 1e-8;
 /// constant of about 0.3 s). Measured at 0.25 ms over these angles: up to
 /// 4.4e-9 m in the next step held level, 7.6e-9 m with a free root (with
 /// 0.05 s at the scene's step instead of 50 steps, held level: 3.9e-9; 3.0e-9
-/// after 0.1 s there, 1.7e-9 after 0.2 s, within 1e-10 after a whole 1 s). The
-/// settle costs a quarter of what it did (`docs/performance.md`); the wall
-/// impulses move by 5.1e-5 (median) against this subject's −20 % to +3 % gap.
+/// after 0.1 s there, 1.7e-9 after 0.2 s, within 1e-10 after a whole 1 s;
+/// after 20 steps 6e-8). The settle costs a quarter of what it did
+/// (`docs/performance.md`); the wall impulses move by 5.1e-5 (median)
+/// against this subject's −20 % to +3 % gap.
 const REST_STEP_DRIFT_COARSE_M: f64 = 1e-8;
 
 fn settings(root: RootMode) -> EngineSettings {

@@ -27,11 +27,16 @@
 //! rows, so a contact row sees only its own body. The support coordinates
 //! are rigid motions of the whole robot about `C`: the height, and with a
 //! free root roll and pitch. The joints are not rigid, so the placed robot
-//! is then stepped at rest ([`IMPULSE_REST_SETTLE_S`]) for the chain to sag
-//! to its resting residual, without advancing the clock: at 1 ms
+//! is then stepped at rest without advancing the clock, at 1 ms
 //! ([`IMPULSE_SETTLE_COARSE_DT_S`]) when the scene's step is finer and with
-//! one stabilization iteration, then [`IMPULSE_SETTLE_FINE_STEPS`] at the
-//! scene's own step and settings.
+//! one stabilization iteration: for [`IMPULSE_SAG_S`], while the chain sags
+//! to its resting residual; then it is placed again (the same solve, from
+//! the sagged chain) and stopped, and stepped to [`IMPULSE_REST_SETTLE_S`];
+//! then stepped [`IMPULSE_SETTLE_FINE_STEPS`] times at the scene's own step
+//! and settings.
+//! Placing again removes what a settle alone leaves to the contacts' slow,
+//! overdamped recovery (their depth converges by a factor of about 3 in
+//! 0.1 s), which a 1 s settle had not quite finished.
 
 use super::*;
 use nalgebra::{DMatrix, DVector};
@@ -41,13 +46,23 @@ use nalgebra::{DMatrix, DVector};
 /// remainder (tilts of order 1e-4 rad) below 1e-12 m.
 const REST_SUPPORT_SOLVES: usize = 2;
 
-/// How long the placed robot on impulse joints is stepped at rest (s). The
-/// contact springs are solved exactly, but the joints are not rigid: at the
-/// defaults (1 ms, 4 substeps, 1 PGS iteration) the chain then sags a
-/// further 36 µm and its joints shudder (a relative velocity of 0.16 on the
-/// first step, m/s or rad/s) before settling; measured, the shudder is down
-/// to 2e-6 after 1 s and the height changes by 2e-15 m per step after it.
-pub const IMPULSE_REST_SETTLE_S: f64 = 1.0;
+/// How long the placed robot on impulse joints is stepped at rest before
+/// it is placed again (s). The contact springs are solved exactly, but the
+/// joints are not rigid: at the defaults (1 ms, 4 substeps, 1 PGS
+/// iteration) the chain sags a further 36 µm and its joints shudder (a
+/// relative velocity of 0.16 on the first step, m/s or rad/s, 2e-3 after
+/// 0.1 s), while the contacts, disturbed, recover their depth slowly.
+pub const IMPULSE_SAG_S: f64 = 0.1;
+
+/// How long, in all, the placed robot is stepped at rest at the coarse
+/// step (s). Traced on one scene, placed again at [`IMPULSE_SAG_S`], the
+/// platform's height came within 1e-9 m of where a whole second of
+/// settling (this constant's value until 2026-12-21) ends 0.075 s later;
+/// settled alone it was 2e-7 m away at 0.1 s. Longer settles do not
+/// converge further: on impulse joints at rest some body's velocity grows
+/// slowly (to about 1e-3 in 1 s, the solver's residual), and the robot
+/// creeps, most of all with no ground friction (`docs/engines.md`).
+pub const IMPULSE_REST_SETTLE_S: f64 = 0.2;
 
 /// The time step of the settle (s), when the scene's is finer: the sag is
 /// a static balance of soft joint and contact rows, reached at 1 ms in a
@@ -70,7 +85,11 @@ pub const IMPULSE_SETTLE_STABILIZATION_ITERATIONS: usize = 1;
 
 /// Steps at the scene's own step and settings that end the settle, so that
 /// the contact and joint impulses the next step starts from are the scene
-/// step's (each step brings them about ten times closer, `rest.rs`).
+/// step's. The chain's balance at the finer step is not quite the coarse
+/// one's: at 0.25 ms the next step at rest moves the platform by up to
+/// 6e-8 m after 20 of these steps and 4.4e-9 m after 50
+/// (`tests/impulse_joints.rs`); placing it again at the finer step first
+/// changed neither.
 pub const IMPULSE_SETTLE_FINE_STEPS: u64 = 50;
 
 impl SimRobot {
@@ -199,9 +218,10 @@ impl SimRobot {
         }
     }
 
-    /// Come to rest on impulse joints (module docs), then step at rest for
-    /// [`IMPULSE_REST_SETTLE_S`] so that the joints sag to their residual
-    /// and contacts and joints hold their resting impulses.
+    /// Come to rest on impulse joints (module docs), then step at rest,
+    /// placed again once the chain has sagged ([`SimRobot::settle_in_place`]),
+    /// so that the joints sag to their residual and contacts and joints hold
+    /// their resting impulses.
     pub(super) fn place_at_rest_impulse(&mut self) -> Result<RestRecord, SimError> {
         let mut total = [0.0; 3];
         let mut contacts = Vec::new();
@@ -226,9 +246,10 @@ impl SimRobot {
         Ok(record)
     }
 
-    /// Step the placed robot at rest for [`IMPULSE_REST_SETTLE_S`] without
-    /// advancing the clock, then stop it: the joints sag to their resting
-    /// residual and every contact and joint holds its resting impulse.
+    /// Step the placed robot at rest without advancing the clock, placing
+    /// it again after its chain has sagged (module docs), then stop it: the
+    /// joints hold their resting residual and every contact and joint its
+    /// resting impulse.
     fn settle_in_place(&mut self) -> Result<(), SimError> {
         let dt = self.settings.dt_s;
         let coarse_dt = IMPULSE_SETTLE_COARSE_DT_S.max(dt);
@@ -236,17 +257,35 @@ impl SimRobot {
         let stabilization = ip.num_internal_stabilization_iterations;
         ip.num_internal_stabilization_iterations = IMPULSE_SETTLE_STABILIZATION_ITERATIONS;
         ip.dt = coarse_dt;
-        for _ in 0..crate::steps::steps_in(IMPULSE_REST_SETTLE_S, coarse_dt) {
-            self.world.step();
-        }
+        let sag_steps = crate::steps::steps_in(IMPULSE_SAG_S, coarse_dt);
+        self.step_in_place(sag_steps);
+        self.place_again()?;
+        let rest_steps = crate::steps::steps_in(IMPULSE_REST_SETTLE_S, coarse_dt);
+        self.step_in_place(rest_steps.saturating_sub(sag_steps));
         let ip = &mut self.world.integration_parameters;
         ip.num_internal_stabilization_iterations = stabilization;
         ip.dt = dt;
-        for _ in 0..IMPULSE_SETTLE_FINE_STEPS {
-            self.world.step();
-        }
+        self.step_in_place(IMPULSE_SETTLE_FINE_STEPS);
         self.stop();
         self.check_finite_impulse()
+    }
+
+    /// `n` steps of the world at rest, the clock left where it is.
+    fn step_in_place(&mut self, n: u64) {
+        for _ in 0..n {
+            self.world.step();
+        }
+    }
+
+    /// Solve the rest equations again from the chain as it now is, move the
+    /// robot rigidly to their solution and stop it.
+    fn place_again(&mut self) -> Result<(), SimError> {
+        for _ in 0..REST_SUPPORT_SOLVES {
+            let rest = self.solve_rest_impulse()?;
+            self.move_rigidly(&rest.dq);
+        }
+        self.stop();
+        Ok(())
     }
 
     /// The steps [`SimRobot::settle_in_place`] takes, coarse and fine.

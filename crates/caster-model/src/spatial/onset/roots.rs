@@ -17,9 +17,16 @@ const NEWTON_STEP_RAD: f64 = 1e-13;
 
 /// Newton's iterations from a cell's centre, each step capped at a cell: a
 /// walk that has not settled in this many is far from a root or on its way
-/// to one that its own cell's start finds (over 1000 random impacts, caps
-/// of 200 and 40 gave the same impacts to the last digit).
-const NEWTON_ITERATIONS: usize = 40;
+/// to one that its own cell's start finds. Counted on 2026-12-21 over the
+/// main job's impacts (`caster validate`, three subjects) and over 3000
+/// random impacts (`examples/coulomb_survey.rs`): of the walks that settle,
+/// 96.6 % and 99.9 % do so within 20 iterations; the others (341 and 201
+/// walks) crawl linearly toward a root, and 11 504 and 9 164 walks never
+/// settle, at a cap of 40 most of the solver's time. Caps of 40, 20 and 10
+/// give the same impacts bit for bit (every report of `caster validate`,
+/// and the survey's digest of its 3000 impacts), as 200 and 40 did over
+/// 1000 random impacts before.
+const NEWTON_ITERATIONS: usize = 20;
 
 /// The finite-difference step of Newton's Jacobian (rad): near the square
 /// root of f64's precision for conditions of order one, so the Jacobian is
