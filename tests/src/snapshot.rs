@@ -137,7 +137,6 @@ fn rest(t: &mut String, r: &SceneReport) {
     }
 }
 
-/// The errors, the exact and incomplete predictions and the two-mass explanation.
 /// What the scene is judged against, first: its impulse and twist, and
 /// the simulated impulse's error from it.
 fn reference(t: &mut String, r: &SceneReport) {
@@ -161,6 +160,7 @@ fn reference(t: &mut String, r: &SceneReport) {
     );
 }
 
+/// The errors, the exact and incomplete predictions and the two-mass explanation.
 fn predictions(t: &mut String, r: &SceneReport) {
     let _ = writeln!(t, "errors:");
     let _ = writeln!(t, "  sim_vs_exact: {}", pct(r.impulse_rel_error));

@@ -199,23 +199,19 @@ fn reference_lines(r: &SceneReport) -> String {
 /// where the spatial model is.
 fn planar(r: &SceneReport) -> &'static str {
     if r.spatial.is_some() {
-        "planar model"
+        "planar"
     } else {
-        "exact model"
+        "exact"
     }
 }
 
 /// The impulses: exact (planar), without wheels, two-mass, simulated, and its parts.
 fn impulse_lines(r: &SceneReport) -> String {
     let sim = r.sim.as_ref();
-    let from = if r.spatial.is_some() {
-        "planar"
-    } else {
-        "exact"
-    };
+    let from = planar(r);
     let mut t = format!(
         "  {:<44} {:>14}\n",
-        format!("impulse, {} (N·s)", planar(r)),
+        format!("impulse, {from} model (N·s)"),
         f(r.analytic.as_ref().map(|a| a.impulse_n_s))
     );
     t += &format!(
@@ -267,10 +263,7 @@ fn impulse_lines(r: &SceneReport) -> String {
 
 /// The spatial model's friction law, for a free root.
 fn spatial_law(r: &SceneReport) -> Option<String> {
-    r.spatial.as_ref().map(|s| match s.impact.law {
-        caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
-        caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
-    })
+    r.spatial.as_ref().map(|s| s.impact.law.to_string())
 }
 
 /// The spatial model's prediction for a free root: the reference there.
@@ -306,7 +299,7 @@ fn spatial_lines(r: &SceneReport) -> String {
 fn twist_lines(r: &SceneReport) -> String {
     let mut t = format!(
         "  {:<44} {}\n",
-        format!("twist after, {}", planar(r)),
+        format!("twist after, {} model", planar(r)),
         v3(r.analytic.as_ref().map(|a| a.twist_after))
     );
     t += &format!(

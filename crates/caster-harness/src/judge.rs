@@ -12,6 +12,16 @@ fn within(x: f64, tol: f64) -> bool {
     x.abs() <= tol
 }
 
+/// The restitution mode a scene is judged in: a subject whose own bounce
+/// claims `e` ([`EngineBounce::Exact`]) is judged in engine mode as the
+/// harness's bounce is.
+fn judged_mode(mode: RestitutionMode, bounce: EngineBounce) -> RestitutionMode {
+    match (mode, bounce) {
+        (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
+        _ => mode,
+    }
+}
+
 /// What a scene is judged against: the impulse's reference, for a
 /// held-level root the two-mass explanation when the engine bounces and the
 /// exact (planar) model otherwise, for a free root the spatial model's
@@ -25,10 +35,7 @@ pub fn reference(
     bounce: EngineBounce,
     predicted: &Predictions,
 ) -> Reference {
-    let mode = match (mode, bounce) {
-        (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
-        _ => mode,
-    };
+    let mode = judged_mode(mode, bounce);
     let (impulse_n_s, impulse_model) = match (mode, &predicted.spatial) {
         (RestitutionMode::Engine, Some(spatial)) => {
             (spatial.two_mass.impulse_n_s, ReferenceModel::SpatialTwoMass)
@@ -66,10 +73,7 @@ pub fn judge(
     errors: &Errors,
 ) -> Vec<String> {
     let judged = self::reference(mode, bounce, predicted);
-    let mode = match (mode, bounce) {
-        (RestitutionMode::Engine, EngineBounce::Exact) => RestitutionMode::Harness,
-        _ => mode,
-    };
+    let mode = judged_mode(mode, bounce);
     let mut failures = Vec::new();
     let total = measured.impulse_n_s;
     let (reference, name) = (judged.impulse_n_s, judged.impulse_model);

@@ -74,6 +74,16 @@ pub enum FrictionLaw {
     },
 }
 
+impl std::fmt::Display for FrictionLaw {
+    /// As reports and the viewer name it: "rolling held", "Coulomb μ = 0.6".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::RollingHeld => f.write_str("rolling held"),
+            Self::Coulomb { mu } => write!(f, "Coulomb μ = {mu}"),
+        }
+    }
+}
+
 /// The wall contact in 3D.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpatialWallContact {

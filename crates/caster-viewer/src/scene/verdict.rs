@@ -149,12 +149,9 @@ impl SceneRecorder {
                 format!("wheel {} {fate}", k + 1)
             })
             .collect();
-        let law = match s.law {
-            caster_model::spatial::FrictionLaw::RollingHeld => "rolling held".to_owned(),
-            caster_model::spatial::FrictionLaw::Coulomb { mu } => format!("Coulomb μ = {mu}"),
-        };
         let text = format!(
-            "spatial model ({law}): wall impulse {:.5} N·s, sim {} from it; modes {}; {}",
+            "spatial model ({}): wall impulse {:.5} N·s, sim {} from it; modes {}; {}",
+            s.law,
             i.wall_impulse_n_s,
             rel.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0)),
             i.modes.join(" → "),
