@@ -27,7 +27,7 @@ import sys
 import tempfile
 import time
 
-PROTOCOL = 1
+PROTOCOL = 2
 ADAPTER = "caster_bullet.py 2"
 
 # Bullet's C++ code prints to the process's stdout (its build time at import,
@@ -296,7 +296,8 @@ class World:
         """The step's impulses between robot link `link` (first) and body `other`."""
         c = self.client
         out = {"normal_n_s": 0.0, "tangential_n_s": 0.0, "points": 0,
-               "normal_on_first_in_world": [0.0, 0.0, 0.0]}
+               "normal_on_first_in_world": [0.0, 0.0, 0.0],
+               "tangential_on_first_in_world": [0.0, 0.0, 0.0]}
         if other is None:
             return out
         for cp in pb.getContactPoints(self.robot, other, link, -1, physicsClientId=c):
@@ -307,8 +308,13 @@ class World:
             out["normal_n_s"] += jn
             out["tangential_n_s"] += jt
             n = cp[7]  # contact normal on B (the other body), pointing towards A (the robot)
+            # The friction on the robot along Bullet's two lateral directions
+            # (lateralFriction1 along lateralFrictionDir1, 2 along 2): the
+            # impact's momentum residual checks the sign.
+            f1, d1, f2, d2 = cp[10] * self.dt, cp[11], cp[12] * self.dt, cp[13]
             for k in range(3):
                 out["normal_on_first_in_world"][k] += jn * n[k]
+                out["tangential_on_first_in_world"][k] += f1 * d1[k] + f2 * d2[k]
         return out
 
     def readings(self):
@@ -470,7 +476,8 @@ def flatten(readings):
         + readings["wheel_rate_rad_per_s"]
     v.append(readings["kinetic_energy_j"])
     for i in [readings["wall"]] + readings["wheels"]:
-        v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"]
+        v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"] \
+            + i["tangential_on_first_in_world"]
     return v
 
 

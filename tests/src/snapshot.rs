@@ -99,6 +99,7 @@ pub fn snapshot_text(r: &SceneReport) -> String {
     if let Some(s) = &r.sim {
         measured(&mut t, s);
     }
+    residuals(&mut t, r);
     // What produced it: every input, as given.
     if let Some(e) = &r.engine {
         let _ = writeln!(t, "produced_by:");
@@ -118,6 +119,24 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         serde_json::to_string(&r.robot).unwrap_or_default()
     );
     t
+}
+
+/// The impact's residuals, two significant digits each (below 1e-12: 0),
+/// with the laws broken.
+fn residuals(t: &mut String, r: &SceneReport) {
+    let Some(res) = &r.residuals else {
+        return;
+    };
+    let _ = writeln!(t, "residuals:");
+    for row in res.rows() {
+        let value = if row.value.abs() < 1e-12 {
+            "0".to_owned()
+        } else {
+            format!("{:.1e}", row.value)
+        };
+        let broken = if row.kept { "" } else { " (broken)" };
+        let _ = writeln!(t, "  {}: {value}{broken}", row.law.name());
+    }
 }
 
 /// How the robot came to rest: placed (its wheel loads and drop, to five

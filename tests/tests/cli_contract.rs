@@ -600,6 +600,28 @@ fn run_shows_a_free_root_scenes_own_reference_first() {
     assert!(judged < reference && reference < planar, "{}", o.stdout);
     assert!(at("twist after, reference") < planar, "{}", o.stdout);
     assert!(!o.stdout.contains("exact model"), "{}", o.stdout);
+    // The planar momentum line says it is not judged; the residuals'
+    // momentum, in the 12 velocities, is, and every law has its line.
+    assert!(
+        lines[at("impulse from the momentum change")]
+            .contains("not judged, the residuals' momentum is"),
+        "{}",
+        o.stdout
+    );
+    let residuals = at("residuals of the impact");
+    for (k, law) in caster_registry::consistency::IMPACT_LAWS.iter().enumerate() {
+        if *law == caster_registry::consistency::ImpactLaw::MaximumDissipation {
+            continue;
+        }
+        assert!(
+            lines[residuals + 1..]
+                .iter()
+                .any(|l| l.trim_start().starts_with(law.name())),
+            "law {k} {}:\n{}",
+            law.name(),
+            o.stdout
+        );
+    }
     // The reference line's impulse is the spatial model's, as the JSON says.
     let json = std::env::temp_dir().join(format!("caster-ref-{}.json", std::process::id()));
     let o = caster(&["run", scene, "--json", json.to_str().unwrap()]);

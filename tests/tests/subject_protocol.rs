@@ -85,7 +85,10 @@ fn a_garbage_line_is_not_taken_for_a_reply() {
 fn another_protocol_version_is_refused_at_the_handshake() {
     let (err, _) = fails_with("version");
     assert!(
-        err.contains("speaks protocol version 99; this harness speaks 1"),
+        err.contains(&format!(
+            "speaks protocol version 99; this harness speaks {}",
+            caster_process::PROTOCOL_VERSION
+        )),
         "{err}"
     );
 }

@@ -102,13 +102,28 @@ fn scene_case(r: &SceneReport) -> Case {
             format!("{:e}", t.restitution_abs),
         ),
     ];
+    let mut properties: Vec<(String, String)> = properties
+        .into_iter()
+        .map(|(k, v)| (k.to_owned(), v))
+        .collect();
+    if let Some(res) = &r.residuals {
+        for row in res.rows() {
+            let key = row.law.name().replace('-', "_");
+            properties.push((format!("residual_{key}"), format!("{:e}", row.value)));
+            properties.push((
+                format!("residual_{key}_tolerance"),
+                format!("{:e}", row.tolerance),
+            ));
+        }
+        properties.push((
+            "residuals_broken".to_owned(),
+            res.broken_text().unwrap_or_else(|| "none".to_owned()),
+        ));
+    }
     Case {
         name: caster_registry::validation::scene_label(r),
         classname: "caster.scenes",
-        properties: properties
-            .into_iter()
-            .map(|(k, v)| (k.to_owned(), v))
-            .collect(),
+        properties,
         failure: (!r.passed).then(|| {
             if r.failures.is_empty() {
                 vec!["failed without a reason (a bug: every failure names one)".to_owned()]

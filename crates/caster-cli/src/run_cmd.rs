@@ -121,6 +121,7 @@ pub fn table(r: &SceneReport) -> String {
     if let Some(s) = r.sim.as_ref() {
         t += &after_lines(r, s);
     }
+    t += &residual_lines(r);
     t += &format!(
         "  result: {}\n",
         if r.passed {
@@ -247,7 +248,7 @@ fn impulse_lines(r: &SceneReport) -> String {
             s.momentum_impulse_n_s,
             p(r.momentum_rel_error),
             if r.spatial.is_some() {
-                "; the planar balance, which a free root's ground impulses break: not judged"
+                "; the planar balance, which a free root's ground impulses break: not judged, the residuals' momentum is"
             } else {
                 ""
             }
@@ -256,6 +257,26 @@ fn impulse_lines(r: &SceneReport) -> String {
             "  {:<44} {}\n",
             "twist before (sim)",
             v3(Some(s.twist_before))
+        );
+    }
+    t
+}
+
+/// The impact's residuals from the engine's own numbers, one law a line,
+/// each against its tolerance.
+fn residual_lines(r: &SceneReport) -> String {
+    let Some(res) = &r.residuals else {
+        return String::new();
+    };
+    let mut t = "  residuals of the impact (the engine's own numbers; relative):\n".to_owned();
+    for row in res.rows() {
+        t += &format!(
+            "    {:<42} {:>10.2e}  {} {:e}{}\n",
+            row.law.name(),
+            row.value,
+            if row.kept { "≤" } else { ">" },
+            row.tolerance,
+            if row.kept { "" } else { "  BROKEN" }
         );
     }
     t

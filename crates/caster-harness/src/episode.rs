@@ -35,6 +35,8 @@ pub struct Observation {
     pub now: Snapshot,
     /// The wall's impulse in the step.
     pub wall: PairImpulse,
+    /// Each wheel's impulse from the ground in the step.
+    pub wheels: [PairImpulse; 3],
     /// Each wheel's slip velocity (m/s).
     pub wheel_slip_m_per_s: [[f64; 2]; 3],
     /// The contact point's velocity along the wall normal (m/s; negative approaching).
@@ -66,10 +68,8 @@ impl Observation {
                 finite(&s.position_m) && s.heading_rad.is_finite(),
             ),
             ("joint state", chains),
-            (
-                "wall impulse",
-                finite(&[self.wall.normal_n_s, self.wall.tangential_n_s]),
-            ),
+            ("wall impulse", finite_impulse(&self.wall)),
+            ("wheel impulse", self.wheels.iter().all(finite_impulse)),
             (
                 "wheel slip",
                 self.wheel_slip_m_per_s.iter().all(|w| finite(w)),
@@ -82,6 +82,15 @@ impl Observation {
         .into_iter()
         .find_map(|(name, ok)| (!ok).then_some(name))
     }
+}
+
+/// Every number of a pair impulse is finite.
+fn finite_impulse(p: &PairImpulse) -> bool {
+    [p.normal_n_s, p.tangential_n_s]
+        .iter()
+        .chain(&p.normal_on_first_in_world)
+        .chain(&p.tangential_on_first_in_world)
+        .all(|x| x.is_finite())
 }
 
 /// Sums over the steps of the episode.

@@ -74,4 +74,7 @@ pub enum RunError {
     /// The spatial model (free root) has no single answer for this impact.
     #[error("spatial model: {0}")]
     Spatial(caster_model::spatial::SpatialError),
+    /// The impact's residuals cannot be measured (what is missing).
+    #[error("cannot measure the impact's residuals: {0}")]
+    Residuals(String),
 }

@@ -2,6 +2,7 @@
 //! measured and what was predicted. One failure line per check not met;
 //! a non-finite error always fails its check.
 
+use crate::consistency::ImpactResiduals;
 use crate::predict::{Errors, Predictions, rel};
 use crate::report::{Measured, Reference, ReferenceModel};
 use crate::scene::{RestitutionMode, Tolerances};
@@ -63,6 +64,9 @@ pub fn reference(
 /// subject whose own bounce claims `e` ([`EngineBounce::Exact`]) is judged
 /// in engine mode as the harness's bounce is.
 #[must_use]
+// The scene's law (mode, bounce, e), its tolerances and the four results
+// it is judged on, each its own pure input.
+#[allow(clippy::too_many_arguments)]
 pub fn judge(
     mode: RestitutionMode,
     bounce: EngineBounce,
@@ -71,6 +75,7 @@ pub fn judge(
     measured: &Measured,
     predicted: &Predictions,
     errors: &Errors,
+    residuals: &ImpactResiduals,
 ) -> Vec<String> {
     let judged = self::reference(mode, bounce, predicted);
     let mode = judged_mode(mode, bounce);
@@ -94,9 +99,17 @@ pub fn judge(
                 tol.twist_rel * 100.0
             ));
         }
-        // The momentum check reads the planar [I_uu] with the wheels rolling:
+        // The planar momentum check reads [I_uu] with the wheels rolling:
         // for a free root the ground also takes horizontal impulses and
-        // wheels lift, so it does not apply (docs/spatial.md).
+        // wheels lift, so it does not apply (docs/spatial.md); the balance
+        // in the 12 velocities does, with every contact's impulse.
+        if predicted.spatial.is_some() && !within(residuals.momentum, tol.momentum_rel) {
+            failures.push(format!(
+                "the momentum balance in the 12 velocities leaves {:.4} % of the wall's velocity change unexplained by the contact impulses; tolerance {} %",
+                residuals.momentum * 100.0,
+                tol.momentum_rel * 100.0
+            ));
+        }
         if predicted.spatial.is_none() && !within(errors.momentum_rel, tol.momentum_rel) {
             failures.push(format!(
                 "the measured momentum change implies {:.6} N·s, {:+.4} % from the summed contact impulse; tolerance {} %",

@@ -31,6 +31,7 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod consistency;
 pub mod episode;
 pub mod error;
 pub mod judge;

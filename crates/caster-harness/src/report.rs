@@ -240,8 +240,13 @@ pub struct SceneReport {
     /// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` with `R_b` the bumper radius, so each
     /// component is the error of a point's velocity on the bumper rim.
     pub twist_rel_error: Option<f64>,
-    /// `(J_momentum − J_sim)/J_sim`.
+    /// `(J_momentum − J_sim)/J_sim`: the planar momentum check (held level
+    /// only; a free root is judged by [`SceneReport::residuals`]' momentum).
     pub momentum_rel_error: Option<f64>,
+    /// The impact's physical-consistency residuals from the engine's own
+    /// numbers (`crate::consistency`), once it ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residuals: Option<crate::consistency::ImpactResiduals>,
     /// The spatial model's prediction (free root only; `docs/spatial.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial: Option<crate::spatial::SpatialPrediction>,
@@ -304,6 +309,7 @@ impl SceneReport {
             two_mass_rel_error: None,
             twist_rel_error: None,
             momentum_rel_error: None,
+            residuals: None,
             spatial: None,
             reference: None,
             spatial_rel_error: None,

@@ -19,6 +19,7 @@ use caster_model::planar::rotate;
 use caster_subject::{CombineRule, RootMode, WallMaterial};
 use nalgebra::{Vector2, Vector3};
 
+use crate::consistency::{self, ContactStep, ImpactLog, ImpactSetting};
 use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
@@ -153,7 +154,7 @@ impl<'a, S: Subject> Run<'a, S> {
             Err(why) => return report.failed(why),
         };
         let report = match self.impact(&wall) {
-            Ok(impact) => self.evaluate(report, &wall, &impact),
+            Ok((impact, steps)) => self.evaluate(report, &wall, &impact, &steps),
             Err(why) => return report.failed(why),
         };
         self.observer.finish(&self.robot, &report);
@@ -226,8 +227,9 @@ impl<'a, S: Subject> Run<'a, S> {
         (speed * (travel[0] * normal[0] + travel[1] * normal[1])).abs()
     }
 
-    /// Step until the episode is done or the time limit runs out.
-    fn impact(&mut self, wall: &WallGeometry) -> Result<Impact, RunError> {
+    /// Step until the episode is done or the time limit runs out; the
+    /// impact and its steps (after the state before it).
+    fn impact(&mut self, wall: &WallGeometry) -> Result<(Impact, Vec<ContactStep>), RunError> {
         let scene = self.scene;
         let rules = Rules {
             mode: scene.mode(),
@@ -236,7 +238,9 @@ impl<'a, S: Subject> Run<'a, S> {
         };
         let start_j = self.robot.kinetic_energy_j();
         let mut episode = Episode::start(snapshot(&self.robot));
+        let mut steps = Vec::new();
         for _ in 0..steps_within(scene.run.time_limit_s, scene.engine.dt_s) {
+            let push_n_s = episode.push_in_flight_n_s();
             self.robot.step().map_err(RunError::Step)?;
             let o = self.observe(wall);
             if let Some(reading) = o.non_finite() {
@@ -254,14 +258,20 @@ impl<'a, S: Subject> Run<'a, S> {
             } else {
                 Phase::Impact
             };
-            self.emit(phase, o.wall.normal_n_s, episode.push_in_flight_n_s());
+            self.emit(phase, o.wall.normal_n_s, push_n_s);
+            steps.push(ContactStep {
+                observation: o,
+                push_n_s,
+            });
             let action;
             (episode, action) = episode.advance(&o, &rules);
             if let Action::Push { impulse_n_s } = action {
                 self.push(wall, &o, impulse_n_s);
             }
             if let Some(impact) = episode.impact() {
-                return Ok(*impact);
+                let pre_s = impact.pre.state.time_s;
+                steps.retain(|s| s.observation.now.state.time_s > pre_s);
+                return Ok((*impact, steps));
             }
         }
         Err(RunError::NoImpact {
@@ -287,6 +297,7 @@ impl<'a, S: Subject> Run<'a, S> {
         Observation {
             now,
             wall: self.robot.wall_impulse(),
+            wheels: self.robot.wheel_ground_impulses(),
             wheel_slip_m_per_s: self.robot.wheel_slip_m_per_s(),
             contact_normal_velocity_m_per_s: contact_normal_velocity(
                 &now.state,
@@ -330,6 +341,7 @@ impl<'a, S: Subject> Run<'a, S> {
         mut report: SceneReport,
         wall: &WallGeometry,
         impact: &Impact,
+        steps: &[ContactStep],
     ) -> SceneReport {
         let scene = self.scene;
         let pre = &impact.pre.state;
@@ -351,6 +363,23 @@ impl<'a, S: Subject> Run<'a, S> {
             }
         }
         let measured = measure(&scene.robot, impact, &contact);
+        let setting = ImpactSetting {
+            params: &scene.robot,
+            settings: &scene.engine,
+            contact_in_body_m: wall.contact_in_body_m,
+            normal_in_world: wall.normal_in_world,
+            wall_friction: scene.wall.friction,
+            mode: scene.mode(),
+            restitution: scene.wall.restitution,
+        };
+        let log = ImpactLog {
+            pre: &impact.pre,
+            steps,
+        };
+        let residuals = match consistency::residuals(&setting, &log) {
+            Ok(r) => r,
+            Err(why) => return report.failed(why),
+        };
         let errors = compare(&measured, &predicted, wall.bumper.radius_m);
         let failures = judge(
             scene.mode(),
@@ -360,6 +389,7 @@ impl<'a, S: Subject> Run<'a, S> {
             &measured,
             &predicted,
             &errors,
+            &residuals,
         );
         report.reference = Some(crate::judge::reference(
             scene.mode(),
@@ -380,6 +410,7 @@ impl<'a, S: Subject> Run<'a, S> {
             compression_vs_relaxed(scene.mode(), &measured, predicted.spatial.as_ref());
         report.spatial = predicted.spatial;
         report.sim = Some(measured);
+        report.residuals = Some(residuals);
         report.passed = failures.is_empty();
         report.failures = failures;
         report

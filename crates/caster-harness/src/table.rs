@@ -2,7 +2,9 @@
 //! side, over the same groups of scenes, written from the scene reports by
 //! `caster validate --engines-table FILE` (never by hand).
 
+use crate::consistency::{IMPACT_LAWS, ImpactLaw};
 use crate::report::SceneReport;
+use crate::scene::RestitutionMode;
 use crate::summary::{ErrorStats, Group, stats};
 use caster_subject::EngineBounce;
 use caster_subject::SubjectFacts;
@@ -171,6 +173,7 @@ pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
         }
         md += "\n";
     }
+    md += &residual_rows(&subjects);
     md += &count_row(
         "scenes: held level plastic + harness, held level engine, free root plastic + harness, free root engine",
         &subjects,
@@ -198,6 +201,55 @@ pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
         )
     });
     md
+}
+
+/// A row per residual and kind of bounce: `median / worst` of `|residual|`
+/// over the subject's scenes, and how many break the law's tolerance.
+fn residual_rows(subjects: &[(&SubjectFacts, Vec<&SceneReport>)]) -> String {
+    let mut md = String::new();
+    for (bounce, engine) in [("plastic + harness", false), ("engine bounce", true)] {
+        for law in IMPACT_LAWS {
+            md += &format!(
+                "| residual, {bounce}: {} (tolerance {:e}) |",
+                law.name(),
+                law.tolerance()
+            );
+            for (_, runs) in subjects {
+                md += &format!(" {} |", residual_cell(law, engine, runs));
+            }
+            md += "\n";
+        }
+    }
+    md
+}
+
+/// One residual's cell: `median / worst`, and the scenes it broke.
+fn residual_cell(law: ImpactLaw, engine: bool, runs: &[&SceneReport]) -> String {
+    let values: Vec<(&str, f64)> = runs
+        .iter()
+        .filter(|r| (r.restitution_mode == RestitutionMode::Engine) == engine)
+        .filter_map(|r| {
+            let res = r.residuals.as_ref()?;
+            let (_, v) = res.by_law().into_iter().find(|(l, _)| *l == law)?;
+            Some((r.scene.as_str(), v))
+        })
+        .collect();
+    let broken = values.iter().filter(|(_, v)| !law.keeps(*v)).count();
+    let Some(st) = stats(values.into_iter()) else {
+        return "—".to_owned();
+    };
+    let e = |x: f64| {
+        if x == 0.0 {
+            "0".to_owned()
+        } else {
+            format!("{x:.1e}")
+        }
+    };
+    let mut text = format!("{} / {}", e(st.median_abs), e(st.worst_abs));
+    if broken > 0 {
+        text += &format!(", broken in {broken} of {}", st.scenes);
+    }
+    text
 }
 
 /// A row of counts, one per subject.

@@ -89,6 +89,9 @@ impl<const FAULT: u8> Subject for Faulty<FAULT> {
         }
         j
     }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.inner.wheel_ground_impulses()
+    }
     fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         self.inner.set_twist(twist_in_body);
     }

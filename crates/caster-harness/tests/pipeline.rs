@@ -7,6 +7,7 @@
 
 use caster_model::{RobotParams, WallContact};
 use caster_registry::EngineBounce;
+use caster_registry::consistency::ImpactResiduals;
 use caster_registry::episode::{Action, Episode, Observation, Rules, Snapshot};
 use caster_registry::judge::judge;
 use caster_registry::predict::{Predictions, compare, predict};
@@ -47,6 +48,7 @@ fn step(time_s: f64, j: f64, vn: f64) -> Observation {
             normal_n_s: j,
             ..PairImpulse::default()
         },
+        wheels: [PairImpulse::default(); 3],
         wheel_slip_m_per_s: [[0.0; 2]; 3],
         contact_normal_velocity_m_per_s: vn,
     }
@@ -74,6 +76,22 @@ fn run(mode: RestitutionMode, steps: &[Observation]) -> (Episode, Vec<Action>) {
     }
     (e, actions)
 }
+
+/// Residuals that keep every law (the verdicts below are the reference's).
+const KEPT: ImpactResiduals = ImpactResiduals {
+    momentum: 0.0,
+    no_pull: 0.0,
+    approach_after: 0.0,
+    complementarity: 0.0,
+    cone: 0.0,
+    maximum_dissipation: None,
+    energy_gain: 0.0,
+    newton_restitution: 0.0,
+    poisson_restitution: 0.0,
+    restitution: 0.8,
+    wall_impulse_n_s: 1.0,
+    approach_speed_m_per_s: 1.0,
+};
 
 #[test]
 fn a_plastic_impact_ends_when_compression_ends_and_starts_after_the_last_free_step() {
@@ -199,7 +217,8 @@ fn a_measurement_equal_to_the_model_passes_and_one_outside_the_impulse_tolerance
             &tol,
             &m,
             &p,
-            &e
+            &e,
+            &KEPT
         )
         .is_empty()
     );
@@ -213,6 +232,7 @@ fn a_measurement_equal_to_the_model_passes_and_one_outside_the_impulse_tolerance
         &m,
         &p,
         &e,
+        &KEPT,
     );
     assert_eq!(failures.len(), 1, "{failures:?}");
     assert!(failures[0].contains("the exact model"), "{failures:?}");
@@ -232,6 +252,7 @@ fn a_non_finite_error_fails_its_check() {
         &m,
         &p,
         &e,
+        &KEPT,
     );
     assert!(failures.iter().any(|f| f.contains("twist")), "{failures:?}");
 }
@@ -252,7 +273,8 @@ fn the_engine_bounce_is_judged_against_the_two_mass_explanation_only() {
             &tol,
             &m,
             &p,
-            &e
+            &e,
+            &KEPT
         )
         .is_empty()
     );
@@ -264,6 +286,7 @@ fn the_engine_bounce_is_judged_against_the_two_mass_explanation_only() {
         &m,
         &p,
         &e,
+        &KEPT,
     );
     assert!(
         failures.iter().any(|f| f.contains("effective restitution")),
@@ -286,7 +309,8 @@ fn an_exact_engine_bounce_is_judged_like_the_harness_bounce() {
             &tol,
             &m,
             &p,
-            &e
+            &e,
+            &KEPT
         )
         .is_empty()
     );
@@ -302,6 +326,7 @@ fn an_exact_engine_bounce_is_judged_like_the_harness_bounce() {
         &m,
         &p,
         &e,
+        &KEPT,
     );
     assert!(
         failures.iter().any(|f| f.contains("the exact model"))

@@ -47,9 +47,6 @@ impl DrawnSubject for Mujoco {
     fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
         self.robot.body_poses()
     }
-    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
-        self.robot.wheel_ground_impulses()
-    }
 }
 
 impl Subject for Mujoco {
@@ -112,6 +109,9 @@ impl Subject for Mujoco {
     }
     fn wall_impulse(&self) -> PairImpulse {
         self.robot.wall_impulse()
+    }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.robot.wheel_ground_impulses()
     }
     fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         self.robot.set_twist(twist_in_body);

@@ -18,8 +18,9 @@ pub const PACKED_KEY: &str = "readings_packed";
 /// Numbers per body: position 3, orientation 4, velocity 3, angular velocity 3.
 const PER_BODY: usize = 13;
 
-/// Numbers per pair impulse: normal, tangential, points, normal on the first body 3.
-const PER_IMPULSE: usize = 6;
+/// Numbers per pair impulse: normal, tangential, points, normal on the
+/// first body 3, tangential on the first body 3.
+const PER_IMPULSE: usize = 9;
 
 /// How many numbers packed readings of `bodies` bodies and `chains` chains hold.
 #[must_use]
@@ -72,6 +73,7 @@ pub fn pack(r: &Readings) -> String {
     for i in std::iter::once(&r.wall).chain(&r.wheels) {
         v.extend([i.normal_n_s, i.tangential_n_s, i.points as f64]);
         v.extend(i.normal_on_first_in_world);
+        v.extend(i.tangential_on_first_in_world);
     }
     let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
     STANDARD.encode(bytes)
@@ -160,6 +162,7 @@ impl Cursor<'_> {
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             points: points as usize,
             normal_on_first_in_world: self.array(),
+            tangential_on_first_in_world: self.array(),
         })
     }
 }
@@ -179,6 +182,7 @@ mod tests {
             tangential_n_s: next(),
             points,
             normal_on_first_in_world: [next(), next(), next()],
+            tangential_on_first_in_world: [next(), next(), next()],
         };
         Readings {
             time_s: next(),

@@ -85,9 +85,6 @@ impl<A: Adapter> DrawnSubject for ProcessSubject<A> {
     fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
         self.robot.body_poses()
     }
-    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
-        self.robot.wheel_ground_impulses()
-    }
 }
 
 impl<A: Adapter> Subject for ProcessSubject<A> {
@@ -145,6 +142,9 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
     }
     fn wall_impulse(&self) -> PairImpulse {
         self.robot.wall_impulse()
+    }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.robot.wheel_ground_impulses()
     }
     fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         self.robot.set_twist(twist_in_body);

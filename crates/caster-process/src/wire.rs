@@ -10,7 +10,7 @@ use caster_sim::{PairImpulse, RootMode};
 use serde::{Deserialize, Serialize};
 
 /// The protocol version this harness speaks; `hello` must answer it.
-pub const PROTOCOL_VERSION: u32 = 1;
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// A request, without its id (the [`crate::Connection`] numbers them).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -202,6 +202,9 @@ pub struct ImpulseReading {
     pub points: usize,
     /// The normal impulse on the robot's body, world (N·s).
     pub normal_on_first_in_world: [f64; 3],
+    /// The tangential (friction) impulse on the robot's body, world, the
+    /// vector sum over the points (N·s; since version 2).
+    pub tangential_on_first_in_world: [f64; 3],
 }
 
 impl From<ImpulseReading> for PairImpulse {
@@ -209,6 +212,7 @@ impl From<ImpulseReading> for PairImpulse {
         Self {
             normal_n_s: r.normal_n_s,
             normal_on_first_in_world: r.normal_on_first_in_world,
+            tangential_on_first_in_world: r.tangential_on_first_in_world,
             tangential_n_s: r.tangential_n_s,
             points: r.points,
         }

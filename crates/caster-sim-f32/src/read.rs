@@ -6,6 +6,7 @@
 use caster_model::kinematics::CHAINS;
 use caster_sim::{PairImpulse, SimState, StateReads};
 use rapier3d::prelude::*;
+use rapier3d::utils::OrthonormalBasis;
 
 use crate::{RootMode, UrdfRobot, out3, v3};
 
@@ -199,22 +200,32 @@ impl UrdfRobot {
         let sign = if pair.collider1 == first { -1.0 } else { 1.0 };
         let mut out = PairImpulse::default();
         let mut vec = [0.0; 3];
+        let mut tangential = [0.0; 3];
         for m in pair.solver_manifolds() {
             let n = out3(m.data.normal);
+            // Rapier's friction basis, as `caster_sim`'s `friction_basis`
+            // (the same solver, in f32).
+            let d = -m.data.normal;
+            let t1 = d.orthonormal_vector();
+            let (t1, t2) = (out3(t1), out3(d.cross(t1)));
             for pt in &m.points {
                 let j = f64::from(pt.data.impulse);
-                let t = f64::from(pt.data.tangent_impulse.norm());
+                let ti = pt.data.tangent_impulse;
+                let t = f64::from(ti.norm());
                 if j != 0.0 || t != 0.0 {
                     out.points += 1;
                 }
                 out.normal_n_s += j;
                 out.tangential_n_s += t;
+                let (a, b) = (f64::from(ti.x), f64::from(ti.y));
                 for k in 0..3 {
                     vec[k] += n[k] * sign * j;
+                    tangential[k] -= sign * (t1[k] * a + t2[k] * b);
                 }
             }
         }
         out.normal_on_first_in_world = vec;
+        out.tangential_on_first_in_world = tangential;
         out
     }
 }

@@ -34,9 +34,6 @@ impl DrawnSubject for RapierUrdfF32 {
     fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
         self.robot.body_poses()
     }
-    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
-        self.robot.wheel_ground_impulses()
-    }
 }
 
 impl Subject for RapierUrdfF32 {
@@ -87,6 +84,9 @@ impl Subject for RapierUrdfF32 {
     }
     fn wall_impulse(&self) -> PairImpulse {
         self.robot.wall_impulse()
+    }
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+        self.robot.wheel_ground_impulses()
     }
     fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         self.robot.set_twist(twist_in_body);

@@ -55,11 +55,6 @@ macro_rules! rapier_subject {
             fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]) {
                 self.robot.body_poses()
             }
-            fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
-                self.robot
-                    .wheel_colliders
-                    .map(|c| self.robot.pair_impulse(c, self.robot.ground))
-            }
         }
 
         impl Subject for $name {
@@ -119,6 +114,11 @@ macro_rules! rapier_subject {
                 self.wall.map_or_else(PairImpulse::default, |wall| {
                     self.robot.pair_impulse(self.robot.bumper, wall)
                 })
+            }
+            fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
+                self.robot
+                    .wheel_colliders
+                    .map(|c| self.robot.pair_impulse(c, self.robot.ground))
             }
             fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
                 self.robot.set_twist(twist_in_body);

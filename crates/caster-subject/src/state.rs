@@ -147,6 +147,9 @@ pub struct PairImpulse {
     pub normal_on_first_in_world: [f64; 3],
     /// Sum of the magnitudes of the tangential (friction) impulses (N·s).
     pub tangential_n_s: f64,
+    /// The tangential (friction) impulse on the first collider's body,
+    /// world frame (N·s): the vector sum over the contact points.
+    pub tangential_on_first_in_world: [f64; 3],
     /// Number of contact points that carried impulse.
     pub points: usize,
 }
@@ -161,6 +164,9 @@ impl std::iter::Sum for PairImpulse {
                 a.normal_on_first_in_world[k] + b.normal_on_first_in_world[k]
             }),
             tangential_n_s: a.tangential_n_s + b.tangential_n_s,
+            tangential_on_first_in_world: std::array::from_fn(|k| {
+                a.tangential_on_first_in_world[k] + b.tangential_on_first_in_world[k]
+            }),
             points: a.points + b.points,
         })
     }

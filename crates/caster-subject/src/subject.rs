@@ -105,6 +105,9 @@ pub trait Subject: Clone + Send + Sync + Sized {
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial);
     /// The impulse between bumper and wall in the last step (zero without a wall).
     fn wall_impulse(&self) -> PairImpulse;
+    /// The last step's impulses between each wheel and the ground (the
+    /// impact's residuals read them, normal and tangential).
+    fn wheel_ground_impulses(&self) -> [PairImpulse; 3];
     /// Set the platform rolling with this twist, every joint rate consistent
     /// with rolling.
     fn set_twist(&mut self, twist_in_body: &[f64; 3]);
@@ -115,7 +118,7 @@ pub trait Subject: Clone + Send + Sync + Sized {
 }
 
 /// A subject observers can draw (the viewer records every Rapier subject
-/// alike): its robot, its bodies' poses and its wheels' ground impulses.
+/// alike): its robot and its bodies' poses.
 pub trait DrawnSubject: Subject {
     /// The robot parameters it was built from.
     fn params(&self) -> &RobotParams;
@@ -123,8 +126,6 @@ pub trait DrawnSubject: Subject {
     fn wheel_shape(&self) -> WheelShape;
     /// World poses `(platform, [link; 3], [wheel; 3])`.
     fn body_poses(&self) -> (Pose, [Pose; 3], [Pose; 3]);
-    /// The step's impulses between each wheel and the ground.
-    fn wheel_ground_impulses(&self) -> [PairImpulse; 3];
 }
 
 /// An engine's record of every setting in force, as its adapter writes it:

@@ -182,6 +182,13 @@ fn a_free_root_recording_shows_the_ground_impulses_and_the_lifted_wheel() {
             .any(|t| t.contains("judged against the spatial model")),
         "{verdict:?}"
     );
+    // The impact's residuals, every law with its value, as the report has them.
+    let residuals = texts(&chunks, "log/residuals", "TextLog:text");
+    let rows = report.residuals.as_ref().unwrap().rows();
+    assert!(
+        residuals.len() == 1 && rows.iter().all(|r| residuals[0].contains(&r.phrase())),
+        "{residuals:?}"
+    );
     // Fig. 8 head-on along y: the model lifts chain 3, the wall-side wheel,
     // and keeps chains 1 and 2 on the ground.
     let lifted: Vec<bool> = spatial.impact.wheels.iter().map(|w| w.lifted).collect();

@@ -36,7 +36,9 @@ pub mod rolling;
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
 use serde::Serialize;
 
-pub use bodies::{ANGULAR, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer};
+pub use bodies::{
+    ANGULAR, Jacobian3, LINEAR, MassMatrix, NV, SpatialGeometry, Velocity, spin, steer,
+};
 pub use outcome::{LIFT_VELOCITY_TOLERANCE, SpatialError, SpatialImpact, WheelImpulse};
 pub use residuals::{Law, RESIDUAL_TOLERANCE, Residuals};
 
@@ -46,7 +48,7 @@ use crate::error::{ModelError, SINGULAR_CONDITION_LIMIT};
 use crate::impulse::WallContact;
 use crate::kinematics::CHAINS;
 use crate::params::RobotParams;
-use bodies::{ChainGeometry, Jacobian3};
+use bodies::ChainGeometry;
 
 /// How the platform may move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -255,6 +257,13 @@ impl SpatialModel {
     pub fn wheel_contact_jacobian(&self, chain: usize) -> Jacobian3 {
         let geometry = &self.chains[chain];
         bodies::wheel_point(geometry, chain, &geometry.contact)
+    }
+
+    /// Velocity Jacobian of a point fixed on the platform at `point_in_body`
+    /// (body frame, from `C`): `v_C + ω × q`.
+    #[must_use]
+    pub fn platform_point_jacobian(&self, point_in_body: &Vector3<f64>) -> Jacobian3 {
+        bodies::platform_point(point_in_body)
     }
 
     /// The wall contact's row: `w ν` is the normal velocity of the platform's

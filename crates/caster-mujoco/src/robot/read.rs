@@ -212,8 +212,12 @@ fn add_contact(acc: &mut PairImpulse, force: &[f64; 6], frame: &[f64; 9], sign: 
     }
     acc.normal_n_s += jn;
     acc.tangential_n_s += jt;
+    // The contact frame's rows: the normal, then the two tangents the
+    // force's second and third components are along.
+    let (t1, t2) = (force[1] * dt_s, force[2] * dt_s);
     for k in 0..3 {
         acc.normal_on_first_in_world[k] += sign * jn * frame[k];
+        acc.tangential_on_first_in_world[k] += sign * (t1 * frame[3 + k] + t2 * frame[6 + k]);
     }
 }
 

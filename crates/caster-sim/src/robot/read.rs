@@ -137,19 +137,38 @@ impl SimRobot {
         let sign = if pair.collider1 == first { -1.0 } else { 1.0 };
         let mut out = PairImpulse::default();
         let mut vec = Vector::ZERO;
+        let mut tangential = Vector::ZERO;
         for m in pair.solver_manifolds() {
+            let [t1, t2] = friction_basis(m.data.normal);
             for pt in &m.points {
                 let j = pt.data.impulse;
-                let t = pt.data.tangent_impulse.norm();
+                let ti = pt.data.tangent_impulse;
+                let t = ti.norm();
                 if j != 0.0 || t != 0.0 {
                     out.points += 1;
                 }
                 out.normal_n_s += j;
                 out.tangential_n_s += t;
                 vec += m.data.normal * (sign * j);
+                tangential += (t1 * ti.x + t2 * ti.y) * (-sign);
             }
         }
         out.normal_on_first_in_world = vec.into();
+        out.tangential_on_first_in_world = tangential.into();
         out
     }
+}
+
+/// Rapier's friction directions for a manifold with normal `normal` (from
+/// collider1 to collider2): its solver builds them from the force direction
+/// `d = −normal` as `t₁ = d.orthonormal_vector()`, `t₂ = d × t₁`
+/// (`compute_tangent_contact_directions`, a basis fixed by the normal
+/// alone), and a point's `tangent_impulse` is the impulse on collider1's
+/// body along them. The impact's momentum residual checks the reading: a
+/// wrong basis leaves the wheels' friction unbalanced.
+pub(crate) fn friction_basis(normal: Vector) -> [Vector; 2] {
+    use rapier3d_f64::utils::OrthonormalBasis;
+    let d = -normal;
+    let t1 = d.orthonormal_vector();
+    [t1, d.cross(t1)]
 }

@@ -104,6 +104,16 @@ impl SceneRecorder {
             },
         );
         self.rec.text("log/verdict", &text, r.passed)?;
+        if let Some(res) = &r.residuals {
+            let rows: Vec<String> = res.rows().iter().map(|row| row.phrase()).collect();
+            let text = format!(
+                "{} residuals of the impact, from the engine's own numbers: {}",
+                r.scene,
+                rows.join(", ")
+            );
+            self.rec
+                .text("log/residuals", &text, res.broken().is_empty())?;
+        }
         Ok(())
     }
 }
