@@ -297,7 +297,8 @@ class World:
         c = self.client
         out = {"normal_n_s": 0.0, "tangential_n_s": 0.0, "points": 0,
                "normal_on_first_in_world": [0.0, 0.0, 0.0],
-               "tangential_on_first_in_world": [0.0, 0.0, 0.0]}
+               "tangential_on_first_in_world": [0.0, 0.0, 0.0],
+               "moment_on_first_about_origin_in_world": [0.0, 0.0, 0.0]}
         if other is None:
             return out
         for cp in pb.getContactPoints(self.robot, other, link, -1, physicsClientId=c):
@@ -312,9 +313,15 @@ class World:
             # (lateralFriction1 along lateralFrictionDir1, 2 along 2): the
             # impact's momentum residual checks the sign.
             f1, d1, f2, d2 = cp[10] * self.dt, cp[11], cp[12] * self.dt, cp[13]
+            f = [jn * n[k] + f1 * d1[k] + f2 * d2[k] for k in range(3)]
             for k in range(3):
                 out["normal_on_first_in_world"][k] += jn * n[k]
                 out["tangential_on_first_in_world"][k] += f1 * d1[k] + f2 * d2[k]
+            r = cp[5]  # positionOnA: the point on the robot's link
+            m = out["moment_on_first_about_origin_in_world"]
+            for k in range(3):
+                u, v = (k + 1) % 3, (k + 2) % 3
+                m[k] += r[u] * f[v] - r[v] * f[u]
         return out
 
     def readings(self):
@@ -477,7 +484,7 @@ def flatten(readings):
     v.append(readings["kinetic_energy_j"])
     for i in [readings["wall"]] + readings["wheels"]:
         v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"] \
-            + i["tangential_on_first_in_world"]
+            + i["tangential_on_first_in_world"] + i["moment_on_first_about_origin_in_world"]
     return v
 
 

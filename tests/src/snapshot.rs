@@ -159,6 +159,9 @@ fn rest(t: &mut String, r: &SceneReport) {
 /// What the scene is judged against, first: its impulse and twist, and
 /// the simulated impulse's error from it.
 fn reference(t: &mut String, r: &SceneReport) {
+    if r.judged_by == caster_registry::JudgedBy::Residuals {
+        let _ = writeln!(t, "judged_by: {}", r.judged_by);
+    }
     let Some(j) = &r.reference else {
         return;
     };

@@ -78,6 +78,14 @@ fn scene_case(r: &SceneReport) -> Case {
             reference.map_or_else(|| "none".to_owned(), |j| j.impulse_model.to_string()),
         ),
         (
+            "judged_by",
+            match r.judged_by {
+                caster_registry::JudgedBy::Reference => "reference",
+                caster_registry::JudgedBy::Residuals => "residuals",
+            }
+            .to_owned(),
+        ),
+        (
             "reference_impulse_n_s",
             number(reference.map(|j| j.impulse_n_s)),
         ),

@@ -3,7 +3,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use caster_registry::{Measured, Scene, SceneReport, Start, SubjectFilter, run_scene_as, scene_id};
+use caster_registry::{
+    JudgedBy, Measured, Scene, SceneReport, Start, SubjectFilter, run_scene_as, scene_id,
+};
 use clap::Args;
 
 use crate::CliError;
@@ -167,6 +169,9 @@ fn rest_line(r: &SceneReport) -> String {
 /// What the scene is judged against, first: the impulse's reference and
 /// the twist's, each with the simulated one's error from it.
 fn reference_lines(r: &SceneReport) -> String {
+    if r.judged_by == JudgedBy::Residuals {
+        return format!("  judged against: {}\n", r.judged_by);
+    }
     let Some(j) = &r.reference else {
         return String::new();
     };

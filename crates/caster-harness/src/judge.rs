@@ -2,7 +2,7 @@
 //! measured and what was predicted. One failure line per check not met;
 //! a non-finite error always fails its check.
 
-use crate::consistency::ImpactResiduals;
+use crate::consistency::{ImpactLaw, ImpactResiduals};
 use crate::predict::{Errors, Predictions, rel};
 use crate::report::{Measured, Reference, ReferenceModel};
 use crate::scene::{RestitutionMode, Tolerances};
@@ -58,6 +58,34 @@ pub fn reference(
         twist_after,
         twist_judged: mode != RestitutionMode::Engine,
     }
+}
+
+/// The laws a scene judged by its residuals must keep: those its pair
+/// impulses measure exactly whatever the contact's shape (the balance of
+/// the contacts' whole wrenches, their sums against pull and the cone,
+/// energy). The per-point laws (approach after, complementarity,
+/// maximum dissipation) read a wheel's velocity at its lowest point, which
+/// a rocking line contact does not have: measured, not judged, there.
+const JUDGED_LAWS: [ImpactLaw; 4] = [
+    ImpactLaw::Momentum,
+    ImpactLaw::NoPull,
+    ImpactLaw::Cone,
+    ImpactLaw::Energy,
+];
+
+/// Every law of [`JUDGED_LAWS`] a scene judged by its residuals breaks, one
+/// line each. The two restitution laws are measured, not judged: the
+/// harness's bounce is Poisson's law by construction, and with friction at
+/// several contacts Newton's and Poisson's laws differ (neither is then an
+/// engine's error).
+#[must_use]
+pub fn by_residuals(residuals: &ImpactResiduals) -> Vec<String> {
+    residuals
+        .rows()
+        .into_iter()
+        .filter(|row| JUDGED_LAWS.contains(&row.law) && !row.kept)
+        .map(|row| format!("residual {}: the law is broken", row.phrase()))
+        .collect()
 }
 
 /// Every check the scene fails, one line each (empty: it passes). A

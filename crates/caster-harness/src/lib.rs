@@ -50,8 +50,8 @@ pub use caster_subject::{
 };
 pub use error::RunError;
 pub use report::{
-    Measured, Phase, Prediction, Reference, ReferenceModel, RestReport, SceneReport, StepRecord,
-    TwoMass, WallGeometry,
+    JudgedBy, Measured, Phase, Prediction, Reference, ReferenceModel, RestReport, SceneReport,
+    StepRecord, TwoMass, WallGeometry,
 };
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{NoObserver, SceneObserver, run_scene_cached, run_scene_on};

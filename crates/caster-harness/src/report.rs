@@ -169,6 +169,41 @@ impl std::fmt::Display for ReferenceModel {
     }
 }
 
+/// What decides a scene's verdict: its exact reference, or, where no exact
+/// model follows (cylinder wheels: a line contact the ball-wheel models do
+/// not have), the impact's residuals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JudgedBy {
+    /// The exact, spatial or two-mass reference ([`Reference`]).
+    Reference,
+    /// The laws of mechanics alone (`crate::consistency`).
+    Residuals,
+}
+
+impl JudgedBy {
+    /// What judges `scene`: its residuals when its wheels are cylinders.
+    #[must_use]
+    pub fn of(scene: &Scene) -> Self {
+        match scene.engine.wheel_shape {
+            caster_subject::WheelShape::Cylinder => Self::Residuals,
+            caster_subject::WheelShape::Ball => Self::Reference,
+        }
+    }
+}
+
+impl std::fmt::Display for JudgedBy {
+    /// As every view names it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Reference => "its reference",
+            Self::Residuals => {
+                "the impact's residuals (cylinder wheels: no exact reference; the ball-wheel models are shown for scale)"
+            }
+        })
+    }
+}
+
 /// What a scene is judged against: its impulse's reference and its
 /// twist's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -212,6 +247,8 @@ pub struct SceneReport {
     pub description: String,
     /// Whether every check passed.
     pub passed: bool,
+    /// What decides the verdict: the reference, or the residuals.
+    pub judged_by: JudgedBy,
     /// Why not, one line per failed check (empty if passed).
     pub failures: Vec<String>,
     /// `engine`, `harness` or `plastic`.
@@ -292,6 +329,7 @@ impl SceneReport {
             tolerances: scene.tolerances,
             description: scene.description.clone(),
             passed: false,
+            judged_by: JudgedBy::of(scene),
             failures: Vec::new(),
             restitution_mode: mode,
             bounce_applied_by: match mode {

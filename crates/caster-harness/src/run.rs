@@ -25,7 +25,7 @@ use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
 use crate::judge::judge;
 use crate::predict::{compare, compression_vs_relaxed, contact_normal_velocity, measure, predict};
-use crate::report::{Phase, Prediction, SceneReport, StepRecord, WallGeometry};
+use crate::report::{JudgedBy, Phase, Prediction, SceneReport, StepRecord, WallGeometry};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
 use crate::scene::{RestitutionMode, Scene};
@@ -381,21 +381,21 @@ impl<'a, S: Subject> Run<'a, S> {
             Err(why) => return report.failed(why),
         };
         let errors = compare(&measured, &predicted, wall.bumper.radius_m);
-        let failures = judge(
-            scene.mode(),
-            S::ENGINE_BOUNCE,
-            scene.wall.restitution,
-            &scene.tolerances,
-            &measured,
-            &predicted,
-            &errors,
-            &residuals,
-        );
-        report.reference = Some(crate::judge::reference(
-            scene.mode(),
-            S::ENGINE_BOUNCE,
-            &predicted,
-        ));
+        let failures = match report.judged_by {
+            JudgedBy::Reference => judge(
+                scene.mode(),
+                S::ENGINE_BOUNCE,
+                scene.wall.restitution,
+                &scene.tolerances,
+                &measured,
+                &predicted,
+                &errors,
+                &residuals,
+            ),
+            JudgedBy::Residuals => crate::judge::by_residuals(&residuals),
+        };
+        report.reference = (report.judged_by == JudgedBy::Reference)
+            .then(|| crate::judge::reference(scene.mode(), S::ENGINE_BOUNCE, &predicted));
         report.impulse_rel_error = Some(errors.impulse_rel);
         report.incomplete_rel_error = Some(errors.incomplete_rel);
         report.two_mass_rel_error = Some(errors.two_mass_rel);

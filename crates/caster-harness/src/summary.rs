@@ -20,11 +20,16 @@ pub(crate) enum Group {
     FreeExact,
     /// Free root, the engine's own bounce.
     FreeEngine,
+    /// Judged by its residuals (no exact reference): in no group above.
+    Residuals,
 }
 
 impl Group {
     /// The group of a scene's report.
     pub(crate) fn of(r: &SceneReport) -> Self {
+        if r.judged_by == crate::report::JudgedBy::Residuals {
+            return Self::Residuals;
+        }
         let held = r
             .engine
             .as_ref()

@@ -175,7 +175,7 @@ pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
     }
     md += &residual_rows(&subjects);
     md += &count_row(
-        "scenes: held level plastic + harness, held level engine, free root plastic + harness, free root engine",
+        "scenes: held level plastic + harness, held level engine, free root plastic + harness, free root engine, judged by residuals",
         &subjects,
         |runs| {
             [
@@ -183,6 +183,7 @@ pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
                 Group::HeldEngine,
                 Group::FreeExact,
                 Group::FreeEngine,
+                Group::Residuals,
             ]
             .map(|g| {
                 runs.iter()

@@ -26,6 +26,7 @@ const DT_S: f64 = 1e-9;
 const PHI_RAD: [f64; 3] = [0.3, -0.5, 1.0];
 const CONTACT_IN_BODY_M: [f64; 2] = [0.3, 0.05];
 const MU: f64 = 0.6;
+const C_POSITION_M: [f64; 3] = [0.0, 0.0, 0.1];
 
 fn settings() -> EngineSettings {
     EngineSettings {
@@ -38,7 +39,7 @@ fn settings() -> EngineSettings {
 fn state(time_s: f64, nu: &Velocity) -> SimState {
     SimState {
         time_s,
-        position_m: [0.0, 0.0, 0.1],
+        position_m: C_POSITION_M,
         heading_rad: 0.0,
         twist_in_body: [nu[0], nu[1], nu[5]],
         vertical_velocity_m_per_s: nu[2],
@@ -83,19 +84,31 @@ fn exact() -> Exact {
     .unwrap_or_else(|e| panic!("{e}"));
     let nu1 = Velocity::from(imp.velocity_after);
     let j = imp.wall_impulse_n_s;
-    let wheels = imp.wheels.map(|w| {
+    // Heading 0: the body frame is the world's, `C` at `C_POSITION_M`.
+    let moment =
+        |q: Vector3<f64>, p: Vector3<f64>| (Vector3::from(C_POSITION_M) + q).cross(&p).into();
+    let wheels: [PairImpulse; 3] = std::array::from_fn(|i| {
+        let w = &imp.wheels[i];
         let [tx, ty] = w.tangential_n_s;
         PairImpulse {
             normal_n_s: w.normal_n_s,
             normal_on_first_in_world: [0.0, 0.0, w.normal_n_s],
             tangential_n_s: tx.hypot(ty),
             tangential_on_first_in_world: [tx, ty, 0.0],
+            moment_on_first_about_origin_in_world: moment(
+                model.wheel_contact_point(i),
+                Vector3::new(tx, ty, w.normal_n_s),
+            ),
             points: 1,
         }
     });
     let wall = PairImpulse {
         normal_n_s: j,
         normal_on_first_in_world: [normal.x * j, normal.y * j, 0.0],
+        moment_on_first_about_origin_in_world: moment(
+            contact3.point_in_body,
+            Vector3::new(normal.x * j, normal.y * j, 0.0),
+        ),
         points: 1,
         ..PairImpulse::default()
     };
@@ -246,5 +259,25 @@ fn the_multibody_balances_its_momentum_with_friction() {
     assert!(
         value(&r, ImpactLaw::Cone) <= ImpactLaw::Cone.tolerance(),
         "{r:?}"
+    );
+}
+
+/// A cylinder-wheel scene has no exact reference: the multibody's is
+/// judged by its residuals, keeps every law judged there (its line
+/// contacts' wrenches balance its momentum), and reports no reference.
+#[test]
+fn a_cylinder_wheel_scene_is_judged_by_its_residuals() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/freeroot-cylinder-mu100-fig09-oblique30-harness.toml");
+    let scene = caster_registry::Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let report = caster_registry::run_scene_as("cylinder", &scene, "rapier-multibody");
+    assert_eq!(report.judged_by, caster_registry::JudgedBy::Residuals);
+    assert!(report.reference.is_none());
+    assert!(report.passed, "{:?}", report.failures);
+    let r = report.residuals.unwrap_or_else(|| panic!("no residuals"));
+    assert!(
+        r.momentum <= ImpactLaw::Momentum.tolerance(),
+        "{}",
+        r.momentum
     );
 }

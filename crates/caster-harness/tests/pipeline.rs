@@ -408,3 +408,28 @@ fn the_contact_velocity_is_read_at_the_bumper_height() {
     let raised = contact_normal_velocity(&state, &contact, 0.02);
     assert!((raised - (-1.04)).abs() < 1e-15, "{raised}");
 }
+
+/// A scene judged by its residuals fails on each judged law it breaks,
+/// named with its value, and on nothing else: the restitution laws and the
+/// per-point laws are measured there, not judged.
+#[test]
+fn a_scene_judged_by_its_residuals_fails_on_the_laws_it_breaks() {
+    assert!(caster_registry::judge::by_residuals(&KEPT).is_empty());
+    let broken = ImpactResiduals {
+        momentum: 0.05,
+        cone: 1e-6,
+        newton_restitution: 0.5,
+        complementarity: 0.5,
+        ..KEPT
+    };
+    let failures = caster_registry::judge::by_residuals(&broken);
+    assert_eq!(failures.len(), 2, "{failures:?}");
+    assert!(
+        failures[0].contains("momentum 5.0e-2 > 1e-2"),
+        "{failures:?}"
+    );
+    assert!(
+        failures[1].contains("friction-cone 1.0e-6 > 1e-9"),
+        "{failures:?}"
+    );
+}

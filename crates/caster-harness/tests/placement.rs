@@ -30,8 +30,14 @@ const NO_RECYCLING_EQUIVALENCE_REL: f64 = 2e-6;
 /// held root's heave); measured worst 3.7e-6 impulse, 1.7e-5 twist.
 const NO_RECYCLING_FREE_ROOT_EQUIVALENCE_REL: f64 = 5e-5;
 
+/// The shipped scenes that are placed (the cylinder-wheel scenes settle:
+/// they cannot be placed, so there is nothing to compare).
 fn shipped() -> Vec<(String, Scene)> {
-    load_scenes(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")).unwrap()
+    load_scenes(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes"))
+        .unwrap()
+        .into_iter()
+        .filter(|(_, s)| s.run.start == Start::Place)
+        .collect()
 }
 
 fn with(scenes: &[(String, Scene)], change: impl Fn(&mut Scene)) -> Vec<(String, Scene)> {

@@ -19,8 +19,8 @@ pub const PACKED_KEY: &str = "readings_packed";
 const PER_BODY: usize = 13;
 
 /// Numbers per pair impulse: normal, tangential, points, normal on the
-/// first body 3, tangential on the first body 3.
-const PER_IMPULSE: usize = 9;
+/// first body 3, tangential on the first body 3, their moment 3.
+const PER_IMPULSE: usize = 12;
 
 /// How many numbers packed readings of `bodies` bodies and `chains` chains hold.
 #[must_use]
@@ -74,6 +74,7 @@ pub fn pack(r: &Readings) -> String {
         v.extend([i.normal_n_s, i.tangential_n_s, i.points as f64]);
         v.extend(i.normal_on_first_in_world);
         v.extend(i.tangential_on_first_in_world);
+        v.extend(i.moment_on_first_about_origin_in_world);
     }
     let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
     STANDARD.encode(bytes)
@@ -163,6 +164,7 @@ impl Cursor<'_> {
             points: points as usize,
             normal_on_first_in_world: self.array(),
             tangential_on_first_in_world: self.array(),
+            moment_on_first_about_origin_in_world: self.array(),
         })
     }
 }
@@ -183,6 +185,7 @@ mod tests {
             points,
             normal_on_first_in_world: [next(), next(), next()],
             tangential_on_first_in_world: [next(), next(), next()],
+            moment_on_first_about_origin_in_world: [next(), next(), next()],
         };
         Readings {
             time_s: next(),

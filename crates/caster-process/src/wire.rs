@@ -205,6 +205,10 @@ pub struct ImpulseReading {
     /// The tangential (friction) impulse on the robot's body, world, the
     /// vector sum over the points (N·s; since version 2).
     pub tangential_on_first_in_world: [f64; 3],
+    /// The moment of both on the robot's body about the world origin,
+    /// `Σ r × (P_n + P_t)` with `r` each point's position on the robot
+    /// (N·m·s; since version 2).
+    pub moment_on_first_about_origin_in_world: [f64; 3],
 }
 
 impl From<ImpulseReading> for PairImpulse {
@@ -213,6 +217,7 @@ impl From<ImpulseReading> for PairImpulse {
             normal_n_s: r.normal_n_s,
             normal_on_first_in_world: r.normal_on_first_in_world,
             tangential_on_first_in_world: r.tangential_on_first_in_world,
+            moment_on_first_about_origin_in_world: r.moment_on_first_about_origin_in_world,
             tangential_n_s: r.tangential_n_s,
             points: r.points,
         }

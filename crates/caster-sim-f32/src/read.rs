@@ -199,9 +199,17 @@ impl UrdfRobot {
         // impulse pushes collider1 along −normal.
         let sign = if pair.collider1 == first { -1.0 } else { 1.0 };
         let mut out = PairImpulse::default();
+        let first_is_1 = pair.collider1 == first;
+        let pose = *self.world.colliders[first].position();
         let mut vec = [0.0; 3];
         let mut tangential = [0.0; 3];
+        let mut moment = [0.0; 3];
         for m in pair.solver_manifolds() {
+            let sub = if first_is_1 {
+                m.subshape_pos1()
+            } else {
+                m.subshape_pos2()
+            };
             let n = out3(m.data.normal);
             // Rapier's friction basis, as `caster_sim`'s `friction_basis`
             // (the same solver, in f32).
@@ -218,14 +226,23 @@ impl UrdfRobot {
                 out.normal_n_s += j;
                 out.tangential_n_s += t;
                 let (a, b) = (f64::from(ti.x), f64::from(ti.y));
+                let local = if first_is_1 { pt.local_p1 } else { pt.local_p2 };
+                let at = out3(pose * sub.map_or(local, |s| *s * local));
+                let mut f = [0.0; 3];
                 for k in 0..3 {
+                    f[k] = n[k] * sign * j - sign * (t1[k] * a + t2[k] * b);
                     vec[k] += n[k] * sign * j;
                     tangential[k] -= sign * (t1[k] * a + t2[k] * b);
+                }
+                for k in 0..3 {
+                    let (u, v) = ((k + 1) % 3, (k + 2) % 3);
+                    moment[k] += at[u] * f[v] - at[v] * f[u];
                 }
             }
         }
         out.normal_on_first_in_world = vec;
         out.tangential_on_first_in_world = tangential;
+        out.moment_on_first_about_origin_in_world = moment;
         out
     }
 }

@@ -150,6 +150,11 @@ pub struct PairImpulse {
     /// The tangential (friction) impulse on the first collider's body,
     /// world frame (N·s): the vector sum over the contact points.
     pub tangential_on_first_in_world: [f64; 3],
+    /// The moment of the normal and tangential impulses on the first
+    /// collider's body about the world origin, world frame (N·m·s):
+    /// `Σ r × (P_n + P_t)` over the contact points. With the impulse it is
+    /// the contact's whole wrench (a line contact's too).
+    pub moment_on_first_about_origin_in_world: [f64; 3],
     /// Number of contact points that carried impulse.
     pub points: usize,
 }
@@ -166,6 +171,10 @@ impl std::iter::Sum for PairImpulse {
             tangential_n_s: a.tangential_n_s + b.tangential_n_s,
             tangential_on_first_in_world: std::array::from_fn(|k| {
                 a.tangential_on_first_in_world[k] + b.tangential_on_first_in_world[k]
+            }),
+            moment_on_first_about_origin_in_world: std::array::from_fn(|k| {
+                a.moment_on_first_about_origin_in_world[k]
+                    + b.moment_on_first_about_origin_in_world[k]
             }),
             points: a.points + b.points,
         })

@@ -92,8 +92,8 @@ impl ImpactLaw {
 /// platform's rotation and travel removed; what it leaves out is the
 /// velocity-product terms (`∂T/∂φ`, the angular momentum about a moving
 /// `C`) and the platform's tilt, each of order `|ν|·T` over an impact of
-/// duration `T`: below 1e-3 of the wall's velocity change on every scene
-/// the judged subject runs (measured: `docs/validation.md`).
+/// duration `T`: at most 3.9e-3 of the wall's velocity change on the
+/// judged subject's 111 scenes (measured: `docs/validation.md`).
 pub const MOMENTUM_TOLERANCE: f64 = 1e-2;
 /// A pulling impulse and friction beyond the cone are what no engine
 /// computes on purpose (each projects onto its cone): only rounding.

@@ -12,7 +12,7 @@
 
 use caster_model::kinematics::CHAINS;
 use caster_model::planar::rotate;
-use caster_model::spatial::{ANGULAR, LINEAR, NV, SpatialModel, Velocity};
+use caster_model::spatial::{ANGULAR, Jacobian3, LINEAR, NV, SpatialModel, Velocity};
 use caster_subject::{RootMode, SimState};
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -55,8 +55,50 @@ fn to_body(state: &SimState, v: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(x, y, v.z)
 }
 
+/// A contact's wrench on one body: its impulse and the impulse's moment
+/// about the world origin (world frame).
+struct Wrench {
+    impulse: Vector3<f64>,
+    moment_about_origin: Vector3<f64>,
+}
+
+impl Wrench {
+    fn of(p: &caster_subject::PairImpulse) -> Self {
+        let (n, t) = vectors(p);
+        Self {
+            impulse: n + t,
+            moment_about_origin: Vector3::from(p.moment_on_first_about_origin_in_world),
+        }
+    }
+
+    /// Its generalized impulse on the body whose point `q` (body frame of
+    /// `start`, from `C`) has the velocity Jacobian `linear` and whose
+    /// angular velocity has `angular`: `J_qᵀ P + J_ωᵀ (M_O − r_q × P)`.
+    fn generalized(
+        &self,
+        start: &SimState,
+        q: &Vector3<f64>,
+        linear: &Jacobian3,
+        angular: &Jacobian3,
+    ) -> Velocity {
+        let r_q = in_world(start, q);
+        let moment_about_q = self.moment_about_origin - r_q.cross(&self.impulse);
+        linear.transpose() * to_body(start, &self.impulse)
+            + angular.transpose() * to_body(start, &moment_about_q)
+    }
+}
+
+/// Where a body-frame point of `start` (from `C`) is in the world.
+fn in_world(start: &SimState, q: &Vector3<f64>) -> Vector3<f64> {
+    let [x, y] = rotate(start.heading_rad, [q.x, q.y]);
+    Vector3::from(start.position_m) + Vector3::new(x, y, q.z)
+}
+
 /// The generalized impulse of step `k`'s contacts, gravity and damping, in
-/// the body frame of `start` (the state the step began from).
+/// the body frame of `start` (the state the step began from). Each
+/// contact's wrench is taken about the model's contact point (the bumper's,
+/// a wheel's lowest point), so a point contact there leaves no moment and a
+/// line contact's (a cylinder wheel's) is its whole wrench.
 fn step_impulse(
     setting: &ImpactSetting<'_>,
     start: &SimState,
@@ -66,16 +108,26 @@ fn step_impulse(
     let o = &step.observation;
     let dt = o.now.state.time_s - start.time_s;
     let [nx, ny] = setting.normal_in_world;
-    let (wall_n, wall_t) = vectors(&o.wall);
+    let q_wall = setting.contact_point();
+    let mut wall = Wrench::of(&o.wall);
+    // The harness's push acts at the bumper's contact point, along the normal.
     let push = Vector3::new(nx, ny, 0.0) * step.push_n_s;
-    let wall = to_body(start, &(wall_n + wall_t + push));
-    let mut g = model
-        .platform_point_jacobian(&setting.contact_point())
-        .transpose()
-        * wall;
+    wall.impulse += push;
+    wall.moment_about_origin += in_world(start, &q_wall).cross(&push);
+    let platform = model.platform_point_jacobian(&q_wall);
+    let mut g = wall.generalized(
+        start,
+        &q_wall,
+        &platform,
+        &model.platform_angular_jacobian(),
+    );
     for i in 0..CHAINS {
-        let (n, t) = vectors(&o.wheels[i]);
-        g += model.wheel_contact_jacobian(i).transpose() * to_body(start, &(n + t));
+        g += Wrench::of(&o.wheels[i]).generalized(
+            start,
+            &model.wheel_contact_point(i),
+            &model.wheel_contact_jacobian(i),
+            &model.wheel_angular_jacobian(i),
+        );
     }
     g -= model.mass_matrix().column(LINEAR + 2) * (setting.settings.gravity_m_per_s2 * dt);
     let c = setting.settings.joint_damping;

@@ -144,7 +144,7 @@ pub(crate) fn wheel_point(chain: &ChainGeometry, i: usize, q: &Vector3<f64>) -> 
     j
 }
 
-fn angular_jacobian(chain: Option<(&ChainGeometry, usize)>, wheel: bool) -> Jacobian3 {
+pub(crate) fn angular_jacobian(chain: Option<(&ChainGeometry, usize)>, wheel: bool) -> Jacobian3 {
     let mut j = Jacobian3::zeros();
     j.fixed_view_mut::<3, 3>(0, ANGULAR)
         .copy_from(&Matrix3::identity());

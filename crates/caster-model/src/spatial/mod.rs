@@ -266,6 +266,18 @@ impl SpatialModel {
         bodies::platform_point(point_in_body)
     }
 
+    /// Angular velocity Jacobian of the platform (the rows `ω`).
+    #[must_use]
+    pub fn platform_angular_jacobian(&self) -> Jacobian3 {
+        bodies::angular_jacobian(None, false)
+    }
+
+    /// Angular velocity Jacobian of wheel `i`: `ω − φ̇_i ẑ + ψ̇_i a_i`.
+    #[must_use]
+    pub fn wheel_angular_jacobian(&self, chain: usize) -> Jacobian3 {
+        bodies::angular_jacobian(Some((&self.chains[chain], chain)), true)
+    }
+
     /// The wall contact's row: `w ν` is the normal velocity of the platform's
     /// material point at the contact (negative: approaching).
     #[must_use]

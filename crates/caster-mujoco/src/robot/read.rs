@@ -157,7 +157,7 @@ impl MujocoRobot {
             add_contact(
                 acc,
                 &self.data.contact_force(k),
-                &c.frame,
+                (&c.frame, &c.pos),
                 sign,
                 self.settings.dt_s,
             );
@@ -204,7 +204,13 @@ impl MujocoRobot {
 }
 
 /// Add one contact's impulse over a step of `dt_s` to `acc`.
-fn add_contact(acc: &mut PairImpulse, force: &[f64; 6], frame: &[f64; 9], sign: f64, dt_s: f64) {
+fn add_contact(
+    acc: &mut PairImpulse,
+    force: &[f64; 6],
+    (frame, pos): (&[f64; 9], &[f64; 3]),
+    sign: f64,
+    dt_s: f64,
+) {
     let jn = force[0] * dt_s;
     let jt = force[1].hypot(force[2]) * dt_s;
     if jn != 0.0 || jt != 0.0 {
@@ -215,9 +221,18 @@ fn add_contact(acc: &mut PairImpulse, force: &[f64; 6], frame: &[f64; 9], sign: 
     // The contact frame's rows: the normal, then the two tangents the
     // force's second and third components are along.
     let (t1, t2) = (force[1] * dt_s, force[2] * dt_s);
+    let mut f = [0.0; 3];
     for k in 0..3 {
-        acc.normal_on_first_in_world[k] += sign * jn * frame[k];
-        acc.tangential_on_first_in_world[k] += sign * (t1 * frame[3 + k] + t2 * frame[6 + k]);
+        let n = sign * jn * frame[k];
+        let t = sign * (t1 * frame[3 + k] + t2 * frame[6 + k]);
+        acc.normal_on_first_in_world[k] += n;
+        acc.tangential_on_first_in_world[k] += t;
+        f[k] = n + t;
+    }
+    // At the contact's position (midway between the surfaces).
+    for k in 0..3 {
+        let (u, v) = ((k + 1) % 3, (k + 2) % 3);
+        acc.moment_on_first_about_origin_in_world[k] += pos[u] * f[v] - pos[v] * f[u];
     }
 }
 

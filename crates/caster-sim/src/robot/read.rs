@@ -134,13 +134,25 @@ impl SimRobot {
         };
         // The manifold normal points from the pair's collider1 towards collider2,
         // and its impulse pushes collider1 along −normal.
-        let sign = if pair.collider1 == first { -1.0 } else { 1.0 };
+        let first_is_1 = pair.collider1 == first;
+        let sign = if first_is_1 { -1.0 } else { 1.0 };
+        let pose = *self.world.colliders[first].position();
         let mut out = PairImpulse::default();
         let mut vec = Vector::ZERO;
         let mut tangential = Vector::ZERO;
+        let mut moment = Vector::ZERO;
         for m in pair.solver_manifolds() {
             let [t1, t2] = friction_basis(m.data.normal);
+            let sub = if first_is_1 {
+                m.subshape_pos1()
+            } else {
+                m.subshape_pos2()
+            };
             for pt in &m.points {
+                // The contact point on the first collider, where its body is now.
+                let local = if first_is_1 { pt.local_p1 } else { pt.local_p2 };
+                let local = sub.map_or(local, |s| *s * local);
+                let at = pose * local;
                 let j = pt.data.impulse;
                 let ti = pt.data.tangent_impulse;
                 let t = ti.norm();
@@ -149,12 +161,16 @@ impl SimRobot {
                 }
                 out.normal_n_s += j;
                 out.tangential_n_s += t;
-                vec += m.data.normal * (sign * j);
-                tangential += (t1 * ti.x + t2 * ti.y) * (-sign);
+                let normal = m.data.normal * (sign * j);
+                let friction = (t1 * ti.x + t2 * ti.y) * (-sign);
+                vec += normal;
+                tangential += friction;
+                moment += at.cross(normal + friction);
             }
         }
         out.normal_on_first_in_world = vec.into();
         out.tangential_on_first_in_world = tangential.into();
+        out.moment_on_first_about_origin_in_world = moment.into();
         out
     }
 }

@@ -64,7 +64,7 @@ impl SceneRecorder {
         let pct =
             |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
         let reference = r.reference.as_ref().map_or_else(
-            || "—".to_owned(),
+            || format!("judged by {}", r.judged_by),
             |j| {
                 let sim = r.sim.as_ref().map(|s| j.impulse_rel_error(s.impulse_n_s));
                 format!(
