@@ -66,7 +66,7 @@ pub fn reference(
 /// energy). The per-point laws (approach after, complementarity,
 /// maximum dissipation) read a wheel's velocity at its lowest point, which
 /// a rocking line contact does not have: measured, not judged, there.
-const JUDGED_LAWS: [ImpactLaw; 4] = [
+pub const JUDGED_LAWS: [ImpactLaw; 4] = [
     ImpactLaw::Momentum,
     ImpactLaw::NoPull,
     ImpactLaw::Cone,
