@@ -1,0 +1,46 @@
+//! Every subject that reads its contacts right balances momentum: on a
+//! frictional free-root impact (the wheels slide: friction is read in each
+//! engine's own tangent directions) and on cylinder wheels (line contacts:
+//! each contact's moment is read too), the generalized momentum balance in
+//! the 12 velocities holds within its tolerance on every subject built and
+//! available here, but the impulse-joint robot, whose imbalance is a
+//! finding (`docs/validation.md`, "Residuals of every impact").
+
+use caster_registry::consistency::ImpactLaw;
+use caster_registry::{Scene, run_scene_as, subjects};
+
+const SCENES: [&str; 2] = [
+    "freeroot-mu060-fig09-oblique30-harness",
+    "freeroot-cylinder-mu100-fig09-oblique30-harness",
+];
+
+#[test]
+fn every_subject_but_the_impulse_joints_balances_momentum_with_friction_and_line_contacts() {
+    let running = subjects();
+    if std::env::var_os("CASTER_REQUIRE_BULLET").is_some() {
+        assert!(
+            running.contains(&"bullet"),
+            "bullet is required: {running:?}"
+        );
+    }
+    for id in SCENES {
+        let path = format!("{}/../scenes/{id}.toml", env!("CARGO_MANIFEST_DIR"));
+        let scene = Scene::from_file(path.as_ref()).unwrap_or_else(|e| panic!("{e}"));
+        for subject in running.iter().filter(|s| **s != "rapier-impulse-joints") {
+            let report = run_scene_as(id, &scene, subject);
+            let r = report
+                .residuals
+                .unwrap_or_else(|| panic!("{subject} {id}: {:?}", report.failures));
+            assert!(
+                ImpactLaw::Momentum.keeps(r.momentum),
+                "{subject} {id}: momentum residual {}",
+                r.momentum
+            );
+            assert!(
+                ImpactLaw::NoPull.keeps(r.no_pull),
+                "{subject} {id}: {}",
+                r.no_pull
+            );
+        }
+    }
+}
