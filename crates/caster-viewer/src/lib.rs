@@ -23,6 +23,7 @@
 //! | `plots/wall_impulse/{step,cumulative,reference,exact,spatial}` | wall impulse per step, summed, the reference's, the planar exact model's, the spatial model's (free root) |
 //! | `plots/energy/kinetic` | kinetic energy of the seven bodies |
 //! | `log/verdict` | the scene's verdict with its key numbers |
+//! | `log/residuals` | the impact's residuals, each law with its value and tolerance (error level when one is broken) |
 #![warn(missing_docs)]
 
 mod reproduction;

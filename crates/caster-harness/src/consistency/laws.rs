@@ -226,6 +226,9 @@ pub(super) fn contact_laws(
     log: &ImpactLog<'_>,
     scale: &Scale,
 ) -> Result<ContactLaws, RunError> {
+    if log.steps.is_empty() {
+        return Err(RunError::Residuals("an impact of no steps".to_owned()));
+    }
     let (j, v) = (scale.impulse_n_s, scale.speed_m_per_s);
     let mut out = ContactLaws::default();
     let mut took = [false; 1 + CHAINS];
@@ -257,9 +260,6 @@ pub(super) fn contact_laws(
         if took[c] {
             out.approach_after = out.approach_after.max((-v_after).max(0.0) / v);
         }
-    }
-    if log.steps.is_empty() {
-        return Err(RunError::Residuals("an impact of no steps".to_owned()));
     }
     Ok(out)
 }
