@@ -74,7 +74,26 @@ pub enum RunError {
     /// The spatial model (free root) has no single answer for this impact.
     #[error("spatial model: {0}")]
     Spatial(caster_model::spatial::SpatialError),
-    /// The impact's residuals cannot be measured (what is missing).
+    /// The impact's residuals cannot be measured.
     #[error("cannot measure the impact's residuals: {0}")]
-    Residuals(String),
+    Residuals(ResidualsError),
+}
+
+/// Why an impact's residuals cannot be measured (`crate::consistency`).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ResidualsError {
+    /// No wall impulse, or no approach, to make the residuals relative to.
+    #[error(
+        "an impact needs wall impulse and an approach: J = {impulse_n_s} N·s, v_n = {normal_velocity_m_per_s} m/s"
+    )]
+    NoImpact {
+        /// The wall impulse summed over the steps (N·s).
+        impulse_n_s: f64,
+        /// The wall contact's normal velocity before (m/s).
+        normal_velocity_m_per_s: f64,
+    },
+    /// The spatial mass matrix the balance is measured in is not positive
+    /// definite (never for valid parameters).
+    #[error("the spatial mass matrix is not positive definite")]
+    MassMatrix,
 }

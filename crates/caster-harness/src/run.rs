@@ -286,25 +286,23 @@ impl<'a, S: Subject> Run<'a, S> {
     /// (with the root held level it is the planar `wᵀu`).
     fn observe(&self, wall: &WallGeometry) -> Observation {
         let now = snapshot(&self.robot);
-        let contact = WallContact {
-            contact_in_body: Vector2::from(wall.contact_in_body_m),
-            normal_in_body: Vector2::from(normal_in_body(
-                now.state.heading_rad,
-                wall.normal_in_world,
-            )),
-            restitution: self.scene.wall.restitution,
-        };
         Observation {
             now,
             wall: self.robot.wall_impulse(),
             wheels: self.robot.wheel_ground_impulses(),
             wheel_slip_m_per_s: self.robot.wheel_slip_m_per_s(),
-            contact_normal_velocity_m_per_s: contact_normal_velocity(
-                &now.state,
-                &contact,
-                self.bumper_above_c_m(),
-            ),
+            contact_normal_velocity_m_per_s: self.normal_velocity(wall, &now.state),
         }
+    }
+
+    /// The wall contact's normal velocity in `state` (`contact_normal_velocity`).
+    fn normal_velocity(&self, wall: &WallGeometry, state: &caster_subject::SimState) -> f64 {
+        let contact = WallContact {
+            contact_in_body: Vector2::from(wall.contact_in_body_m),
+            normal_in_body: Vector2::from(normal_in_body(state.heading_rad, wall.normal_in_world)),
+            restitution: self.scene.wall.restitution,
+        };
+        contact_normal_velocity(state, &contact, self.bumper_above_c_m())
     }
 
     /// The bumper's contact height above `C` (m).
@@ -375,6 +373,7 @@ impl<'a, S: Subject> Run<'a, S> {
         let log = ImpactLog {
             pre: &impact.pre,
             steps,
+            pre_normal_velocity_m_per_s: self.normal_velocity(wall, &impact.pre.state),
         };
         let residuals = match consistency::residuals(&setting, &log) {
             Ok(r) => r,

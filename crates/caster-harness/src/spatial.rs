@@ -94,6 +94,18 @@ pub fn predict_spatial(
     Ok(p)
 }
 
+/// The spatial model's 3D mass properties for `params` under `settings`:
+/// the engine's platform roll/pitch inertia where it sets one (the same
+/// value on both sides), else the parameters' default.
+#[must_use]
+pub fn geometry(params: &RobotParams, settings: &EngineSettings) -> SpatialGeometry {
+    SpatialGeometry {
+        platform_roll_pitch_inertia_kg_m2: settings
+            .platform_roll_pitch_inertia_kg_m2
+            .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
+    }
+}
+
 /// The spatial prediction at steering angles `phi_rad` for the robot
 /// rolling with planar twist `u_pre` (body frame), with the engine
 /// settings' ground friction and roll/pitch inertia: what a scene and a
@@ -109,11 +121,7 @@ pub fn predict_at(
     u_pre: &Vector3<f64>,
     contact: &WallContact,
 ) -> Result<SpatialPrediction, RunError> {
-    let geometry = SpatialGeometry {
-        platform_roll_pitch_inertia_kg_m2: settings
-            .platform_roll_pitch_inertia_kg_m2
-            .unwrap_or_else(|| params.platform_inertia_roll_pitch_kg_m2()),
-    };
+    let geometry = geometry(params, settings);
     let model =
         SpatialModel::new(params, &geometry, phi_rad).map_err(|e| RunError::Spatial(e.into()))?;
     let nu = model

@@ -58,6 +58,8 @@ fn state(time_s: f64, nu: &Velocity) -> SimState {
 struct Exact {
     pre: Snapshot,
     step: ContactStep,
+    /// The wall contact's normal velocity before (m/s).
+    pre_normal_velocity_m_per_s: f64,
 }
 
 fn exact() -> Exact {
@@ -134,10 +136,11 @@ fn exact() -> Exact {
             observation,
             push_n_s: 0.0,
         },
+        pre_normal_velocity_m_per_s: (model.wall_row(&contact3) * nu0)[0],
     }
 }
 
-fn residuals_of(pre: &Snapshot, step: &ContactStep) -> ImpactResiduals {
+fn residuals_of(e: &Exact) -> ImpactResiduals {
     let params = RobotParams::default();
     let settings = settings();
     let setting = ImpactSetting {
@@ -149,9 +152,13 @@ fn residuals_of(pre: &Snapshot, step: &ContactStep) -> ImpactResiduals {
         mode: RestitutionMode::Plastic,
         restitution: 0.0,
     };
-    let steps = [*step];
-    consistency::residuals(&setting, &ImpactLog { pre, steps: &steps })
-        .unwrap_or_else(|e| panic!("{e}"))
+    let steps = [e.step];
+    let log = ImpactLog {
+        pre: &e.pre,
+        steps: &steps,
+        pre_normal_velocity_m_per_s: e.pre_normal_velocity_m_per_s,
+    };
+    consistency::residuals(&setting, &log).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn value(r: &ImpactResiduals, law: ImpactLaw) -> f64 {
@@ -166,7 +173,7 @@ fn value(r: &ImpactResiduals, law: ImpactLaw) -> f64 {
 #[test]
 fn an_exact_impact_has_no_residuals() {
     let e = exact();
-    let r = residuals_of(&e.pre, &e.step);
+    let r = residuals_of(&e);
     assert!(r.broken().is_empty(), "{:?}", r.broken());
     assert!(r.momentum < 1e-6, "momentum {}", r.momentum);
     for law in [
@@ -200,7 +207,7 @@ fn friction_read_backwards_breaks_the_momentum_balance() {
     for w in &mut e.step.observation.wheels {
         w.tangential_on_first_in_world = w.tangential_on_first_in_world.map(|t| -t);
     }
-    let r = residuals_of(&e.pre, &e.step);
+    let r = residuals_of(&e);
     assert!(
         r.momentum > ImpactLaw::Momentum.tolerance(),
         "momentum {}",
@@ -214,13 +221,13 @@ fn a_pulling_wheel_and_friction_beyond_the_cone_are_named() {
     let mut e = exact();
     let w = &mut e.step.observation.wheels[0];
     w.normal_n_s = -0.01;
-    let r = residuals_of(&e.pre, &e.step);
+    let r = residuals_of(&e);
     let broken: Vec<ImpactLaw> = r.broken().into_iter().map(|(l, _)| l).collect();
     assert!(broken.contains(&ImpactLaw::NoPull), "{broken:?}");
     let mut e = exact();
     let w = &mut e.step.observation.wheels[1];
     w.tangential_n_s = MU * w.normal_n_s * 1.01 + 1e-3;
-    let r = residuals_of(&e.pre, &e.step);
+    let r = residuals_of(&e);
     assert!(
         value(&r, ImpactLaw::Cone) > ImpactLaw::Cone.tolerance(),
         "{r:?}"
@@ -233,7 +240,7 @@ fn a_pulling_wheel_and_friction_beyond_the_cone_are_named() {
 fn energy_from_nowhere_is_named() {
     let mut e = exact();
     e.step.observation.now.kinetic_energy_j = e.pre.kinetic_energy_j * 1.01;
-    let r = residuals_of(&e.pre, &e.step);
+    let r = residuals_of(&e);
     assert!(r.energy_gain > 0.009, "{}", r.energy_gain);
     assert!(r.broken().iter().any(|(l, _)| *l == ImpactLaw::Energy));
 }

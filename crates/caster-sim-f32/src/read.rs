@@ -201,21 +201,22 @@ impl UrdfRobot {
         let mut out = PairImpulse::default();
         let first_is_1 = pair.collider1 == first;
         let pose = *self.world.colliders[first].position();
-        let mut vec = [0.0; 3];
-        let mut tangential = [0.0; 3];
-        let mut moment = [0.0; 3];
+        let f64s = |v: Vector| nalgebra::Vector3::from(out3(v));
+        let mut vec = nalgebra::Vector3::zeros();
+        let mut tangential = nalgebra::Vector3::zeros();
+        let mut moment = nalgebra::Vector3::zeros();
         for m in pair.solver_manifolds() {
             let sub = if first_is_1 {
                 m.subshape_pos1()
             } else {
                 m.subshape_pos2()
             };
-            let n = out3(m.data.normal);
+            let n = f64s(m.data.normal);
             // Rapier's friction basis, as `caster_sim`'s `friction_basis`
             // (the same solver, in f32).
             let d = -m.data.normal;
             let t1 = d.orthonormal_vector();
-            let (t1, t2) = (out3(t1), out3(d.cross(t1)));
+            let (t1, t2) = (f64s(t1), f64s(d.cross(t1)));
             for pt in &m.points {
                 let j = f64::from(pt.data.impulse);
                 let ti = pt.data.tangent_impulse;
@@ -227,22 +228,17 @@ impl UrdfRobot {
                 out.tangential_n_s += t;
                 let (a, b) = (f64::from(ti.x), f64::from(ti.y));
                 let local = if first_is_1 { pt.local_p1 } else { pt.local_p2 };
-                let at = out3(pose * sub.map_or(local, |s| *s * local));
-                let mut f = [0.0; 3];
-                for k in 0..3 {
-                    f[k] = n[k] * sign * j - sign * (t1[k] * a + t2[k] * b);
-                    vec[k] += n[k] * sign * j;
-                    tangential[k] -= sign * (t1[k] * a + t2[k] * b);
-                }
-                for k in 0..3 {
-                    let (u, v) = ((k + 1) % 3, (k + 2) % 3);
-                    moment[k] += at[u] * f[v] - at[v] * f[u];
-                }
+                let at = f64s(pose * sub.map_or(local, |s| *s * local));
+                let normal = n * (sign * j);
+                let friction = (t1 * a + t2 * b) * (-sign);
+                vec += normal;
+                tangential += friction;
+                moment += at.cross(&(normal + friction));
             }
         }
-        out.normal_on_first_in_world = vec;
-        out.tangential_on_first_in_world = tangential;
-        out.moment_on_first_about_origin_in_world = moment;
+        out.normal_on_first_in_world = vec.into();
+        out.tangential_on_first_in_world = tangential.into();
+        out.moment_on_first_about_origin_in_world = moment.into();
         out
     }
 }

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::{ImpactLog, ImpactSetting, vectors};
-use crate::error::RunError;
+use crate::error::{ResidualsError, RunError};
 
 /// A law an impact is checked for, with its tolerance and why.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -138,15 +138,17 @@ impl Scale {
             .iter()
             .map(|s| s.observation.wall.normal_n_s + s.push_n_s)
             .sum();
-        let v_pre = wall_normal_velocity(setting, &log.pre.state);
+        let v_pre = log.pre_normal_velocity_m_per_s;
         let after = log
             .steps
             .last()
             .map_or(v_pre, |s| s.observation.contact_normal_velocity_m_per_s);
+        // A wall impulse means at least one step.
         if !(impulse_n_s > 0.0 && v_pre < 0.0) {
-            return Err(RunError::Residuals(format!(
-                "an impact needs wall impulse and an approach: J = {impulse_n_s} N·s, v_n = {v_pre} m/s"
-            )));
+            return Err(RunError::Residuals(ResidualsError::NoImpact {
+                impulse_n_s,
+                normal_velocity_m_per_s: v_pre,
+            }));
         }
         let states = std::iter::once(&log.pre.state)
             .chain(log.steps.iter().map(|s| &s.observation.now.state));
@@ -166,22 +168,6 @@ impl Scale {
         let e = setting.claimed_restitution();
         (self.normal_velocity_after_m_per_s - e * self.speed_m_per_s) / self.speed_m_per_s
     }
-}
-
-/// The wall contact's normal velocity in `state` (m/s, negative approaching):
-/// `n·(v_C + ω × q)` at the bumper's height.
-fn wall_normal_velocity(setting: &ImpactSetting<'_>, state: &SimState) -> f64 {
-    let n = normal_in_body(setting, state);
-    let nu = &state.spatial_velocity;
-    let v = Vector3::new(nu[0], nu[1], nu[2]);
-    let w = Vector3::new(nu[3], nu[4], nu[5]);
-    n.dot(&(v + w.cross(&setting.contact_point())))
-}
-
-/// The wall normal in `state`'s body frame.
-fn normal_in_body(setting: &ImpactSetting<'_>, state: &SimState) -> Vector3<f64> {
-    let [x, y] = rotate(-state.heading_rad, setting.normal_in_world);
-    Vector3::new(x, y, 0.0)
 }
 
 /// A body-frame vector of `state` in the world (yaw only: the level frame).
@@ -225,14 +211,11 @@ pub(super) fn contact_laws(
     setting: &ImpactSetting<'_>,
     log: &ImpactLog<'_>,
     scale: &Scale,
-) -> Result<ContactLaws, RunError> {
-    if log.steps.is_empty() {
-        return Err(RunError::Residuals("an impact of no steps".to_owned()));
-    }
+) -> ContactLaws {
     let (j, v) = (scale.impulse_n_s, scale.speed_m_per_s);
     let mut out = ContactLaws::default();
     let mut took = [false; 1 + CHAINS];
-    let mut before = &log.pre.state;
+    let mut before = (&log.pre.state, log.pre_normal_velocity_m_per_s);
     for (k, step) in log.steps.iter().enumerate() {
         let contacts = contacts_in_step(setting, before, step, &scale.models[k..=k + 1]);
         for (c, x) in contacts.iter().enumerate() {
@@ -252,45 +235,46 @@ pub(super) fn contact_laws(
                 out.sliding(gap.max(0.0) / (j * v));
             }
         }
-        before = &step.observation.now.state;
+        before = (
+            &step.observation.now.state,
+            step.observation.contact_normal_velocity_m_per_s,
+        );
     }
     let last = scale.models.len() - 1;
-    let after = normal_velocities(setting, before, &scale.models[last]);
+    let after = normal_velocities(before, &scale.models[last]);
     for (c, v_after) in after.iter().enumerate() {
         if took[c] {
             out.approach_after = out.approach_after.max((-v_after).max(0.0) / v);
         }
     }
-    Ok(out)
+    out
 }
 
-/// Each contact's normal velocity in `state` (wall, then the wheels; m/s,
-/// positive separating).
-fn normal_velocities(
-    setting: &ImpactSetting<'_>,
-    state: &SimState,
-    model: &SpatialModel,
-) -> [f64; 1 + CHAINS] {
+/// Each contact's normal velocity in a state (wall, then the wheels; m/s,
+/// positive separating), given the state and its wall contact's normal
+/// velocity as the run measured it (`Observation`).
+fn normal_velocities((state, wall): (&SimState, f64), model: &SpatialModel) -> [f64; 1 + CHAINS] {
     let nu = caster_model::spatial::Velocity::from(state.spatial_velocity);
     let wheels = model.wheel_contact_velocities(&nu);
-    let mut out = [wall_normal_velocity(setting, state); 1 + CHAINS];
+    let mut out = [wall; 1 + CHAINS];
     for i in 0..CHAINS {
         out[1 + i] = wheels[i].z;
     }
     out
 }
 
-/// The wall and each wheel in one step, `models` the states before and after it.
+/// The wall and each wheel in one step, from the state before it (with its
+/// wall contact's normal velocity); `models` at the states before and after it.
 fn contacts_in_step(
     setting: &ImpactSetting<'_>,
-    before: &SimState,
+    before: (&SimState, f64),
     step: &super::ContactStep,
     models: &[SpatialModel],
 ) -> [ContactInStep; 1 + CHAINS] {
     let o = &step.observation;
     let after = &o.now.state;
-    let v0 = normal_velocities(setting, before, &models[0]);
-    let v1 = normal_velocities(setting, after, &models[1]);
+    let v0 = normal_velocities(before, &models[0]);
+    let v1 = normal_velocities((after, o.contact_normal_velocity_m_per_s), &models[1]);
     let mu_ground = setting.settings.ground_friction();
     let wall_slip = wall_slip(setting, after, &models[1]);
     std::array::from_fn(|c| {
@@ -320,26 +304,21 @@ fn contacts_in_step(
 /// The bumper's contact point's velocity along the wall (world; m/s).
 fn wall_slip(setting: &ImpactSetting<'_>, state: &SimState, model: &SpatialModel) -> Vector3<f64> {
     let nu = caster_model::spatial::Velocity::from(state.spatial_velocity);
-    let v = model.platform_point_jacobian(&setting.contact_point()) * nu;
-    let n = normal_in_body(setting, state);
+    let contact = setting.contact(state);
+    let v = model.platform_point_jacobian(&contact.point_in_body) * nu;
+    let n = Vector3::new(contact.normal_in_body.x, contact.normal_in_body.y, 0.0);
     to_world(state, &(v - n * n.dot(&v)))
 }
 
 /// `(E⁺ − E⁻)/T⁻` where positive, `E = T + m g z_C`.
-pub(super) fn energy_gain(
-    setting: &ImpactSetting<'_>,
-    log: &ImpactLog<'_>,
-) -> Result<f64, RunError> {
+pub(super) fn energy_gain(setting: &ImpactSetting<'_>, log: &ImpactLog<'_>) -> f64 {
     let mass_kg = total_mass_kg(setting);
     let g = setting.settings.gravity_m_per_s2;
     let energy =
         |s: &crate::episode::Snapshot| s.kinetic_energy_j + mass_kg * g * s.state.position_m[2];
-    let post = log
-        .steps
-        .last()
-        .ok_or_else(|| RunError::Residuals("an impact of no steps".to_owned()))?;
+    let post = log.steps.last().map_or(log.pre, |s| &s.observation.now);
     let t0 = log.pre.kinetic_energy_j;
-    Ok(((energy(&post.observation.now) - energy(log.pre)) / t0).max(0.0))
+    ((energy(post) - energy(log.pre)) / t0).max(0.0)
 }
 
 /// The seven bodies' mass (kg).

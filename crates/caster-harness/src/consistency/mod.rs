@@ -26,9 +26,11 @@
 mod laws;
 mod momentum;
 
-use caster_model::RobotParams;
-use caster_model::spatial::{SpatialGeometry, SpatialModel};
-use caster_subject::{EngineSettings, PairImpulse};
+use caster_model::planar::rotate;
+use caster_model::spatial::{SpatialModel, SpatialWallContact};
+use caster_model::{RobotParams, WallContact};
+use caster_subject::{EngineSettings, PairImpulse, SimState};
+use nalgebra::Vector2;
 use serde::Serialize;
 
 use crate::episode::{Observation, Snapshot};
@@ -55,6 +57,10 @@ pub struct ImpactLog<'a> {
     pub pre: &'a Snapshot,
     /// Every step after it, to the end of the episode.
     pub steps: &'a [ContactStep],
+    /// The wall contact's normal velocity in the state before, as each
+    /// step's [`Observation`] carries it after the step (m/s, negative
+    /// approaching).
+    pub pre_normal_velocity_m_per_s: f64,
 }
 
 /// What the residuals are measured against: the robot, the engine's
@@ -99,20 +105,19 @@ impl ImpactSetting<'_> {
     /// The spatial model at steering angles `phi_rad`, with the engine's
     /// roll/pitch inertia.
     fn model(&self, phi_rad: &[f64; 3]) -> Result<SpatialModel, RunError> {
-        let geometry = SpatialGeometry {
-            platform_roll_pitch_inertia_kg_m2: self
-                .settings
-                .platform_roll_pitch_inertia_kg_m2
-                .unwrap_or_else(|| self.params.platform_inertia_roll_pitch_kg_m2()),
-        };
+        let geometry = crate::spatial::geometry(self.params, self.settings);
         SpatialModel::new(self.params, &geometry, phi_rad).map_err(|e| RunError::Spatial(e.into()))
     }
 
-    /// The bumper's contact point at its height above `C` (m).
-    fn contact_point(&self) -> nalgebra::Vector3<f64> {
-        let z = self.params.bumper_contact_height_m() - self.params.platform_height_m();
-        let [x, y] = self.contact_in_body_m;
-        nalgebra::Vector3::new(x, y, z)
+    /// The wall contact in `state`'s body frame, at the bumper's height.
+    fn contact(&self, state: &SimState) -> SpatialWallContact {
+        let [nx, ny] = rotate(-state.heading_rad, self.normal_in_world);
+        let contact = WallContact {
+            contact_in_body: Vector2::from(self.contact_in_body_m),
+            normal_in_body: Vector2::new(nx, ny),
+            restitution: self.restitution,
+        };
+        SpatialWallContact::at_bumper_height(self.params, &contact)
     }
 }
 
@@ -169,7 +174,7 @@ pub fn residuals(
     log: &ImpactLog<'_>,
 ) -> Result<ImpactResiduals, RunError> {
     let scale = laws::Scale::of(setting, log)?;
-    let contacts = laws::contact_laws(setting, log, &scale)?;
+    let contacts = laws::contact_laws(setting, log, &scale);
     Ok(ImpactResiduals {
         momentum: momentum::balance(setting, log, &scale)?,
         no_pull: contacts.no_pull,
@@ -177,7 +182,7 @@ pub fn residuals(
         complementarity: contacts.complementarity,
         cone: contacts.cone,
         maximum_dissipation: contacts.maximum_dissipation,
-        energy_gain: laws::energy_gain(setting, log)?,
+        energy_gain: laws::energy_gain(setting, log),
         newton_restitution: scale.newton(setting),
         poisson_restitution: laws::poisson(setting, log, &scale),
         restitution: setting.claimed_restitution(),

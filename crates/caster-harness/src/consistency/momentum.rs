@@ -18,7 +18,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::laws::Scale;
 use super::{ImpactLog, ImpactSetting, vectors};
-use crate::error::RunError;
+use crate::error::{ResidualsError, RunError};
 
 /// The frame the balance is taken in: the platform's body frame before the
 /// impact, origin at `C` there.
@@ -108,7 +108,7 @@ fn step_impulse(
     let o = &step.observation;
     let dt = o.now.state.time_s - start.time_s;
     let [nx, ny] = setting.normal_in_world;
-    let q_wall = setting.contact_point();
+    let q_wall = setting.contact(start).point_in_body;
     let mut wall = Wrench::of(&o.wall);
     // The harness's push acts at the bumper's contact point, along the normal.
     let push = Vector3::new(nx, ny, 0.0) * step.push_n_s;
@@ -160,14 +160,7 @@ pub(super) fn balance(
         start,
         &(last.mass_matrix() * Velocity::from(start.spatial_velocity)),
     );
-    let n = to_body(
-        pre,
-        &Vector3::new(setting.normal_in_world[0], setting.normal_in_world[1], 0.0),
-    );
-    let wall = models[0]
-        .platform_point_jacobian(&setting.contact_point())
-        .transpose()
-        * (n * scale.impulse_n_s);
+    let wall = models[0].wall_row(&setting.contact(pre)).transpose() * scale.impulse_n_s;
     let metric = Metric::new(&models[0], setting.settings.root)?;
     Ok(metric.norm(&imbalance) / metric.norm(&wall))
 }
@@ -188,9 +181,9 @@ impl Metric {
             .collect();
         let m = model.mass_matrix();
         let reduced = DMatrix::from_fn(rows.len(), rows.len(), |a, b| m[(rows[a], rows[b])]);
-        let cholesky = reduced.cholesky().ok_or_else(|| {
-            RunError::Residuals("the spatial mass matrix is not positive definite".to_owned())
-        })?;
+        let cholesky = reduced
+            .cholesky()
+            .ok_or(RunError::Residuals(ResidualsError::MassMatrix))?;
         Ok(Self { rows, cholesky })
     }
 

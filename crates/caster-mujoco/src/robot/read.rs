@@ -221,19 +221,21 @@ fn add_contact(
     // The contact frame's rows: the normal, then the two tangents the
     // force's second and third components are along.
     let (t1, t2) = (force[1] * dt_s, force[2] * dt_s);
-    let mut f = [0.0; 3];
-    for k in 0..3 {
-        let n = sign * jn * frame[k];
-        let t = sign * (t1 * frame[3 + k] + t2 * frame[6 + k]);
-        acc.normal_on_first_in_world[k] += n;
-        acc.tangential_on_first_in_world[k] += t;
-        f[k] = n + t;
-    }
+    let row = |r: usize| nalgebra::Vector3::new(frame[3 * r], frame[3 * r + 1], frame[3 * r + 2]);
+    let n = row(0) * (sign * jn);
+    let t = (row(1) * t1 + row(2) * t2) * sign;
+    let add = |acc: &mut [f64; 3], v: nalgebra::Vector3<f64>| {
+        for k in 0..3 {
+            acc[k] += v[k];
+        }
+    };
+    add(&mut acc.normal_on_first_in_world, n);
+    add(&mut acc.tangential_on_first_in_world, t);
     // At the contact's position (midway between the surfaces).
-    for k in 0..3 {
-        let (u, v) = ((k + 1) % 3, (k + 2) % 3);
-        acc.moment_on_first_about_origin_in_world[k] += pos[u] * f[v] - pos[v] * f[u];
-    }
+    add(
+        &mut acc.moment_on_first_about_origin_in_world,
+        nalgebra::Vector3::from(*pos).cross(&(n + t)),
+    );
 }
 
 fn geom_id(g: i32) -> Option<usize> {
