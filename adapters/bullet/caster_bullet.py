@@ -2,7 +2,7 @@
 """The `bullet` subject: PyBullet 3.2.7 behind the caster-validate subject protocol.
 
 The harness starts this script as a child process and speaks the protocol of
-docs/subject-protocol.md (version 1) over its stdin and stdout: one JSON
+docs/subject-protocol.md (version 3) over its stdin and stdout: one JSON
 object a line each way, one reply for every request, in order. Nothing else is
 written to stdout; diagnostics go to stderr, whose last lines the harness
 keeps for its error messages.
@@ -27,8 +27,10 @@ import sys
 import tempfile
 import time
 
-PROTOCOL = 2
-ADAPTER = "caster_bullet.py 2"
+PROTOCOL = 3
+# The most walls a `wall` request places (caster_subject::MAX_WALLS).
+MAX_WALLS = 2
+ADAPTER = "caster_bullet.py 3"
 
 # Bullet's C++ code prints to the process's stdout (its build time at import,
 # warnings while loading): the protocol gets a stdout of its own, a copy of
@@ -138,8 +140,7 @@ class World:
         if self.root not in ("free", "held_level"):
             raise Refused("root `%s`: expected `free` or `held_level`" % self.root)
         self.time_s = 0.0
-        self.wall = None
-        self.wall_params = None
+        self.walls = []  # one plane body per wall, in the `wall` request's order
         self.push = None
         self.last = None
         self.settings = self.engine_settings(msg)
@@ -340,7 +341,8 @@ class World:
             "steering_rate_rad_per_s": [s[1] for s in js[:3]],
             "wheel_rate_rad_per_s": [s[1] for s in js[3:]],
             "kinetic_energy_j": self.kinetic_energy(),
-            "wall": self.pair_impulse(self.wall, self.bumper),
+            "walls": [self.pair_impulse(self.walls[k] if k < len(self.walls) else None, self.bumper)
+                      for k in range(MAX_WALLS)],
             "wheels": [self.pair_impulse(self.ground, w) for w in self.wheels],
         }
 
@@ -398,27 +400,34 @@ class World:
                 "platform_tilt_rad": [math.atan2(-z[1], z[2]), math.atan2(z[0], z[2])]}
 
     def set_wall(self, msg):
+        """Every wall of the request's list, in its order (the previous ones removed)."""
         c = self.client
-        if self.wall is not None:
-            pb.removeBody(self.wall, physicsClientId=c)
-            self.wall = None
-        if msg.get("wall") is None:
-            return
-        w = msg["wall"]
+        for wall in self.walls:
+            pb.removeBody(wall, physicsClientId=c)
+        self.walls = []
+        walls = msg.get("walls")
+        if not isinstance(walls, list) or len(walls) > MAX_WALLS:
+            raise ValueError("`walls`: expected a list of at most %d walls" % MAX_WALLS)
+        for w in walls:
+            self.walls.append(self.one_wall(w))
+
+    def one_wall(self, w):
+        """A plane through the wall's point with its inward normal; only the bumper touches it."""
+        c = self.client
         nx, ny = w["normal_in_world"]
         shape = pb.createCollisionShape(pb.GEOM_PLANE, planeNormal=[nx, ny, 0.0], physicsClientId=c)
         px, py = w["point_m"]
-        self.wall = pb.createMultiBody(0, shape, basePosition=[px, py, 0.0], physicsClientId=c)
+        wall = pb.createMultiBody(0, shape, basePosition=[px, py, 0.0], physicsClientId=c)
         # Products: the wall's coefficient times the robot's (1 for the bumper's restitution, 0 on wheels).
-        pb.changeDynamics(self.wall, -1, lateralFriction=float(w["friction"]),
+        pb.changeDynamics(wall, -1, lateralFriction=float(w["friction"]),
                           restitution=float(w["restitution"]), physicsClientId=c)
         pb.changeDynamics(self.robot, self.bumper, lateralFriction=1.0, restitution=1.0,
                           physicsClientId=c)
         for link in self.links.values():
             if link != self.bumper:
-                pb.setCollisionFilterPair(self.robot, self.wall, link, -1, 0, physicsClientId=c)
-        pb.setCollisionFilterPair(self.robot, self.wall, self.bumper, -1, 1, physicsClientId=c)
-        self.wall_params = w
+                pb.setCollisionFilterPair(self.robot, wall, link, -1, 0, physicsClientId=c)
+        pb.setCollisionFilterPair(self.robot, wall, self.bumper, -1, 1, physicsClientId=c)
+        return wall
 
     def record(self):
         s = dict(self.settings)
@@ -482,7 +491,7 @@ def flatten(readings):
     v += readings["steering_rad"] + readings["steering_rate_rad_per_s"] \
         + readings["wheel_rate_rad_per_s"]
     v.append(readings["kinetic_energy_j"])
-    for i in [readings["wall"]] + readings["wheels"]:
+    for i in readings["walls"] + readings["wheels"]:
         v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"] \
             + i["tangential_on_first_in_world"] + i["moment_on_first_about_origin_in_world"]
     return v

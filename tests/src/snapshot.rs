@@ -100,6 +100,8 @@ pub fn snapshot_text(r: &SceneReport) -> String {
         measured(&mut t, s);
     }
     residuals(&mut t, r);
+    later_impacts(&mut t, r);
+    corner(&mut t, r);
     // What produced it: every input, as given.
     if let Some(e) = &r.engine {
         let _ = writeln!(t, "produced_by:");
@@ -128,6 +130,84 @@ fn residuals(t: &mut String, r: &SceneReport) {
         return;
     };
     let _ = writeln!(t, "residuals:");
+    residual_rows(t, res, "  ");
+}
+
+/// Each later impact of a repeated-impact scene: its wall, verdict, its
+/// reference, the engine's impulse and twist and their errors, its residuals.
+fn later_impacts(t: &mut String, r: &SceneReport) {
+    if r.later_impacts.is_empty() {
+        return;
+    }
+    let _ = writeln!(t, "later_impacts:");
+    for l in &r.later_impacts {
+        let verdict = if l.passed { "pass" } else { "FAIL" };
+        let _ = writeln!(t, "  - impact: {} (wall {}, {verdict})", l.impact, l.wall);
+        let _ = writeln!(t, "    time_before_s: {}", sig(l.time_before_s, 5, 1e-12));
+        let _ = writeln!(
+            t,
+            "    judged_by: {} (slip before {} m/s)",
+            match l.judged_by {
+                caster_registry::JudgedBy::Reference => "reference",
+                caster_registry::JudgedBy::Residuals => "residuals",
+            },
+            sig(l.slip_before_m_per_s, 2, 1e-9)
+        );
+        if let Some(j) = &l.reference {
+            let _ = writeln!(
+                t,
+                "    reference: {} {}",
+                j.impulse_model,
+                big(j.impulse_n_s)
+            );
+        }
+        let _ = writeln!(t, "    impulse: {}", big(l.sim.impulse_n_s));
+        let _ = writeln!(
+            t,
+            "    sim_vs_reference: {}",
+            pct(Some(l.reference_rel_error))
+        );
+        let _ = writeln!(t, "    twist_before: {}", rates3(l.sim.twist_before));
+        let _ = writeln!(t, "    twist_after: {}", rates3(l.sim.twist_after));
+        let _ = writeln!(t, "    twist_error: {}", pct(Some(l.twist_rel_error)));
+        let _ = writeln!(
+            t,
+            "    effective_restitution: {}",
+            sig(l.sim.effective_restitution, 4, 1e-12)
+        );
+        let _ = writeln!(t, "    residuals:");
+        residual_rows(t, &l.residuals, "      ");
+    }
+}
+
+/// A corner impact: each wall's impulse, the engine's and, for a plastic
+/// wall held level, the exact two-contact model's.
+fn corner(t: &mut String, r: &SceneReport) {
+    let Some(c) = &r.corner else {
+        return;
+    };
+    let _ = writeln!(t, "corner:");
+    let _ = writeln!(t, "  angle_deg: {}", c.angle_deg);
+    let _ = writeln!(t, "  offset_steps: {}", c.offset_steps);
+    let _ = writeln!(
+        t,
+        "  wall_impulses_n_s: [{}, {}]",
+        big(c.wall_impulses_n_s[0]),
+        big(c.wall_impulses_n_s[1])
+    );
+    if let Some(e) = &c.exact {
+        let _ = writeln!(
+            t,
+            "  exact_two_contact_n_s: [{}, {}]",
+            big(e.impulses_n_s[0]),
+            big(e.impulses_n_s[1])
+        );
+        let _ = writeln!(t, "  exact_twist_after: {}", rates3(e.twist_after));
+        let _ = writeln!(t, "  twist_error: {}", pct(Some(e.twist_rel_error)));
+    }
+}
+
+fn residual_rows(t: &mut String, res: &caster_registry::ImpactResiduals, indent: &str) {
     for row in res.rows() {
         let value = if row.value.abs() < 1e-12 {
             "0".to_owned()
@@ -135,7 +215,7 @@ fn residuals(t: &mut String, r: &SceneReport) {
             format!("{:.1e}", row.value)
         };
         let broken = if row.kept { "" } else { " (broken)" };
-        let _ = writeln!(t, "  {}: {value}{broken}", row.law.name());
+        let _ = writeln!(t, "{indent}{}: {value}{broken}", row.law.name());
     }
 }
 

@@ -636,6 +636,60 @@ fn run_shows_a_free_root_scenes_own_reference_first() {
     );
 }
 
+/// `caster run` on a repeated-impact scene prints every later impact in
+/// order, each with its wall, verdict, reference and residuals; the JSON
+/// carries the same impacts, their reference impulses as printed.
+#[test]
+fn run_shows_every_impact_of_a_repeated_impact_scene() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/repeat-fig11-headon-harness.toml"
+    );
+    let json = std::env::temp_dir().join(format!("caster-repeat-{}.json", std::process::id()));
+    let o = caster(&[
+        "run",
+        scene,
+        "--subject",
+        "rapier-multibody",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    std::fs::remove_file(&json).unwrap();
+    let later = v["later_impacts"].as_array().cloned().unwrap_or_default();
+    assert_eq!(later.len(), 2, "{}", v["later_impacts"]);
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    let mut from = 0;
+    for (l, wall) in later.iter().zip([2, 1]) {
+        let k = l["impact"].as_u64().unwrap_or_default();
+        let head = format!("impact {k} (wall {wall}) at t = ");
+        let at = lines[from..]
+            .iter()
+            .position(|line| line.trim_start().starts_with(&head))
+            .unwrap_or_else(|| panic!("no line `{head}`:\n{}", o.stdout))
+            + from;
+        assert!(lines[at].ends_with(": pass"), "{}", lines[at]);
+        let reference = format!(
+            "{:.6}",
+            l["reference"]["impulse_n_s"].as_f64().unwrap_or_default()
+        );
+        assert!(
+            lines[at + 1].contains(&reference),
+            "{} vs {reference}",
+            lines[at + 1]
+        );
+        assert!(
+            lines[at..]
+                .iter()
+                .any(|line| line.trim_start().starts_with("momentum")),
+            "{}",
+            o.stdout
+        );
+        from = at + 1;
+    }
+}
+
 /// `caster run` prints one scene's table and exits 0 when it passes; a scene
 /// file with an out-of-range value exits 2 naming file, line and key.
 #[test]

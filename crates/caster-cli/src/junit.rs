@@ -128,6 +128,39 @@ fn scene_case(r: &SceneReport) -> Case {
             res.broken_text().unwrap_or_else(|| "none".to_owned()),
         ));
     }
+    if let Some(c) = &r.corner {
+        for k in 0..2 {
+            properties.push((
+                format!("corner_wall_{}_impulse_n_s", k + 1),
+                format!("{:e}", c.wall_impulses_n_s[k]),
+            ));
+            if let Some(e) = &c.exact {
+                properties.push((
+                    format!("corner_wall_{}_exact_impulse_n_s", k + 1),
+                    format!("{:e}", e.impulses_n_s[k]),
+                ));
+            }
+        }
+    }
+    for l in &r.later_impacts {
+        let k = l.impact;
+        properties.push((format!("impact_{k}_wall"), l.wall.to_string()));
+        properties.push((format!("impact_{k}_passed"), l.passed.to_string()));
+        properties.push((
+            format!("impact_{k}_reference_rel_error"),
+            format!("{:e}", l.reference_rel_error),
+        ));
+        properties.push((
+            format!("impact_{k}_twist_rel_error"),
+            format!("{:e}", l.twist_rel_error),
+        ));
+        properties.push((
+            format!("impact_{k}_residuals_broken"),
+            l.residuals
+                .broken_text()
+                .unwrap_or_else(|| "none".to_owned()),
+        ));
+    }
     Case {
         name: caster_registry::validation::scene_label(r),
         classname: "caster.scenes",

@@ -20,6 +20,7 @@ mod model_output;
 mod model_spatial;
 mod reproduce_cmd;
 mod run_cmd;
+mod run_impacts;
 mod sensitivity_cmd;
 mod subject_cmd;
 mod sweep_cmd;

@@ -124,6 +124,8 @@ pub fn table(r: &SceneReport) -> String {
         t += &after_lines(r, s);
     }
     t += &residual_lines(r);
+    t += &crate::run_impacts::later_lines(r);
+    t += &crate::run_impacts::corner_lines(r);
     t += &format!(
         "  result: {}\n",
         if r.passed {
@@ -274,16 +276,7 @@ fn residual_lines(r: &SceneReport) -> String {
         return String::new();
     };
     let mut t = "  residuals of the impact (the engine's own numbers; relative):\n".to_owned();
-    for row in res.rows() {
-        t += &format!(
-            "    {:<42} {:>10.2e}  {} {:e}{}\n",
-            row.law.name(),
-            row.value,
-            if row.kept { "≤" } else { ">" },
-            row.tolerance,
-            if row.kept { "" } else { "  BROKEN" }
-        );
-    }
+    t += &crate::run_impacts::residual_rows(res, "    ");
     t
 }
 

@@ -33,8 +33,11 @@ pub struct Snapshot {
 pub struct Observation {
     /// The state after the step.
     pub now: Snapshot,
-    /// The wall's impulse in the step.
+    /// The impulse of the wall this impact meets, in the step.
     pub wall: PairImpulse,
+    /// Every other wall's impulse in the step, summed (zero with one wall;
+    /// the momentum balance counts it).
+    pub other_walls: PairImpulse,
     /// Each wheel's impulse from the ground in the step.
     pub wheels: [PairImpulse; 3],
     /// Each wheel's slip velocity (m/s).
@@ -68,7 +71,10 @@ impl Observation {
                 finite(&s.position_m) && s.heading_rad.is_finite(),
             ),
             ("joint state", chains),
-            ("wall impulse", finite_impulse(&self.wall)),
+            (
+                "wall impulse",
+                finite_impulse(&self.wall) && finite_impulse(&self.other_walls),
+            ),
             ("wheel impulse", self.wheels.iter().all(finite_impulse)),
             (
                 "wheel slip",
@@ -184,6 +190,10 @@ pub struct Rules {
     pub restitution: f64,
     /// |v_n| of the approach at the contact (m/s).
     pub approach_normal_speed_m_per_s: f64,
+    /// Engine mode: the impact lasts while a contact still approaches, not
+    /// only while the wall carries impulse (a corner: the second contact
+    /// may come steps after the first's bounce).
+    pub until_separated: bool,
 }
 
 impl Episode {
@@ -302,6 +312,18 @@ impl Episode {
                 },
                 Action::Continue,
             ),
+            RestitutionMode::Engine
+                if rules.until_separated && o.contact_normal_velocity_m_per_s < 0.0 =>
+            {
+                (
+                    Self::InContact {
+                        pre,
+                        sums,
+                        last_impulse,
+                    },
+                    Action::Continue,
+                )
+            }
             // The first step in contact carries impulse, so `last_impulse` is set.
             RestitutionMode::Engine => (done(last_impulse.unwrap_or(o.now)), Action::Continue),
             RestitutionMode::Plastic | RestitutionMode::Harness => (

@@ -60,6 +60,28 @@ pub fn reference(
     }
 }
 
+/// A wheel sliding faster than this fraction of the wall contact's
+/// approach speed in the state before an impact means the robot does not
+/// arrive rolling, which both exact references assume (the planar model's
+/// twist; the spatial model's `rolling_velocity` of it). The first impact
+/// always arrives rolling (the robot is set rolling); a later one of a
+/// repeated-impact scene may not, and is then judged by its residuals.
+/// Measured on the repeated-impact scenes: slips up to 1.2e-2 of `|v_n|`
+/// (Rapier's contact creep after the casters turn, μ = 1000) left the
+/// reference within 9.4e-4 of the impulse; a wheel sliding at its approach
+/// speed (0.77 m/s at 0.73 m/s, a free root with μ = 1.5) put it 4.7 %
+/// off. (The spatial model would take sliding wheels, but not the
+/// engine's measured 12-velocity as it stands: its heave and creep read
+/// as wheels moving into the ground or not rolling.)
+pub const ROLLING_SLIP_FRACTION: f64 = 2e-2;
+
+/// Whether a robot whose fastest wheel slips at `slip_m_per_s` arrives
+/// rolling at a contact approaching at `normal_velocity_m_per_s`.
+#[must_use]
+pub fn arrives_rolling(slip_m_per_s: f64, normal_velocity_m_per_s: f64) -> bool {
+    slip_m_per_s <= ROLLING_SLIP_FRACTION * normal_velocity_m_per_s.abs()
+}
+
 /// The laws a scene judged by its residuals must keep: those its pair
 /// impulses measure exactly whatever the contact's shape (the balance of
 /// the contacts' whole wrenches, their sums against pull and the cone,

@@ -30,11 +30,13 @@
 //! ```
 #![warn(missing_docs)]
 
+mod assess;
 pub mod batch;
 pub mod consistency;
 pub mod episode;
 pub mod error;
 pub mod judge;
+mod observer;
 pub mod predict;
 pub mod report;
 pub mod rest;
@@ -48,10 +50,11 @@ pub mod validation;
 pub use caster_subject::{
     BuildSpec, DrawnSubject, EngineBounce, EngineReport, Subject, SubjectFacts,
 };
+pub use consistency::ImpactResiduals;
 pub use error::RunError;
 pub use report::{
-    JudgedBy, Measured, Phase, Prediction, Reference, ReferenceModel, RestReport, SceneReport,
-    StepRecord, TwoMass, WallGeometry,
+    CornerImpact, JudgedBy, LaterImpact, Measured, Phase, Prediction, Reference, ReferenceModel,
+    RestReport, SceneReport, StepRecord, TwoMass, WallGeometry,
 };
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{NoObserver, SceneObserver, run_scene_cached, run_scene_on};

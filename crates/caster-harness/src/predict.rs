@@ -171,24 +171,41 @@ pub(crate) fn rel(a: f64, b: f64) -> f64 {
     (a - b) / b
 }
 
+/// A twist after against its reference, as a velocity:
+/// `|(Δv_x, Δv_y, Δω·R_b)| / |v_C⁻|` with `R_b` the bumper radius (each
+/// component the error of a point's velocity on the bumper's rim).
+#[must_use]
+pub fn twist_error(
+    after: [f64; 3],
+    reference_after: [f64; 3],
+    before: [f64; 3],
+    bumper_radius_m: f64,
+) -> f64 {
+    let d = Vector3::from(after) - Vector3::from(reference_after);
+    Vector3::new(d.x, d.y, d.z * bumper_radius_m).norm() / Vector3::from(before).xy().norm()
+}
+
 /// The errors of `measured` against `predicted`; `bumper_radius_m` scales
 /// the spin error to a rim velocity.
 #[must_use]
 pub fn compare(measured: &Measured, predicted: &Predictions, bumper_radius_m: f64) -> Errors {
     let total = measured.impulse_n_s;
     let exact = &predicted.exact;
-    let u_pre = Vector3::from(measured.twist_before);
     // The twist's reference: the spatial model's for a free root.
     let twist_after = predicted
         .spatial
         .as_ref()
         .map_or(exact.twist_after, |s| s.impact.twist_after);
-    let dtw = Vector3::from(measured.twist_after) - Vector3::from(twist_after);
     Errors {
         impulse_rel: rel(total, exact.impulse_n_s),
         incomplete_rel: rel(predicted.incomplete.impulse_n_s, exact.impulse_n_s),
         two_mass_rel: rel(total, predicted.two_mass.impulse_n_s),
-        twist_rel: Vector3::new(dtw.x, dtw.y, dtw.z * bumper_radius_m).norm() / u_pre.xy().norm(),
+        twist_rel: twist_error(
+            measured.twist_after,
+            twist_after,
+            measured.twist_before,
+            bumper_radius_m,
+        ),
         momentum_rel: rel(measured.momentum_impulse_n_s, total),
         spatial_rel: predicted
             .spatial

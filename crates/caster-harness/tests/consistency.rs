@@ -120,6 +120,7 @@ fn exact() -> Exact {
             kinetic_energy_j: model.kinetic_energy_j(&nu1),
         },
         wall,
+        other_walls: PairImpulse::default(),
         wheels,
         wheel_slip_m_per_s: imp.wheels.map(|w| {
             let [x, y, _] = w.contact_velocity_after_m_per_s;

@@ -41,7 +41,7 @@ impl<const FAULT: u8> Subject for Faulty<FAULT> {
     }
     fn step(&mut self) -> Result<(), SimError> {
         self.inner.step()?;
-        self.touched |= self.inner.wall_impulse().normal_n_s > 0.0;
+        self.touched |= self.inner.wall_impulse(0).normal_n_s > 0.0;
         Ok(())
     }
     fn place_at_rest(&mut self) -> Result<RestRecord, SimError> {
@@ -82,8 +82,8 @@ impl<const FAULT: u8> Subject for Faulty<FAULT> {
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
         self.inner.add_wall(point_m, normal_in_world, material);
     }
-    fn wall_impulse(&self) -> PairImpulse {
-        let mut j = self.inner.wall_impulse();
+    fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        let mut j = self.inner.wall_impulse(wall);
         if self.corrupt(WALL_IMPULSE) {
             j.normal_n_s = f64::NAN;
         }

@@ -48,6 +48,7 @@ fn step(time_s: f64, j: f64, vn: f64) -> Observation {
             normal_n_s: j,
             ..PairImpulse::default()
         },
+        other_walls: PairImpulse::default(),
         wheels: [PairImpulse::default(); 3],
         wheel_slip_m_per_s: [[0.0; 2]; 3],
         contact_normal_velocity_m_per_s: vn,
@@ -59,6 +60,7 @@ fn rules(mode: RestitutionMode) -> Rules {
         mode,
         restitution: 0.8,
         approach_normal_speed_m_per_s: 1.0,
+        until_separated: false,
     }
 }
 
@@ -161,6 +163,37 @@ fn the_engine_bounce_ends_at_the_last_step_with_wall_impulse() {
     let impact = e.impact().unwrap();
     assert_eq!(impact.post.state.time_s, 3.0);
     assert_eq!(impact.sums.engine_impulse_n_s, 7.0);
+}
+
+/// A corner's engine bounce: the first wall bounces, a step later the
+/// second contact (still approaching) takes impulse; the impact ends only
+/// once no contact approaches, and sums both.
+#[test]
+fn a_corner_engine_bounce_lasts_until_no_contact_approaches() {
+    let steps = [
+        step(1.0, 0.0, -1.0),
+        step(2.0, 4.0, -0.5),
+        step(3.0, 0.0, -0.5),
+        step(4.0, 2.0, 0.3),
+        step(5.0, 0.0, 0.3),
+    ];
+    let corner = Rules {
+        until_separated: true,
+        ..rules(RestitutionMode::Engine)
+    };
+    let mut e = Episode::start(snapshot(0.0, 1.0));
+    for o in &steps {
+        (e, _) = e.advance(o, &corner);
+    }
+    let impact = e.impact().unwrap_or_else(|| panic!("not done: {e:?}"));
+    assert_eq!(impact.post.state.time_s, 4.0);
+    assert_eq!(impact.sums.engine_impulse_n_s, 6.0);
+    // One wall's rule would have ended it after the first bounce.
+    let (single, _) = run(RestitutionMode::Engine, &steps);
+    assert_eq!(
+        single.impact().map(|i| i.sums.engine_impulse_n_s),
+        Some(4.0)
+    );
 }
 
 #[test]

@@ -39,6 +39,7 @@
 #![warn(missing_docs)]
 
 pub mod bodies;
+pub mod corner;
 pub mod crosscheck;
 pub mod error;
 pub mod formulation;

@@ -17,6 +17,7 @@ use caster_export::{ExportSpec, RobotDescription};
 use caster_model::RobotParams;
 use caster_model::kinematics::CHAINS;
 use caster_sim::{CombineRule, EngineSettings, PairImpulse, Placement, RootMode, SimError};
+use caster_subject::MAX_WALLS;
 use mujoco_rs::prelude::*;
 
 use crate::{MujocoSettings, WallContact};
@@ -56,7 +57,8 @@ struct Ids {
     wheels: [usize; CHAINS],
     wheel_geoms: [usize; CHAINS],
     ground_geom: usize,
-    wall_geom: usize,
+    /// The parked wall geoms, one per wall a scene can add (`wall`, `wall_2`).
+    wall_geoms: [usize; MAX_WALLS],
     /// First platform DoF: `[ẋ, ẏ, ż, ψ̇]` held level, `[v_C (world); ω (body)]` free.
     platform_dof: usize,
     steer_dof: [usize; CHAINS],
@@ -78,7 +80,7 @@ struct Wall {
 /// This step's contact impulses, read between the two halves of the step.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct StepImpulses {
-    wall: PairImpulse,
+    walls: [PairImpulse; MAX_WALLS],
     wheels: [PairImpulse; CHAINS],
 }
 
@@ -94,7 +96,8 @@ pub struct MujocoRobot {
     ids: Ids,
     /// The bumper's geoms (one ball, or a rounded triangle's six parts).
     bumper_geoms: Vec<usize>,
-    wall: Option<Wall>,
+    /// The walls placed, in the order added.
+    walls: Vec<Wall>,
     bumper_restitution: f64,
     bumper_combine: CombineRule,
     bumper_radius_m: f64,
@@ -154,7 +157,7 @@ impl MujocoRobot {
             mujoco: *mujoco,
             ids,
             bumper_geoms,
-            wall: None,
+            walls: Vec::new(),
             bumper_restitution: 0.0,
             bumper_combine: CombineRule::Max,
             bumper_radius_m: caster_sim::SimRobot::bumper_radius(
@@ -211,10 +214,10 @@ impl MujocoRobot {
 
     /// The wall contact the scene's restitution asks for.
     fn wall_contact(&self) -> WallContact {
-        let wall = self.wall.map_or(0.0, |w| w.restitution);
-        let rule = self
-            .wall
-            .map_or(self.bumper_combine, |w| w.restitution_combine);
+        // Every wall of a scene has the same material: the first one's.
+        let first = self.walls.first();
+        let wall = first.map_or(0.0, |w| w.restitution);
+        let rule = first.map_or(self.bumper_combine, |w| w.restitution_combine);
         let e = rule.combine(self.bumper_restitution, wall);
         if e > 0.0 {
             WallContact::Bounce { restitution: e }
@@ -267,7 +270,7 @@ impl MujocoRobot {
             model.dof_damping_mut()[*j] = damping;
         }
         let solref = crate::wall_solref(self.wall_contact(), m.wall_timeconst_at(dt));
-        for &g in self.bumper_geoms.iter().chain([&self.ids.wall_geom]) {
+        for &g in self.bumper_geoms.iter().chain(&self.ids.wall_geoms) {
             model.geom_solref_mut()[g] = solref;
             model.geom_solimp_mut()[g] = m.wall_solimp;
         }
@@ -275,8 +278,7 @@ impl MujocoRobot {
             model.geom_solref_mut()[*g] = m.ground_solref;
             model.geom_solimp_mut()[*g] = m.ground_solimp;
         }
-        if let Some(w) = self.wall {
-            let g = self.ids.wall_geom;
+        for (w, &g) in self.walls.iter().zip(&self.ids.wall_geoms) {
             model.geom_pos_mut()[g] = w.centre_m;
             let (s, c) = (0.5 * w.yaw_rad).sin_cos();
             model.geom_quat_mut()[g] = [c, 0.0, 0.0, s];
@@ -321,7 +323,7 @@ impl Ids {
 
             wheel_geoms: each(&geom, "wheel")?,
             ground_geom: geom("ground")?,
-            wall_geom: geom("wall")?,
+            wall_geoms: [geom("wall")?, geom("wall_2")?],
             platform_dof: dof(root_joint)?,
             steer_dof: each(&dof, "steer")?,
             spin_dof: each(&dof, "spin")?,
@@ -330,8 +332,8 @@ impl Ids {
     }
 }
 
-/// The exported MJCF with the wall geom added to the world body, parked
-/// out of reach.
+/// The exported MJCF with the wall geoms ([`MAX_WALLS`] of them: `wall`,
+/// `wall_2`) added to the world body, parked out of reach.
 fn with_parked_wall(mjcf: &str) -> Result<String, SimError> {
     let close = "  </worldbody>\n";
     if mjcf.matches(close).count() != 1 {
@@ -341,8 +343,13 @@ fn with_parked_wall(mjcf: &str) -> Result<String, SimError> {
     }
     let [hx, hy, hz] = WALL_HALF_SIZE_M;
     let (contype, conaffinity) = WALL_BITS;
-    let wall = format!(
-        "    <geom name=\"wall\" type=\"box\" size=\"{hx} {hy} {hz}\" pos=\"0 0 {PARKED_WALL_Z_M}\" {PARKED_WALL_QUAT} contype=\"{contype}\" conaffinity=\"{conaffinity}\"/>\n"
-    );
+    let wall: String = (0..MAX_WALLS)
+        .map(|k| {
+            let name = if k == 0 { "wall".to_owned() } else { format!("wall_{}", k + 1) };
+            format!(
+                "    <geom name=\"{name}\" type=\"box\" size=\"{hx} {hy} {hz}\" pos=\"0 0 {PARKED_WALL_Z_M}\" {PARKED_WALL_QUAT} contype=\"{contype}\" conaffinity=\"{conaffinity}\"/>\n"
+            )
+        })
+        .collect();
     Ok(mjcf.replacen(close, &format!("{wall}{close}"), 1))
 }

@@ -107,8 +107,8 @@ impl Subject for Mujoco {
         let result = self.robot.add_wall(point_m, normal_in_world, material);
         self.keep(result);
     }
-    fn wall_impulse(&self) -> PairImpulse {
-        self.robot.wall_impulse()
+    fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.robot.wall_impulse(wall)
     }
     fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
         self.robot.wheel_ground_impulses()

@@ -186,7 +186,7 @@ fn contact_impulses_point_the_right_way() {
     let mut total = [0.0; 3];
     for _ in 0..200 {
         robot.step().unwrap();
-        let j = robot.wall_impulse().normal_on_first_in_world;
+        let j = robot.wall_impulse(0).normal_on_first_in_world;
         for k in 0..3 {
             total[k] += j[k];
         }
@@ -217,4 +217,40 @@ fn the_wall_bounces_with_the_restitution_asked() {
             "e = {e}: MuJoCo bounced with {measured} over {steps} steps"
         );
     }
+}
+
+/// Two walls, the second ahead of the bumper and the first far behind it:
+/// the hit comes back as wall 1's impulse, wall 0 reports none; a third wall
+/// (the model holds `MAX_WALLS` parked geoms) is refused with the reason.
+#[test]
+fn each_wall_reports_its_own_impulse_and_a_third_is_refused() {
+    let p = placement([0.0; 3], 0.0);
+    let mut robot = build(RootMode::HeldLevel, &p);
+    robot.place_at_rest().unwrap();
+    let material = WallMaterial {
+        restitution: 0.0,
+        restitution_combine: CombineRule::Max,
+        friction: 0.0,
+        friction_combine: CombineRule::Max,
+    };
+    let x = robot.state().position_m[0];
+    let front = x + robot.bumper_radius_m();
+    robot
+        .add_wall([x - 1.0, 0.0], [1.0, 0.0], &material)
+        .unwrap();
+    robot
+        .add_wall([front + 0.001, 0.0], [-1.0, 0.0], &material)
+        .unwrap();
+    robot.set_twist(&[1.0, 0.0, 0.0]);
+    let (mut behind, mut ahead) = (0.0, 0.0);
+    for _ in 0..200 {
+        robot.step().unwrap();
+        behind += robot.wall_impulse(0).normal_n_s;
+        ahead += robot.wall_impulse(1).normal_n_s;
+    }
+    assert_eq!(behind, 0.0);
+    assert!(ahead > WALL_MIN_IMPULSE_N_S, "{ahead}");
+    let third = robot.add_wall([x + 1.0, 0.0], [0.0, 1.0], &material);
+    let why = third.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(why.contains("holds 2 walls"), "{why}");
 }

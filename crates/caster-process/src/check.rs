@@ -198,7 +198,9 @@ fn twist_energy(command: &AdapterCommand, root: RootMode) -> Result<String, Stri
 }
 
 /// One free ball of mass `m`, no gravity, at speed `v` into a plastic
-/// frictionless wall: the wall's impulse summed over the hit is `m·v`.
+/// frictionless wall, a second wall behind it: the hit wall's impulse
+/// summed over the hit is `m·v`, reported second as the list of walls says,
+/// and the wall behind reports none.
 fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
     const MASS_KG: f64 = 2.0;
     const RADIUS_M: f64 = 0.1;
@@ -231,24 +233,29 @@ fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
     }));
     let mut send = |r: &Request| c.request(r, c.timeout_for(r)).map_err(text);
     send(&build)?;
+    // Two walls: one behind the ball it never reaches, then the one it
+    // hits, so the impulse must come back second (`walls[1]`).
+    let wall = |x: f64, nx: f64| WallRequest {
+        point_m: [x, 0.0],
+        normal_in_world: [nx, 0.0],
+        restitution: 0.0,
+        friction: 0.0,
+    };
     send(&Request::Wall {
-        wall: Some(WallRequest {
-            point_m: [RADIUS_M + 0.02, 0.0],
-            normal_in_world: [-1.0, 0.0],
-            restitution: 0.0,
-            friction: 0.0,
-        }),
+        walls: vec![wall(-1.0, 1.0), wall(RADIUS_M + 0.02, -1.0)],
     })?;
     send(&Request::SetVelocity {
         nu: vec![SPEED_M_PER_S, 0.0, 0.0, 0.0, 0.0, 0.0],
     })?;
-    let mut total = 0.0;
+    let (mut total, mut behind) = (0.0, 0.0);
     for _ in 0..100 {
         let reply = send(&Request::Step { n: 1 })?;
         let readings: Readings = crate::packed::readings_of(&reply, "step", 1, 0)
             .map_err(text)?
             .ok_or_else(|| "a `step` reply without readings".to_owned())?;
-        total += readings.wall.normal_n_s;
+        let normal = |k: usize| readings.walls.get(k).map_or(f64::NAN, |w| w.normal_n_s);
+        total += normal(1);
+        behind += normal(0);
     }
     c.close();
     let expected = MASS_KG * SPEED_M_PER_S;
@@ -256,7 +263,11 @@ fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
     let what = format!(
         "wall impulse {total:.6} N·s against m·v = {expected} N·s, relative gap {rel:.2e} (at most {PLASTIC_REL_TOL})"
     );
-    if rel <= PLASTIC_REL_TOL {
+    if behind != 0.0 {
+        Err(format!(
+            "the wall behind the ball, never touched, reported {behind:.6} N·s (the impulse must come back in the order of the `wall` request's list)"
+        ))
+    } else if rel <= PLASTIC_REL_TOL {
         Ok(what)
     } else {
         Err(what)
@@ -283,7 +294,7 @@ fn deterministic(command: &AdapterCommand) -> Result<String, String> {
         let mut wall_n_s = 0.0;
         for _ in 0..300 {
             r.step().map_err(|e| e.to_string())?;
-            wall_n_s += r.readings().wall.normal_n_s;
+            wall_n_s += r.wall_impulse(0).normal_n_s;
         }
         Ok((r.readings().clone(), wall_n_s))
     };

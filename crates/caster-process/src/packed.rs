@@ -9,6 +9,8 @@
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
 
+use caster_subject::MAX_WALLS;
+
 use crate::error::{ProcessError, field};
 use crate::wire::{BodyReading, ImpulseReading, Readings};
 
@@ -22,10 +24,11 @@ const PER_BODY: usize = 13;
 /// first body 3, tangential on the first body 3, their moment 3.
 const PER_IMPULSE: usize = 12;
 
-/// How many numbers packed readings of `bodies` bodies and `chains` chains hold.
+/// How many numbers packed readings of `bodies` bodies and `chains` chains
+/// hold (with [`MAX_WALLS`] wall impulses).
 #[must_use]
 pub const fn packed_len(bodies: usize, chains: usize) -> usize {
-    1 + PER_BODY * bodies + 3 * chains + 1 + PER_IMPULSE * (1 + chains)
+    1 + PER_BODY * bodies + 3 * chains + 1 + PER_IMPULSE * (MAX_WALLS + chains)
 }
 
 /// A reply's readings, packed (`readings_packed`) or not (`readings`), for
@@ -70,7 +73,9 @@ pub fn pack(r: &Readings) -> String {
     v.extend(&r.steering_rate_rad_per_s);
     v.extend(&r.wheel_rate_rad_per_s);
     v.push(r.kinetic_energy_j);
-    for i in std::iter::once(&r.wall).chain(&r.wheels) {
+    let none = ImpulseReading::default();
+    let walls = (0..MAX_WALLS).map(|k| r.walls.get(k).unwrap_or(&none));
+    for i in walls.chain(&r.wheels) {
         v.extend([i.normal_n_s, i.tangential_n_s, i.points as f64]);
         v.extend(i.normal_on_first_in_world);
         v.extend(i.tangential_on_first_in_world);
@@ -116,9 +121,12 @@ pub fn unpack(text: &str, bodies: usize, chains: usize) -> Result<Readings, Stri
     let steering_rate_rad_per_s = at.vec(chains);
     let wheel_rate_rad_per_s = at.vec(chains);
     let kinetic_energy_j = at.one();
-    let mut impulses = (0..=chains).map(|_| at.impulse());
-    let wall = impulses.next().unwrap_or(Ok(ImpulseReading::default()))?;
-    let wheels = impulses.collect::<Result<_, _>>()?;
+    let walls = (0..MAX_WALLS)
+        .map(|_| at.impulse())
+        .collect::<Result<_, _>>()?;
+    let wheels = (0..chains)
+        .map(|_| at.impulse())
+        .collect::<Result<_, _>>()?;
     Ok(Readings {
         time_s,
         bodies,
@@ -126,7 +134,7 @@ pub fn unpack(text: &str, bodies: usize, chains: usize) -> Result<Readings, Stri
         steering_rate_rad_per_s,
         wheel_rate_rad_per_s,
         kinetic_energy_j,
-        wall,
+        walls,
         wheels,
     })
 }
@@ -201,7 +209,7 @@ mod tests {
             steering_rate_rad_per_s: (0..chains).map(|_| next()).collect(),
             wheel_rate_rad_per_s: (0..chains).map(|_| next()).collect(),
             kinetic_energy_j: 1e-300,
-            wall: impulse(&mut next, 2),
+            walls: vec![impulse(&mut next, 2), impulse(&mut next, 1)],
             wheels: (0..chains).map(|k| impulse(&mut next, k)).collect(),
         }
     }
@@ -226,14 +234,14 @@ mod tests {
         let garbage = unpack("not base64!", 7, 3).err().unwrap_or_default();
         assert!(garbage.contains("not base64"), "{garbage}");
         let mut r = sample(1, 1);
-        r.wall.points = 0;
+        r.walls[0].points = 0;
         let mut numbers: Vec<f64> = STANDARD
             .decode(pack(&r))
             .unwrap_or_default()
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(std::array::from_fn(|k| c[k])))
             .collect();
-        let points_at = packed_len(1, 1) - 2 * PER_IMPULSE + 2;
+        let points_at = packed_len(1, 1) - (MAX_WALLS + 1) * PER_IMPULSE + 2;
         numbers[points_at] = 0.5;
         let bytes: Vec<u8> = numbers.iter().flat_map(|x| x.to_le_bytes()).collect();
         let half = unpack(&STANDARD.encode(bytes), 1, 1)

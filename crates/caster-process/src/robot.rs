@@ -74,7 +74,8 @@ pub struct ProcessRobot {
     phi0_rad: [f64; CHAINS],
     bumper_radius_m: f64,
     bumper: (f64, CombineRule),
-    wall: Option<([f64; 2], [f64; 2], WallMaterial)>,
+    /// The walls placed, in order: point, inward normal, material.
+    walls: Vec<([f64; 2], [f64; 2], WallMaterial)>,
     failed: Option<ProcessError>,
 }
 
@@ -113,7 +114,7 @@ impl ProcessRobot {
             phi0_rad: placement.phi_rad,
             bumper_radius_m: SimRobot::bumper_radius(params, settings, bumper_centre_in_body_m),
             bumper: (0.0, CombineRule::Max),
-            wall: None,
+            walls: Vec::new(),
             failed: None,
         };
         robot.connect().map_err(load)?;
@@ -270,35 +271,40 @@ impl ProcessRobot {
         self.bumper = (restitution, combine);
         // The bumper's coefficients reach the adapter combined into the
         // wall's: without a wall there is nothing to send.
-        if self.wall.is_some() {
+        if !self.walls.is_empty() {
             let r = self.send_wall();
             self.keep(r);
         }
     }
 
-    /// Put a wall (a half-space) through `point_m` with inward normal `normal_in_world`.
+    /// Put one more wall (a half-space) through `point_m` with inward
+    /// normal `normal_in_world`; every wall is sent again, in order.
     pub fn add_wall(
         &mut self,
         point_m: [f64; 2],
         normal_in_world: [f64; 2],
         material: &WallMaterial,
     ) {
-        self.wall = Some((point_m, normal_in_world, *material));
+        self.walls.push((point_m, normal_in_world, *material));
         let r = self.send_wall();
         self.keep(r);
     }
 
-    /// The wall with the bumper's coefficients combined into it (the
+    /// The walls with the bumper's coefficients combined into them (the
     /// bumper's friction is zero, as `caster-sim`'s).
     fn send_wall(&mut self) -> Result<(), ProcessError> {
         let (e_bumper, _) = self.bumper;
-        let wall = self.wall.map(|(point_m, normal_in_world, m)| WallRequest {
-            point_m,
-            normal_in_world,
-            restitution: m.restitution_combine.combine(e_bumper, m.restitution),
-            friction: m.friction_combine.combine(0.0, m.friction),
-        });
-        self.defer(&Request::Wall { wall })
+        let walls = self
+            .walls
+            .iter()
+            .map(|&(point_m, normal_in_world, m)| WallRequest {
+                point_m,
+                normal_in_world,
+                restitution: m.restitution_combine.combine(e_bumper, m.restitution),
+                friction: m.friction_combine.combine(0.0, m.friction),
+            })
+            .collect();
+        self.defer(&Request::Wall { walls })
     }
 
     /// Set the robot rolling with a body-frame twist: every joint rate from
@@ -350,7 +356,7 @@ impl Clone for ProcessRobot {
             phi0_rad: self.phi0_rad,
             bumper_radius_m: self.bumper_radius_m,
             bumper: self.bumper,
-            wall: self.wall,
+            walls: self.walls.clone(),
             failed,
         }
     }

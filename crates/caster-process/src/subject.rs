@@ -140,8 +140,8 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
         self.robot.add_wall(point_m, normal_in_world, material);
     }
-    fn wall_impulse(&self) -> PairImpulse {
-        self.robot.wall_impulse()
+    fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.robot.wall_impulse(wall)
     }
     fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
         self.robot.wheel_ground_impulses()

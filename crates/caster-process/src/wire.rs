@@ -10,7 +10,7 @@ use caster_sim::{PairImpulse, RootMode};
 use serde::{Deserialize, Serialize};
 
 /// The protocol version this harness speaks; `hello` must answer it.
-pub const PROTOCOL_VERSION: u32 = 2;
+pub const PROTOCOL_VERSION: u32 = 3;
 
 /// A request, without its id (the [`crate::Connection`] numbers them).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -48,10 +48,12 @@ pub enum Request {
         /// Time step (s).
         dt_s: f64,
     },
-    /// Place, move or remove (`None`) the wall.
+    /// Place, move or remove the walls: the list replaces every wall
+    /// (empty: none), at most [`caster_subject::MAX_WALLS`] of them; the
+    /// readings' `walls` follow its order (since version 3).
     Wall {
-        /// The wall, or none.
-        wall: Option<WallRequest>,
+        /// The walls, in order.
+        walls: Vec<WallRequest>,
     },
     /// Apply an impulse to the platform during the next step.
     Push {
@@ -239,8 +241,10 @@ pub struct Readings {
     pub wheel_rate_rad_per_s: Vec<f64>,
     /// Kinetic energy of every body, from the engine's own masses (J).
     pub kinetic_energy_j: f64,
-    /// The last step's bumper–wall impulse.
-    pub wall: ImpulseReading,
+    /// The last step's bumper–wall impulses, one per wall of the last
+    /// `wall` request in its order, [`caster_subject::MAX_WALLS`] of them
+    /// (zero for a wall not placed; since version 3).
+    pub walls: Vec<ImpulseReading>,
     /// The last step's wheel–ground impulses, wheel by wheel.
     pub wheels: Vec<ImpulseReading>,
 }

@@ -147,28 +147,27 @@ impl UrdfRobot {
         }
     }
 
-    /// Add the fixed wall the bumper hits (as `caster_sim::SimRobot::add_wall`).
+    /// Add one more fixed wall the bumper hits (as `caster_sim::SimRobot::add_wall`).
     pub fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], wall: &WallMaterial) {
         let n = v3(normal_in_world[0], normal_in_world[1], 0.0).normalize();
         let half_thickness: Real = 0.5;
         let centre = v3(point_m[0], point_m[1], 1.0) - n * half_thickness;
         let rotation = Rotation::from_rotation_z(n.y.atan2(n.x));
-        self.wall = Some(
-            self.world.insert_collider(
-                ColliderBuilder::cuboid(half_thickness, 50.0, 1.0)
-                    .position(Pose::from_parts(centre, rotation))
-                    .friction(wall.friction as Real)
-                    .friction_combine_rule(combine(wall.friction_combine))
-                    .restitution(wall.restitution as Real)
-                    .restitution_combine_rule(combine(wall.restitution_combine))
-                    .collision_groups(InteractionGroups::new(
-                        WALL_GROUP,
-                        BUMPER_GROUP,
-                        InteractionTestMode::And,
-                    )),
-                None,
-            ),
+        let wall = self.world.insert_collider(
+            ColliderBuilder::cuboid(half_thickness, 50.0, 1.0)
+                .position(Pose::from_parts(centre, rotation))
+                .friction(wall.friction as Real)
+                .friction_combine_rule(combine(wall.friction_combine))
+                .restitution(wall.restitution as Real)
+                .restitution_combine_rule(combine(wall.restitution_combine))
+                .collision_groups(InteractionGroups::new(
+                    WALL_GROUP,
+                    BUMPER_GROUP,
+                    InteractionTestMode::And,
+                )),
+            None,
         );
+        self.walls.push(wall);
     }
 
     /// Set the bumper's restitution and combine rule.

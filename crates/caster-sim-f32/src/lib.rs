@@ -94,8 +94,8 @@ pub struct UrdfRobot {
     ground: ColliderHandle,
     /// The wheels' colliders.
     wheel_colliders: [ColliderHandle; CHAINS],
-    /// The wall collider, once added.
-    wall: Option<ColliderHandle>,
+    /// The wall colliders, in the order added.
+    walls: Vec<ColliderHandle>,
     bumper_radius_m: f64,
     bumper_centre_in_body_m: [f64; 2],
     phi0_rad: [f64; CHAINS],
@@ -167,7 +167,7 @@ impl UrdfRobot {
             bumper: loaded.bumper.clone(),
             ground,
             wheel_colliders: loaded.wheel_colliders,
-            wall: None,
+            walls: Vec::new(),
             bumper_radius_m: caster_sim::SimRobot::bumper_radius(
                 params,
                 settings,
@@ -380,7 +380,7 @@ impl Clone for UrdfRobot {
             bumper: self.bumper.clone(),
             ground: self.ground,
             wheel_colliders: self.wheel_colliders,
-            wall: self.wall,
+            walls: self.walls.clone(),
             bumper_radius_m: self.bumper_radius_m,
             bumper_centre_in_body_m: self.bumper_centre_in_body_m,
             phi0_rad: self.phi0_rad,

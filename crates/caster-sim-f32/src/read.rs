@@ -170,16 +170,19 @@ impl UrdfRobot {
         })
     }
 
-    /// The step's impulses between the bumper (all its parts) and the wall
-    /// (zero before the wall exists or without contact).
+    /// The step's impulses between the bumper (all its parts) and wall
+    /// `wall` (0, 1, … in the order added; zero before it exists or
+    /// without contact).
     #[must_use]
-    pub fn wall_impulse(&self) -> PairImpulse {
-        self.wall.map_or_else(PairImpulse::default, |wall| {
-            self.bumper
-                .iter()
-                .map(|part| self.pair_impulse(*part, wall))
-                .sum()
-        })
+    pub fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.walls
+            .get(wall)
+            .map_or_else(PairImpulse::default, |&wall| {
+                self.bumper
+                    .iter()
+                    .map(|part| self.pair_impulse(*part, wall))
+                    .sum()
+            })
     }
 
     /// The step's impulses between each wheel and the ground.

@@ -10,7 +10,7 @@ use caster_subject::{
 use crate::UrdfRobot;
 
 /// The robot exported as URDF and loaded by `rapier3d-urdf` into Rapier's
-/// f32 build as a multibody (`caster-sim-f32`), with the wall it hits.
+/// f32 build as a multibody (`caster-sim-f32`), with the walls it hits.
 #[derive(Debug, Clone)]
 pub struct RapierUrdfF32 {
     robot: UrdfRobot,
@@ -82,8 +82,8 @@ impl Subject for RapierUrdfF32 {
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial) {
         self.robot.add_wall(point_m, normal_in_world, material);
     }
-    fn wall_impulse(&self) -> PairImpulse {
-        self.robot.wall_impulse()
+    fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.robot.wall_impulse(wall)
     }
     fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
         self.robot.wheel_ground_impulses()

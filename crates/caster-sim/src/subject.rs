@@ -26,7 +26,7 @@ impl SettingsRecord for EngineRecord {
 }
 
 /// A Rapier subject: the robot with the joints of its
-/// formulation, and the wall it hits. Both Rapier subjects are this macro:
+/// formulation, and the walls it hits. Both Rapier subjects are this macro:
 /// the same bodies, colliders and reads, only [`Joints`] differs.
 macro_rules! rapier_subject {
     ($(#[$doc:meta])* $name:ident, $label:literal, $joints:expr, $judged:expr, $because:expr) => {
@@ -34,7 +34,7 @@ macro_rules! rapier_subject {
         #[derive(Debug, Clone)]
         pub struct $name {
             robot: SimRobot,
-            wall: Option<ColliderHandle>,
+            walls: Vec<ColliderHandle>,
         }
 
         impl $name {
@@ -70,7 +70,10 @@ macro_rules! rapier_subject {
                     spec.bumper_offset_m,
                     $joints,
                 )?;
-                Ok(Self { robot, wall: None })
+                Ok(Self {
+                    robot,
+                    walls: Vec::new(),
+                })
             }
             fn step(&mut self) -> Result<(), SimError> {
                 self.robot.step()
@@ -108,12 +111,15 @@ macro_rules! rapier_subject {
                 normal_in_world: [f64; 2],
                 material: &WallMaterial,
             ) {
-                self.wall = Some(self.robot.add_wall(point_m, normal_in_world, material));
+                let wall = self.robot.add_wall(point_m, normal_in_world, material);
+                self.walls.push(wall);
             }
-            fn wall_impulse(&self) -> PairImpulse {
-                self.wall.map_or_else(PairImpulse::default, |wall| {
-                    self.robot.pair_impulse(self.robot.bumper, wall)
-                })
+            fn wall_impulse(&self, wall: usize) -> PairImpulse {
+                self.walls
+                    .get(wall)
+                    .map_or_else(PairImpulse::default, |&wall| {
+                        self.robot.pair_impulse(self.robot.bumper, wall)
+                    })
             }
             fn wheel_ground_impulses(&self) -> [PairImpulse; 3] {
                 self.robot

@@ -31,7 +31,8 @@ pub use state::{
     SimError, SimState, StateReads, WallMaterial,
 };
 pub use subject::{
-    BuildSpec, DrawnSubject, EngineBounce, EngineReport, SettingsRecord, Subject, SubjectFacts,
+    BuildSpec, DrawnSubject, EngineBounce, EngineReport, MAX_WALLS, SettingsRecord, Subject,
+    SubjectFacts,
 };
 
 /// The pose type every subject draws with (glam `DPose3`, parry's).

@@ -17,6 +17,10 @@ use crate::mujoco::MujocoSettings;
 use crate::settings::{CombineRule, EngineSettings, RootMode, WheelShape};
 use crate::state::{PairImpulse, Placement, RestRecord, SimError, SimState, WallMaterial};
 
+/// The most walls a scene puts up: two (a corner, or two parallel walls
+/// for repeated impacts). Every subject holds this many.
+pub const MAX_WALLS: usize = 2;
+
 /// What a subject needs to be built: the robot, its pose and steering, the
 /// bumper's offset from `C`, and the engine settings in force while it comes to rest.
 #[derive(Debug, Clone, Copy)]
@@ -101,10 +105,15 @@ pub trait Subject: Clone + Send + Sync + Sized {
     fn bumper_radius_m(&self) -> f64;
     /// The bumper's restitution and how it combines with the wall's.
     fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule);
-    /// Put a wall (a half-space) through `point_m` with inward normal `normal_in_world`.
+    /// Put one more wall (a half-space) through `point_m` with inward
+    /// normal `normal_in_world`. Walls are numbered from 0 in the order
+    /// they are added; a scene adds at most [`MAX_WALLS`] (a corner, or two
+    /// parallel walls), and a subject that holds fewer refuses more at its
+    /// next step with [`SimError`].
     fn add_wall(&mut self, point_m: [f64; 2], normal_in_world: [f64; 2], material: &WallMaterial);
-    /// The impulse between bumper and wall in the last step (zero without a wall).
-    fn wall_impulse(&self) -> PairImpulse;
+    /// The impulse between the bumper and wall `wall` (0, 1, … in the
+    /// order added) in the last step (zero for a wall not added).
+    fn wall_impulse(&self, wall: usize) -> PairImpulse;
     /// The last step's impulses between each wheel and the ground (the
     /// impact's residuals read them, normal and tangential).
     fn wheel_ground_impulses(&self) -> [PairImpulse; 3];

@@ -297,6 +297,8 @@ impl SweepPlan {
             mujoco: Default::default(),
             tolerances: s.tolerances,
             run: s.run,
+            repeat: None,
+            corner: None,
         }
     }
 

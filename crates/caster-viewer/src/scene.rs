@@ -97,24 +97,7 @@ impl SceneRecorder {
             &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.005]], [[0.5, 0.5, 0.005]])
                 .with_colors([rerun::Color::from_rgb(90, 90, 90)]),
         )?;
-        let [nx, ny] = wall.normal_in_world;
-        let angle = f(ny.atan2(nx));
-        rec.log_static(
-            "world/wall",
-            &rerun::Boxes3D::from_centers_and_half_sizes(
-                [[
-                    f(wall.point_m[0] - nx * 0.01),
-                    f(wall.point_m[1] - ny * 0.01),
-                    0.15,
-                ]],
-                [[0.01, 0.4, 0.15]],
-            )
-            .with_rotation_axis_angles([rerun::RotationAxisAngle::new(
-                [0.0, 0.0, 1.0],
-                rerun::Angle::from_radians(angle),
-            )])
-            .with_colors([rerun::Color::from_unmultiplied_rgba(200, 120, 60, 160)]),
-        )?;
+        log_wall(rec, "world/wall", wall)?;
         rec.log_static(
             "world/robot/platform/body",
             &rerun::Cylinders3D::from_lengths_and_radii([0.01], [f(p.platform_radius_m)])
@@ -352,6 +335,11 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
         self.keep(r);
     }
 
+    fn second_wall(&mut self, _robot: &S, wall: &WallGeometry) {
+        let r = log_wall(self.rec.stream(), "world/wall_2", wall);
+        self.keep(r.map_err(ViewerError::from));
+    }
+
     fn step(&mut self, robot: &S, step: &StepRecord) {
         let r = self.log_step(robot, step);
         self.keep(r);
@@ -370,4 +358,31 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
     fn extra_time_s(&self) -> f64 {
         self.extra_time_s
     }
+}
+
+/// A wall as a thin box behind its plane, turned to its normal.
+fn log_wall(
+    rec: &rerun::RecordingStream,
+    path: &str,
+    wall: &WallGeometry,
+) -> Result<(), rerun::RecordingStreamError> {
+    let f = |x: f64| x as f32;
+    let [nx, ny] = wall.normal_in_world;
+    let angle = f(ny.atan2(nx));
+    rec.log_static(
+        path,
+        &rerun::Boxes3D::from_centers_and_half_sizes(
+            [[
+                f(wall.point_m[0] - nx * 0.01),
+                f(wall.point_m[1] - ny * 0.01),
+                0.15,
+            ]],
+            [[0.01, 0.4, 0.15]],
+        )
+        .with_rotation_axis_angles([rerun::RotationAxisAngle::new(
+            [0.0, 0.0, 1.0],
+            rerun::Angle::from_radians(angle),
+        )])
+        .with_colors([rerun::Color::from_unmultiplied_rgba(200, 120, 60, 160)]),
+    )
 }

@@ -109,7 +109,9 @@ fn step_impulse(
     let dt = o.now.state.time_s - start.time_s;
     let [nx, ny] = setting.normal_in_world;
     let q_wall = setting.contact(start).point_in_body;
-    let mut wall = Wrench::of(&o.wall);
+    // Every wall's wrench: a second wall touched in the same step (the
+    // bumper is rigid on the platform) acts through the same Jacobian.
+    let mut wall = Wrench::of(&[o.wall, o.other_walls].into_iter().sum());
     // The harness's push acts at the bumper's contact point, along the normal.
     let push = Vector3::new(nx, ny, 0.0) * step.push_n_s;
     wall.impulse += push;

@@ -3,8 +3,11 @@
 //! holds expected numbers (those are computed). Format: `docs/scenes.md`.
 
 pub mod budget;
+pub mod corner;
 mod limits;
 mod located;
+pub mod repeat;
+mod second_wall;
 mod values;
 
 use std::path::Path;
@@ -16,8 +19,10 @@ use caster_subject::MujocoSettings;
 use caster_subject::bumper::{Bumper, TouchError, WallTouch};
 use serde::{Deserialize, Serialize};
 
+pub use corner::Corner;
 pub use limits::{DEFAULT_SETTLE_DT_S, DEFAULT_SETTLE_S, RunLimits, Start};
 pub use located::{SceneError, error_at, parse_located};
+pub use repeat::Repeat;
 pub use values::{
     finite, finite2, finite3, incidence, nonnegative, optional_nonnegative, optional_positive,
     positive, unit_interval,
@@ -233,6 +238,13 @@ pub struct Scene {
     /// Time limits.
     #[serde(default)]
     pub run: RunLimits,
+    /// A second wall, parallel, behind the robot: repeated impacts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repeat: Option<Repeat>,
+    /// A second wall meeting the first at a corner: two contacts at once
+    /// or nearly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corner: Option<Corner>,
 }
 
 /// The `[robot]` and `[engine]` tables checked by their own types, an error
@@ -323,7 +335,21 @@ impl Scene {
             _ => {}
         }
         scene.check_bumper(text, origin)?;
+        scene.check_repeat(text, origin)?;
+        scene.check_corner(text, origin)?;
         Ok(scene)
+    }
+
+    /// A corner's second wall normal (from the wall into the robot), body frame.
+    #[must_use]
+    pub fn second_normal_in_body(&self, corner: Corner) -> [f64; 2] {
+        rotate(corner.angle_deg.to_radians(), self.normal_in_body())
+    }
+
+    /// Impacts the scene judges: one, or `repeat.impacts`.
+    #[must_use]
+    pub fn impacts(&self) -> usize {
+        self.repeat.map_or(1, |r| r.impacts)
     }
 
     /// The bumper fits the robot and meets the wall at one point.

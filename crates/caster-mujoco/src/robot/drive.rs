@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 
 use super::{MUJOCO_REST_SETTLE_S, MujocoRobot, WALL_HALF_SIZE_M, Wall};
 use crate::MujocoRecord;
+use caster_subject::MAX_WALLS;
 
 impl MujocoRobot {
     /// One engine step: `mj_step2` (forces, constraint solve, integration),
@@ -166,7 +167,7 @@ impl MujocoRobot {
         self.push_pending = true;
     }
 
-    /// Place the wall the bumper hits: a box whose face passes through
+    /// Place one more wall the bumper hits (at most [`MAX_WALLS`]): a box whose face passes through
     /// `point_m` with inward normal `normal_in_world` (as
     /// `caster_sim::SimRobot::add_wall`), its friction and restitution the
     /// material's.
@@ -179,11 +180,16 @@ impl MujocoRobot {
         normal_in_world: [f64; 2],
         wall: &WallMaterial,
     ) -> Result<(), SimError> {
+        if self.walls.len() == MAX_WALLS {
+            return Err(SimError::Load(format!(
+                "the mujoco subject holds {MAX_WALLS} walls (parked geoms in its model): a wall more was added"
+            )));
+        }
         let [nx, ny] = normal_in_world;
         let len = nx.hypot(ny);
         let (nx, ny) = (nx / len, ny / len);
         let h = WALL_HALF_SIZE_M[0];
-        self.wall = Some(Wall {
+        self.walls.push(Wall {
             centre_m: [point_m[0] - nx * h, point_m[1] - ny * h, 1.0],
             yaw_rad: ny.atan2(nx),
             friction: wall.friction,
@@ -213,10 +219,10 @@ impl MujocoRobot {
     pub fn engine_record(&self) -> MujocoRecord {
         let model = self.data.model();
         let opt = model.opt();
-        let g = self.ids.wall_geom;
+        let g = self.ids.wall_geoms[0];
         MujocoRecord {
             mujoco: mujoco_rs::mujoco_version().to_owned(),
-            loaded_from: "the exported MJCF (caster export mjcf) and a wall geom, compiled by mj_loadXML through mujoco-rs 7.0.0",
+            loaded_from: "the exported MJCF (caster export mjcf) and two parked wall geoms, compiled by mj_loadXML through mujoco-rs 7.0.0",
             dt_s: opt.timestep,
             root: self.settings.root,
             wheel_shape: self.settings.wheel_shape,

@@ -52,7 +52,7 @@ pub fn head_on_bounce(steps: f64, e: f64) -> Result<(f64, usize), SimError> {
     let mut in_contact = 0;
     for _ in 0..4000 {
         robot.step()?;
-        if robot.wall_impulse().normal_n_s > 0.0 {
+        if robot.wall_impulse(0).normal_n_s > 0.0 {
             in_contact += 1;
         } else if in_contact > 0 {
             break;

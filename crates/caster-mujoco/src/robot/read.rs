@@ -128,10 +128,11 @@ impl MujocoRobot {
         })
     }
 
-    /// The last step's impulses between the bumper and the wall.
+    /// The last step's impulses between the bumper and wall `wall` (0, 1
+    /// in the order added; zero for a wall not added).
     #[must_use]
-    pub fn wall_impulse(&self) -> PairImpulse {
-        self.last.wall
+    pub fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.last.walls.get(wall).copied().unwrap_or_default()
     }
 
     /// The last step's impulses between each wheel and the ground.
@@ -151,7 +152,7 @@ impl MujocoRobot {
                 continue;
             };
             let acc = match pair {
-                Pair::Wall => &mut out.wall,
+                Pair::Wall(k) => &mut out.walls[k],
                 Pair::Wheel(i) => &mut out.wheels[i],
             };
             add_contact(
@@ -169,8 +170,8 @@ impl MujocoRobot {
 /// A contact pair the subject reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Pair {
-    /// Bumper and wall.
-    Wall,
+    /// Bumper and wall `k`.
+    Wall(usize),
     /// Wheel `i` and the ground.
     Wheel(usize),
 }
@@ -191,12 +192,10 @@ impl MujocoRobot {
                 None
             }
         };
-        if let Some(s) = self
-            .bumper_geoms
-            .iter()
-            .find_map(|&part| sign(part, ids.wall_geom))
-        {
-            return Some((Pair::Wall, s));
+        for (k, &wall) in ids.wall_geoms.iter().enumerate() {
+            if let Some(s) = self.bumper_geoms.iter().find_map(|&part| sign(part, wall)) {
+                return Some((Pair::Wall(k), s));
+            }
         }
         (0..CHAINS)
             .find_map(|i| sign(ids.wheel_geoms[i], ids.ground_geom).map(|s| (Pair::Wheel(i), s)))

@@ -21,7 +21,7 @@ impl ProcessRobot {
         }
         self.hello = conn.hello().clone();
         *self.conn.get_mut().unwrap_or_else(PoisonError::into_inner) = Some(conn);
-        if self.wall.is_some() {
+        if !self.walls.is_empty() {
             self.send_wall()?;
         }
         Ok(())

@@ -101,10 +101,14 @@ impl ProcessRobot {
         })
     }
 
-    /// The last step's impulses between the bumper and the wall.
+    /// The last step's impulses between the bumper and wall `wall` (0, 1
+    /// in the order added; zero for a wall not added).
     #[must_use]
-    pub fn wall_impulse(&self) -> PairImpulse {
-        self.readings.wall.into()
+    pub fn wall_impulse(&self, wall: usize) -> PairImpulse {
+        self.readings
+            .walls
+            .get(wall)
+            .map_or_else(PairImpulse::default, |&w| w.into())
     }
 
     /// The last step's impulses between each wheel and the ground.

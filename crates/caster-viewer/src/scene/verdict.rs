@@ -114,6 +114,53 @@ impl SceneRecorder {
             self.rec
                 .text("log/residuals", &text, res.broken().is_empty())?;
         }
+        if let Some(c) = &r.corner {
+            let exact = c.exact.as_ref().map_or_else(
+                || "no exact model (a bounce: the offset sweep shows the spread)".to_owned(),
+                |e| {
+                    format!(
+                        "exact two-contact model ({:.4}, {:.4}) N·s, twist error {:.3} %",
+                        e.impulses_n_s[0],
+                        e.impulses_n_s[1],
+                        100.0 * e.twist_rel_error
+                    )
+                },
+            );
+            let text = format!(
+                "{} corner: walls {:.1}° apart in normal, offset {} steps; simulated ({:.4}, {:.4}) N·s; {exact}",
+                r.scene,
+                c.angle_deg,
+                c.offset_steps,
+                c.wall_impulses_n_s[0],
+                c.wall_impulses_n_s[1]
+            );
+            self.rec.text("log/corner", &text, c.failures.is_empty())?;
+        }
+        for l in &r.later_impacts {
+            let rows: Vec<String> = l.residuals.rows().iter().map(|row| row.phrase()).collect();
+            let reference = l.reference.as_ref().map_or_else(
+                || "no reference".to_owned(),
+                |j| format!("reference {:.4} N·s ({})", j.impulse_n_s, j.impulse_model),
+            );
+            let text = format!(
+                "{} impact {} (wall {}) at t = {:.4} s: {}; {reference}, simulated {:.4} N·s ({:+.3} %), twist error {:.3} %{}; residuals: {}",
+                r.scene,
+                l.impact,
+                l.wall,
+                l.time_before_s,
+                if l.passed { "pass" } else { "FAIL" },
+                l.sim.impulse_n_s,
+                100.0 * l.reference_rel_error,
+                100.0 * l.twist_rel_error,
+                if l.failures.is_empty() {
+                    String::new()
+                } else {
+                    format!("; failures: {}", l.failures.join("; "))
+                },
+                rows.join(", ")
+            );
+            self.rec.text("log/impacts", &text, l.passed)?;
+        }
         Ok(())
     }
 }

@@ -14,47 +14,26 @@
 //! see every step and the report, and a recording never changes a verdict:
 //! the report is complete before any extra recorded step.
 
-use caster_model::WallContact;
 use caster_model::planar::rotate;
-use caster_subject::{CombineRule, RootMode, WallMaterial};
-use nalgebra::{Vector2, Vector3};
+use caster_subject::{MAX_WALLS, PairImpulse};
 
-use crate::consistency::{self, ContactStep, ImpactLog, ImpactSetting};
+use crate::assess::{ImpactInput, assess, assess_corner, wall_contact};
+use crate::consistency::ContactStep;
 use crate::episode::{Action, Episode, Impact, Observation, Rules, Snapshot};
 use crate::error::ENERGY_GROWTH_LIMIT;
 use crate::error::RunError;
-use crate::judge::judge;
-use crate::predict::{compare, compression_vs_relaxed, contact_normal_velocity, measure, predict};
-use crate::report::{JudgedBy, Phase, Prediction, SceneReport, StepRecord, WallGeometry};
+use crate::judge::arrives_rolling;
+use crate::predict::{compression_vs_relaxed, contact_normal_velocity};
+use crate::report::{
+    JudgedBy, LaterImpact, Phase, Prediction, SceneReport, StepRecord, WallGeometry,
+};
 use crate::rest::{RestCache, RestSpec};
 use crate::scene::budget::Work;
-use crate::scene::{RestitutionMode, Scene};
-use crate::spatial::predict_spatial;
-use caster_subject::Bumper;
+use crate::scene::{Repeat, Scene};
 use caster_subject::steps::{steps_in, steps_within};
 use caster_subject::{Subject, SubjectFacts};
 
-/// What happens in a scene, step by step: for recordings (the viewer crate
-/// implements it; the harness knows nothing of any viewer).
-pub trait SceneObserver<S> {
-    /// Called once the robot is built and the wall is known, before rolling.
-    fn setup(&mut self, _robot: &S, _scene: &Scene, _wall: &WallGeometry) {}
-    /// Called after every engine step.
-    fn step(&mut self, _robot: &S, _step: &StepRecord) {}
-    /// Called with the final report, before any extra steps.
-    fn finish(&mut self, _robot: &S, _report: &SceneReport) {}
-    /// Simulated time to keep stepping after the impact, for the recording
-    /// only (the report is computed at the impact's end) (s).
-    fn extra_time_s(&self) -> f64 {
-        0.0
-    }
-}
-
-/// An observer that observes nothing.
-#[derive(Debug, Default)]
-pub struct NoObserver;
-
-impl<S> SceneObserver<S> for NoObserver {}
+pub use crate::observer::{NoObserver, SceneObserver};
 
 /// One scene on any [`Subject`], telling `observer` about every step.
 /// Never panics on a bad simulation: a divergence, energy growth or a
@@ -119,16 +98,38 @@ fn snapshot<S: Subject>(robot: &S) -> Snapshot {
     }
 }
 
+/// The fastest wheel slip of a step (m/s).
+fn worst_slip(o: &Observation) -> f64 {
+    o.wheel_slip_m_per_s
+        .iter()
+        .map(|s| s[0].hypot(s[1]))
+        .fold(0.0, f64::max)
+}
+
 /// The wall normal in the body frame at heading `heading_rad`.
 fn normal_in_body(heading_rad: f64, normal_in_world: [f64; 2]) -> [f64; 2] {
     rotate(-heading_rad, normal_in_world)
 }
+
+mod walls;
 
 /// A scene from its robot at rest on.
 struct Run<'a, S: Subject> {
     scene: &'a Scene,
     robot: S,
     step_index: u64,
+    /// Steps since the robot was set rolling (bounded by `run.time_limit_s`).
+    rolling_steps: u64,
+    /// A corner's second wall: its impulse joins the first's in one impact.
+    corner_wall: Option<WallGeometry>,
+    /// Each wall's normal impulse over the impact, summed (a corner's; N·s).
+    wall_impulses_n_s: [f64; MAX_WALLS],
+    /// The worst wheel slip in the last approach step of the latest impact
+    /// (the state before it; m/s).
+    slip_before_m_per_s: f64,
+    /// Kinetic energy when set rolling (J): nothing in a scene adds energy,
+    /// so no later state may hold more (every impact is checked against it).
+    rolling_j: f64,
     observer: &'a mut dyn SceneObserver<S>,
 }
 
@@ -143,106 +144,137 @@ impl<'a, S: Subject> Run<'a, S> {
             scene,
             robot,
             step_index,
+            rolling_steps: 0,
+            rolling_j: 0.0,
+            slip_before_m_per_s: 0.0,
+            corner_wall: None,
+            wall_impulses_n_s: [0.0; MAX_WALLS],
             observer,
         }
     }
 
-    /// Wall, approach, impact, judgement, extra recorded steps.
+    /// Walls, approach, impacts, judgement, extra recorded steps.
     fn finish(mut self, mut report: SceneReport) -> SceneReport {
-        let wall = match self.place_wall(&mut report) {
-            Ok(wall) => wall,
+        let walls = match self.place_walls(&mut report) {
+            Ok(walls) => walls,
             Err(why) => return report.failed(why),
         };
-        let report = match self.impact(&wall) {
-            Ok((impact, steps)) => self.evaluate(report, &wall, &impact, &steps),
-            Err(why) => return report.failed(why),
-        };
+        let report = self.impacts(report, &walls);
         self.observer.finish(&self.robot, &report);
         self.extra_steps();
         report
     }
 
-    /// The engine's restitution in force: the scene's in engine mode, else 0.
-    fn engine_restitution(&self) -> f64 {
-        if self.scene.mode() == RestitutionMode::Engine {
-            self.scene.wall.restitution
-        } else {
-            0.0
-        }
-    }
-
-    /// Switch to the impact step, put the wall `gap_steps` steps of travel
-    /// ahead of the bumper, and set the robot rolling.
-    fn place_wall(&mut self, report: &mut SceneReport) -> Result<WallGeometry, RunError> {
+    /// The first impact, then each later one of a repeated-impact scene,
+    /// each assessed from the state measured just before it.
+    fn impacts(&mut self, report: SceneReport, walls: &[WallGeometry]) -> SceneReport {
         let scene = self.scene;
-        let offset = scene.wall.bumper_offset_m;
-        let normal = report.normal_in_body;
-        let bumper = Bumper::new(&scene.robot, &scene.engine, offset)
-            .map_err(|e| RunError::Bumper(e.into()))?;
-        let touch = bumper
-            .wall_touch(normal)
-            .map_err(|e| RunError::Bumper(e.into()))?;
-        let contact_in_body = touch.point_in_body_m;
-        report.contact_in_body_m = contact_in_body;
-        let engine_e = self.engine_restitution();
-        self.robot
-            .set_bumper_restitution(engine_e, CombineRule::Max);
-        self.robot
-            .set_dt(scene.engine.dt_s)
-            .map_err(RunError::ImpactStep)?;
-        report.engine = Some(self.robot.engine_record());
-        let state = self.robot.state();
-        let n_world = rotate(state.heading_rad, normal);
-        let b = rotate(state.heading_rad, offset);
-        let bumper_world = [state.position_m[0] + b[0], state.position_m[1] + b[1]];
-        let gap = scene.wall.gap_steps * self.approach_normal_speed(normal) * scene.engine.dt_s;
-        // `gap` behind the contact point along the normal: the bumper's
-        // reach from its centre (its radius for the ball) plus the gap.
-        let point_m = [
-            bumper_world[0] - n_world[0] * (touch.reach_m + gap),
-            bumper_world[1] - n_world[1] * (touch.reach_m + gap),
-        ];
-        let material = WallMaterial {
-            restitution: engine_e,
-            restitution_combine: CombineRule::Max,
-            friction: scene.wall.friction,
-            friction_combine: CombineRule::Max,
-        };
-        self.robot.add_wall(point_m, n_world, &material);
-        let wall = WallGeometry {
-            point_m,
-            normal_in_world: n_world,
-            contact_in_body_m: contact_in_body,
-            bumper,
-        };
-        self.observer.setup(&self.robot, scene, &wall);
-        self.robot.set_twist(&scene.twist_in_body());
-        Ok(wall)
-    }
-
-    /// `|v_n|` of the approach twist at the contact along `normal` (m/s).
-    fn approach_normal_speed(&self, normal: [f64; 2]) -> f64 {
-        let travel = self.scene.travel_in_body();
-        let speed = self.scene.approach.speed_m_per_s;
-        (speed * (travel[0] * normal[0] + travel[1] * normal[1])).abs()
-    }
-
-    /// Step until the episode is done or the time limit runs out; the
-    /// impact and its steps (after the state before it).
-    fn impact(&mut self, wall: &WallGeometry) -> Result<(Impact, Vec<ContactStep>), RunError> {
-        let scene = self.scene;
+        let first = &walls[0];
         let rules = Rules {
             mode: scene.mode(),
             restitution: scene.wall.restitution,
             approach_normal_speed_m_per_s: self.approach_normal_speed(scene.normal_in_body()),
+            until_separated: scene.corner.is_some(),
         };
-        let start_j = self.robot.kinetic_energy_j();
+        let mut report = match self.impact(&mut first.clone(), false, &rules) {
+            Ok((impact, steps)) => {
+                let report = self.evaluate(report, first, &impact, &steps);
+                match (scene.corner, self.corner_wall) {
+                    (Some(corner), Some(second)) => {
+                        let sums = self.wall_impulses_n_s;
+                        let walls = [first, &second];
+                        report.judge_corner(assess_corner(scene, corner, walls, &impact, sums))
+                    }
+                    _ => report,
+                }
+            }
+            Err(why) => return report.failed(why),
+        };
+        for k in 1..scene.impacts() {
+            let wall = walls[Repeat::wall_of(k)];
+            let name = format!("impact {} (wall {})", k + 1, wall.index + 1);
+            match self.later_impact(k + 1, wall) {
+                Ok(later) => report.push_later(later),
+                Err(why) => return report.failed(format!("{name}: {why}")),
+            }
+        }
+        report
+    }
+
+    /// Impact `number` (2, 3, …), at `wall`, from the robot as the last one
+    /// left it: the contact point followed while the robot turns on its way.
+    fn later_impact(&mut self, number: usize, wall: WallGeometry) -> Result<LaterImpact, RunError> {
+        let mut wall = self.wall_now(&wall);
+        let now = self.robot.state();
+        let rules = Rules {
+            mode: self.scene.mode(),
+            restitution: self.scene.wall.restitution,
+            approach_normal_speed_m_per_s: self.normal_velocity(&wall, &now).abs(),
+            until_separated: false,
+        };
+        let (impact, steps) = self.impact(&mut wall, true, &rules)?;
+        let wall = &wall;
+        let slip_before_m_per_s = self.slip_before_m_per_s;
+        let pre_vn = self.normal_velocity(wall, &impact.pre.state);
+        // Both exact references start from rolling: a robot that arrives
+        // sliding is judged by this impact's residuals.
+        let judged_by = match JudgedBy::of(self.scene) {
+            JudgedBy::Reference if arrives_rolling(slip_before_m_per_s, pre_vn) => {
+                JudgedBy::Reference
+            }
+            _ => JudgedBy::Residuals,
+        };
+        let a = assess(&self.input(wall, &impact, &steps, judged_by))?;
+        let pre = &impact.pre.state;
+        let twist_rel_error = a.errors.twist_rel;
+        Ok(LaterImpact {
+            impact: number,
+            wall: wall.index + 1,
+            time_before_s: pre.time_s,
+            slip_before_m_per_s,
+            judged_by,
+            normal_in_body: normal_in_body(pre.heading_rad, wall.normal_in_world),
+            passed: a.failures.is_empty(),
+            reference_rel_error: a.reference.map_or(a.errors.impulse_rel, |r| {
+                r.impulse_rel_error(a.measured.impulse_n_s)
+            }),
+            twist_rel_error,
+            analytic: Prediction::from(&a.predicted.exact),
+            spatial: a.predicted.spatial,
+            sim: a.measured,
+            reference: a.reference,
+            residuals: a.residuals,
+            failures: a.failures,
+        })
+    }
+
+    /// Step until the episode is done or the scene's time limit runs out;
+    /// the impact and its steps (after the state before it). With `follow`,
+    /// the wall's contact point on the bumper is found again before every
+    /// step of the approach, so that it is the one at the heading of the
+    /// state before the impact (a later impact's robot may be turning).
+    fn impact(
+        &mut self,
+        wall: &mut WallGeometry,
+        follow: bool,
+        rules: &Rules,
+    ) -> Result<(Impact, Vec<ContactStep>), RunError> {
+        let scene = self.scene;
+        let start_j = self.rolling_j;
         let mut episode = Episode::start(snapshot(&self.robot));
         let mut steps = Vec::new();
-        for _ in 0..steps_within(scene.run.time_limit_s, scene.engine.dt_s) {
+        let limit = steps_within(scene.run.time_limit_s, scene.engine.dt_s);
+        while self.rolling_steps < limit {
+            self.rolling_steps += 1;
+            if follow && matches!(episode, Episode::Approaching { .. }) {
+                *wall = self.wall_now(wall);
+            }
             let push_n_s = episode.push_in_flight_n_s();
             self.robot.step().map_err(RunError::Step)?;
             let o = self.observe(wall);
+            for (k, sum) in self.wall_impulses_n_s.iter_mut().enumerate() {
+                *sum += self.robot.wall_impulse(k).normal_n_s;
+            }
             if let Some(reading) = o.non_finite() {
                 return Err(RunError::NonFinite {
                     reading,
@@ -254,6 +286,7 @@ impl<'a, S: Subject> Run<'a, S> {
                 return Err(RunError::EnergyGrowth { start_j, now_j });
             }
             let phase = if episode.is_approach(o.wall.normal_n_s) {
+                self.slip_before_m_per_s = worst_slip(&o);
                 Phase::Approach
             } else {
                 Phase::Impact
@@ -264,7 +297,7 @@ impl<'a, S: Subject> Run<'a, S> {
                 push_n_s,
             });
             let action;
-            (episode, action) = episode.advance(&o, &rules);
+            (episode, action) = episode.advance(&o, rules);
             if let Action::Push { impulse_n_s } = action {
                 self.push(wall, &o, impulse_n_s);
             }
@@ -286,22 +319,50 @@ impl<'a, S: Subject> Run<'a, S> {
     /// (with the root held level it is the planar `wᵀu`).
     fn observe(&self, wall: &WallGeometry) -> Observation {
         let now = snapshot(&self.robot);
+        if let Some(corner) = &self.corner_wall {
+            return self.observe_corner(now, wall, corner);
+        }
+        let others = (0..self.scene.impacts().min(MAX_WALLS))
+            .filter(|&k| k != wall.index)
+            .map(|k| self.robot.wall_impulse(k))
+            .sum();
         Observation {
             now,
-            wall: self.robot.wall_impulse(),
+            wall: self.robot.wall_impulse(wall.index),
+            other_walls: others,
             wheels: self.robot.wheel_ground_impulses(),
             wheel_slip_m_per_s: self.robot.wheel_slip_m_per_s(),
             contact_normal_velocity_m_per_s: self.normal_velocity(wall, &now.state),
         }
     }
 
+    /// A corner's step: both walls' impulses as the impact's, and the
+    /// contact velocity of whichever contact approaches faster (the impact
+    /// ends only once neither approaches).
+    fn observe_corner(
+        &self,
+        now: Snapshot,
+        first: &WallGeometry,
+        second: &WallGeometry,
+    ) -> Observation {
+        Observation {
+            now,
+            wall: [first, second]
+                .iter()
+                .map(|w| self.robot.wall_impulse(w.index))
+                .sum(),
+            other_walls: PairImpulse::default(),
+            wheels: self.robot.wheel_ground_impulses(),
+            wheel_slip_m_per_s: self.robot.wheel_slip_m_per_s(),
+            contact_normal_velocity_m_per_s: self
+                .normal_velocity(first, &now.state)
+                .min(self.normal_velocity(second, &now.state)),
+        }
+    }
+
     /// The wall contact's normal velocity in `state` (`contact_normal_velocity`).
     fn normal_velocity(&self, wall: &WallGeometry, state: &caster_subject::SimState) -> f64 {
-        let contact = WallContact {
-            contact_in_body: Vector2::from(wall.contact_in_body_m),
-            normal_in_body: Vector2::from(normal_in_body(state.heading_rad, wall.normal_in_world)),
-            restitution: self.scene.wall.restitution,
-        };
+        let contact = wall_contact(self.scene, wall, state.heading_rad);
         contact_normal_velocity(state, &contact, self.bumper_above_c_m())
     }
 
@@ -332,8 +393,30 @@ impl<'a, S: Subject> Run<'a, S> {
         self.observer.step(&self.robot, &step);
     }
 
-    /// The model at the state just before contact, what the engine did, the
-    /// errors and the verdict.
+    /// What one impact is assessed from.
+    fn input<'b>(
+        &self,
+        wall: &'b WallGeometry,
+        impact: &'b Impact,
+        steps: &'b [ContactStep],
+        judged_by: JudgedBy,
+    ) -> ImpactInput<'b>
+    where
+        'a: 'b,
+    {
+        ImpactInput {
+            scene: self.scene,
+            bounce: S::ENGINE_BOUNCE,
+            judged_by,
+            wall,
+            impact,
+            steps,
+            pre_normal_velocity_m_per_s: self.normal_velocity(wall, &impact.pre.state),
+        }
+    }
+
+    /// The model at the state just before the first contact, what the
+    /// engine did, the errors and the verdict, into the report.
     fn evaluate(
         &self,
         mut report: SceneReport,
@@ -341,60 +424,13 @@ impl<'a, S: Subject> Run<'a, S> {
         impact: &Impact,
         steps: &[ContactStep],
     ) -> SceneReport {
-        let scene = self.scene;
-        let pre = &impact.pre.state;
-        let contact = WallContact {
-            contact_in_body: Vector2::from(wall.contact_in_body_m),
-            normal_in_body: Vector2::from(normal_in_body(pre.heading_rad, wall.normal_in_world)),
-            restitution: scene.wall.restitution,
-        };
-        let phi_pre = pre.chains.map(|c| c.phi_rad);
-        let u_pre = Vector3::from(pre.twist_in_body);
-        let mut predicted = match predict(&scene.robot, &phi_pre, &u_pre, &contact) {
-            Ok(p) => p,
+        let a = match assess(&self.input(wall, impact, steps, report.judged_by)) {
+            Ok(a) => a,
             Err(why) => return report.failed(why),
         };
-        if scene.engine.root == RootMode::Free {
-            match predict_spatial(&scene.robot, &scene.engine, pre, &contact) {
-                Ok(s) => predicted.spatial = Some(s),
-                Err(why) => return report.failed(why),
-            }
-        }
-        let measured = measure(&scene.robot, impact, &contact);
-        let setting = ImpactSetting {
-            params: &scene.robot,
-            settings: &scene.engine,
-            contact_in_body_m: wall.contact_in_body_m,
-            normal_in_world: wall.normal_in_world,
-            wall_friction: scene.wall.friction,
-            mode: scene.mode(),
-            restitution: scene.wall.restitution,
-        };
-        let log = ImpactLog {
-            pre: &impact.pre,
-            steps,
-            pre_normal_velocity_m_per_s: self.normal_velocity(wall, &impact.pre.state),
-        };
-        let residuals = match consistency::residuals(&setting, &log) {
-            Ok(r) => r,
-            Err(why) => return report.failed(why),
-        };
-        let errors = compare(&measured, &predicted, wall.bumper.radius_m);
-        let failures = match report.judged_by {
-            JudgedBy::Reference => judge(
-                scene.mode(),
-                S::ENGINE_BOUNCE,
-                scene.wall.restitution,
-                &scene.tolerances,
-                &measured,
-                &predicted,
-                &errors,
-                &residuals,
-            ),
-            JudgedBy::Residuals => crate::judge::by_residuals(&residuals),
-        };
-        report.reference = (report.judged_by == JudgedBy::Reference)
-            .then(|| crate::judge::reference(scene.mode(), S::ENGINE_BOUNCE, &predicted));
+        let errors = a.errors;
+        let predicted = a.predicted;
+        report.reference = a.reference;
         report.impulse_rel_error = Some(errors.impulse_rel);
         report.incomplete_rel_error = Some(errors.incomplete_rel);
         report.two_mass_rel_error = Some(errors.two_mass_rel);
@@ -406,12 +442,12 @@ impl<'a, S: Subject> Run<'a, S> {
         report.two_mass = Some(predicted.two_mass);
         report.spatial_rel_error = errors.spatial_rel;
         report.relaxed_rel_error =
-            compression_vs_relaxed(scene.mode(), &measured, predicted.spatial.as_ref());
+            compression_vs_relaxed(self.scene.mode(), &a.measured, predicted.spatial.as_ref());
         report.spatial = predicted.spatial;
-        report.sim = Some(measured);
-        report.residuals = Some(residuals);
-        report.passed = failures.is_empty();
-        report.failures = failures;
+        report.sim = Some(a.measured);
+        report.residuals = Some(a.residuals);
+        report.passed = a.failures.is_empty();
+        report.failures = a.failures;
         report
     }
 
@@ -421,7 +457,9 @@ impl<'a, S: Subject> Run<'a, S> {
             if self.robot.step().is_err() {
                 break;
             }
-            let j = self.robot.wall_impulse().normal_n_s;
+            let j = (0..MAX_WALLS)
+                .map(|k| self.robot.wall_impulse(k).normal_n_s)
+                .sum();
             self.emit(Phase::After, j, 0.0);
         }
     }

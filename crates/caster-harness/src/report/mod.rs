@@ -9,48 +9,8 @@ use serde::Serialize;
 
 use crate::scene::{RestitutionMode, Scene, Start};
 
-/// Where the wall and the contact are.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct WallGeometry {
-    /// A point of the wall plane on the ground, world (m).
-    pub point_m: [f64; 2],
-    /// The wall normal, world, from the wall into the robot.
-    pub normal_in_world: [f64; 2],
-    /// Contact point on the bumper, body frame, from C (m).
-    pub contact_in_body_m: [f64; 2],
-    /// The bumper: its centre, radius (the inscribed circle's) and outline.
-    #[serde(skip)]
-    pub bumper: caster_subject::Bumper,
-}
-
-/// The phase of a scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// Resting on the ground.
-    Settle,
-    /// Rolling towards the wall.
-    Approach,
-    /// The impact episode.
-    Impact,
-    /// After the impact (recordings only).
-    After,
-}
-
-/// One step, as the harness saw it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct StepRecord {
-    /// Step index since the robot was built.
-    pub step: u64,
-    /// Simulated time (s).
-    pub time_s: f64,
-    /// Phase.
-    pub phase: Phase,
-    /// The wall's normal impulse this step (N·s).
-    pub wall_normal_impulse_n_s: f64,
-    /// The harness's restitution push applied in this step (N·s).
-    pub harness_push_n_s: f64,
-}
+mod geometry;
+pub use geometry::{Phase, StepRecord, WallGeometry};
 
 /// The model's prediction for one impact.
 #[derive(Debug, Clone, Serialize)]
@@ -182,10 +142,13 @@ pub enum JudgedBy {
 }
 
 impl JudgedBy {
-    /// What judges `scene`: its residuals when its wheels are cylinders.
+    /// What judges `scene`: its residuals when its wheels are cylinders
+    /// (a line contact) or its bumper meets a corner (two wall contacts at
+    /// once or nearly): no exact model covers either.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
         match scene.engine.wheel_shape {
+            _ if scene.corner.is_some() => Self::Residuals,
             caster_subject::WheelShape::Cylinder => Self::Residuals,
             caster_subject::WheelShape::Ball => Self::Reference,
         }
@@ -198,7 +161,7 @@ impl std::fmt::Display for JudgedBy {
         f.write_str(match self {
             Self::Reference => "its reference",
             Self::Residuals => {
-                "the impact's residuals (cylinder wheels: no exact reference; the ball-wheel models are shown for scale)"
+                "the impact's residuals (no exact reference: cylinder wheels or two wall contacts; the single-contact ball-wheel models are shown for scale)"
             }
         })
     }
@@ -299,6 +262,13 @@ pub struct SceneReport {
     /// plastic or harness bounce only; an explanation, not judged).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub relaxed_rel_error: Option<f64>,
+    /// A corner scene's two walls: each one's impulse over the impact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corner: Option<CornerImpact>,
+    /// Every impact after the first, in order (a repeated-impact scene's
+    /// `[repeat]`; empty otherwise). The scene passes only if each does.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub later_impacts: Vec<LaterImpact>,
     /// Contact point, body frame, from C (m) and wall normal, body frame.
     pub contact_in_body_m: [f64; 2],
     /// Wall normal (from the wall into the robot), body frame.
@@ -352,6 +322,8 @@ impl SceneReport {
             reference: None,
             spatial_rel_error: None,
             relaxed_rel_error: None,
+            later_impacts: Vec::new(),
+            corner: None,
             contact_in_body_m: [0.0; 2],
             normal_in_body: scene.normal_in_body(),
             engine: None,
@@ -390,6 +362,35 @@ impl SceneReport {
         }
     }
 
+    /// Add a corner impact (or why it could not be assessed): its failures
+    /// join the scene's.
+    #[must_use]
+    pub fn judge_corner(mut self, corner: Result<CornerImpact, crate::error::RunError>) -> Self {
+        match corner {
+            Ok(c) => {
+                self.failures
+                    .extend(c.failures.iter().map(|f| format!("corner: {f}")));
+                self.passed = self.passed && c.failures.is_empty();
+                self.corner = Some(c);
+                self
+            }
+            Err(why) => self.failed(format!("corner: {why}")),
+        }
+    }
+
+    /// Add a later impact: its failures join the scene's, each named by
+    /// its impact and wall.
+    pub fn push_later(&mut self, later: LaterImpact) {
+        self.failures.extend(
+            later
+                .failures
+                .iter()
+                .map(|f| format!("impact {} (wall {}): {f}", later.impact, later.wall)),
+        );
+        self.passed = self.passed && later.passed;
+        self.later_impacts.push(later);
+    }
+
     /// The report as failed for `why`.
     #[must_use]
     pub fn failed(mut self, why: impl std::fmt::Display) -> Self {
@@ -397,4 +398,78 @@ impl SceneReport {
         self.passed = false;
         self
     }
+}
+
+/// An impact after the first in a repeated-impact scene, assessed as the
+/// first is: its reference from the state measured just before it, what
+/// the engine did, the errors, its residuals and its verdict.
+#[derive(Debug, Clone, Serialize)]
+pub struct LaterImpact {
+    /// Which impact: 2, 3, …
+    pub impact: usize,
+    /// Which wall it met: 1 the first, 2 the second.
+    pub wall: usize,
+    /// Simulated time of the state just before it (s).
+    pub time_before_s: f64,
+    /// The fastest wheel slip in the state before it (m/s): the exact
+    /// references assume the robot arrives rolling.
+    pub slip_before_m_per_s: f64,
+    /// Its reference, where the robot arrives rolling
+    /// (`crate::judge::arrives_rolling`), else its residuals.
+    pub judged_by: JudgedBy,
+    /// The wall normal (from the wall into the robot), body frame, before it.
+    pub normal_in_body: [f64; 2],
+    /// Whether every check passed.
+    pub passed: bool,
+    /// One line per failed check.
+    pub failures: Vec<String>,
+    /// What it is judged against.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Reference>,
+    /// The exact model's prediction from the state before it.
+    pub analytic: Prediction,
+    /// The spatial model's (free root only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spatial: Option<crate::spatial::SpatialPrediction>,
+    /// What the engine did.
+    pub sim: Measured,
+    /// `(J_sim − J_ref)/J_ref` against its reference.
+    pub reference_rel_error: f64,
+    /// Post-impact twist error against the reference's twist (as
+    /// [`SceneReport::twist_rel_error`]).
+    pub twist_rel_error: f64,
+    /// Its residuals.
+    pub residuals: crate::consistency::ImpactResiduals,
+}
+
+/// A corner impact: the bumper against two walls at once or nearly, each
+/// wall's share of the impact as the engine reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CornerImpact {
+    /// The turn from the first wall's normal to the second's (degrees).
+    pub angle_deg: f64,
+    /// When the bumper reached the second wall after the first (steps).
+    pub offset_steps: f64,
+    /// The second wall's normal (from the wall into the robot), body frame.
+    pub second_normal_in_body: [f64; 2],
+    /// Each wall's normal impulse over the impact, the engine's (N·s).
+    pub wall_impulses_n_s: [f64; 2],
+    /// The exact two-contact model's (a plastic wall, the root held level:
+    /// the one corner impact with a single answer).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact: Option<CornerExact>,
+    /// One line per check against it not met.
+    pub failures: Vec<String>,
+}
+
+/// The exact two-contact plastic impact (`caster_model::corner`) from the
+/// state before.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CornerExact {
+    /// Each wall's impulse (N·s).
+    pub impulses_n_s: [f64; 2],
+    /// The twist after, body frame.
+    pub twist_after: [f64; 3],
+    /// The engine's twist after against it, as [`SceneReport::twist_rel_error`].
+    pub twist_rel_error: f64,
 }
