@@ -297,3 +297,58 @@ fn a_sweep_recording_holds_the_map_and_the_rows_errors() {
     assert_eq!(logged, expected);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A repeated-impact scene's recording draws the second wall and logs each
+/// later impact with its wall, verdict and reference; a corner's logs both
+/// walls' impulses and, plastic, the exact two-contact model's.
+#[test]
+fn repeated_and_corner_recordings_show_every_impact_and_both_walls() {
+    let repeat = SCENE.replace(
+        "[engine]",
+        "[repeat]\nimpacts = 3\nsecond_wall_gap_m = 0.05\n[run]\ntime_limit_s = 1.0\n[engine]",
+    );
+    let corner = SCENE
+        .replace("incidence_deg = 30.0", "incidence_deg = 45.0")
+        .replace(
+            "restitution = 0.8\nrestitution_mode = \"harness\"",
+            "restitution = 0.0",
+        )
+        .replace(
+            "phi_deg = [45, 45, 45]",
+            "phi_deg = [45, 45, 45]\ndirection_deg = 0.0",
+        )
+        .replace("[engine]", "[corner]\nangle_deg = -90.0\n[engine]");
+    for (name, text, log) in [
+        ("repeat", repeat, "log/impacts"),
+        ("corner", corner, "log/corner"),
+    ] {
+        let scene = Scene::from_toml_str(&text, "walls.toml").unwrap_or_else(|e| panic!("{e}"));
+        let (rec, storage) = Recorder::in_memory(name).unwrap();
+        let mut observer = SceneRecorder::new(rec, 0.0);
+        let report = run_scene_observed(name, &scene, &mut observer);
+        observer.close().unwrap();
+        assert!(report.passed, "{name}: {:?}", report.failures);
+        let chunks = chunks(&storage.take());
+        let paths: BTreeSet<String> = chunks.iter().map(|c| c.entity_path().to_string()).collect();
+        assert!(paths.contains("/world/wall_2"), "{name}: {paths:?}");
+        let lines = texts(&chunks, log, "TextLog:text");
+        match name {
+            "repeat" => {
+                assert_eq!(lines.len(), report.later_impacts.len(), "{lines:?}");
+                for (line, l) in lines.iter().zip(&report.later_impacts) {
+                    let head = format!("impact {} (wall {})", l.impact, l.wall);
+                    assert!(line.contains(&head) && line.contains("pass"), "{line}");
+                }
+            }
+            _ => {
+                let c = report.corner.as_ref().unwrap();
+                let exact = c.exact.as_ref().unwrap();
+                let shown = format!(
+                    "exact two-contact model ({:.4}, {:.4})",
+                    exact.impulses_n_s[0], exact.impulses_n_s[1]
+                );
+                assert!(lines.len() == 1 && lines[0].contains(&shown), "{lines:?}");
+            }
+        }
+    }
+}
