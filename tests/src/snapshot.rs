@@ -162,14 +162,10 @@ fn later_impacts(t: &mut String, r: &SceneReport) {
             );
         }
         let _ = writeln!(t, "    impulse: {}", big(l.sim.impulse_n_s));
-        let _ = writeln!(
-            t,
-            "    sim_vs_reference: {}",
-            pct(Some(l.reference_rel_error))
-        );
+        let _ = writeln!(t, "    sim_vs_reference: {}", pct(l.reference_rel_error));
         let _ = writeln!(t, "    twist_before: {}", rates3(l.sim.twist_before));
         let _ = writeln!(t, "    twist_after: {}", rates3(l.sim.twist_after));
-        let _ = writeln!(t, "    twist_error: {}", pct(Some(l.twist_rel_error)));
+        let _ = writeln!(t, "    twist_error: {}", pct(l.twist_rel_error));
         let _ = writeln!(
             t,
             "    effective_restitution: {}",

@@ -147,13 +147,17 @@ fn scene_case(r: &SceneReport) -> Case {
         properties.push((format!("impact_{k}_wall"), l.wall.to_string()));
         properties.push((format!("impact_{k}_passed"), l.passed.to_string()));
         properties.push((
-            format!("impact_{k}_reference_rel_error"),
-            format!("{:e}", l.reference_rel_error),
+            format!("impact_{k}_judged_by"),
+            match l.judged_by {
+                caster_registry::JudgedBy::Reference => "reference",
+                caster_registry::JudgedBy::Residuals => "residuals",
+            }
+            .to_owned(),
         ));
-        properties.push((
-            format!("impact_{k}_twist_rel_error"),
-            format!("{:e}", l.twist_rel_error),
-        ));
+        if let (Some(j), Some(t)) = (l.reference_rel_error, l.twist_rel_error) {
+            properties.push((format!("impact_{k}_reference_rel_error"), format!("{j:e}")));
+            properties.push((format!("impact_{k}_twist_rel_error"), format!("{t:e}")));
+        }
         properties.push((
             format!("impact_{k}_residuals_broken"),
             l.residuals

@@ -33,21 +33,29 @@ pub(crate) fn later_lines(r: &SceneReport) -> String {
                 );
             }
         }
+        let from = |x: Option<f64>, digits: usize| {
+            x.map_or_else(String::new, |x| {
+                format!("  ({:+.digits$} % from the reference)", 100.0 * x)
+            })
+        };
         t += &format!(
-            "    impulse, simulated (N·s)                    {:>12.6}  ({:+.4} % from the reference)\n",
+            "    impulse, simulated (N·s)                    {:>12.6}{}\n",
             l.sim.impulse_n_s,
-            100.0 * l.reference_rel_error
+            from(l.reference_rel_error, 4)
         );
         t += &format!(
             "    twist before (sim)                     ({:.5}, {:.5}, {:.5})\n",
             l.sim.twist_before[0], l.sim.twist_before[1], l.sim.twist_before[2]
         );
         t += &format!(
-            "    twist after (sim)                      ({:.5}, {:.5}, {:.5})  (error {:.4} % from the reference)\n",
+            "    twist after (sim)                      ({:.5}, {:.5}, {:.5}){}\n",
             l.sim.twist_after[0],
             l.sim.twist_after[1],
             l.sim.twist_after[2],
-            100.0 * l.twist_rel_error
+            l.twist_rel_error.map_or_else(String::new, |x| format!(
+                "  (error {:.4} % from the reference)",
+                100.0 * x
+            ))
         );
         t += &format!(
             "    effective restitution −v_n⁺/v_n⁻            {:>12.6}\n",

@@ -52,11 +52,12 @@ fn each_impact_is_judged_against_the_reference_of_the_state_before_it() {
             "impact {}: the walls face each other ({dot})",
             l.impact
         );
+        let rel = l.reference_rel_error.unwrap_or(f64::NAN);
         assert!(
-            l.reference_rel_error.abs() <= s.tolerances.impulse_rel,
+            rel.abs() <= s.tolerances.impulse_rel,
             "impact {}: {}",
             l.impact,
-            l.reference_rel_error
+            rel
         );
         (previous_j, previous_normal, previous_t) =
             (j.impulse_n_s, l.normal_in_body, l.time_before_s);

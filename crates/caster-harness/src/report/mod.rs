@@ -147,10 +147,11 @@ impl JudgedBy {
     /// once or nearly): no exact model covers either.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        match scene.engine.wheel_shape {
-            _ if scene.corner.is_some() => Self::Residuals,
-            caster_subject::WheelShape::Cylinder => Self::Residuals,
-            caster_subject::WheelShape::Ball => Self::Reference,
+        let ball = scene.engine.wheel_shape == caster_subject::WheelShape::Ball;
+        if ball && scene.corner.is_none() {
+            Self::Reference
+        } else {
+            Self::Residuals
         }
     }
 }
@@ -433,11 +434,12 @@ pub struct LaterImpact {
     pub spatial: Option<crate::spatial::SpatialPrediction>,
     /// What the engine did.
     pub sim: Measured,
-    /// `(J_sim − J_ref)/J_ref` against its reference.
-    pub reference_rel_error: f64,
+    /// `(J_sim − J_ref)/J_ref` against its reference (none when judged by
+    /// its residuals).
+    pub reference_rel_error: Option<f64>,
     /// Post-impact twist error against the reference's twist (as
-    /// [`SceneReport::twist_rel_error`]).
-    pub twist_rel_error: f64,
+    /// [`SceneReport::twist_rel_error`]; none when judged by its residuals).
+    pub twist_rel_error: Option<f64>,
     /// Its residuals.
     pub residuals: crate::consistency::ImpactResiduals,
 }

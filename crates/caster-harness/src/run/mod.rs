@@ -120,6 +120,8 @@ struct Run<'a, S: Subject> {
     step_index: u64,
     /// Steps since the robot was set rolling (bounded by `run.time_limit_s`).
     rolling_steps: u64,
+    /// How many walls the scene put up.
+    walls_placed: usize,
     /// A corner's second wall: its impulse joins the first's in one impact.
     corner_wall: Option<WallGeometry>,
     /// Each wall's normal impulse over the impact, summed (a corner's; N·s).
@@ -147,6 +149,7 @@ impl<'a, S: Subject> Run<'a, S> {
             rolling_steps: 0,
             rolling_j: 0.0,
             slip_before_m_per_s: 0.0,
+            walls_placed: 0,
             corner_wall: None,
             wall_impulses_n_s: [0.0; MAX_WALLS],
             observer,
@@ -226,7 +229,6 @@ impl<'a, S: Subject> Run<'a, S> {
         };
         let a = assess(&self.input(wall, &impact, &steps, judged_by))?;
         let pre = &impact.pre.state;
-        let twist_rel_error = a.errors.twist_rel;
         Ok(LaterImpact {
             impact: number,
             wall: wall.index + 1,
@@ -235,10 +237,10 @@ impl<'a, S: Subject> Run<'a, S> {
             judged_by,
             normal_in_body: normal_in_body(pre.heading_rad, wall.normal_in_world),
             passed: a.failures.is_empty(),
-            reference_rel_error: a.reference.map_or(a.errors.impulse_rel, |r| {
-                r.impulse_rel_error(a.measured.impulse_n_s)
-            }),
-            twist_rel_error,
+            reference_rel_error: a
+                .reference
+                .map(|r| r.impulse_rel_error(a.measured.impulse_n_s)),
+            twist_rel_error: a.reference.map(|_| a.errors.twist_rel),
             analytic: Prediction::from(&a.predicted.exact),
             spatial: a.predicted.spatial,
             sim: a.measured,
@@ -272,8 +274,10 @@ impl<'a, S: Subject> Run<'a, S> {
             let push_n_s = episode.push_in_flight_n_s();
             self.robot.step().map_err(RunError::Step)?;
             let o = self.observe(wall);
-            for (k, sum) in self.wall_impulses_n_s.iter_mut().enumerate() {
-                *sum += self.robot.wall_impulse(k).normal_n_s;
+            if self.corner_wall.is_some() {
+                for (k, sum) in self.wall_impulses_n_s.iter_mut().enumerate() {
+                    *sum += self.robot.wall_impulse(k).normal_n_s;
+                }
             }
             if let Some(reading) = o.non_finite() {
                 return Err(RunError::NonFinite {
@@ -322,7 +326,7 @@ impl<'a, S: Subject> Run<'a, S> {
         if let Some(corner) = &self.corner_wall {
             return self.observe_corner(now, wall, corner);
         }
-        let others = (0..self.scene.impacts().min(MAX_WALLS))
+        let others = (0..self.walls_placed)
             .filter(|&k| k != wall.index)
             .map(|k| self.robot.wall_impulse(k))
             .sum();

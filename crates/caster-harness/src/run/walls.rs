@@ -56,6 +56,7 @@ impl<S: Subject> Run<'_, S> {
             self.corner_wall = Some(second);
             walls.push(second);
         }
+        self.walls_placed = walls.len();
         self.observer.setup(&self.robot, scene, &first);
         if let Some(second) = walls.get(1) {
             self.observer.second_wall(&self.robot, second);

@@ -143,15 +143,17 @@ impl SceneRecorder {
                 |j| format!("reference {:.4} N·s ({})", j.impulse_n_s, j.impulse_model),
             );
             let text = format!(
-                "{} impact {} (wall {}) at t = {:.4} s: {}; {reference}, simulated {:.4} N·s ({:+.3} %), twist error {:.3} %{}; residuals: {}",
+                "{} impact {} (wall {}) at t = {:.4} s: {}; {reference}, simulated {:.4} N·s{}{}; residuals: {}",
                 r.scene,
                 l.impact,
                 l.wall,
                 l.time_before_s,
                 if l.passed { "pass" } else { "FAIL" },
                 l.sim.impulse_n_s,
-                100.0 * l.reference_rel_error,
-                100.0 * l.twist_rel_error,
+                l.reference_rel_error.zip(l.twist_rel_error).map_or_else(
+                    String::new,
+                    |(j, t)| format!(" ({:+.3} %), twist error {:.3} %", 100.0 * j, 100.0 * t)
+                ),
                 if l.failures.is_empty() {
                     String::new()
                 } else {
