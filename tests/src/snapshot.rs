@@ -236,7 +236,7 @@ fn rest(t: &mut String, r: &SceneReport) {
 /// the simulated impulse's error from it.
 fn reference(t: &mut String, r: &SceneReport) {
     if r.judged_by == caster_registry::JudgedBy::Residuals {
-        let _ = writeln!(t, "judged_by: {}", r.judged_by);
+        let _ = writeln!(t, "judged_by: {}", r.judged_by_text());
     }
     let Some(j) = &r.reference else {
         return;
@@ -284,6 +284,9 @@ fn predictions(t: &mut String, r: &SceneReport) {
     if let Some(s) = &r.spatial {
         spatial(t, s, r.spatial_rel_error, r.relaxed_rel_error);
     }
+    if let Some(c) = &r.cylinder {
+        cylinder(t, c, r.cylinder_rel_error, r.cylinder_twist_rel_error);
+    }
     if let Some(rates) = &r.analytic_chain_rates_after {
         let _ = writeln!(
             t,
@@ -293,6 +296,48 @@ fn predictions(t: &mut String, r: &SceneReport) {
             rates3(rates[2])
         );
     }
+}
+
+/// The cylinder model's prediction: its mode, the friction it needs, the
+/// impulses at each wheel's ends, the velocity after.
+fn cylinder(
+    t: &mut String,
+    c: &caster_registry::cylinder::CylinderPrediction,
+    err: Option<f64>,
+    twist_err: Option<f64>,
+) {
+    let i = &c.impact;
+    let _ = writeln!(t, "cylinder:");
+    let _ = writeln!(t, "  width_m: {}", big(i.width_m));
+    let _ = writeln!(
+        t,
+        "  end_speed_before_m_per_s: {}",
+        sig(c.end_speed_before_m_per_s, 2, 1e-9)
+    );
+    let _ = writeln!(t, "  sim_vs_cylinder: {}", pct(err));
+    let _ = writeln!(t, "  wall_impulse_n_s: {}", big(i.wall_impulse_n_s));
+    let _ = writeln!(t, "  mode: {}", i.mode);
+    let _ = writeln!(t, "  friction_needed: {}", sig(i.friction_needed, 4, 1e-9));
+    for (k, ends) in i.ends.iter().enumerate() {
+        let loads: Vec<String> = ends.iter().map(|e| rate(e.impulse_n_s[2])).collect();
+        let _ = writeln!(t, "  wheel_{}_end_normals: [{}]", k + 1, loads.join(", "));
+    }
+    let _ = writeln!(t, "  twist_after: {}", rates3(i.twist_after));
+    let _ = writeln!(t, "  sim_twist_vs_cylinder: {}", pct(twist_err));
+    let _ = writeln!(
+        t,
+        "  roll_pitch_heave_after: {}",
+        rates3(i.roll_pitch_heave_after)
+    );
+    let _ = writeln!(t, "  energy_lost_j: {}", big(i.energy_lost_j));
+    let m = &c.two_mass;
+    let _ = writeln!(
+        t,
+        "  two_mass: compression {} free_flying_mass_kg {} impulse {}",
+        big(m.compression_n_s),
+        big(m.free_flying_mass_kg),
+        big(m.impulse_n_s)
+    );
 }
 
 /// The spatial model's prediction (free root): law, impulses, each wheel's

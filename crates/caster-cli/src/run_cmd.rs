@@ -119,6 +119,7 @@ pub fn table(r: &SceneReport) -> String {
     t += &reference_lines(r);
     t += &impulse_lines(r);
     t += &spatial_lines(r);
+    t += &cylinder_lines(r);
     t += &twist_lines(r);
     if let Some(s) = r.sim.as_ref() {
         t += &after_lines(r, s);
@@ -172,7 +173,7 @@ fn rest_line(r: &SceneReport) -> String {
 /// the twist's, each with the simulated one's error from it.
 fn reference_lines(r: &SceneReport) -> String {
     if r.judged_by == JudgedBy::Residuals {
-        return format!("  judged against: {}\n", r.judged_by);
+        return format!("  judged against: {}\n", r.judged_by_text());
     }
     let Some(j) = &r.reference else {
         return String::new();
@@ -311,6 +312,31 @@ fn spatial_lines(r: &SceneReport) -> String {
         i.modes.join(" → "),
         "twist after, spatial model",
         v3(Some(i.twist_after))
+    )
+}
+
+/// The cylinder model's sticking solution (cylinder wheels on a free
+/// root): shown beside the residuals that judge the scene.
+fn cylinder_lines(r: &SceneReport) -> String {
+    let Some(c) = &r.cylinder else {
+        return String::new();
+    };
+    let i = &c.impact;
+    format!(
+        "  {:<44} {:>14.6}  (simulated {} from it)
+  {:<44} {} (needs μ ≥ {:.4})
+  {:<44} {}  (simulated {} from it)
+",
+        format!("impulse, cylinder model, {} (N·s)", i.law),
+        i.wall_impulse_n_s,
+        p(r.cylinder_rel_error),
+        "  every end sticking, mode",
+        i.mode,
+        i.friction_needed,
+        "twist after, cylinder model",
+        v3(Some(i.twist_after)),
+        r.cylinder_twist_rel_error
+            .map_or_else(|| "—".to_owned(), |v| format!("{:.4} %", v * 100.0))
     )
 }
 

@@ -12,6 +12,7 @@ use caster_subject::{EngineBounce, RootMode};
 use nalgebra::{Vector2, Vector3};
 
 use crate::consistency::{self, ContactStep, ImpactLog, ImpactResiduals, ImpactSetting};
+use crate::cylinder::{self, predict_cylinder};
 use crate::episode::Impact;
 use crate::error::RunError;
 use crate::judge::{by_residuals, judge, reference};
@@ -52,6 +53,8 @@ pub(crate) struct Assessment {
     pub residuals: ImpactResiduals,
     /// What it is judged against (none when judged by its residuals).
     pub reference: Option<Reference>,
+    /// Why the cylinder model has no solution here, where it was asked.
+    pub no_cylinder: Option<String>,
     /// One line per check not met (empty: passed).
     pub failures: Vec<String>,
 }
@@ -79,6 +82,13 @@ pub(crate) fn assess(input: &ImpactInput<'_>) -> Result<Assessment, RunError> {
     if scene.engine.root == RootMode::Free {
         predicted.spatial = Some(predict_spatial(&scene.robot, &scene.engine, pre, &contact)?);
     }
+    let mut no_cylinder = None;
+    if cylinder::applies(&scene.engine) {
+        match predict_cylinder(&scene.robot, &scene.engine, pre, &contact)? {
+            Ok(c) => predicted.cylinder = Some(c),
+            Err(why) => no_cylinder = Some(why),
+        }
+    }
     let measured = measure(&scene.robot, input.impact, &contact);
     let residuals = consistency::residuals(&setting(input), &log(input))?;
     let errors = compare(&measured, &predicted, input.wall.bumper.radius_m);
@@ -103,6 +113,7 @@ pub(crate) fn assess(input: &ImpactInput<'_>) -> Result<Assessment, RunError> {
         errors,
         residuals,
         reference,
+        no_cylinder,
         failures,
     })
 }

@@ -143,9 +143,9 @@ pub fn judge(
     if judged.twist_judged {
         if !within(errors.twist_rel, tol.twist_rel) {
             failures.push(format!(
-                "post-impact twist is {:.4} % of |v_C⁻| from the {} model's (ω scaled by the bumper radius); tolerance {} %",
+                "post-impact twist is {:.4} % of |v_C⁻| from {}'s (ω scaled by the bumper radius); tolerance {} %",
                 errors.twist_rel * 100.0,
-                if predicted.spatial.is_some() { "spatial" } else { "exact" },
+                judged.twist_model,
                 tol.twist_rel * 100.0
             ));
         }

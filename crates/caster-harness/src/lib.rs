@@ -14,6 +14,7 @@
 //! | [`episode`] | the impact episode as a state machine (approaching, in contact, pushed, done) |
 //! | [`predict`] | pure: the model's predictions, the measurement, the errors |
 //! | [`judge`] | pure: the verdict |
+//! | [`cylinder`] | the reference for cylinder wheels on a free root, or why an impact has none |
 //! | [`run`] | the pipeline end to end, with observers for recordings |
 //! | [`report`] | what a scene reports |
 //! | [`batch`], [`validation`] | many scenes in parallel and their summary |
@@ -33,6 +34,7 @@
 mod assess;
 pub mod batch;
 pub mod consistency;
+pub mod cylinder;
 pub mod episode;
 pub mod error;
 pub mod judge;

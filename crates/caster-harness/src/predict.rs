@@ -9,6 +9,7 @@ use caster_model::operational::operational_inertia;
 use caster_model::{ImpulseResult, RobotParams, WallContact, WheelDynamics};
 use nalgebra::Vector3;
 
+use crate::cylinder::CylinderPrediction;
 use crate::episode::Impact;
 use crate::error::RunError;
 use crate::report::{Measured, TwoMass, chain_rates_of};
@@ -29,6 +30,9 @@ pub struct Predictions {
     /// The spatial model, for a free root: then the reference for the
     /// impulse (harness and plastic bounces) and the twist.
     pub spatial: Option<SpatialPrediction>,
+    /// The cylinder model's sticking solution, for a free root on cylinder
+    /// wheels where it has one (shown, not judged: `crate::cylinder`).
+    pub cylinder: Option<CylinderPrediction>,
 }
 
 /// The model at the configuration `phi_rad` and twist `twist_in_body`
@@ -75,6 +79,7 @@ pub fn predict(
         two_mass,
         chain_rates_after,
         spatial: None,
+        cylinder: None,
     })
 }
 
@@ -150,6 +155,10 @@ pub struct Errors {
     pub momentum_rel: f64,
     /// `(J_sim − J_spatial)/J_spatial`, for a free root.
     pub spatial_rel: Option<f64>,
+    /// `(J_sim − J_cylinder)/J_cylinder`, where the cylinder model answers.
+    pub cylinder_rel: Option<f64>,
+    /// The twist after against the cylinder model's, where it answers.
+    pub cylinder_twist_rel: Option<f64>,
 }
 
 /// The engine's compression impulse against the relaxed law's
@@ -211,5 +220,17 @@ pub fn compare(measured: &Measured, predicted: &Predictions, bumper_radius_m: f6
             .spatial
             .as_ref()
             .map(|s| rel(total, s.impact.wall_impulse_n_s)),
+        cylinder_rel: predicted
+            .cylinder
+            .as_ref()
+            .map(|c| rel(total, c.impact.wall_impulse_n_s)),
+        cylinder_twist_rel: predicted.cylinder.as_ref().map(|c| {
+            twist_error(
+                measured.twist_after,
+                c.impact.twist_after,
+                measured.twist_before,
+                bumper_radius_m,
+            )
+        }),
     }
 }

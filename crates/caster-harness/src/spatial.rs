@@ -58,6 +58,25 @@ pub struct SpatialTwoMass {
     pub impulse_n_s: f64,
 }
 
+impl SpatialTwoMass {
+    /// `Λ_c + e |v_n| m_ff` from the compression `compression_n_s`, the
+    /// approach velocity, `e` and the free-flying mass.
+    #[must_use]
+    pub fn new(
+        compression_n_s: f64,
+        normal_velocity_before_m_per_s: f64,
+        restitution: f64,
+        free_flying_mass_kg: f64,
+    ) -> Self {
+        Self {
+            compression_n_s,
+            free_flying_mass_kg,
+            impulse_n_s: compression_n_s
+                + restitution * normal_velocity_before_m_per_s.abs() * free_flying_mass_kg,
+        }
+    }
+}
+
 /// The compression under the relaxed law (`caster_model::spatial::relaxed`,
 /// `docs/upstream/mujoco-separating-contact-friction.md`), at the state and
 /// friction of the Coulomb prediction beside it.
@@ -133,15 +152,12 @@ pub fn predict_at(
     let impact =
         spatial::impact(&model, &nu, &contact3, Root::Free, law).map_err(RunError::Spatial)?;
     let relaxed = relaxed::compression(&model, &nu, &contact3, mu).map_err(RunError::Spatial)?;
-    let free_flying_mass_kg = model.free_flying_mass_kg(&contact3);
-    let two_mass = SpatialTwoMass {
-        compression_n_s: impact.compression_impulse_n_s,
-        free_flying_mass_kg,
-        impulse_n_s: impact.compression_impulse_n_s
-            + contact.restitution
-                * impact.normal_velocity_before_m_per_s.abs()
-                * free_flying_mass_kg,
-    };
+    let two_mass = SpatialTwoMass::new(
+        impact.compression_impulse_n_s,
+        impact.normal_velocity_before_m_per_s,
+        contact.restitution,
+        model.free_flying_mass_kg(&contact3),
+    );
     Ok(SpatialPrediction {
         law,
         platform_roll_pitch_inertia_kg_m2: geometry.platform_roll_pitch_inertia_kg_m2,

@@ -24,6 +24,11 @@ enum Error {
     /// The compression impulse against the spatial model's under the
     /// relaxed law (MuJoCo's).
     CompressionRelaxed,
+    /// The impulse against the cylinder model's sticking solution (plastic
+    /// and harness bounces; a solution shown, not judged).
+    ImpulseCylinder,
+    /// The twist against the cylinder model's sticking solution.
+    TwistCylinder,
 }
 
 impl Error {
@@ -34,6 +39,13 @@ impl Error {
             Self::ImpulseTwoMass => r.two_mass_reference_rel_error(),
             Self::ImpulseSpatial => r.spatial_rel_error,
             Self::CompressionRelaxed => r.relaxed_rel_error,
+            Self::ImpulseCylinder | Self::TwistCylinder
+                if r.restitution_mode == RestitutionMode::Engine =>
+            {
+                None
+            }
+            Self::ImpulseCylinder => r.cylinder_rel_error,
+            Self::TwistCylinder => r.cylinder_twist_rel_error,
         }
     }
 }
@@ -48,7 +60,7 @@ struct Row {
 }
 
 /// The rows, in the order of `docs/engines.md`.
-const ROWS: [Row; 11] = [
+const ROWS: [Row; 13] = [
     Row {
         label: "held level, plastic + harness: impulse vs exact",
         group: Group::HeldExact,
@@ -114,6 +126,18 @@ const ROWS: [Row; 11] = [
         group: Group::FreeEngine,
         error: Error::Twist,
         reference_for: Some(EngineBounce::Exact),
+    },
+    Row {
+        label: "judged by residuals, plastic + harness: impulse vs the cylinder model's sticking solution (one solution of several; shown, not judged)",
+        group: Group::Residuals,
+        error: Error::ImpulseCylinder,
+        reference_for: None,
+    },
+    Row {
+        label: "judged by residuals, plastic + harness: twist vs the cylinder model's sticking solution (shown, not judged)",
+        group: Group::Residuals,
+        error: Error::TwistCylinder,
+        reference_for: None,
     },
 ];
 

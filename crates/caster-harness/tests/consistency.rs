@@ -289,3 +289,37 @@ fn a_cylinder_wheel_scene_is_judged_by_its_residuals() {
         r.momentum
     );
 }
+
+/// Where every caster heads the way the robot travels, each cylinder
+/// rests on both ends and the cylinder model gives its sticking solution
+/// beside the residuals; where a caster turns, its ends scrub and the
+/// report says that is why the model has none. Either way the scene stays
+/// judged by its residuals, with the reason.
+#[test]
+fn the_cylinder_model_is_shown_where_every_end_rests_and_says_why_not_elsewhere() {
+    let run = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../../scenes/{name}.toml"));
+        let scene = caster_registry::Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        caster_registry::run_scene_as(name, &scene, "rapier-multibody")
+    };
+    let resting = run("freeroot-cylinder-mu100-fig08-headon-harness");
+    assert_eq!(resting.judged_by, caster_registry::JudgedBy::Residuals);
+    let c = resting
+        .cylinder
+        .as_ref()
+        .unwrap_or_else(|| panic!("no cylinder solution: {:?}", resting.no_reference));
+    assert!(c.impact.residuals.broken().is_none());
+    let sim = resting.sim.as_ref().map_or(f64::NAN, |s| s.impulse_n_s);
+    let rel = resting.cylinder_rel_error.unwrap_or(f64::NAN);
+    assert!(
+        (rel - (sim - c.impact.wall_impulse_n_s) / c.impact.wall_impulse_n_s).abs() < 1e-12,
+        "{rel}"
+    );
+    let why = resting.no_reference.clone().unwrap_or_default();
+    assert!(why.contains("several solutions"), "{why}");
+    let scrubbing = run("freeroot-cylinder-mu100-fig09-oblique30-harness");
+    assert!(scrubbing.cylinder.is_none());
+    let why = scrubbing.no_reference.unwrap_or_default();
+    assert!(why.contains("scrubs before the impact"), "{why}");
+}

@@ -352,3 +352,36 @@ fn repeated_and_corner_recordings_show_every_impact_and_both_walls() {
         }
     }
 }
+
+/// A cylinder scene whose every end rests before the impact: the recording
+/// logs the cylinder model's sticking solution as what it is (a solution,
+/// not the reference), with its wall impulse and the simulation's error
+/// from it, and plots its impulse; the verdict line says the residuals
+/// judge, and why.
+#[test]
+fn a_cylinder_recording_shows_the_cylinder_model_as_a_solution_not_the_reference() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/freeroot-cylinder-mu100-fig08-headon-harness.toml");
+    let scene = Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let (rec, storage) = Recorder::in_memory("cylinder").unwrap();
+    let mut observer = SceneRecorder::new(rec, 0.0);
+    let report = run_scene_observed("cylinder", &scene, &mut observer);
+    observer.close().unwrap();
+    let c = report.cylinder.as_ref().unwrap();
+    let chunks = chunks(&storage.take());
+    let lines = texts(&chunks, "log/cylinder", "TextLog:text");
+    let shown = format!("wall impulse {:.5} N·s", c.impact.wall_impulse_n_s);
+    assert!(lines.len() == 1 && lines[0].contains(&shown), "{lines:?}");
+    assert!(lines[0].contains("not the reference"), "{lines:?}");
+    assert_eq!(
+        scalars(&chunks, "plots/wall_impulse/cylinder"),
+        vec![c.impact.wall_impulse_n_s]
+    );
+    let verdict = texts(&chunks, "log/verdict", "TextLog:text");
+    assert!(
+        verdict.len() == 1
+            && verdict[0]
+                .contains("judged by the impact's residuals (no exact reference: cylinder wheels"),
+        "{verdict:?}"
+    );
+}

@@ -10,7 +10,9 @@ use serde::Serialize;
 use crate::scene::{RestitutionMode, Scene, Start};
 
 mod geometry;
+mod judged;
 pub use geometry::{Phase, StepRecord, WallGeometry};
+pub use judged::{JudgedBy, Reference, ReferenceModel};
 
 /// The model's prediction for one impact.
 #[derive(Debug, Clone, Serialize)]
@@ -103,97 +105,6 @@ pub struct RestReport {
     pub placed: Option<RestRecord>,
 }
 
-/// A model a scene can be judged against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ReferenceModel {
-    /// The exact planar model (Eq. 62).
-    Exact,
-    /// The spatial model (a free root).
-    Spatial,
-    /// The two-mass explanation of an engine's own bounce (held level).
-    TwoMass,
-    /// The spatial model's two-mass explanation (a free root).
-    SpatialTwoMass,
-}
-
-impl std::fmt::Display for ReferenceModel {
-    /// As every view names it.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Self::Exact => "the exact model",
-            Self::Spatial => "the spatial model",
-            Self::TwoMass => "the two-mass explanation",
-            Self::SpatialTwoMass => "the spatial two-mass explanation",
-        })
-    }
-}
-
-/// What decides a scene's verdict: its exact reference, or, where no exact
-/// model follows (cylinder wheels: a line contact the ball-wheel models do
-/// not have), the impact's residuals.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum JudgedBy {
-    /// The exact, spatial or two-mass reference ([`Reference`]).
-    Reference,
-    /// The laws of mechanics alone (`crate::consistency`).
-    Residuals,
-}
-
-impl JudgedBy {
-    /// What judges `scene`: its residuals when its wheels are cylinders
-    /// (a line contact) or its bumper meets a corner (two wall contacts at
-    /// once or nearly): no exact model covers either.
-    #[must_use]
-    pub fn of(scene: &Scene) -> Self {
-        let ball = scene.engine.wheel_shape == caster_subject::WheelShape::Ball;
-        if ball && scene.corner.is_none() {
-            Self::Reference
-        } else {
-            Self::Residuals
-        }
-    }
-}
-
-impl std::fmt::Display for JudgedBy {
-    /// As every view names it.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Self::Reference => "its reference",
-            Self::Residuals => {
-                "the impact's residuals (no exact reference: cylinder wheels or two wall contacts; the single-contact ball-wheel models are shown for scale)"
-            }
-        })
-    }
-}
-
-/// What a scene is judged against: its impulse's reference and its
-/// twist's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Reference {
-    /// The impulse's reference: the exact or the spatial model, or the
-    /// (spatial) two-mass explanation when the engine bounces.
-    pub impulse_model: ReferenceModel,
-    /// Its impulse (N·s).
-    pub impulse_n_s: f64,
-    /// The twist's reference: the exact or the spatial model.
-    pub twist_model: ReferenceModel,
-    /// Its twist after the impact, body frame.
-    pub twist_after: [f64; 3],
-    /// Whether the twist is judged (not when the engine's own bounce is
-    /// judged against a two-mass explanation).
-    pub twist_judged: bool,
-}
-
-impl Reference {
-    /// The simulated impulse's relative error from the reference.
-    #[must_use]
-    pub fn impulse_rel_error(&self, simulated_n_s: f64) -> f64 {
-        (simulated_n_s - self.impulse_n_s) / self.impulse_n_s
-    }
-}
-
 /// Everything reported for one scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneReport {
@@ -213,6 +124,9 @@ pub struct SceneReport {
     pub passed: bool,
     /// What decides the verdict: the reference, or the residuals.
     pub judged_by: JudgedBy,
+    /// Why the scene has no exact reference, when judged by its residuals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub no_reference: Option<String>,
     /// Why not, one line per failed check (empty if passed).
     pub failures: Vec<String>,
     /// `engine`, `harness` or `plastic`.
@@ -251,6 +165,18 @@ pub struct SceneReport {
     /// The spatial model's prediction (free root only; `docs/spatial.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial: Option<crate::spatial::SpatialPrediction>,
+    /// The cylinder model's solution (a free root on cylinder wheels resting
+    /// on both ends, every end sticking; `crate::cylinder`): shown beside
+    /// the residuals that judge the scene.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<crate::cylinder::CylinderPrediction>,
+    /// `(J_sim − J_cylinder)/J_cylinder`, where it is computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cylinder_rel_error: Option<f64>,
+    /// The twist after against the cylinder model's, as
+    /// [`SceneReport::twist_rel_error`], where it is computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cylinder_twist_rel_error: Option<f64>,
     /// What the scene is judged against (`crate::judge::reference`), once
     /// it ran: the first thing every view of the scene shows.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -301,6 +227,7 @@ impl SceneReport {
             description: scene.description.clone(),
             passed: false,
             judged_by: JudgedBy::of(scene),
+            no_reference: JudgedBy::why_not(scene).map(str::to_owned),
             failures: Vec::new(),
             restitution_mode: mode,
             bounce_applied_by: match mode {
@@ -320,6 +247,9 @@ impl SceneReport {
             momentum_rel_error: None,
             residuals: None,
             spatial: None,
+            cylinder: None,
+            cylinder_rel_error: None,
+            cylinder_twist_rel_error: None,
             reference: None,
             spatial_rel_error: None,
             relaxed_rel_error: None,
@@ -360,6 +290,19 @@ impl SceneReport {
             }
             (Some(_), None) => None,
             (None, _) => self.two_mass_rel_error,
+        }
+    }
+
+    /// What judged the scene, in words: its reference, or its residuals
+    /// and why it has no exact reference.
+    #[must_use]
+    pub fn judged_by_text(&self) -> String {
+        match (self.judged_by, &self.no_reference) {
+            (JudgedBy::Residuals, Some(why)) => format!(
+                "{} (no exact reference: {why}; the other models are shown for scale)",
+                self.judged_by
+            ),
+            (judged_by, _) => judged_by.to_string(),
         }
     }
 
@@ -432,6 +375,10 @@ pub struct LaterImpact {
     /// The spatial model's (free root only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spatial: Option<crate::spatial::SpatialPrediction>,
+    /// The cylinder model's (cylinder wheels on a free root, where it has
+    /// a solution).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<crate::cylinder::CylinderPrediction>,
     /// What the engine did.
     pub sim: Measured,
     /// `(J_sim − J_ref)/J_ref` against its reference (none when judged by

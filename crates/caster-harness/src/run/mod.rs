@@ -243,6 +243,7 @@ impl<'a, S: Subject> Run<'a, S> {
             twist_rel_error: a.reference.map(|_| a.errors.twist_rel),
             analytic: Prediction::from(&a.predicted.exact),
             spatial: a.predicted.spatial,
+            cylinder: a.predicted.cylinder,
             sim: a.measured,
             reference: a.reference,
             residuals: a.residuals,
@@ -434,6 +435,9 @@ impl<'a, S: Subject> Run<'a, S> {
         };
         let errors = a.errors;
         let predicted = a.predicted;
+        if let (Some(why), Some(no_reference)) = (a.no_cylinder, report.no_reference.as_mut()) {
+            *no_reference = format!("{no_reference}; the cylinder model has none here: {why}");
+        }
         report.reference = a.reference;
         report.impulse_rel_error = Some(errors.impulse_rel);
         report.incomplete_rel_error = Some(errors.incomplete_rel);
@@ -448,6 +452,9 @@ impl<'a, S: Subject> Run<'a, S> {
         report.relaxed_rel_error =
             compression_vs_relaxed(self.scene.mode(), &a.measured, predicted.spatial.as_ref());
         report.spatial = predicted.spatial;
+        report.cylinder_rel_error = errors.cylinder_rel;
+        report.cylinder_twist_rel_error = errors.cylinder_twist_rel;
+        report.cylinder = predicted.cylinder;
         report.sim = Some(a.measured);
         report.residuals = Some(a.residuals);
         report.passed = a.failures.is_empty();

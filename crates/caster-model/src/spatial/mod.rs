@@ -26,6 +26,8 @@
 
 pub mod bodies;
 pub mod coulomb;
+pub mod cylinder;
+mod ellipsoid;
 mod onset;
 mod outcome;
 mod rates;
@@ -272,6 +274,19 @@ impl SpatialModel {
         bodies::angular_jacobian(None, false)
     }
 
+    /// Wheel `i`'s axle direction `a_i`, body frame (unit, horizontal).
+    #[must_use]
+    pub fn wheel_axle(&self, chain: usize) -> Vector3<f64> {
+        self.chains[chain].axle
+    }
+
+    /// Velocity Jacobian of a point fixed on wheel `i` at `point_in_body`
+    /// (body frame, from `C`).
+    #[must_use]
+    pub fn wheel_point_jacobian(&self, chain: usize, point_in_body: &Vector3<f64>) -> Jacobian3 {
+        bodies::wheel_point(&self.chains[chain], chain, point_in_body)
+    }
+
     /// Angular velocity Jacobian of wheel `i`: `ω − φ̇_i ẑ + ψ̇_i a_i`.
     #[must_use]
     pub fn wheel_angular_jacobian(&self, chain: usize) -> Jacobian3 {
@@ -426,6 +441,16 @@ pub fn impact(
         FrictionLaw::RollingHeld => rolling::impact(model, nu_before, contact, root),
         FrictionLaw::Coulomb { mu } => coulomb::impact(model, nu_before, contact, root, mu),
     }
+}
+
+/// The planar twist `(v_x, v_y, ω_z)` of a 12-velocity (body frame).
+pub(crate) fn planar_twist(nu: &Velocity) -> [f64; 3] {
+    [nu[LINEAR], nu[LINEAR + 1], nu[ANGULAR + 2]]
+}
+
+/// The roll and pitch rates and the heave of a 12-velocity.
+pub(crate) fn roll_pitch_heave(nu: &Velocity) -> [f64; 3] {
+    [nu[ANGULAR], nu[ANGULAR + 1], nu[LINEAR + 2]]
 }
 
 /// A mode name: one letter per wheel.

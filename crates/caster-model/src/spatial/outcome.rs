@@ -6,7 +6,10 @@ use serde::Serialize;
 
 use super::rates::Mode;
 use super::residuals::{Law, ResidualInputs, Residuals, residuals};
-use super::{ANGULAR, FrictionLaw, LINEAR, NV, Root, SpatialModel, SpatialWallContact, Velocity};
+use super::{
+    FrictionLaw, NV, Root, SpatialModel, SpatialWallContact, Velocity, planar_twist,
+    roll_pitch_heave,
+};
 use crate::error::ModelError;
 use crate::kinematics::CHAINS;
 
@@ -140,16 +143,8 @@ impl SpatialImpact {
             wheels,
             velocity_before: nu_before.into(),
             velocity_after: nu_after.into(),
-            twist_after: [
-                nu_after[LINEAR],
-                nu_after[LINEAR + 1],
-                nu_after[ANGULAR + 2],
-            ],
-            roll_pitch_heave_after: [
-                nu_after[ANGULAR],
-                nu_after[ANGULAR + 1],
-                nu_after[LINEAR + 2],
-            ],
+            twist_after: planar_twist(&nu_after),
+            roll_pitch_heave_after: roll_pitch_heave(&nu_after),
             energy_lost_j: model.kinetic_energy_j(&nu_before) - model.kinetic_energy_j(&nu_after),
             modes,
             residuals,
@@ -232,6 +227,34 @@ pub enum SpatialError {
         value: f64,
         /// The contact modes of the impact.
         modes: String,
+    },
+    /// A cylinder wheel's end moves before the impact: the wheel scrubs or
+    /// slides, and a scrubbing segment's friction moment depends on how the
+    /// load spreads along it, which rigid bodies leave undetermined
+    /// (`spatial::cylinder`).
+    #[error(
+        "the velocity before the impact does not rest on every cylinder end: wheel {wheel}'s {end} end moves at {speed_m_per_s:.3e} m/s"
+    )]
+    EndNotAtRest {
+        /// The first wheel off (1-based).
+        wheel: usize,
+        /// Which end, `minus` or `plus` along the axle.
+        end: &'static str,
+        /// Its contact speed.
+        speed_m_per_s: f64,
+    },
+    /// The cylinder ends stick only with more friction than the ground
+    /// has: an end slips, which the cylinder model does not solve.
+    #[error(
+        "the cylinder wheels' ends stick (mode {mode}) only at μ ≥ {friction_needed:.6}, and the ground has μ = {mu}: an end slips, which the cylinder model does not solve"
+    )]
+    Slips {
+        /// The least μ at which the rolling-held mode sticks.
+        friction_needed: f64,
+        /// The ground's μ.
+        mu: f64,
+        /// The rolling-held mode.
+        mode: String,
     },
     /// No contact mode is consistent (a Painlevé-type inconsistency).
     #[error("the rigid impact has no solution: no contact mode is consistent{at}")]

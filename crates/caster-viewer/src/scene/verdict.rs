@@ -61,10 +61,13 @@ impl SceneRecorder {
         if let Some(s) = &r.spatial {
             self.log_spatial(robot, s, r.spatial_rel_error)?;
         }
+        if let Some(c) = &r.cylinder {
+            self.log_cylinder(c, r.cylinder_rel_error, r.cylinder_twist_rel_error)?;
+        }
         let pct =
             |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
         let reference = r.reference.as_ref().map_or_else(
-            || format!("judged by {}", r.judged_by),
+            || format!("judged by {}", r.judged_by_text()),
             |j| {
                 let sim = r.sim.as_ref().map(|s| j.impulse_rel_error(s.impulse_n_s));
                 format!(
@@ -217,6 +220,36 @@ impl SceneRecorder {
             fates.join(", ")
         );
         self.rec.text("log/spatial", &text, true)?;
+        Ok(())
+    }
+
+    /// The cylinder model's sticking solution, beside the residuals that
+    /// judge a cylinder scene: a solution, not the reference.
+    fn log_cylinder(
+        &mut self,
+        c: &caster_registry::cylinder::CylinderPrediction,
+        rel: Option<f64>,
+        twist_rel: Option<f64>,
+    ) -> Result<(), ViewerError> {
+        let i = &c.impact;
+        self.rec.stream().log_static(
+            "plots/wall_impulse/cylinder",
+            &rerun::Scalars::single(i.wall_impulse_n_s),
+        )?;
+        let pct =
+            |x: Option<f64>| x.map_or_else(|| "—".to_owned(), |v| format!("{:+.3} %", v * 100.0));
+        let text = format!(
+            "cylinder model ({}, every end sticking, mode {}; one solution of the rigid impact, not the reference): wall impulse {:.5} N·s, sim {} from it; twist after ({:.5}, {:.5}, {:.5}), sim {} of |v_C⁻| from it",
+            i.law,
+            i.mode,
+            i.wall_impulse_n_s,
+            pct(rel),
+            i.twist_after[0],
+            i.twist_after[1],
+            i.twist_after[2],
+            pct(twist_rel)
+        );
+        self.rec.text("log/cylinder", &text, true)?;
         Ok(())
     }
 }
