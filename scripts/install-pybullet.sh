@@ -19,35 +19,6 @@ version=3.2.7
 # PyBullet's wheel is built against NumPy 2 and imports it: pinned too.
 numpy_version=2.2.6
 repo="$(cd "$(dirname "$0")/.." && pwd)"
-home="${PYBULLET_HOME:-$repo/target/pybullet-$version}"
-env_only=0
-if [[ "${1:-}" == "--env" ]]; then env_only=1; fi
-
-say() { if [[ $env_only == 0 ]]; then echo "$@"; else echo "$@" >&2; fi; }
-
-python="$home/bin/python"
-installed() {
-  [[ -x "$python" ]] && "$python" - "$version" <<'PY' 2>/dev/null
-import sys
-from importlib.metadata import version
-import pybullet  # noqa: F401  (the import itself is the check)
-sys.exit(0 if version("pybullet") == sys.argv[1] else 1)
-PY
-}
-
-if installed; then
-  say "PyBullet $version already installed: $python"
-else
-  say "installing the PyPI wheel pybullet==$version into $home"
-  python3 -m venv "$home" >&2
-  "$python" -m pip install --quiet --disable-pip-version-check --only-binary=:all: \
-    "pybullet==$version" "numpy==$numpy_version" >&2
-  installed || { echo "install-pybullet.sh: $python does not import pybullet $version" >&2; exit 1; }
-  say "PyBullet $version installed: $python"
-fi
-
-if [[ $env_only == 1 ]]; then
-  echo "export CASTER_BULLET_PYTHON=$python"
-else
-  echo "To run the bullet subject: export CASTER_BULLET_PYTHON=$python"
-fi
+source "$repo/scripts/lib-python-engine.sh"
+install_python_engine pybullet pybullet "$version" "$numpy_version" \
+  "${PYBULLET_HOME:-$repo/target/pybullet-$version}" CASTER_BULLET_PYTHON bullet "${1:-}"

@@ -18,18 +18,11 @@ bodies' coefficients (friction clamped to 10 by Bullet), the restitution
 velocity threshold.
 """
 
-import base64
-import json
 import math
 import os
-import struct
 import sys
 import tempfile
-import time
 
-PROTOCOL = 3
-# The most walls a `wall` request places (caster_subject::MAX_WALLS).
-MAX_WALLS = 2
 ADAPTER = "caster_bullet.py 3"
 
 # Bullet's C++ code prints to the process's stdout (its build time at import,
@@ -43,10 +36,12 @@ sys.stdout = sys.stderr
 import pybullet as pb  # noqa: E402
 from importlib.metadata import version as _version  # noqa: E402
 
-ENGINE_VERSION = _version("pybullet")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
+from caster_protocol import (  # noqa: E402
+    MAX_WALLS, Base, Engine, Refused, add, check_walls, cross, hold_urdf, quat_rotate, serve, sub,
+)
 
-# Whether the harness asked for packed readings in `hello`.
-PACKED = False
+ENGINE_VERSION = _version("pybullet")
 
 # Bullet multiplies the two bodies' friction coefficients and clamps the
 # product to 10 (btManifoldResult::calculateCombinedFriction, MAX_FRICTION).
@@ -74,74 +69,13 @@ CONTACT_BREAKING_THRESHOLD_M = 1e-4
 CONTACT_ERP = 0.0
 
 
-class Refused(Exception):
-    """A request the adapter cannot honour: becomes an `ok: false` reply."""
-
-
-def hold_urdf(text):
-    """The URDF with the platform on a prismatic x, y, z and yaw chain from a world link."""
-    link = (
-        '  <link name="{n}"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="{m}"/>'
-        '<inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial></link>\n'
-    )
-    joint = (
-        '  <joint name="{n}" type="{t}"><parent link="{p}"/><child link="{c}"/>'
-        '<origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="{a}"/>{lim}</joint>\n'
-    )
-    lim = '<limit lower="-1e3" upper="1e3" effort="0" velocity="1e4"/>'
-    chain = [("hold_x", "prismatic", "1 0 0"), ("hold_y", "prismatic", "0 1 0"),
-             ("hold_z", "prismatic", "0 0 1"), ("hold_yaw", "continuous", "0 0 1")]
-    extra = '  <link name="world"/>\n'
-    parent = "world"
-    for k, (name, kind, axis) in enumerate(chain):
-        child = "platform" if k == len(chain) - 1 else name + "_link"
-        if child != "platform":
-            extra += link.format(n=child, m=HOLD_LINK_MASS_KG, i=HOLD_LINK_INERTIA_KG_M2)
-        extra += joint.format(n=name, t=kind, p=parent, c=child, a=axis,
-                              lim=lim if kind == "prismatic" else "")
-        parent = child
-    head, sep, tail = text.partition('<robot name="caster">\n')
-    if not sep:
-        raise Refused("the URDF has no <robot name=\"caster\"> line to add the hold after")
-    return head + sep + extra + tail
-
-
-def quat_rotate(q, v):
-    """Rotate v by the unit quaternion q = (x, y, z, w)."""
-    x, y, z, w = q
-    tx = 2 * (y * v[2] - z * v[1])
-    ty = 2 * (z * v[0] - x * v[2])
-    tz = 2 * (x * v[1] - y * v[0])
-    return [v[0] + w * tx + (y * tz - z * ty),
-            v[1] + w * ty + (z * tx - x * tz),
-            v[2] + w * tz + (x * ty - y * tx)]
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def sub(a, b):
-    return [a[i] - b[i] for i in range(3)]
-
-
-def add(a, b):
-    return [a[i] + b[i] for i in range(3)]
-
-
-class World:
+class World(Base):
     """One PyBullet world with the robot, the ground and (once placed) the wall."""
 
     def __init__(self, msg):
+        super().__init__(msg)
         self.client = pb.connect(pb.DIRECT)
-        self.msg = msg
-        self.dt = float(msg["dt_s"])
-        self.root = msg["root"]
-        if self.root not in ("free", "held_level"):
-            raise Refused("root `%s`: expected `free` or `held_level`" % self.root)
-        self.time_s = 0.0
         self.walls = []  # one plane body per wall, in the `wall` request's order
-        self.push = None
         self.last = None
         self.settings = self.engine_settings(msg)
         c = self.client
@@ -171,7 +105,7 @@ class World:
         c = self.client
         text = msg["urdf"]
         if self.root == "held_level":
-            text = hold_urdf(text)
+            text = hold_urdf(text, HOLD_LINK_MASS_KG, HOLD_LINK_INERTIA_KG_M2)
         fd, path = tempfile.mkstemp(suffix=".urdf", prefix="caster-bullet-")
         with os.fdopen(fd, "w") as f:
             f.write(text)
@@ -359,6 +293,15 @@ class World:
             pb.stepSimulation(physicsClientId=c)
             self.time_s += self.dt
 
+    def set_dt(self, dt):
+        self.dt = dt
+        self.settings["fixedTimeStep"] = dt
+        pb.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=self.client)
+
+    def set_push(self, impulse, point):
+        """Applied as a force over the next step."""
+        self.push = ([j / self.dt for j in impulse], point)
+
     def hold_link(self):
         return self.joints["hold_yaw"] if self.root == "held_level" else -1
 
@@ -402,12 +345,10 @@ class World:
     def set_wall(self, msg):
         """Every wall of the request's list, in its order (the previous ones removed)."""
         c = self.client
+        walls = check_walls(msg)
         for wall in self.walls:
             pb.removeBody(wall, physicsClientId=c)
         self.walls = []
-        walls = msg.get("walls")
-        if not isinstance(walls, list) or len(walls) > MAX_WALLS:
-            raise ValueError("`walls`: expected a list of at most %d walls" % MAX_WALLS)
         for w in walls:
             self.walls.append(self.one_wall(w))
 
@@ -471,125 +412,5 @@ class World:
         pb.disconnect(physicsClientId=self.client)
 
 
-def finite(x):
-    """Whether every number in a reply is finite (the protocol forbids NaN and infinities)."""
-    if isinstance(x, float):
-        return math.isfinite(x)
-    if isinstance(x, dict):
-        return all(finite(v) for v in x.values())
-    if isinstance(x, list):
-        return all(finite(v) for v in x)
-    return True
-
-
-def flatten(readings):
-    """Every number of the readings, in the protocol's packed order."""
-    v = [readings["time_s"]]
-    for b in readings["bodies"]:
-        v += b["position_m"] + b["orientation_xyzw"] + b["velocity_m_per_s"] \
-            + b["angular_velocity_rad_per_s"]
-    v += readings["steering_rad"] + readings["steering_rate_rad_per_s"] \
-        + readings["wheel_rate_rad_per_s"]
-    v.append(readings["kinetic_energy_j"])
-    for i in readings["walls"] + readings["wheels"]:
-        v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"] \
-            + i["tangential_on_first_in_world"] + i["moment_on_first_about_origin_in_world"]
-    return v
-
-
-def pack(numbers):
-    """The protocol's packed readings: the numbers as little-endian doubles
-    in base64 (exact, and about a ninth of the cost of writing them as
-    decimal JSON)."""
-    return base64.b64encode(struct.pack("<%dd" % len(numbers), *numbers)).decode("ascii")
-
-
-def handle(world, msg):
-    """One request: returns (world, reply body)."""
-    op = msg.get("op")
-    if op == "hello":
-        global PACKED
-        PACKED = bool(msg.get("packed_readings", False))
-        return world, {"protocol": PROTOCOL, "engine": "pybullet", "version": ENGINE_VERSION,
-                       "adapter": ADAPTER, "roots": ["free", "held_level"],
-                       "rest": "settled", "packed_readings": PACKED}
-    if op == "build":
-        if world is not None:
-            world.close()
-        world = World(msg)
-        return world, {"readings": world.readings()}
-    if world is None:
-        raise Refused("`%s` before `build`" % op)
-    if op == "rest":
-        rec = world.rest()
-        return world, {"rest": rec, "readings": world.readings()}
-    if op == "step":
-        world.step(int(msg.get("n", 1)))
-        return world, {"readings": world.readings()}
-    if op == "set_velocity":
-        world.set_velocity([float(x) for x in msg["nu"]])
-        return world, {"readings": world.readings()}
-    if op == "stop":
-        world.stop()
-        return world, {"readings": world.readings()}
-    if op == "set_dt":
-        world.dt = float(msg["dt_s"])
-        world.settings["fixedTimeStep"] = world.dt
-        pb.setPhysicsEngineParameter(fixedTimeStep=world.dt, physicsClientId=world.client)
-        return world, {}
-    if op == "wall":
-        # Placing a wall moves nothing: no readings (the protocol's `wall`).
-        world.set_wall(msg)
-        return world, {}
-    if op == "push":
-        world.push = ([j / world.dt for j in msg["impulse_in_world"]], list(msg["point_in_world"]))
-        return world, {}
-    if op == "record":
-        return world, {"record": world.record()}
-    if op == "save":
-        return world, {"state": world.save()}
-    if op == "restore":
-        world.restore(msg["state"])
-        return world, {"readings": world.readings()}
-    raise Refused("unknown op `%s`" % op)
-
-
-def main():
-    world = None
-    engine_s = 0.0
-    for line in sys.stdin:
-        if not line.strip():
-            continue
-        started = time.perf_counter()
-        rid = None
-        try:
-            msg = json.loads(line)
-            rid = msg.get("id")
-            if msg.get("op") == "bye":
-                PROTOCOL_OUT.write(json.dumps({"id": rid, "ok": True}) + "\n")
-                PROTOCOL_OUT.flush()
-                break
-            world, body = handle(world, msg)
-            # The engine's time ends here: checking and writing the reply is
-            # the protocol's.
-            engine_s = time.perf_counter() - started
-            numbers = flatten(body.pop("readings")) if PACKED and "readings" in body else []
-            if not (all(map(math.isfinite, numbers)) and finite(body)):
-                raise Refused("the engine's state is not finite (NaN or infinity)")
-            if numbers:
-                body["readings_packed"] = pack(numbers)
-            reply = {"id": rid, "ok": True}
-            reply.update(body)
-        except Refused as e:
-            reply = {"id": rid, "ok": False, "error": str(e)}
-        except (KeyError, TypeError, ValueError) as e:
-            reply = {"id": rid, "ok": False, "error": "bad request: %s: %s" % (type(e).__name__, e)}
-        reply["engine_s"] = engine_s if reply["ok"] else time.perf_counter() - started
-        PROTOCOL_OUT.write(json.dumps(reply, allow_nan=False) + "\n")
-        PROTOCOL_OUT.flush()
-    if world is not None:
-        world.close()
-
-
 if __name__ == "__main__":
-    main()
+    serve(Engine("pybullet", ENGINE_VERSION, ADAPTER, World), PROTOCOL_OUT)

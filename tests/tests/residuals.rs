@@ -17,11 +17,16 @@ const SCENES: [&str; 2] = [
 #[test]
 fn every_subject_but_the_impulse_joints_balances_momentum_with_friction_and_line_contacts() {
     let running = subjects();
-    if std::env::var_os("CASTER_REQUIRE_BULLET").is_some() {
-        assert!(
-            running.contains(&"bullet"),
-            "bullet is required: {running:?}"
-        );
+    for (var, subject) in [
+        ("CASTER_REQUIRE_BULLET", "bullet"),
+        ("CASTER_REQUIRE_DART", "dart"),
+    ] {
+        if std::env::var_os(var).is_some() {
+            assert!(
+                running.contains(&subject),
+                "{subject} is required: {running:?}"
+            );
+        }
     }
     for id in SCENES {
         let path = format!("{}/../scenes/{id}.toml", env!("CARGO_MANIFEST_DIR"));

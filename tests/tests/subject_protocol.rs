@@ -179,15 +179,38 @@ fn a_broken_subject_fails_its_scene_and_leaves_the_next_one_alone() {
 
 #[test]
 fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
-    let command = match caster_registry::BulletAdapter::command() {
+    passes_the_conformance_suite(
+        "bullet",
+        "CASTER_REQUIRE_BULLET",
+        caster_registry::BulletAdapter::command(),
+    );
+}
+
+#[test]
+fn the_dart_adapter_passes_the_conformance_suite_where_installed() {
+    passes_the_conformance_suite(
+        "dart",
+        "CASTER_REQUIRE_DART",
+        caster_registry::DartAdapter::command(),
+    );
+}
+
+/// Every check of the suite passes on the adapter `command` starts; CI
+/// installs each engine and sets its `require` variable, and there its
+/// absence fails.
+fn passes_the_conformance_suite(
+    name: &str,
+    require: &str,
+    command: Result<caster_process::AdapterCommand, String>,
+) {
+    let command = match command {
         Ok(c) => c,
         Err(why) => {
-            // CI installs PyBullet and sets CASTER_REQUIRE_BULLET: there its absence fails.
             assert!(
-                std::env::var_os("CASTER_REQUIRE_BULLET").is_none(),
-                "CASTER_REQUIRE_BULLET is set but the bullet subject is not available: {why}"
+                std::env::var_os(require).is_none(),
+                "{require} is set but the {name} subject is not available: {why}"
             );
-            eprintln!("skipped: the bullet subject is not available here: {why}");
+            eprintln!("skipped: the {name} subject is not available here: {why}");
             return;
         }
     };
@@ -220,13 +243,15 @@ fn subject_list_names_every_subject_with_its_availability() {
             "{}",
             o.stdout
         );
-        let bullet = o
-            .stdout
-            .lines()
-            .find(|l| l.contains("bullet"))
-            .unwrap_or_default();
-        let available = caster_registry::subjects().contains(&"bullet");
-        assert_eq!(bullet.contains("yes:"), available, "{bullet}");
+        for process in caster_registry::PROCESS_SUBJECTS {
+            let line = o
+                .stdout
+                .lines()
+                .find(|l| l.split_whitespace().next() == Some(process))
+                .unwrap_or_default();
+            let available = caster_registry::subjects().contains(&process);
+            assert_eq!(line.contains("yes:"), available, "{line}");
+        }
     }
 }
 

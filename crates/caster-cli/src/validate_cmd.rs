@@ -63,7 +63,8 @@ pub struct ValidateArgs {
     /// available, each on the scenes whose `[engine] subject` selects it),
     /// one name (`rapier-multibody`, `rapier-impulse-joints`,
     /// `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`;
-    /// `bullet` after `scripts/install-pybullet.sh`), or `list` to print
+    /// `bullet` after `scripts/install-pybullet.sh`, `dart` after
+    /// `scripts/install-dart.sh`), or `list` to print
     /// every subject and whether it is available here.
     #[arg(long, value_name = "NAME", default_value = "all")]
     subject: String,
@@ -155,7 +156,7 @@ fn refuse_unbuilt_subjects(
         Some((id, _)) => Err(CliError::usage(format!(
             "{}: `engine.subject` selects a subject this build does not have or cannot run: build with \
              `--features mujoco` after `scripts/install-mujoco.sh`, or run `scripts/install-pybullet.sh` \
-             (docs/engines.md); available: {}",
+             or `scripts/install-dart.sh` (docs/engines.md); available: {}",
             args.dir.join(format!("{id}.toml")).display(),
             here.join(", ")
         ))),

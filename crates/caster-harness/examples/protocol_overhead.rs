@@ -21,7 +21,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    if let Some(Err(why)) = caster_registry::bullet::availability("bullet") {
+    if let Some(Err(why)) = caster_registry::process::availability("bullet") {
         eprintln!("the bullet subject is not available: {why}");
         std::process::exit(2);
     }

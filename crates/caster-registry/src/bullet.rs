@@ -3,10 +3,9 @@
 //! the subject protocol (`docs/subject-protocol.md`). All the harness needs
 //! of it is this [`Adapter`]: its name and how to start it.
 
-use std::path::PathBuf;
-use std::sync::OnceLock;
+use caster_process::{Adapter, AdapterCommand, ProcessSubject};
 
-use caster_process::{Adapter, AdapterCommand, ProcessSubject, availability_of};
+use crate::python::PythonAdapter;
 
 /// The name of the Bullet subject.
 pub const BULLET_NAME: &str = "bullet";
@@ -31,39 +30,14 @@ impl Adapter for BulletAdapter {
     /// `$CASTER_BULLET_ADAPTER` (else the repository's
     /// `adapters/bullet/caster_bullet.py`).
     fn command() -> Result<AdapterCommand, String> {
-        let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-        let python = std::env::var_os("CASTER_BULLET_PYTHON").map_or_else(
-            || repo.join(format!("target/pybullet-{PYBULLET_VERSION}/bin/python")),
-            PathBuf::from,
-        );
-        let script = std::env::var_os("CASTER_BULLET_ADAPTER").map_or_else(
-            || repo.join("adapters/bullet/caster_bullet.py"),
-            PathBuf::from,
-        );
-        if !python.exists() {
-            return Err(format!(
-                "no Python with PyBullet {PYBULLET_VERSION} at {} (run scripts/install-pybullet.sh, or set CASTER_BULLET_PYTHON)",
-                python.display()
-            ));
+        PythonAdapter {
+            python_var: "CASTER_BULLET_PYTHON",
+            adapter_var: "CASTER_BULLET_ADAPTER",
+            default_python: "target/pybullet-3.2.7/bin/python",
+            script: "adapters/bullet/caster_bullet.py",
+            engine: "PyBullet 3.2.7",
+            install: "scripts/install-pybullet.sh",
         }
-        if !script.exists() {
-            return Err(format!(
-                "no Bullet adapter at {} (set CASTER_BULLET_ADAPTER)",
-                script.display()
-            ));
-        }
-        let script = script.to_string_lossy().into_owned();
-        Ok(AdapterCommand::new(python, &["-u", &script]))
-    }
-}
-
-/// Whether the child-process subject called `name` can run here (`None`
-/// for a subject that is not a child process).
-#[must_use]
-pub fn availability(name: &str) -> Option<Result<String, String>> {
-    static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
-    match name {
-        BULLET_NAME => Some(availability_of::<BulletAdapter>(&BULLET)),
-        _ => None,
+        .command()
     }
 }

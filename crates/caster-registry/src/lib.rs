@@ -20,6 +20,9 @@
 #![warn(missing_docs)]
 
 pub mod bullet;
+pub mod dart;
+pub mod process;
+mod python;
 pub mod registry;
 pub mod run;
 
@@ -32,6 +35,7 @@ pub use caster_sim::{RapierImpulseJoints, RapierMultibody};
 pub use caster_sim_f32::RapierUrdfF32;
 
 pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
+pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use registry::{
     ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
     facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,

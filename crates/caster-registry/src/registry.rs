@@ -9,14 +9,16 @@ use caster_sim_f32::RapierUrdfF32;
 use caster_subject::{DrawnSubject, EngineBounce, Subject, SubjectFacts};
 
 use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
+use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 5] = [
+pub const KNOWN_SUBJECTS: [&str; 6] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
     MUJOCO_NAME,
     BULLET_NAME,
+    DART_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -37,11 +39,11 @@ pub const SUBJECTS: [&str; 4] = [
 ];
 
 /// The child-process subjects the harness knows (available or not).
-pub const PROCESS_SUBJECTS: [&str; 1] = [BULLET_NAME];
+pub const PROCESS_SUBJECTS: [&str; 2] = [BULLET_NAME, DART_NAME];
 
 /// Every subject that can run here, in the order runs use: the built
 /// in-process ones ([`SUBJECTS`]), then each child-process subject whose
-/// adapter answered its handshake ([`crate::bullet::availability`],
+/// adapter answered its handshake ([`crate::process::availability`],
 /// found once per process).
 #[must_use]
 pub fn subjects() -> Vec<&'static str> {
@@ -49,7 +51,7 @@ pub fn subjects() -> Vec<&'static str> {
     out.extend(
         PROCESS_SUBJECTS
             .iter()
-            .filter(|s| matches!(crate::bullet::availability(s), Some(Ok(_)))),
+            .filter(|s| matches!(crate::process::availability(s), Some(Ok(_)))),
     );
     out
 }
@@ -84,9 +86,10 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                         Err("not built: build with `--features mujoco` after `scripts/install-mujoco.sh`".to_owned())
                     },
                 ),
-                _ if PROCESS_SUBJECTS.contains(&name) => match crate::bullet::availability(name) {
+                _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {
                     Some(Ok(engine)) => (engine, Ok("child process (docs/subject-protocol.md)".to_owned())),
-                    Some(Err(why)) => (format!("pybullet {}", PYBULLET_VERSION), Err(why)),
+                    Some(Err(why)) if name == DART_NAME => (format!("dartpy {DARTPY_VERSION}"), Err(why)),
+                    Some(Err(why)) => (format!("pybullet {PYBULLET_VERSION}"), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
                 RapierUrdfF32::NAME => (format!("{rapier} (f32, from the URDF)"), Ok("in process".to_owned())),
@@ -121,6 +124,9 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == BULLET_NAME {
         return f.run::<Bullet>();
+    }
+    if name == DART_NAME {
+        return f.run::<Dart>();
     }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()

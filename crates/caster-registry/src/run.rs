@@ -63,7 +63,7 @@ impl SubjectFilter {
         if let Some(s) = here.iter().find(|s| **s == name) {
             return Ok(Self::Only(s));
         }
-        if let Some(Err(why)) = crate::bullet::availability(name) {
+        if let Some(Err(why)) = crate::process::availability(name) {
             return Err(format!(
                 "subject `{name}` is not available here: {why} (docs/engines.md); available: {}",
                 here.join(", ")
@@ -118,6 +118,7 @@ pub fn run_subjects(
     #[cfg(feature = "mujoco")]
     let mujoco = RestCache::<caster_mujoco::Mujoco>::for_subject(scenes.len());
     let bullet = RestCache::<crate::bullet::Bullet>::for_subject(scenes.len());
+    let dart = RestCache::<crate::dart::Dart>::for_subject(scenes.len());
     run_subjects_with(
         scenes,
         threads,
@@ -128,6 +129,7 @@ pub fn run_subjects(
             #[cfg(feature = "mujoco")]
             caster_mujoco::MUJOCO_NAME => run_scene_cached(id, scene, &mujoco),
             crate::bullet::BULLET_NAME => run_scene_cached(id, scene, &bullet),
+            crate::dart::DART_NAME => run_scene_cached(id, scene, &dart),
             _ => run_scene_cached(id, scene, &multibody),
         },
     )

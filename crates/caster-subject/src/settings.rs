@@ -62,6 +62,9 @@ pub enum SubjectChoice {
     /// Only the robot loaded from its URDF by PyBullet, a child-process
     /// subject (available after `scripts/install-pybullet.sh`).
     Bullet,
+    /// Only the robot loaded from its URDF by DART (dartpy), a
+    /// child-process subject (available after `scripts/install-dart.sh`).
+    Dart,
 }
 
 impl SubjectChoice {
@@ -81,6 +84,7 @@ impl SubjectChoice {
             Self::RapierUrdfF32 => Some("rapier-urdf-f32"),
             Self::Mujoco => Some("mujoco"),
             Self::Bullet => Some("bullet"),
+            Self::Dart => Some("dart"),
         }
     }
 

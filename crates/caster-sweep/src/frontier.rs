@@ -315,8 +315,9 @@ pub fn to_csv(points: &[FrontierPoint]) -> String {
 #[must_use]
 pub fn figure(points: &[FrontierPoint]) -> String {
     // One colour per subject: a subject added without one does not compile.
-    const COLOURS: [&str; KNOWN_SUBJECTS.len()] =
-        ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"];
+    const COLOURS: [&str; KNOWN_SUBJECTS.len()] = [
+        "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+    ];
     let series = KNOWN_SUBJECTS
         .iter()
         .zip(COLOURS)

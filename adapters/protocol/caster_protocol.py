@@ -1,0 +1,258 @@
+"""The subject protocol's adapter side, shared by the Python adapters.
+
+docs/subject-protocol.md (version 3): one JSON object a line each way, one
+reply for every request, in order, nothing else on the protocol's stream.
+An adapter defines its engine's world (a class with the methods `handle`
+calls) and calls `serve`. The harness's side is the crate `caster-process`.
+"""
+
+import base64
+import json
+import math
+import struct
+import sys
+import time
+
+PROTOCOL = 3
+# The most walls a `wall` request places (caster_subject::MAX_WALLS).
+MAX_WALLS = 2
+
+
+class Refused(Exception):
+    """A request the adapter cannot honour: becomes an `ok: false` reply."""
+
+
+# --- vectors (lists of three floats; quaternions x, y, z, w) ----------------
+
+def quat_rotate(q, v):
+    """Rotate v by the unit quaternion q = (x, y, z, w)."""
+    x, y, z, w = q
+    tx = 2 * (y * v[2] - z * v[1])
+    ty = 2 * (z * v[0] - x * v[2])
+    tz = 2 * (x * v[1] - y * v[0])
+    return [v[0] + w * tx + (y * tz - z * ty),
+            v[1] + w * ty + (z * tx - x * tz),
+            v[2] + w * tz + (x * ty - y * tx)]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def sub(a, b):
+    return [a[i] - b[i] for i in range(3)]
+
+
+def add(a, b):
+    return [a[i] + b[i] for i in range(3)]
+
+
+def empty_pair():
+    """A pair impulse with nothing in it (a wall not placed)."""
+    return {"normal_n_s": 0.0, "tangential_n_s": 0.0, "points": 0,
+            "normal_on_first_in_world": [0.0, 0.0, 0.0],
+            "tangential_on_first_in_world": [0.0, 0.0, 0.0],
+            "moment_on_first_about_origin_in_world": [0.0, 0.0, 0.0]}
+
+
+def add_point(out, r, normal, tangential):
+    """Add one contact point's impulses on the robot (`normal`, `tangential`,
+    world frame vectors, N·s) at the robot's point `r` to the pair `out`."""
+    jn = math.sqrt(sum(x * x for x in normal))
+    jt = math.sqrt(sum(x * x for x in tangential))
+    if jn != 0.0 or jt != 0.0:
+        out["points"] += 1
+    out["normal_n_s"] += jn
+    out["tangential_n_s"] += jt
+    f = add(normal, tangential)
+    for k in range(3):
+        out["normal_on_first_in_world"][k] += normal[k]
+        out["tangential_on_first_in_world"][k] += tangential[k]
+    m = cross(r, f)
+    for k in range(3):
+        out["moment_on_first_about_origin_in_world"][k] += m[k]
+
+
+class Base:
+    """What every adapter's world keeps of its `build` request: the request,
+    the time step, the root, the clock and the push for the next step."""
+
+    def __init__(self, msg):
+        self.msg = msg
+        self.dt = float(msg["dt_s"])
+        self.root = msg["root"]
+        if self.root not in ("free", "held_level"):
+            raise Refused("root `%s`: expected `free` or `held_level`" % self.root)
+        self.time_s = 0.0
+        self.push = None
+
+
+def check_walls(msg):
+    """The `wall` request's list of walls."""
+    walls = msg.get("walls")
+    if not isinstance(walls, list) or len(walls) > MAX_WALLS:
+        raise ValueError("`walls`: expected a list of at most %d walls" % MAX_WALLS)
+    return walls
+
+
+# --- replies ------------------------------------------------------------------
+
+def finite(x):
+    """Whether every number in a reply is finite (the protocol forbids NaN and infinities)."""
+    if isinstance(x, float):
+        return math.isfinite(x)
+    if isinstance(x, dict):
+        return all(finite(v) for v in x.values())
+    if isinstance(x, list):
+        return all(finite(v) for v in x)
+    return True
+
+
+def flatten(readings):
+    """Every number of the readings, in the protocol's packed order."""
+    v = [readings["time_s"]]
+    for b in readings["bodies"]:
+        v += b["position_m"] + b["orientation_xyzw"] + b["velocity_m_per_s"] \
+            + b["angular_velocity_rad_per_s"]
+    v += readings["steering_rad"] + readings["steering_rate_rad_per_s"] \
+        + readings["wheel_rate_rad_per_s"]
+    v.append(readings["kinetic_energy_j"])
+    for i in readings["walls"] + readings["wheels"]:
+        v += [i["normal_n_s"], i["tangential_n_s"], float(i["points"])] + i["normal_on_first_in_world"] \
+            + i["tangential_on_first_in_world"] + i["moment_on_first_about_origin_in_world"]
+    return v
+
+
+def pack(numbers):
+    """The protocol's packed readings: the numbers as little-endian doubles
+    in base64 (exact, and about a ninth of the cost of writing them as
+    decimal JSON)."""
+    return base64.b64encode(struct.pack("<%dd" % len(numbers), *numbers)).decode("ascii")
+
+
+class Engine:
+    """What an adapter tells `serve`: its `hello` and its world's class.
+
+    The world is built from the `build` request and answers `readings()`,
+    `rest()`, `step(n)`, `set_velocity(nu)`, `stop()`, `set_dt(dt)`,
+    `set_wall(msg)`, `set_push(impulse, point)`, `record()`, `save()`,
+    `restore(state)` and `close()`."""
+
+    def __init__(self, name, version, adapter, world, rest="settled"):
+        self.hello = {"protocol": PROTOCOL, "engine": name, "version": version,
+                      "adapter": adapter, "roots": ["free", "held_level"], "rest": rest}
+        self.world = world
+        self.packed = False
+
+
+def handle(engine, world, msg):
+    """One request: returns (world, reply body)."""
+    op = msg.get("op")
+    if op == "hello":
+        engine.packed = bool(msg.get("packed_readings", False))
+        return world, dict(engine.hello, packed_readings=engine.packed)
+    if op == "build":
+        if world is not None:
+            world.close()
+        world = engine.world(msg)
+        return world, {"readings": world.readings()}
+    if world is None:
+        raise Refused("`%s` before `build`" % op)
+    if op == "rest":
+        rec = world.rest()
+        return world, {"rest": rec, "readings": world.readings()}
+    if op == "step":
+        world.step(int(msg.get("n", 1)))
+        return world, {"readings": world.readings()}
+    if op == "set_velocity":
+        world.set_velocity([float(x) for x in msg["nu"]])
+        return world, {"readings": world.readings()}
+    if op == "stop":
+        world.stop()
+        return world, {"readings": world.readings()}
+    if op == "set_dt":
+        world.set_dt(float(msg["dt_s"]))
+        return world, {}
+    if op == "wall":
+        # Placing a wall moves nothing: no readings (the protocol's `wall`).
+        world.set_wall(msg)
+        return world, {}
+    if op == "push":
+        world.set_push([float(j) for j in msg["impulse_in_world"]],
+                       [float(p) for p in msg["point_in_world"]])
+        return world, {}
+    if op == "record":
+        return world, {"record": world.record()}
+    if op == "save":
+        return world, {"state": world.save()}
+    if op == "restore":
+        world.restore(msg["state"])
+        return world, {"readings": world.readings()}
+    raise Refused("unknown op `%s`" % op)
+
+
+def serve(engine, out, requests=None):
+    """Answer requests line by line from `requests` (stdin) on `out` until `bye`."""
+    world = None
+    engine_s = 0.0
+    for line in (sys.stdin if requests is None else requests):
+        if not line.strip():
+            continue
+        started = time.perf_counter()
+        rid = None
+        try:
+            msg = json.loads(line)
+            rid = msg.get("id")
+            if msg.get("op") == "bye":
+                out.write(json.dumps({"id": rid, "ok": True}) + "\n")
+                out.flush()
+                break
+            world, body = handle(engine, world, msg)
+            # The engine's time ends here: checking and writing the reply is
+            # the protocol's.
+            engine_s = time.perf_counter() - started
+            numbers = flatten(body.pop("readings")) if engine.packed and "readings" in body else []
+            if not (all(map(math.isfinite, numbers)) and finite(body)):
+                raise Refused("the engine's state is not finite (NaN or infinity)")
+            if numbers:
+                body["readings_packed"] = pack(numbers)
+            reply = {"id": rid, "ok": True}
+            reply.update(body)
+        except Refused as e:
+            reply = {"id": rid, "ok": False, "error": str(e)}
+        except (KeyError, TypeError, ValueError) as e:
+            reply = {"id": rid, "ok": False, "error": "bad request: %s: %s" % (type(e).__name__, e)}
+        reply["engine_s"] = engine_s if reply["ok"] else time.perf_counter() - started
+        out.write(json.dumps(reply, allow_nan=False) + "\n")
+        out.flush()
+    if world is not None:
+        world.close()
+
+
+def hold_urdf(text, mass_kg, inertia_kg_m2):
+    """The URDF with the platform on a prismatic x, y, z and yaw chain from a
+    link named `world` (the held-level root): each hold link `mass_kg`."""
+    link = (
+        '  <link name="{n}"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="{m}"/>'
+        '<inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial></link>\n'
+    )
+    joint = (
+        '  <joint name="{n}" type="{t}"><parent link="{p}"/><child link="{c}"/>'
+        '<origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="{a}"/>{lim}</joint>\n'
+    )
+    lim = '<limit lower="-1e3" upper="1e3" effort="0" velocity="1e4"/>'
+    chain = [("hold_x", "prismatic", "1 0 0"), ("hold_y", "prismatic", "0 1 0"),
+             ("hold_z", "prismatic", "0 0 1"), ("hold_yaw", "continuous", "0 0 1")]
+    extra = '  <link name="world"/>\n'
+    parent = "world"
+    for k, (name, kind, axis) in enumerate(chain):
+        child = "platform" if k == len(chain) - 1 else name + "_link"
+        if child != "platform":
+            extra += link.format(n=child, m=mass_kg, i=inertia_kg_m2)
+        extra += joint.format(n=name, t=kind, p=parent, c=child, a=axis,
+                              lim=lim if kind == "prismatic" else "")
+        parent = child
+    head, sep, tail = text.partition('<robot name="caster">\n')
+    if not sep:
+        raise Refused("the URDF has no <robot name=\"caster\"> line to add the hold after")
+    return head + sep + extra + tail
