@@ -38,7 +38,8 @@ from importlib.metadata import version as _version  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    MAX_WALLS, Base, Engine, Refused, add, check_walls, cross, hold_urdf, quat_rotate, serve, sub,
+    MAX_WALLS, Base, Engine, Refused, add, check_walls, cross, empty_pair, hold_urdf, quat_rotate,
+    serve, sub,
 )
 
 ENGINE_VERSION = _version("pybullet")
@@ -230,10 +231,7 @@ class World(Base):
     def pair_impulse(self, other, link):
         """The step's impulses between robot link `link` (first) and body `other`."""
         c = self.client
-        out = {"normal_n_s": 0.0, "tangential_n_s": 0.0, "points": 0,
-               "normal_on_first_in_world": [0.0, 0.0, 0.0],
-               "tangential_on_first_in_world": [0.0, 0.0, 0.0],
-               "moment_on_first_about_origin_in_world": [0.0, 0.0, 0.0]}
+        out = empty_pair()
         if other is None:
             return out
         for cp in pb.getContactPoints(self.robot, other, link, -1, physicsClientId=c):

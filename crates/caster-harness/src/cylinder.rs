@@ -20,8 +20,10 @@ use crate::spatial::{SpatialTwoMass, geometry};
 /// contact's approach speed in the rolling motion of the engine's planar
 /// twist and still count as resting on the ground: the reference is then
 /// the impact from rest (`caster_model::spatial::cylinder::impact`). A settled robot's casters creep by thousandths of a degree,
-/// which scrubs its ends at about 5e-6 of the approach speed (measured on
-/// `freeroot-cylinder-mu100-fig08-headon-harness`: 3.8e-6 m/s at 1 m/s); a
+/// which scrubs its ends at a few 1e-5 of the approach speed (measured on
+/// the `freeroot-cylinder-mu100-fig08-*` scenes at 1 m/s: 2.7e-5 m/s on
+/// the multibody, 3.3e-5 on MuJoCo, 2.2e-4 on the impulse-joint robot,
+/// 6.3e-4 on DART; `end_speed_before_m_per_s` in their reports); a
 /// caster not heading the way the robot travels turns and scrubs at tenths
 /// of it (0.35 of `|v_n|` on Fig. 9's configuration travelling at 0°).
 pub const END_REST_FRACTION: f64 = 2e-3;

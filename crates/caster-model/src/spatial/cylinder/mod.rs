@@ -231,8 +231,7 @@ pub fn impact(
     mu: Option<f64>,
     rest_fraction: f64,
 ) -> Result<CylinderImpact, SpatialError> {
-    check_inputs(model, wheels, nu_before, contact, mu, rest_fraction)?;
-    let (wall, v_n) = prepare(model, nu_before, contact)?;
+    let (wall, v_n) = check_inputs(model, wheels, nu_before, contact, mu, rest_fraction)?;
     let at = |mu: Option<f64>| consistent(model, wheels, &wall, mu);
     let sticking = at(mu)?;
     let Some(trial) = unique(sticking, v_n, nu_before)? else {
@@ -257,6 +256,7 @@ pub fn impact(
     })
 }
 
+/// The inputs checked, and the wall row and its normal velocity.
 fn check_inputs(
     model: &SpatialModel,
     wheels: &CylinderWheels,
@@ -264,7 +264,7 @@ fn check_inputs(
     contact: &SpatialWallContact,
     mu: Option<f64>,
     rest_fraction: f64,
-) -> Result<(), SpatialError> {
+) -> Result<(Row, f64), SpatialError> {
     let bad = |name, expected: String| {
         Err(SpatialError::Model(crate::ModelError::InvalidInput {
             name,
@@ -282,7 +282,7 @@ fn check_inputs(
     {
         return bad("mu", format!("a finite friction coefficient ≥ 0, got {mu}"));
     }
-    let (_, v_n) = prepare(model, nu_before, contact)?;
+    let (wall, v_n) = prepare(model, nu_before, contact)?;
     for i in 0..CHAINS {
         for (end, j) in wheels.end_jacobians(model, i).iter().enumerate() {
             let speed = (j * nu_before).norm();
@@ -295,7 +295,7 @@ fn check_inputs(
             }
         }
     }
-    Ok(())
+    Ok((wall, v_n))
 }
 
 /// Every mode consistent at `mu`, most ends first.
