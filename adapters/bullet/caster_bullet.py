@@ -38,8 +38,8 @@ from importlib.metadata import version as _version  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    MAX_WALLS, Base, Engine, Refused, add, check_walls, cross, empty_pair, hold_urdf, quat_rotate,
-    serve, sub,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused, add,
+    check_walls, cross, empty_pair, hold_urdf, quat_rotate, serve, sub,
 )
 
 ENGINE_VERSION = _version("pybullet")
@@ -47,14 +47,8 @@ ENGINE_VERSION = _version("pybullet")
 # Bullet multiplies the two bodies' friction coefficients and clamps the
 # product to 10 (btManifoldResult::calculateCombinedFriction, MAX_FRICTION).
 BULLET_MAX_FRICTION = 10.0
-# Links of the hold that keeps a held-level platform level: tiny, so they add
-# almost nothing to the platform's translational inertia (said in the record).
-HOLD_LINK_MASS_KG = 1e-6
-HOLD_LINK_INERTIA_KG_M2 = 1e-9
-# How long the robot is settled on its wheels before a scene (s): Bullet has
-# no placement from its contact law here, so it is stepped at rest with every
-# joint and the platform's horizontal motion held, the clock not advanced.
-REST_SETTLE_S = 0.1
+# Bullet has no placement from its contact law here, so it settles for the
+# shared REST_SETTLE_S.
 # Contacts are kept from this distance (m); Bullet's default is 0.02. A contact
 # found while the bodies are still apart gets the velocity target
 # `e·v − distance/dt` (btMultiBodyConstraintSolver::setupMultiBodyContactConstraint):

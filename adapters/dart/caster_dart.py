@@ -26,19 +26,13 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    MAX_WALLS, Base, Engine, Refused, add_point, check_walls, empty_pair, hold_urdf, serve,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused,
+    add_point, check_walls, empty_pair, hold_urdf, serve,
 )
 
 ADAPTER = "caster_dart.py 3"
 ENGINE_VERSION = dart.__version__
 
-# Links of the hold that keeps a held-level platform level: tiny, so they add
-# almost nothing to the platform's translational inertia (said in the record).
-HOLD_LINK_MASS_KG = 1e-6
-HOLD_LINK_INERTIA_KG_M2 = 1e-9
-# How long the robot is settled on its wheels before a scene (s), with every
-# joint and the platform's horizontal motion held, the clock not advanced.
-REST_SETTLE_S = 0.1
 # The ground's and a wall's box: half a metre thick, far wider than any scene.
 GROUND_SIZE_M = (100.0, 100.0, 1.0)
 WALL_THICKNESS_M = 1.0

@@ -16,6 +16,15 @@ import time
 PROTOCOL = 3
 # The most walls a `wall` request places (caster_subject::MAX_WALLS).
 MAX_WALLS = 2
+# Links of the hold that keeps a held-level platform level (`hold_urdf`):
+# tiny, so they add almost nothing to the platform's translational inertia
+# (each adapter says so in its record).
+HOLD_LINK_MASS_KG = 1e-6
+HOLD_LINK_INERTIA_KG_M2 = 1e-9
+# How long an adapter that settles (`"rest": "settled"`) steps the robot on
+# its wheels before a scene (s), with every joint and the platform's
+# horizontal motion held, the clock not advanced.
+REST_SETTLE_S = 0.1
 
 
 class Refused(Exception):

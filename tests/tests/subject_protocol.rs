@@ -195,6 +195,69 @@ fn the_dart_adapter_passes_the_conformance_suite_where_installed() {
     );
 }
 
+#[test]
+fn the_drake_adapter_passes_the_conformance_suite_where_installed() {
+    passes_the_conformance_suite(
+        "drake",
+        "CASTER_REQUIRE_DRAKE",
+        caster_registry::DrakeAdapter::command(),
+    );
+}
+
+/// The checks Avian fails, each for a reason of the engine's
+/// (`docs/engines.md`, "The Avian subject";
+/// `docs/upstream/avian-xpbd-light-link-jitter.md`): its XPBD joints do
+/// not hold Table 1's 0.05 kg steering links still between the 5 kg
+/// platform and the 0.5 kg wheels (they jitter at about 10 rad/s), and the
+/// held-level robot's kinetic energy at a set twist is 1.9e-4 off the
+/// model's because the settled links are out of place.
+const AVIAN_FAILS: [(&str, &str); 3] = [
+    ("rest-stays-at-rest", "Free root"),
+    ("rest-stays-at-rest", "HeldLevel root"),
+    ("twist-energy", "HeldLevel root"),
+];
+
+#[test]
+fn the_avian_adapter_passes_every_check_but_those_its_xpbd_joints_fail() {
+    let command = match caster_registry::AvianAdapter::command() {
+        Ok(c) => c,
+        Err(why) => {
+            assert!(
+                std::env::var_os("CASTER_REQUIRE_AVIAN").is_none(),
+                "CASTER_REQUIRE_AVIAN is set but the avian subject is not available: {why}"
+            );
+            eprintln!("skipped: the avian subject is not available here: {why}");
+            return;
+        }
+    };
+    let checks = check_adapter(&command);
+    for c in &checks {
+        let known = AVIAN_FAILS
+            .iter()
+            .any(|(name, root)| c.name == *name && c.detail.starts_with(root));
+        eprintln!(
+            "{} {}: {}",
+            if c.passed { "pass" } else { "FAIL" },
+            c.name,
+            c.detail
+        );
+        // A known failure that passes is news too: the docs say otherwise.
+        assert_eq!(
+            c.passed,
+            !known,
+            "{} ({}): {}",
+            c.name,
+            if known {
+                "expected to fail"
+            } else {
+                "expected to pass"
+            },
+            c.detail
+        );
+    }
+    assert!(checks.len() >= 7);
+}
+
 /// Every check of the suite passes on the adapter `command` starts; CI
 /// installs each engine and sets its `require` variable, and there its
 /// absence fails.

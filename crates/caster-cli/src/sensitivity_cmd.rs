@@ -23,7 +23,8 @@ pub struct SensitivityArgs {
     /// The subject whose settings are varied (`rapier-multibody`,
     /// `rapier-impulse-joints`, `rapier-urdf-f32`; `mujoco` when built with
     /// `--features mujoco`; `bullet` after `scripts/install-pybullet.sh`,
-    /// `dart` after `scripts/install-dart.sh`).
+    /// `dart` after `scripts/install-dart.sh`, `drake` after
+    /// `scripts/install-drake.sh`, `avian` after `scripts/install-avian.sh`).
     /// Only the settings that reach its engine are varied.
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,

@@ -64,7 +64,9 @@ pub struct ValidateArgs {
     /// one name (`rapier-multibody`, `rapier-impulse-joints`,
     /// `rapier-urdf-f32`; `mujoco` when built with `--features mujoco`;
     /// `bullet` after `scripts/install-pybullet.sh`, `dart` after
-    /// `scripts/install-dart.sh`), or `list` to print
+    /// `scripts/install-dart.sh`, `drake` after `scripts/install-drake.sh`, `avian` after
+    /// `scripts/install-avian.sh`),
+    /// or `list` to print
     /// every subject and whether it is available here.
     #[arg(long, value_name = "NAME", default_value = "all")]
     subject: String,
@@ -155,8 +157,8 @@ fn refuse_unbuilt_subjects(
         None => Ok(()),
         Some((id, _)) => Err(CliError::usage(format!(
             "{}: `engine.subject` selects a subject this build does not have or cannot run: build with \
-             `--features mujoco` after `scripts/install-mujoco.sh`, or run `scripts/install-pybullet.sh` \
-             or `scripts/install-dart.sh` (docs/engines.md); available: {}",
+             `--features mujoco` after `scripts/install-mujoco.sh`, or run `scripts/install-pybullet.sh`, \
+             `scripts/install-dart.sh`, `scripts/install-drake.sh` or `scripts/install-avian.sh` (docs/engines.md); available: {}",
             args.dir.join(format!("{id}.toml")).display(),
             here.join(", ")
         ))),

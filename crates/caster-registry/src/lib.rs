@@ -19,8 +19,10 @@
 //! CLI, sweeps, the viewer, the reproduction) name one crate.
 #![warn(missing_docs)]
 
+pub mod avian;
 pub mod bullet;
 pub mod dart;
+pub mod drake;
 pub mod process;
 mod python;
 pub mod registry;
@@ -34,8 +36,10 @@ pub use caster_process::{Adapter, ProcessRecord, ProcessSubject};
 pub use caster_sim::{RapierImpulseJoints, RapierMultibody};
 pub use caster_sim_f32::RapierUrdfF32;
 
+pub use avian::{AVIAN_NAME, Avian, AvianAdapter};
 pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
+pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
 pub use registry::{
     ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
     facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,

@@ -12,11 +12,15 @@ use caster_process::availability_of;
 pub fn availability(name: &str) -> Option<Result<String, String>> {
     static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
     static DART: OnceLock<Result<String, String>> = OnceLock::new();
+    static DRAKE: OnceLock<Result<String, String>> = OnceLock::new();
+    static AVIAN: OnceLock<Result<String, String>> = OnceLock::new();
     match name {
         crate::bullet::BULLET_NAME => {
             Some(availability_of::<crate::bullet::BulletAdapter>(&BULLET))
         }
         crate::dart::DART_NAME => Some(availability_of::<crate::dart::DartAdapter>(&DART)),
+        crate::drake::DRAKE_NAME => Some(availability_of::<crate::drake::DrakeAdapter>(&DRAKE)),
+        crate::avian::AVIAN_NAME => Some(availability_of::<crate::avian::AvianAdapter>(&AVIAN)),
         _ => None,
     }
 }

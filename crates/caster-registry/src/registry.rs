@@ -8,17 +8,21 @@ use caster_sim::{RapierImpulseJoints, RapierMultibody};
 use caster_sim_f32::RapierUrdfF32;
 use caster_subject::{DrawnSubject, EngineBounce, Subject, SubjectFacts};
 
+use crate::avian::{AVIAN_NAME, AVIAN_VERSION, Avian};
 use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
+use crate::drake::{DRAKE_NAME, Drake, PYDRAKE_VERSION};
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 6] = [
+pub const KNOWN_SUBJECTS: [&str; 8] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
     MUJOCO_NAME,
     BULLET_NAME,
     DART_NAME,
+    DRAKE_NAME,
+    AVIAN_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -39,7 +43,7 @@ pub const SUBJECTS: [&str; 4] = [
 ];
 
 /// The child-process subjects the harness knows (available or not).
-pub const PROCESS_SUBJECTS: [&str; 2] = [BULLET_NAME, DART_NAME];
+pub const PROCESS_SUBJECTS: [&str; 4] = [BULLET_NAME, DART_NAME, DRAKE_NAME, AVIAN_NAME];
 
 /// Every subject that can run here, in the order runs use: the built
 /// in-process ones ([`SUBJECTS`]), then each child-process subject whose
@@ -89,6 +93,8 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                 _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {
                     Some(Ok(engine)) => (engine, Ok("child process (docs/subject-protocol.md)".to_owned())),
                     Some(Err(why)) if name == DART_NAME => (format!("dartpy {DARTPY_VERSION}"), Err(why)),
+                    Some(Err(why)) if name == DRAKE_NAME => (format!("drake {PYDRAKE_VERSION}"), Err(why)),
+                    Some(Err(why)) if name == AVIAN_NAME => (format!("avian3d {AVIAN_VERSION}"), Err(why)),
                     Some(Err(why)) => (format!("pybullet {PYBULLET_VERSION}"), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
@@ -127,6 +133,12 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == DART_NAME {
         return f.run::<Dart>();
+    }
+    if name == DRAKE_NAME {
+        return f.run::<Drake>();
+    }
+    if name == AVIAN_NAME {
+        return f.run::<Avian>();
     }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()

@@ -119,6 +119,8 @@ pub fn run_subjects(
     let mujoco = RestCache::<caster_mujoco::Mujoco>::for_subject(scenes.len());
     let bullet = RestCache::<crate::bullet::Bullet>::for_subject(scenes.len());
     let dart = RestCache::<crate::dart::Dart>::for_subject(scenes.len());
+    let drake = RestCache::<crate::drake::Drake>::for_subject(scenes.len());
+    let avian = RestCache::<crate::avian::Avian>::for_subject(scenes.len());
     run_subjects_with(
         scenes,
         threads,
@@ -130,6 +132,8 @@ pub fn run_subjects(
             caster_mujoco::MUJOCO_NAME => run_scene_cached(id, scene, &mujoco),
             crate::bullet::BULLET_NAME => run_scene_cached(id, scene, &bullet),
             crate::dart::DART_NAME => run_scene_cached(id, scene, &dart),
+            crate::drake::DRAKE_NAME => run_scene_cached(id, scene, &drake),
+            crate::avian::AVIAN_NAME => run_scene_cached(id, scene, &avian),
             _ => run_scene_cached(id, scene, &multibody),
         },
     )

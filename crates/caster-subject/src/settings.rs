@@ -65,6 +65,12 @@ pub enum SubjectChoice {
     /// Only the robot loaded from its URDF by DART (dartpy), a
     /// child-process subject (available after `scripts/install-dart.sh`).
     Dart,
+    /// Only the robot loaded from its URDF by Drake (pydrake), a
+    /// child-process subject (available after `scripts/install-drake.sh`).
+    Drake,
+    /// Only the robot as seven bodies and XPBD joints in Avian, a
+    /// child-process subject (available after `scripts/install-avian.sh`).
+    Avian,
 }
 
 impl SubjectChoice {
@@ -85,6 +91,8 @@ impl SubjectChoice {
             Self::Mujoco => Some("mujoco"),
             Self::Bullet => Some("bullet"),
             Self::Dart => Some("dart"),
+            Self::Drake => Some("drake"),
+            Self::Avian => Some("avian"),
         }
     }
 

@@ -57,6 +57,10 @@ pub struct FrontierPoint {
     pub worst_impulse_abs: f64,
     /// Worst post-impact twist error.
     pub worst_twist_abs: f64,
+    /// Scenes that gave no impulse error (stopped before or during the
+    /// impact, e.g. on a gain of energy): left out of the statistics above,
+    /// and a point with any cannot reach the target.
+    pub without_error: usize,
     /// Median wall time of one scene from a robot at rest (the experiment:
     /// rolling, impact, prediction, judging), over scenes and repeats (s).
     pub scene_s: f64,
@@ -128,13 +132,18 @@ impl Measured {
         let impulse = stats(
             self.reports
                 .iter()
-                .map(|r| (r.scene.as_str(), r.impulse_rel_error.unwrap_or(f64::NAN))),
+                .filter_map(|r| Some((r.scene.as_str(), r.impulse_rel_error?))),
         );
         let twist = stats(
             self.reports
                 .iter()
-                .map(|r| (r.scene.as_str(), r.twist_rel_error.unwrap_or(f64::NAN))),
+                .filter_map(|r| Some((r.scene.as_str(), r.twist_rel_error?))),
         );
+        let without_error = self
+            .reports
+            .iter()
+            .filter(|r| r.impulse_rel_error.is_none())
+            .count();
         FrontierPoint {
             subject,
             dt_s,
@@ -142,6 +151,7 @@ impl Measured {
             median_impulse_abs: impulse.as_ref().map_or(f64::NAN, |s| s.median_abs),
             worst_impulse_abs: impulse.as_ref().map_or(f64::NAN, |s| s.worst_abs),
             worst_twist_abs: twist.as_ref().map_or(f64::NAN, |s| s.worst_abs),
+            without_error,
             scene_s: median(&mut self.scene_s),
             rest_s: median(&mut self.rest_s),
         }
@@ -213,7 +223,11 @@ pub fn coarsest_accurate<'a>(
 ) -> Option<&'a FrontierPoint> {
     points
         .iter()
-        .filter(|p| p.subject == subject && p.worst_impulse_abs <= FRONTIER_WORST_TARGET)
+        .filter(|p| {
+            p.subject == subject
+                && p.without_error == 0
+                && p.worst_impulse_abs <= FRONTIER_WORST_TARGET
+        })
         .max_by(|a, b| a.dt_s.total_cmp(&b.dt_s))
 }
 
@@ -226,11 +240,11 @@ pub const SCENES_DT_S: f64 = 2.5e-4;
 #[must_use]
 pub fn to_markdown(points: &[FrontierPoint]) -> String {
     let mut md = String::from(
-        "| subject | dt (s) | passed | median impulse error (%) | worst impulse error (%) | worst twist error (%) | per scene from rest (µs) | coming to rest (ms) |\n|---|---|---|---|---|---|---|---|\n",
+        "| subject | dt (s) | passed | median impulse error (%) | worst impulse error (%) | worst twist error (%) | no error (scenes) | per scene from rest (µs) | coming to rest (ms) |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for p in points {
         md += &format!(
-            "| {} | {} | {}/{} | {:.3} | {:.3} | {:.3} | {:.0} | {:.1} |\n",
+            "| {} | {} | {}/{} | {:.3} | {:.3} | {:.3} | {} | {:.0} | {:.1} |\n",
             p.subject,
             p.dt_s,
             p.passed,
@@ -238,6 +252,7 @@ pub fn to_markdown(points: &[FrontierPoint]) -> String {
             p.median_impulse_abs * 100.0,
             p.worst_impulse_abs * 100.0,
             p.worst_twist_abs * 100.0,
+            p.without_error,
             p.scene_s * 1e6,
             p.rest_s * 1e3
         );
@@ -292,17 +307,18 @@ pub fn to_markdown(points: &[FrontierPoint]) -> String {
 #[must_use]
 pub fn to_csv(points: &[FrontierPoint]) -> String {
     let mut csv = String::from(
-        "subject,dt_s,passed,median_impulse_abs,worst_impulse_abs,worst_twist_abs,scene_s,rest_s\n",
+        "subject,dt_s,passed,median_impulse_abs,worst_impulse_abs,worst_twist_abs,without_error,scene_s,rest_s\n",
     );
     for p in points {
         csv += &format!(
-            "{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{}\n",
             p.subject,
             p.dt_s,
             p.passed,
             p.median_impulse_abs,
             p.worst_impulse_abs,
             p.worst_twist_abs,
+            p.without_error,
             p.scene_s,
             p.rest_s
         );
@@ -316,7 +332,7 @@ pub fn to_csv(points: &[FrontierPoint]) -> String {
 pub fn figure(points: &[FrontierPoint]) -> String {
     // One colour per subject: a subject added without one does not compile.
     const COLOURS: [&str; KNOWN_SUBJECTS.len()] = [
-        "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+        "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
     ];
     let series = KNOWN_SUBJECTS
         .iter()
@@ -326,7 +342,7 @@ pub fn figure(points: &[FrontierPoint]) -> String {
             name: (*s).to_owned(),
             points: points
                 .iter()
-                .filter(|p| p.subject == *s)
+                .filter(|p| p.subject == *s && p.worst_impulse_abs.is_finite())
                 .map(|p| {
                     (
                         (p.scene_s * 1e6).log10(),

@@ -34,13 +34,17 @@ fn a_point_is_its_scenes_reports() {
     assert_eq!(points.len(), caster_registry::subjects().len());
     let reports = run_subjects(&two, 1, SubjectFilter::All);
     for p in &points {
-        let mine: Vec<f64> = reports
+        let mine: Vec<Option<f64>> = reports
             .iter()
             .filter(|r| r.subject == p.subject)
-            .map(|r| r.impulse_rel_error.unwrap().abs())
+            .map(|r| r.impulse_rel_error.map(f64::abs))
             .collect();
-        let worst = mine.iter().copied().fold(0.0, f64::max);
-        assert_eq!(p.worst_impulse_abs, worst, "{}", p.subject);
+        let worst = mine.iter().flatten().copied().fold(0.0, f64::max);
+        let missing = mine.iter().filter(|e| e.is_none()).count();
+        assert_eq!(p.without_error, missing, "{}", p.subject);
+        if missing < mine.len() {
+            assert_eq!(p.worst_impulse_abs, worst, "{}", p.subject);
+        }
         assert!(p.scene_s > 0.0 && p.rest_s >= 0.0);
     }
     let (mb, ij, f32) = (&points[0], &points[1], &points[2]);
