@@ -60,11 +60,38 @@ pub enum AxisSpec {
     },
 }
 
+/// The subject axis as written: one subject's name or a list of them
+/// (`caster subject list`'s names).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SubjectAxis {
+    /// One subject.
+    One(String),
+    /// Several, in the order their points are numbered.
+    Many(Vec<String>),
+}
+
+impl SubjectAxis {
+    /// The names, in order.
+    #[must_use]
+    pub fn names(&self) -> Vec<&str> {
+        match self {
+            Self::One(c) => vec![c.as_str()],
+            Self::Many(v) => v.iter().map(String::as_str).collect(),
+        }
+    }
+}
+
 /// The axes; an axis left out is fixed at its default (steering angles and
 /// direction 0°, head-on, 1 m/s, e = 0.8, the `[engine]` table's settings).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axes {
+    /// The subjects an engine sweep runs each point on (outermost: every
+    /// point of one subject, then the next's); `compare = "engine"` only,
+    /// and not with `[engine] subject`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub subject: Option<SubjectAxis>,
     /// `φ1` (degrees).
     pub phi1_deg: Option<AxisSpec>,
     /// `φ2` (degrees).

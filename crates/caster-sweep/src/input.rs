@@ -2,6 +2,7 @@
 //! files and CSV columns, its default, its domain and what it changes.
 
 use caster_model::RobotParams;
+use caster_registry::KNOWN_SUBJECTS;
 use caster_sim::EngineSettings;
 
 use crate::{Axes, AxisSpec, Point};
@@ -17,6 +18,10 @@ pub const MAX_HEIGHT_M: f64 = 1.0;
 /// input columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Input {
+    /// The subject an engine point runs on: its position in
+    /// [`KNOWN_SUBJECTS`] (`caster subject list` order), written by name in
+    /// the file (`[axes] subject = ["rapier-multibody", "dart"]`).
+    Subject,
     /// `φ1` (degrees).
     Phi1,
     /// `φ2` (degrees).
@@ -45,7 +50,8 @@ pub enum Input {
 
 impl Input {
     /// Every input, outermost first.
-    pub const ALL: [Self; 12] = [
+    pub const ALL: [Self; 13] = [
+        Self::Subject,
         Self::Phi1,
         Self::Phi2,
         Self::Phi3,
@@ -70,6 +76,7 @@ impl Input {
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
+            Self::Subject => "subject",
             Self::Phi1 => "phi1_deg",
             Self::Phi2 => "phi2_deg",
             Self::Phi3 => "phi3_deg",
@@ -90,7 +97,7 @@ impl Input {
     pub const fn is_engine_setting(self) -> bool {
         matches!(
             self,
-            Self::StabilizationIterations | Self::WheelFriction | Self::ImpactStep
+            Self::Subject | Self::StabilizationIterations | Self::WheelFriction | Self::ImpactStep
         )
     }
 
@@ -103,7 +110,8 @@ impl Input {
     pub const fn changes_settling(self) -> bool {
         matches!(
             self,
-            Self::Phi1
+            Self::Subject
+                | Self::Phi1
                 | Self::Phi2
                 | Self::Phi3
                 | Self::StabilizationIterations
@@ -130,7 +138,7 @@ impl Input {
     /// A whole number (random samples draw integers for it).
     #[must_use]
     pub const fn is_whole(self) -> bool {
-        matches!(self, Self::StabilizationIterations)
+        matches!(self, Self::Subject | Self::StabilizationIterations)
     }
 
     /// Its value when the sweep file leaves it out: steering angles and
@@ -139,6 +147,7 @@ impl Input {
     #[must_use]
     pub fn default_in(self, engine: &EngineSettings, robot: &RobotParams) -> f64 {
         match self {
+            Self::Subject => subject_index(engine.subject.name().unwrap_or(KNOWN_SUBJECTS[0])),
             Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction | Self::Incidence => 0.0,
             Self::StabilizationIterations => engine.stabilization_iterations as f64,
             Self::WheelFriction => engine.wheel_friction,
@@ -156,6 +165,10 @@ impl Input {
     /// The domain, in words.
     pub fn check(self, v: f64) -> Result<(), &'static str> {
         let (ok, expected) = match self {
+            Self::Subject => (
+                v >= 0.0 && v.fract() == 0.0 && v < KNOWN_SUBJECTS.len() as f64,
+                "a subject of `caster subject list`",
+            ),
             Self::Phi1 | Self::Phi2 | Self::Phi3 | Self::Direction => {
                 (v.is_finite(), "finite numbers")
             }
@@ -185,10 +198,12 @@ impl Input {
         if ok { Ok(()) } else { Err(expected) }
     }
 
-    /// How the sweep file writes it, if it does.
+    /// How the sweep file writes it, if it does (the subject axis, written
+    /// by name, is resolved on its own: [`Axes::subject`]).
     #[must_use]
     pub fn spec(self, axes: &Axes) -> Option<&AxisSpec> {
         match self {
+            Self::Subject => None,
             Self::Phi1 => axes.phi1_deg.as_ref(),
             Self::Phi2 => axes.phi2_deg.as_ref(),
             Self::Phi3 => axes.phi3_deg.as_ref(),
@@ -208,6 +223,7 @@ impl Input {
     #[must_use]
     pub fn of(self, p: &Point) -> f64 {
         match self {
+            Self::Subject => subject_index(p.subject),
             Self::Phi1 => p.phi_deg[0],
             Self::Phi2 => p.phi_deg[1],
             Self::Phi3 => p.phi_deg[2],
@@ -238,6 +254,24 @@ impl Input {
     }
 }
 
+/// A known subject's position in [`KNOWN_SUBJECTS`], as an axis value
+/// (the multibody's, 0, for a name outside it: every name here comes from
+/// the registry).
+#[must_use]
+pub fn subject_index(name: &str) -> f64 {
+    KNOWN_SUBJECTS.iter().position(|s| *s == name).unwrap_or(0) as f64
+}
+
+/// The subject at axis value `v` ([`Input::check`]ed: a whole index).
+#[must_use]
+pub fn subject_at(v: f64) -> &'static str {
+    // checked whole and below KNOWN_SUBJECTS.len() when the file was read
+    KNOWN_SUBJECTS
+        .get(v as usize)
+        .copied()
+        .unwrap_or(KNOWN_SUBJECTS[0])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,6 +294,6 @@ mod tests {
                 .iter()
                 .all(|i| !i.changes_settling())
         );
-        assert_eq!(first_impact_only, 5);
+        assert_eq!(first_impact_only, 6);
     }
 }

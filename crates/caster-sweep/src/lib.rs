@@ -35,7 +35,7 @@ pub use axis::Axis;
 pub use column::{COLUMN_COUNT, COLUMNS, Column};
 pub use error::{RowError, SweepError};
 pub use eval::{Row, Status, csv_header, evaluate};
-pub use file::{Axes, AxisSpec, Compare, Sample, Sweep, SweepWall};
+pub use file::{Axes, AxisSpec, Compare, Sample, SubjectAxis, Sweep, SweepWall};
 pub use input::Input;
 pub use merge::{merge_outputs, read_points_csv};
 pub use output::{

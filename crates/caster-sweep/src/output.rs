@@ -80,6 +80,10 @@ pub struct AxisSummary {
     pub name: &'static str,
     /// Its values (grid, or a random sample's choices) or range.
     pub axis: Axis,
+    /// What its values stand for, where they are not numbers: the subject
+    /// axis's names (its values are their positions in `caster subject list`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<&'static str>,
 }
 
 /// One worst point.
@@ -169,6 +173,9 @@ pub struct ValueBreakdown {
     pub axis: &'static str,
     /// Its value.
     pub value: f64,
+    /// The subject a subject-axis value stands for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub label: Option<&'static str>,
     /// Points at this value.
     pub points: u64,
     /// Of which `failed` or `error`.
@@ -225,6 +232,7 @@ fn breakdown(plan: &SweepPlan, rows: &[Row]) -> Vec<ValueBreakdown> {
             out.push(ValueBreakdown {
                 axis: input.name(),
                 value,
+                label: (input == Input::Subject).then(|| crate::input::subject_at(value)),
                 points: at.len() as u64,
                 not_ok: at.iter().filter(|r| r.status != Status::Ok).count() as u64,
                 metrics,
@@ -303,6 +311,11 @@ pub fn summarize(plan: &SweepPlan, shard: Shard, rows: &[Row]) -> Result<SweepSu
             .map(|(input, axis)| AxisSummary {
                 name: input.name(),
                 axis: axis.clone(),
+                labels: if *input == Input::Subject {
+                    plan.subjects()
+                } else {
+                    Vec::new()
+                },
             })
             .collect(),
         metrics: out,
@@ -328,7 +341,7 @@ fn map_pairs(plan: &SweepPlan) -> Vec<(Input, Input)> {
         }
     }
     if pairs.is_empty() {
-        let all = varying(|_| true);
+        let all = varying(|i| i != Input::Subject);
         let angles = varying(Input::is_angle);
         if angles.len() >= 2 {
             pairs.push((angles[0], angles[1]));
@@ -340,9 +353,28 @@ fn map_pairs(plan: &SweepPlan) -> Vec<(Input, Input)> {
 }
 
 /// Heat maps `(file name, SVG)`: for each mapped metric and axis pair, the
-/// largest |value| (in %) over every other axis, per cell.
+/// largest |value| (in %) over every other axis, per cell; with a varying
+/// subject axis, one set per subject (`…@subject.svg`), never a cell that
+/// mixes engines.
 #[must_use]
 pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
+    if !plan.axes[Input::Subject.index()].varies() {
+        return heat_maps_of(plan, rows, "");
+    }
+    let mut out = Vec::new();
+    for subject in plan.subjects() {
+        let value = crate::input::subject_index(subject);
+        let mine: Vec<Row> = rows
+            .iter()
+            .filter(|r| r.get(Column::Input(Input::Subject)) == Some(value))
+            .cloned()
+            .collect();
+        out.extend(heat_maps_of(plan, &mine, &format!("@{subject}")));
+    }
+    out
+}
+
+fn heat_maps_of(plan: &SweepPlan, rows: &[Row], suffix: &str) -> Vec<(String, String)> {
     let mut out = Vec::new();
     for (x, y) in map_pairs(plan) {
         let (ax, ay) = (&plan.axes[x.index()], &plan.axes[y.index()]);
@@ -362,7 +394,11 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
                     }
                 }
             }
-            let title = format!("max |{}| over the other axes (%)", c.name());
+            let title = format!(
+                "max |{}| over the other axes (%){}",
+                c.name(),
+                suffix.replace('@', ", on ")
+            );
             let svg = heat_map(
                 &title,
                 x.name(),
@@ -372,7 +408,10 @@ pub fn heat_maps(plan: &SweepPlan, rows: &[Row]) -> Vec<(String, String)> {
                 &cells,
                 "%",
             );
-            out.push((format!("{}__{}__{}.svg", c.name(), x.name(), y.name()), svg));
+            out.push((
+                format!("{}__{}__{}{suffix}.svg", c.name(), x.name(), y.name()),
+                svg,
+            ));
         }
     }
     out

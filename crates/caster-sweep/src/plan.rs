@@ -2,6 +2,7 @@
 //! against its input's domain, the points numbered.
 
 use caster_model::RobotParams;
+use caster_registry::KNOWN_SUBJECTS;
 use caster_registry::scene::{
     Approach, RestitutionMode, Scene, SceneError, Wall, check_robot_and_engine, error_at,
     parse_located,
@@ -35,15 +36,16 @@ mod checks;
 use checks::{check_engine_sweep, check_sweep_work, count_points, resolve_axes};
 
 impl SweepPlan {
-    /// The subject the sweep's engine points run on: the one its
-    /// `engine.subject` names, the judged multibody when left out.
+    /// The subjects the sweep's engine points run on, in the order of its
+    /// `subject` axis (outermost: each subject's points are consecutive), or
+    /// the one its `engine.subject` names, the judged multibody when both
+    /// are left out.
     #[must_use]
-    pub fn subject(&self) -> &'static str {
-        self.sweep
-            .engine
-            .subject
-            .name()
-            .unwrap_or("rapier-multibody")
+    pub fn subjects(&self) -> Vec<&'static str> {
+        match &self.axes[Input::Subject.index()] {
+            Axis::Values(v) => v.iter().map(|x| crate::input::subject_at(*x)).collect(),
+            Axis::Uniform { .. } => vec![crate::input::subject_at(0.0)],
+        }
     }
 
     /// Parse and check a sweep file's text; `origin` names it in errors,
@@ -56,12 +58,13 @@ impl SweepPlan {
         let at =
             |table: &str, key: &str, message: String| error_at(text, origin, table, key, message);
         check_robot_and_engine(text, origin, &sweep.robot, &sweep.engine)?;
-        // A sweep runs on one subject: the one `engine.subject` names, the
-        // multibody when it is left out. One that is not built or not
-        // available here is refused before any point runs.
+        // The subjects: the `subject` axis, or the one `engine.subject`
+        // names, the multibody when both are left out. One that is not
+        // built or not available here is refused before any point runs.
         if let Some(why) = subject_unavailable(sweep.engine.subject) {
             return Err(at("engine", "subject", why));
         }
+        crate::plan::checks::check_subject_axis(&sweep, &at)?;
         sweep.run.check(&sweep.engine, text, origin)?;
         // A random sample's count needs no axes: checked first, as the
         // file's own order of mistakes would be met.
@@ -202,6 +205,7 @@ impl SweepPlan {
         let at = |i: Input| v[i.index()];
         Point {
             index,
+            subject: crate::input::subject_at(at(Input::Subject)),
             phi_deg: [at(Input::Phi1), at(Input::Phi2), at(Input::Phi3)],
             // checked whole and in 1..=MAX_SOLVER_ITERATIONS when the file was read
             stabilization_iterations: at(Input::StabilizationIterations).floor() as usize,
@@ -291,15 +295,31 @@ impl SweepPlan {
                 bumper_offset_m: s.wall.bumper_offset_m,
                 gap_steps: s.wall.gap_steps,
             },
-            engine: self.engine_at(p),
-            // Sweeps run on the multibody only (`from_toml_str` refuses any
-            // other subject), so a sweep file has no `[mujoco]` table.
+            engine: EngineSettings {
+                subject: self.subject_choice(p.subject),
+                ..self.engine_at(p)
+            },
+            // A sweep file has no `[mujoco]` table: a MuJoCo point runs on
+            // the subject's defaults.
             mujoco: Default::default(),
             tolerances: s.tolerances,
             run: s.run,
             repeat: None,
             corner: None,
         }
+    }
+
+    /// The scene key that selects `subject`: the sweep's own `engine.subject`
+    /// where that is the point's (so a sweep without a subject axis writes
+    /// the scenes it always wrote), else the subject by name.
+    fn subject_choice(&self, subject: &str) -> caster_sim::SubjectChoice {
+        let own = self.sweep.engine.subject;
+        if own.name().unwrap_or(KNOWN_SUBJECTS[0]) == subject {
+            return own;
+        }
+        let by_name = serde::de::value::StrDeserializer::<serde::de::value::Error>::new(subject);
+        // every name here is a known subject's, which is a `SubjectChoice`
+        serde::Deserialize::deserialize(by_name).unwrap_or(own)
     }
 
     /// [`SweepPlan::scene_at`] as a scene file.

@@ -7,6 +7,8 @@ use serde::Serialize;
 pub struct Point {
     /// The point's number (0-based, over the whole sweep).
     pub index: u64,
+    /// The subject an engine point runs on (a name of `KNOWN_SUBJECTS`).
+    pub subject: &'static str,
     /// `(φ1, φ2, φ3)` (degrees).
     pub phi_deg: [f64; 3],
     /// Rapier's stabilization iterations.

@@ -231,6 +231,11 @@ fn work<S: Subject>(
             return;
         }
         let first = shard.group(j) * group;
+        // The subject axis is outermost and changes settling, so a group's
+        // points share a subject: this pass takes `S`'s groups only.
+        if plan.point(first).subject != S::NAME {
+            continue;
+        }
         for (k, index) in (first..(first + group).min(plan.total)).enumerate() {
             if done[(j * group) as usize + k] {
                 continue;
@@ -346,7 +351,13 @@ pub fn run_sweep(
     let mut journal = Journal::open(&path, good_len, plan, opts.shard)?;
     let (mut evaluated, mut io_error, mut hits) = (0, None, (0, 0));
     progress(resumed, size, 0);
-    if resumed < size {
+    // One pass per subject of the subject axis (one, without it), in its
+    // order: each pass evaluates that subject's groups of the shard.
+    for subject in plan.subjects() {
+        if resumed + evaluated >= size || io_error.is_some() || opts.cancel.load(Ordering::Relaxed)
+        {
+            break;
+        }
         let shared = Shared {
             plan,
             opts,
@@ -354,9 +365,12 @@ pub fn run_sweep(
             journal: &mut journal,
             rows: &mut rows,
             progress,
-            resumed_of: (resumed, size),
+            resumed_of: (resumed + evaluated, size),
         };
-        (evaluated, io_error, hits) = with_subject(plan.subject(), shared);
+        let (n, error, (h, m)) = with_subject(subject, shared);
+        evaluated += n;
+        io_error = error;
+        hits = (hits.0 + h, hits.1 + m);
     }
     journal.flush()?;
     if let Some(e) = io_error {

@@ -402,7 +402,7 @@ fn a_damaged_row_is_refused_by_merge_and_resume() {
         let rows = run(&p, d, shard, 1);
         write_outputs(d, &p, shard, &rows).unwrap();
     }
-    // the second row's phi1_deg (the field after the point number)
+    // the second row's phi1_deg (after the point number and the subject)
     let damage = |text: &str, with: &str| {
         let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
         let row = lines
@@ -411,7 +411,7 @@ fn a_damaged_row_is_refused_by_merge_and_resume() {
             .unwrap()
             + 1;
         let mut fields: Vec<&str> = lines[row].split(',').collect();
-        fields[1] = with;
+        fields[1 + caster_sweep::Input::Phi1.index()] = with;
         lines[row] = fields.join(",");
         lines.join("\n") + "\n"
     };
@@ -505,8 +505,8 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
 #[test]
 fn a_sweep_runs_on_the_subject_its_engine_table_names() {
     let p = plan(&format!("{ENGINE}subject = \"rapier-impulse-joints\"\n"));
-    assert_eq!(p.subject(), "rapier-impulse-joints");
-    assert_eq!(plan(ENGINE).subject(), "rapier-multibody");
+    assert_eq!(p.subjects(), ["rapier-impulse-joints"]);
+    assert_eq!(plan(ENGINE).subjects(), ["rapier-multibody"]);
     let rows = run(&p, &tmp("engine-impulse"), Shard::WHOLE, 2);
     assert_eq!(rows.len(), 4);
     for r in &rows {
@@ -532,6 +532,108 @@ fn a_sweep_runs_on_the_subject_its_engine_table_names() {
         let e = err(&format!("{ENGINE}subject = \"{name}\"\n"));
         assert!(e.contains("engine.subject") && e.contains(name), "{e}");
     }
+}
+
+/// The subject axis: one sweep file runs every point on each subject it
+/// names, subject-major; each subject's rows are exactly the rows of the
+/// same sweep run on that subject alone (point numbers offset by the
+/// subject's block), the summary breaks every metric down by subject with
+/// its name, heat maps come one set per subject, shards and merges work as
+/// for any axis, and a bad subject axis is refused at its key.
+#[test]
+fn a_subject_axis_runs_each_subject_as_its_own_sweep_would() {
+    const BOTH: &str = "subject = [\"rapier-impulse-joints\", \"rapier-multibody\"]\n";
+    let text = ENGINE.replacen("[axes]\n", &format!("[axes]\n{BOTH}"), 1);
+    let p = plan(&text);
+    assert_eq!(p.subjects(), ["rapier-impulse-joints", "rapier-multibody"]);
+    assert_eq!(p.total, 8);
+    let rows = run(&p, &tmp("subject-axis"), Shard::WHOLE, 2);
+    assert_eq!(rows.len(), 8);
+    for (k, subject) in p.subjects().into_iter().enumerate() {
+        let alone = if subject == "rapier-multibody" {
+            plan(ENGINE)
+        } else {
+            plan(&format!("{ENGINE}subject = \"{subject}\"\n"))
+        };
+        let own = run(
+            &alone,
+            &tmp(&format!("subject-alone-{subject}")),
+            Shard::WHOLE,
+            1,
+        );
+        for r in &own {
+            let mine = &rows[k * 4 + r.point as usize];
+            assert_eq!(p.point(mine.point).subject, subject);
+            for column in Column::ALL {
+                if column == Column::Input(caster_sweep::Input::Subject) {
+                    continue;
+                }
+                assert_eq!(
+                    mine.get(column).map(f64::to_bits),
+                    r.get(column).map(f64::to_bits),
+                    "{subject} point {}: {}",
+                    r.point,
+                    column.name()
+                );
+            }
+            // the point re-runs as a scene on its own subject
+            let scene = p.scene_at(&p.point(mine.point));
+            assert_eq!(
+                scene.engine.subject.name().unwrap_or("rapier-multibody"),
+                subject
+            );
+        }
+    }
+    let s = caster_sweep::summarize(&p, Shard::WHOLE, &rows).unwrap();
+    let labels: Vec<_> = s
+        .by_value
+        .iter()
+        .filter(|b| b.axis == "subject")
+        .map(|b| (b.label, b.points))
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            (Some("rapier-impulse-joints"), 4),
+            (Some("rapier-multibody"), 4)
+        ]
+    );
+    let maps = caster_sweep::heat_maps(&p, &rows);
+    assert!(!maps.is_empty());
+    assert!(
+        maps.iter()
+            .all(|(name, _)| name.ends_with("@rapier-impulse-joints.svg")
+                || name.ends_with("@rapier-multibody.svg")),
+        "{:?}",
+        maps.iter().map(|m| &m.0).collect::<Vec<_>>()
+    );
+    // two shards, merged: the same rows
+    let (a, b) = (tmp("subject-shard-a"), tmp("subject-shard-b"));
+    let mut merged = run(&p, &a, "1/2".parse().unwrap(), 1);
+    merged.extend(run(&p, &b, "2/2".parse().unwrap(), 1));
+    merged.sort_by_key(|r| r.point);
+    assert_eq!(merged.len(), rows.len());
+    for (x, y) in merged.iter().zip(&rows) {
+        assert_eq!(x.to_csv_line(), y.to_csv_line());
+    }
+    for (bad, says) in [
+        (
+            "subject = [\"no-such-engine\"]\n",
+            "axes.subject takes `no-such-engine`",
+        ),
+        ("subject = []\n", "axes.subject is empty"),
+        (
+            "subject = [\"rapier-multibody\", \"rapier-multibody\"]\n",
+            "names `rapier-multibody` twice",
+        ),
+    ] {
+        let e = err(&ENGINE.replacen("[axes]\n", &format!("[axes]\n{bad}"), 1));
+        assert!(e.contains(says), "{e}");
+    }
+    let e = err(&format!("{text}subject = \"rapier-multibody\"\n"));
+    assert!(e.contains("both name the subject"), "{e}");
+    let e = err(&format!("{GRID}subject = \"rapier-multibody\"\n"));
+    assert!(e.contains("compare = \"analytic\" runs no engine"), "{e}");
 }
 
 /// The impulse is linear in the approach velocity (Eq. 62), so relative

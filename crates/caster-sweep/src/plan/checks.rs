@@ -72,12 +72,65 @@ pub(super) fn resolve(
     Ok(axis)
 }
 
+/// The `subject` axis: an engine sweep's, each subject named once, built
+/// and available here, and not given twice (`[engine] subject` too).
+pub(super) fn check_subject_axis(sweep: &Sweep, at: &At<'_>) -> Result<(), SceneError> {
+    let Some(axis) = &sweep.axes.subject else {
+        return Ok(());
+    };
+    let err = |message: String| Err(at("axes", "subject", message));
+    if sweep.compare == Compare::Analytic {
+        return err("axes.subject varies the engine, but compare = \"analytic\" runs no engine: remove it or set compare = \"engine\"".to_owned());
+    }
+    if !sweep.engine.subject.is_all() {
+        return err(
+            "axes.subject and engine.subject both name the subject: give it in one place"
+                .to_owned(),
+        );
+    }
+    let names = axis.names();
+    if names.is_empty() {
+        return err("axes.subject is empty: expected at least one subject".to_owned());
+    }
+    for (k, name) in names.iter().enumerate() {
+        if !caster_registry::KNOWN_SUBJECTS.contains(name) {
+            return err(format!(
+                "axes.subject takes `{name}`: expected subjects by name, of {}",
+                caster_registry::KNOWN_SUBJECTS.join(", ")
+            ));
+        }
+        if names[..k].contains(name) {
+            return err(format!("axes.subject names `{name}` twice"));
+        }
+        if let Err(why) = caster_registry::SubjectFilter::from_name(name) {
+            return err(format!("axes.subject: {why}"));
+        }
+    }
+    Ok(())
+}
+
+/// The subject axis as values ([`Input::Subject`]'s: positions in
+/// `KNOWN_SUBJECTS`), or `None` where the file leaves it out.
+fn subject_spec(sweep: &Sweep) -> Option<AxisSpec> {
+    let names = sweep.axes.subject.as_ref()?.names();
+    let values = names
+        .iter()
+        .map(|n| crate::input::subject_index(n))
+        .collect();
+    Some(AxisSpec::Values { values })
+}
+
 /// Every axis, in [`Input::ALL`] order.
 pub(super) fn resolve_axes(sweep: &Sweep, at: &At<'_>) -> Result<Vec<Axis>, SceneError> {
     let grid = sweep.sample == Sample::Grid;
     let mut axes = Vec::with_capacity(Input::ALL.len());
+    let subjects = subject_spec(sweep);
     for input in Input::ALL {
-        let spec = input.spec(&sweep.axes);
+        let spec = if input == Input::Subject {
+            subjects.as_ref()
+        } else {
+            input.spec(&sweep.axes)
+        };
         let name = input.name();
         // μ also sets the spatial model's friction, which a free root's
         // analytic comparison computes.
