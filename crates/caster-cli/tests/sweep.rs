@@ -364,12 +364,24 @@ fn bad_sweep_input_exits_2_naming_the_file() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no-such-file.toml"));
 }
 
+/// Every shipped sweep parses; one whose `subject` axis names a subject
+/// that is not built or installed here (`engine-subjects.toml` names all
+/// eight) is refused at that key for that reason only, and parses where
+/// every subject is (CI runs it).
 #[test]
 fn every_shipped_sweep_parses() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sweeps");
     let files = caster_sweep::sweep_files(&dir).unwrap();
     assert!(files.len() >= 3);
+    let everyone_here = caster_registry::subjects().len() == caster_registry::KNOWN_SUBJECTS.len();
     for f in files {
-        caster_sweep::SweepPlan::from_file(&f).unwrap();
+        let Err(e) = caster_sweep::SweepPlan::from_file(&f) else {
+            continue;
+        };
+        let why = e.to_string();
+        let unavailable = why.contains("axes.subject: subject `")
+            && (why.contains("is not built") || why.contains("is not available here"));
+        assert!(unavailable && !everyone_here, "{}: {why}", f.display());
+        eprintln!("refused here, for a subject this machine lacks: {why}");
     }
 }
