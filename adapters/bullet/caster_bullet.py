@@ -39,7 +39,7 @@ from importlib.metadata import version as _version  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
     HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused, add,
-    check_walls, cross, empty_pair, hold_urdf, quat_rotate, serve, sub,
+    body_reading, check_walls, cross, empty_pair, hold_urdf, quat_rotate, serve, sub,
 )
 
 ENGINE_VERSION = _version("pybullet")
@@ -253,11 +253,7 @@ class World(Base):
 
     def readings(self):
         c = self.client
-        bodies = []
-        for name in self.bodies:
-            p, q, v, w = self.frame(self.links[name])
-            bodies.append({"name": name, "position_m": p, "orientation_xyzw": q,
-                           "velocity_m_per_s": v, "angular_velocity_rad_per_s": w})
+        bodies = [body_reading(name, self.frame(self.links[name])) for name in self.bodies]
         js = pb.getJointStates(self.robot, self.steer + self.spin, physicsClientId=c) \
             if self.steer + self.spin else []
         return {

@@ -27,7 +27,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
     HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused,
-    add_point, check_walls, empty_pair, hold_urdf, serve,
+    add_impulse, body_reading, check_walls, empty_pair, hold_urdf, serve,
 )
 
 ADAPTER = "caster_dart.py 3"
@@ -224,20 +224,14 @@ class World(Base):
                 sign = -1.0
             else:
                 continue
-            n = [float(x) for x in c.normal]
-            f = [sign * float(x) * self.dt for x in c.force]
-            fn = sum(f[i] * n[i] for i in range(3))
-            normal = [fn * n[i] for i in range(3)]
-            tangential = [f[i] - normal[i] for i in range(3)]
-            add_point(out, [float(x) for x in c.point], normal, tangential)
+            add_impulse(out, [float(x) for x in c.point],
+                        [sign * float(x) * self.dt for x in c.force],
+                        [float(x) for x in c.normal])
         return out
 
     def readings(self):
-        bodies = []
-        for name, body in zip(self.msg["bodies"], self.bodies):
-            p, q, v, w = self.frame(body)
-            bodies.append({"name": name, "position_m": p, "orientation_xyzw": q,
-                           "velocity_m_per_s": v, "angular_velocity_rad_per_s": w})
+        bodies = [body_reading(name, self.frame(body))
+                  for name, body in zip(self.msg["bodies"], self.bodies)]
         walls = [self.pair_impulse(self.bumper, self.walls[k]["body"]) if k < self.placed
                  else empty_pair() for k in range(MAX_WALLS)]
         return {

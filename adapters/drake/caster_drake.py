@@ -36,8 +36,8 @@ from importlib.metadata import version as _version
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, REST_SETTLE_S, Base, Engine, Refused, add_point,
-    check_walls, cross, empty_pair, hold_urdf, serve,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused,
+    add_impulse, body_reading, check_walls, cross, empty_pair, hold_urdf, serve,
 )
 
 ADAPTER = "caster_drake.py 1"
@@ -303,22 +303,16 @@ class World(Base):
                 sign = 1.0
             else:
                 continue
-            n = [float(x) for x in pair.nhat_BA_W]
-            j = [sign * float(x) * self.dt for x in info.contact_force()]
-            jn = sum(j[i] * n[i] for i in range(3))
-            normal = [jn * n[i] for i in range(3)]
-            add_point(out, [float(x) for x in info.contact_point()], normal,
-                      [j[i] - normal[i] for i in range(3)])
+            add_impulse(out, [float(x) for x in info.contact_point()],
+                        [sign * float(x) * self.dt for x in info.contact_force()],
+                        [float(x) for x in pair.nhat_BA_W])
         return out
 
     def readings(self):
-        bodies = []
-        for name, body in zip(self.msg["bodies"], self.bodies):
-            p, q, v, w = self.frame(body)
-            bodies.append({"name": name, "position_m": p, "orientation_xyzw": q,
-                           "velocity_m_per_s": v, "angular_velocity_rad_per_s": w})
+        bodies = [body_reading(name, self.frame(body))
+                  for name, body in zip(self.msg["bodies"], self.bodies)]
         walls = [self.pair_impulse(self.bumper, self.wall_ids[k]) if k < len(self.wall_ids)
-                 and not self.stale else empty_pair() for k in range(2)]
+                 and not self.stale else empty_pair() for k in range(MAX_WALLS)]
         pc = self.pc
         return {
             "time_s": self.time_s,

@@ -82,6 +82,22 @@ def add_point(out, r, normal, tangential):
         out["moment_on_first_about_origin_in_world"][k] += m[k]
 
 
+def add_impulse(out, r, impulse, n):
+    """`add_point` for an impulse on the robot (world vector, N·s) at its
+    point `r`, split along the contact's unit normal `n` (either sense)."""
+    jn = sum(impulse[i] * n[i] for i in range(3))
+    normal = [jn * n[i] for i in range(3)]
+    add_point(out, r, normal, [impulse[i] - normal[i] for i in range(3)])
+
+
+def body_reading(name, frame):
+    """One body of the readings from its frame: world position, orientation
+    (x, y, z, w), the frame origin's velocity and the angular velocity."""
+    p, q, v, w = frame
+    return {"name": name, "position_m": p, "orientation_xyzw": q,
+            "velocity_m_per_s": v, "angular_velocity_rad_per_s": w}
+
+
 class Base:
     """What every adapter's world keeps of its `build` request: the request,
     the time step, the root, the clock and the push for the next step."""

@@ -27,9 +27,8 @@ impl World {
     fn state(&self, name: &str) -> State {
         let e = self.bodies[name].entity;
         let w = self.app.world();
-        let get = |default| default;
         State {
-            origin: w.get::<Position>(e).map_or(get(Vector::ZERO), |p| p.0),
+            origin: w.get::<Position>(e).map_or(Vector::ZERO, |p| p.0),
             rot: w.get::<Rotation>(e).map_or(Quaternion::IDENTITY, |r| r.0),
             v_com: w.get::<LinearVelocity>(e).map_or(Vector::ZERO, |v| v.0),
             omega: w.get::<AngularVelocity>(e).map_or(Vector::ZERO, |v| v.0),
@@ -182,26 +181,20 @@ impl World {
             std::collections::HashMap::from([("platform".to_owned(), (v_origin, omega))]);
         let com = self.com_world("platform", &p);
         self.set_body("platform", v_origin + omega.cross(com - p.origin), omega);
-        let rate_of = |j: &str| -> f64 {
-            let c = self.steer.len();
-            if let Some(i) = self.steer.iter().position(|s| s == j) {
-                nu[6 + i]
-            } else if let Some(i) = self.spin.iter().position(|s| s == j) {
-                nu[6 + c + i]
-            } else {
-                0.0
-            }
-        };
-        let rates: Vec<(String, f64)> = self
-            .hinges
-            .keys()
-            .map(|j| (j.clone(), rate_of(j)))
+        // Each joint's rate: the steering joints', then the wheels', in
+        // `nu`'s order; any other joint's is zero.
+        let rates: std::collections::BTreeMap<String, f64> = self
+            .steer
+            .iter()
+            .chain(&self.spin)
+            .zip(&nu[6..])
+            .map(|(j, r)| (j.clone(), *r))
             .collect();
         for link in self.order.clone().iter().skip(1) {
             let Some((joint, h)) = self.hinges.iter().find(|(_, h)| &h.child == link) else {
                 continue;
             };
-            let rate = rates.iter().find(|(j, _)| j == joint).map_or(0.0, |r| r.1);
+            let rate = rates.get(joint).copied().unwrap_or(0.0);
             let (parent, child) = (self.state(&h.parent), self.state(link));
             let (v_parent, w_parent) = known[&h.parent];
             let anchor = parent.origin + parent.rot * h.origin.xyz;

@@ -137,15 +137,14 @@ fn collider(shapes: &[(Pose, Shape)]) -> Collider {
             Shape::Box { size } => (*pose, Collider::cuboid(size.x, size.y, size.z)),
         }
     };
-    let parts: Vec<(Pose, Collider)> = shapes.iter().map(one).collect();
-    if parts.len() == 1 && parts[0].0.xyz == Vector::ZERO && parts[0].0.rot == Quaternion::IDENTITY
-    {
-        return parts
-            .into_iter()
-            .next()
-            .map(|p| p.1)
-            .unwrap_or_else(|| Collider::sphere(0.0));
+    // One shape at the body frame (after the cylinder's turn): no compound.
+    if let [only] = shapes {
+        let (pose, c) = one(only);
+        if pose.xyz == Vector::ZERO && pose.rot == Quaternion::IDENTITY {
+            return c;
+        }
     }
+    let parts: Vec<(Pose, Collider)> = shapes.iter().map(one).collect();
     Collider::compound(
         parts
             .into_iter()
