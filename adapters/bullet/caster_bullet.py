@@ -2,7 +2,7 @@
 """The `bullet` subject: PyBullet 3.2.7 behind the caster-validate subject protocol.
 
 The harness starts this script as a child process and speaks the protocol of
-docs/subject-protocol.md (version 3) over its stdin and stdout: one JSON
+docs/subject-protocol.md (version 4) over its stdin and stdout: one JSON
 object a line each way, one reply for every request, in order. Nothing else is
 written to stdout; diagnostics go to stderr, whose last lines the harness
 keeps for its error messages.
@@ -14,8 +14,12 @@ world link (held-level root). Every pitfall of PyBullet measured on this robot
 is handled here and written in docs/engines.md ("Bullet"): inertia from the
 file, damping and velocity caps off, sleeping off, velocity motors off,
 contacts filtered by role, friction and restitution as products of the two
-bodies' coefficients (friction clamped to 10 by Bullet), the restitution
-velocity threshold.
+bodies' coefficients (friction clamped to 10 by Bullet).
+
+Everything else is Bullet's own setting, at PyBullet's default unless the
+build request's `options` (protocol version 4) set it: `OPTIONS` lists each
+with its default, and the handshake sends the list. The harness's settings
+profiles (`settings/bullet.*.toml`) choose them; none is the adapter's.
 """
 
 import math
@@ -23,7 +27,7 @@ import os
 import sys
 import tempfile
 
-ADAPTER = "caster_bullet.py 3"
+ADAPTER = "caster_bullet.py 4"
 
 # Bullet's C++ code prints to the process's stdout (its build time at import,
 # warnings while loading): the protocol gets a stdout of its own, a copy of
@@ -38,8 +42,8 @@ from importlib.metadata import version as _version  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused, add,
-    body_reading, check_walls, cross, empty_pair, hold_urdf, quat_rotate, serve, sub,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Opt, Refused,
+    add, body_reading, check_walls, cross, empty_pair, hold_urdf, quat_rotate, read_options, serve, sub,
 )
 
 ENGINE_VERSION = _version("pybullet")
@@ -49,19 +53,57 @@ ENGINE_VERSION = _version("pybullet")
 BULLET_MAX_FRICTION = 10.0
 # Bullet has no placement from its contact law here, so it settles for the
 # shared REST_SETTLE_S.
-# Contacts are kept from this distance (m); Bullet's default is 0.02. A contact
-# found while the bodies are still apart gets the velocity target
-# `e·v − distance/dt` (btMultiBodyConstraintSolver::setupMultiBodyContactConstraint):
-# with the default the bounce is spent before the bodies touch, e = 0.8 gives
-# 0.50 on the robot's wall scenes and a ball sticks to the wall
-# (docs/upstream/bullet-speculative-contact-restitution.md). At 1e-4 m a
-# contact is found within one step of touching at every approach speed the
-# scenes use, and the bounce is the e it claims.
-CONTACT_BREAKING_THRESHOLD_M = 1e-4
-# No position correction inside a contact's velocity target: with Bullet's
-# 0.2, a body found inside the wall leaves faster than e·v (the reproduction's
-# ball at 1.5 m/s with e = 0.8 leaves at 1.279 m/s instead of 1.2).
-CONTACT_ERP = 0.0
+
+# Bullet's own settings the adapter takes (protocol version 4), each at the
+# value a new PyBullet world has (examples/SharedMemory/
+# PhysicsServerCommandProcessor.cpp, createEmptyDynamicsWorld, over
+# btContactSolverInfo's and Bullet's globals), by setPhysicsEngineParameter
+# unless said:
+OPTIONS = {
+    # numSolverIterations.
+    "solver_iterations": Opt(50, "int"),
+    # constraintSolverType: sequential impulse (btMultiBodyConstraintSolver),
+    # or an MLCP solved by projected Gauss-Seidel or Dantzig.
+    "constraint_solver": Opt("si", "str", ["si", "pgs", "dantzig"]),
+    # contactBreakingThreshold (m): Bullet's global gContactBreakingThreshold,
+    # set on every build since it outlives a world. A contact found while the
+    # bodies are still apart gets the velocity target e v - distance/dt
+    # (btMultiBodyConstraintSolver::setupMultiBodyContactConstraint): with the
+    # default 0.02 m the bounce is spent before the bodies touch
+    # (docs/upstream/bullet-speculative-contact-restitution.md).
+    "contact_breaking_threshold_m": Opt(0.02, "float"),
+    # contactERP: the position correction inside a contact's velocity target
+    # (btContactSolverInfo::m_erp2, which PyBullet sets to 0.08).
+    "contact_erp": Opt(0.08, "float"),
+    # erp (joints' ERP) and frictionERP.
+    "erp": Opt(0.2, "float"),
+    "friction_erp": Opt(0.2, "float"),
+    # enableConeFriction: the implicit cone (PyBullet's default), or a pyramid.
+    "cone_friction": Opt(True, "bool"),
+    # restitutionVelocityThreshold (m/s): no bounce below this approach.
+    "restitution_velocity_threshold_m_per_s": Opt(0.2, "float"),
+    # contactSlop (m).
+    "contact_slop_m": Opt(1e-5, "float"),
+    # warmStartingFactor (PyBullet sets 0.1).
+    "warm_starting_factor": Opt(0.1, "float"),
+    # solverResidualThreshold.
+    "solver_residual_threshold": Opt(1e-7, "float"),
+    # globalCFM.
+    "global_cfm": Opt(0.0, "float"),
+    # useSplitImpulse (its splitImpulsePenetrationThreshold left at -0.04 m).
+    "split_impulse": Opt(True, "bool"),
+    # changeDynamics(anisotropicFriction) on each wheel, (s, s, s): Bullet
+    # scales each friction row's direction by it, so the friction a row can
+    # carry is s times its coefficient; the wheel's lateralFriction is then
+    # mu / s, so that the scene's mu is what acts (up to s times the clamp).
+    "wheel_anisotropic_friction": Opt(1.0, "float"),
+    # changeDynamics(contactStiffness, contactDamping) on each wheel
+    # (N/m, N s/m): a compliant wheel-ground contact (its ERP and CFM from
+    # them); none is Bullet's rigid contact.
+    "wheel_contact_stiffness_damping": Opt(None, "pair"),
+}
+SOLVER_TYPES = {"si": pb.CONSTRAINT_SOLVER_LCP_SI, "pgs": pb.CONSTRAINT_SOLVER_LCP_PGS,
+                "dantzig": pb.CONSTRAINT_SOLVER_LCP_DANTZIG}
 
 
 class World(Base):
@@ -72,7 +114,8 @@ class World(Base):
         self.client = pb.connect(pb.DIRECT)
         self.walls = []  # one plane body per wall, in the `wall` request's order
         self.last = None
-        self.settings = self.engine_settings(msg)
+        self.opts = read_options(msg, OPTIONS)
+        self.settings = self.engine_settings(msg, self.opts)
         c = self.client
         pb.setGravity(0, 0, -float(msg["gravity_m_per_s2"]), physicsClientId=c)
         pb.setPhysicsEngineParameter(physicsClientId=c, **self.settings)
@@ -81,19 +124,28 @@ class World(Base):
         self.load_robot(msg)
 
     @staticmethod
-    def engine_settings(msg):
+    def engine_settings(msg, o):
+        """setPhysicsEngineParameter's arguments: the time step, and every
+        option (its default or the request's). deterministicOverlappingPairs
+        is on whatever the options: the harness requires bit-identical runs,
+        and it changes only the order Bullet visits the pairs in."""
         return {
             "fixedTimeStep": float(msg["dt_s"]),
             "numSubSteps": 0,
-            "numSolverIterations": int(msg.get("solver_iterations", 50)),
-            "enableConeFriction": 1,
+            "numSolverIterations": o["solver_iterations"],
+            "constraintSolverType": SOLVER_TYPES[o["constraint_solver"]],
+            "enableConeFriction": int(o["cone_friction"]),
             "deterministicOverlappingPairs": 1,
-            "restitutionVelocityThreshold": float(msg.get("restitution_velocity_threshold_m_per_s", 0.0)),
-            "contactSlop": float(msg.get("contact_slop_m", 1e-5)),
-            "contactBreakingThreshold": CONTACT_BREAKING_THRESHOLD_M,
-            "erp": 0.2,
-            "contactERP": CONTACT_ERP,
-            "frictionERP": 0.2,
+            "restitutionVelocityThreshold": o["restitution_velocity_threshold_m_per_s"],
+            "contactSlop": o["contact_slop_m"],
+            "contactBreakingThreshold": o["contact_breaking_threshold_m"],
+            "erp": o["erp"],
+            "contactERP": o["contact_erp"],
+            "frictionERP": o["friction_erp"],
+            "warmStartingFactor": o["warm_starting_factor"],
+            "solverResidualThreshold": o["solver_residual_threshold"],
+            "globalCFM": o["global_cfm"],
+            "useSplitImpulse": int(o["split_impulse"]),
         }
 
     def load_robot(self, msg):
@@ -158,12 +210,21 @@ class World(Base):
                 pb.setCollisionFilterPair(self.robot, self.ground, link, -1, 0, physicsClientId=c)
 
     def set_friction(self, mu):
-        """Bullet's combined friction is the product of the two bodies': the ground 1, the wheels mu."""
+        """Bullet's combined friction is the product of the two bodies': the
+        ground 1, each wheel mu / s with its friction rows scaled by s (the
+        option `wheel_anisotropic_friction`, 1 by default)."""
         c = self.client
+        scale = self.opts["wheel_anisotropic_friction"]
+        if not scale > 0.0:
+            raise Refused("option `wheel_anisotropic_friction` = %r: expected a number > 0" % scale)
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, restitution=0.0, physicsClientId=c)
+        stiff = self.opts["wheel_contact_stiffness_damping"]
         for w in self.wheels:
-            pb.changeDynamics(self.robot, w, lateralFriction=mu, physicsClientId=c)
-        self.ground_friction = min(mu, BULLET_MAX_FRICTION)
+            extra = {} if scale == 1.0 else {"anisotropicFriction": [scale] * 3}
+            if stiff is not None:
+                extra.update(contactStiffness=stiff[0], contactDamping=stiff[1])
+            pb.changeDynamics(self.robot, w, lateralFriction=mu / scale, physicsClientId=c, **extra)
+        self.ground_friction = scale * min(mu / scale, BULLET_MAX_FRICTION)
 
     def place(self, pose):
         """The platform frame at `position_m` with heading `heading_rad`, every joint at zero."""
@@ -230,20 +291,24 @@ class World(Base):
             return out
         for cp in pb.getContactPoints(self.robot, other, link, -1, physicsClientId=c):
             jn = cp[9] * self.dt
-            jt = math.hypot(cp[10], cp[12]) * self.dt
+            n = cp[7]  # contact normal on B (the other body), pointing towards A (the robot)
+            # The friction on the robot along Bullet's two lateral directions
+            # (lateralFriction1 along lateralFrictionDir1, 2 along 2): the
+            # impact's momentum residual checks the sign. A direction is
+            # unit unless anisotropic friction scaled it (by s, the row's
+            # impulse then s times what it reports), so the friction is
+            # their vector sum, never the reported values' magnitude.
+            f1, d1, f2, d2 = cp[10] * self.dt, cp[11], cp[12] * self.dt, cp[13]
+            ft = [f1 * d1[k] + f2 * d2[k] for k in range(3)]
+            jt = math.sqrt(sum(x * x for x in ft))
             if jn != 0.0 or jt != 0.0:
                 out["points"] += 1
             out["normal_n_s"] += jn
             out["tangential_n_s"] += jt
-            n = cp[7]  # contact normal on B (the other body), pointing towards A (the robot)
-            # The friction on the robot along Bullet's two lateral directions
-            # (lateralFriction1 along lateralFrictionDir1, 2 along 2): the
-            # impact's momentum residual checks the sign.
-            f1, d1, f2, d2 = cp[10] * self.dt, cp[11], cp[12] * self.dt, cp[13]
-            f = [jn * n[k] + f1 * d1[k] + f2 * d2[k] for k in range(3)]
+            f = [jn * n[k] + ft[k] for k in range(3)]
             for k in range(3):
                 out["normal_on_first_in_world"][k] += jn * n[k]
-                out["tangential_on_first_in_world"][k] += f1 * d1[k] + f2 * d2[k]
+                out["tangential_on_first_in_world"][k] += ft[k]
             r = cp[5]  # positionOnA: the point on the robot's link
             m = out["moment_on_first_about_origin_in_world"]
             for k in range(3):
@@ -361,6 +426,7 @@ class World(Base):
     def record(self):
         s = dict(self.settings)
         s.update({
+            "options": self.opts,
             "ground_friction_in_force": self.ground_friction,
             "friction_clamp": BULLET_MAX_FRICTION,
             "rest_settle_s": REST_SETTLE_S,
@@ -369,7 +435,6 @@ class World(Base):
             "max_joint_velocity_rad_per_s": 1e4,
             "joint_damping": float(self.msg.get("joint_damping", 0.0)),
             "inertia": "from the file (URDF_USE_INERTIA_FROM_FILE)",
-            "friction_model": "cone (enableConeFriction)",
             "restitution": "products of the bodies' coefficients: wall e times bumper 1",
             "root": self.root,
         })
@@ -401,4 +466,4 @@ class World(Base):
 
 
 if __name__ == "__main__":
-    serve(Engine("pybullet", ENGINE_VERSION, ADAPTER, World), PROTOCOL_OUT)
+    serve(Engine("pybullet", ENGINE_VERSION, ADAPTER, World, options=OPTIONS), PROTOCOL_OUT)

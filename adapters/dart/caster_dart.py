@@ -2,19 +2,24 @@
 """The `dart` subject: DART 6.20.0 (dartpy) behind the caster-validate subject protocol.
 
 The harness starts this script as a child process and speaks the protocol of
-docs/subject-protocol.md (version 3) over its stdin and stdout (the loop is
+docs/subject-protocol.md (version 4) over its stdin and stdout (the loop is
 adapters/protocol/caster_protocol.py, shared with the Bullet adapter).
 
 The robot is the URDF that `caster export urdf` writes, parsed by DART's
 `DartLoader` into a skeleton with a `FreeJoint` root (free root), or with the
 platform on a prismatic x, y, z and yaw chain from the world (held-level
-root). DART's contact is its `BoxedLcpConstraintSolver` (Dantzig's pivoting
-LCP) over every contact point, with ERP 0.01 and CFM 1e-5 built in; friction
+root). DART's contact is its `BoxedLcpConstraintSolver` (by default Dantzig's
+pivoting LCP, PGS when it fails) over every contact point, with ERP 0.01 and
+CFM 1e-5 built in; friction
 is two directions boxed by μ times the normal impulse (a pyramid, not a
 cone), the two bodies' coefficients combined by their minimum; restitution is
 the product of the two bodies' coefficients, applied as a velocity target
 only above 0.1 m/s of approach (DART_BOUNCING_VELOCITY_THRESHOLD). Written
 with what was measured in docs/engines.md ("DART").
+
+DART's own settings (its LCP solvers, split impulse, the collision detector)
+are at DART's defaults unless the build request's `options` (protocol
+version 4) set them: `OPTIONS` lists each with its default.
 """
 
 import math
@@ -26,11 +31,11 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused,
-    add_impulse, body_reading, check_walls, empty_pair, hold_urdf, serve,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Opt, Refused,
+    add_impulse, body_reading, check_walls, empty_pair, hold_urdf, read_options, serve,
 )
 
-ADAPTER = "caster_dart.py 3"
+ADAPTER = "caster_dart.py 4"
 ENGINE_VERSION = dart.__version__
 
 # The ground's and a wall's box: half a metre thick, far wider than any scene.
@@ -41,11 +46,29 @@ WALL_WIDTH_M = 100.0
 # ground and the walls carry one far above any scene's, so the wheels' (the
 # scene's combined μ) and the wall's (the request's) are the ones in force.
 OTHER_FRICTION = 1e9
-# Split impulse: penetration corrected in a pass of its own, so that the
-# correction's velocity (DART's ERP, up to 1e-3 m/s) is not left in the
-# bodies' velocities (measured: without it a free robot at rest rocks at
-# 9.6e-3 m/s, over the conformance suite's 1e-3).
-SPLIT_IMPULSE = True
+# DART's own settings the adapter takes (protocol version 4), each at the
+# value a new dartpy World has:
+OPTIONS = {
+    # The constraint solver's boxed LCP solvers: the primary, then the
+    # secondary DART falls back to when the primary fails (`+`), or the
+    # primary alone (DART then zeroes a step's impulses when it fails):
+    # Dantzig's pivoting method with PGS behind it is DART's default.
+    "lcp_solvers": Opt("dantzig+pgs", "str", ["dantzig+pgs", "dantzig", "pgs", "pgs+dantzig"]),
+    # PgsBoxedLcpSolver's options (mMaxIteration, mDeltaXThreshold,
+    # mRelativeDeltaXTolerance), for PGS as either solver.
+    "pgs_max_iterations": Opt(30, "int"),
+    "pgs_delta_x_threshold": Opt(1e-6, "float"),
+    "pgs_relative_delta_x_tolerance": Opt(1e-3, "float"),
+    # Split impulse: penetration corrected in a pass of its own, so that
+    # the correction's velocity (DART's ERP, up to 1e-3 m/s) is not left in
+    # the bodies' velocities (measured: without it a free robot at rest
+    # rocks at 9.6e-3 m/s, over the conformance suite's 1e-3). Off in DART.
+    "split_impulse": Opt(False, "bool"),
+    # The collision detector: FCL (DART's default), DART's own, Bullet's or ODE's.
+    "collision_detector": Opt("fcl", "str", ["fcl", "dart", "bullet", "ode"]),
+}
+DETECTORS = {"fcl": "FCLCollisionDetector", "dart": "DARTCollisionDetector",
+             "bullet": "BulletCollisionDetector", "ode": "OdeCollisionDetector"}
 # The constants DART builds its contacts with (dart/constraint/ContactConstraint.cpp),
 # written into the record because dartpy cannot change them.
 DART_CONTACT = {"error_reduction_parameter": 0.01, "max_error_reduction_velocity_m_per_s": 1e-3,
@@ -98,14 +121,15 @@ class World(Base):
 
     def __init__(self, msg):
         super().__init__(msg)
+        self.opts = read_options(msg, OPTIONS)
         self.world = dart.simulation.World()
         self.world.setGravity([0.0, 0.0, -float(msg["gravity_m_per_s2"])])
         self.world.setTimeStep(self.dt)
+        self.set_solver(self.opts)
         # dartpy hands out copies of the solver's collision option, which
         # share its filter (a BodyNodeCollisionFilter): that filter is the
         # one to add pairs to.
         self.filter = self.world.getConstraintSolver().getCollisionOption().collisionFilter
-        self.world.getConstraintSolver().setSplitImpulseEnabled(SPLIT_IMPULSE)
         self.ground, joint, self.ground_body, node = box_body("ground", GROUND_SIZE_M)
         place_weld(joint, np.eye(3), (0.0, 0.0, -0.5 * GROUND_SIZE_M[2]))
         node.getDynamicsAspect().setFrictionCoeff(OTHER_FRICTION)
@@ -114,6 +138,35 @@ class World(Base):
         self.walls = [self.parked_wall(k) for k in range(MAX_WALLS)]
         self.placed = 0
         self.load_robot(msg)
+
+    def set_solver(self, o):
+        """The options' detector, LCP solvers, PGS options and split impulse."""
+        cs = self.world.getConstraintSolver()
+        if o["collision_detector"] != "fcl":
+            cs.setCollisionDetector(getattr(dart.collision, DETECTORS[o["collision_detector"]])())
+        # dartpy 6.20 constructs neither solver: a new world's constraint
+        # solver holds one of each (Dantzig primary, PGS secondary), and
+        # the options arrange those two.
+        solvers = {"dantzig": cs.getBoxedLcpSolver(), "pgs": cs.getSecondaryBoxedLcpSolver()}
+        pgs_option = dart.constraint.PgsBoxedLcpSolverOption()
+        pgs_option.mMaxIteration = o["pgs_max_iterations"]
+        pgs_option.mDeltaXThreshold = o["pgs_delta_x_threshold"]
+        pgs_option.mRelativeDeltaXTolerance = o["pgs_relative_delta_x_tolerance"]
+        solvers["pgs"].setOption(pgs_option)
+        primary, _, secondary = o["lcp_solvers"].partition("+")
+        secondary = secondary or "none"
+        # DART ignores a primary that is the secondary of the moment (it
+        # warns): the secondary goes first.
+        cs.setSecondaryBoxedLcpSolver(None)
+        cs.setBoxedLcpSolver(solvers[primary])
+        cs.setSecondaryBoxedLcpSolver(None if secondary == "none" else solvers[secondary])
+        got = (cs.getBoxedLcpSolver().getType(),
+               cs.getSecondaryBoxedLcpSolver().getType() if cs.getSecondaryBoxedLcpSolver() else "none")
+        want = (type(solvers[primary]).__name__,
+                type(solvers[secondary]).__name__ if secondary != "none" else "none")
+        if got != want:
+            raise Refused("DART did not take the LCP solvers %s: it has %s" % (want, got))
+        cs.setSplitImpulseEnabled(o["split_impulse"])
 
     def parked_wall(self, k):
         """A wall box far below the ground, touching nothing, until a `wall` request."""
@@ -334,18 +387,22 @@ class World(Base):
             node.getDynamicsAspect().setFrictionCoeff(OTHER_FRICTION)
 
     def record(self):
+        cs = self.world.getConstraintSolver()
+        secondary = cs.getSecondaryBoxedLcpSolver()
         s = {
             "dt_s": self.dt,
-            "collision_detector": type(self.world.getConstraintSolver().getCollisionDetector()).__name__,
-            "constraint_solver": type(self.world.getConstraintSolver()).__name__,
-            "lcp_solver": type(self.world.getConstraintSolver().getBoxedLcpSolver()).__name__,
+            "options": self.opts,
+            "collision_detector": type(cs.getCollisionDetector()).__name__,
+            "constraint_solver": type(cs).__name__,
+            "lcp_solver": type(cs.getBoxedLcpSolver()).__name__,
+            "secondary_lcp_solver": type(secondary).__name__ if secondary is not None else None,
             "friction": "two directions, each boxed by mu times the normal impulse (a pyramid); minimum of the two bodies' coefficients",
             "restitution": "product of the two bodies' coefficients (wall e times bumper 1), a velocity target above the bouncing threshold",
             "ground_friction_in_force": self.ground_friction,
             "rest_settle_s": REST_SETTLE_S,
             "joint_damping": float(self.msg.get("joint_damping", 0.0)),
             "limits_enforced": False,
-            "split_impulse": SPLIT_IMPULSE,
+            "split_impulse": bool(cs.isSplitImpulseEnabled()),
             "sleeping": False,
             "root": self.root,
         }
@@ -370,4 +427,4 @@ class World(Base):
 
 
 if __name__ == "__main__":
-    serve(Engine("dartpy", ENGINE_VERSION, ADAPTER, World), sys.stdout)
+    serve(Engine("dartpy", ENGINE_VERSION, ADAPTER, World, options=OPTIONS), sys.stdout)

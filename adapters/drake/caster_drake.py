@@ -2,19 +2,24 @@
 """The `drake` subject: Drake 1.51.1 (pydrake) behind the caster-validate subject protocol.
 
 The harness starts this script as a child process and speaks the protocol of
-docs/subject-protocol.md (version 3) over its stdin and stdout (the loop is
+docs/subject-protocol.md (version 4) over its stdin and stdout (the loop is
 adapters/protocol/caster_protocol.py, shared with the other Python adapters).
 
 The robot is the URDF that `caster export urdf` writes, parsed into a
 discrete `MultibodyPlant` (a quaternion floating base for the free root, or
 the platform on a prismatic x, y, z and yaw chain from the world for the
-held-level root), with point contact solved by SAP (Drake's default
-approximation, `lagged`: Hunt–Crossley dissipation; `tamsi`, `sap` and
-`similar` through $CASTER_DRAKE_APPROXIMATION). Drake's contact is compliant
+held-level root). Drake's contact is compliant
 and has no coefficient of restitution: a wall's e becomes a Hunt–Crossley
 dissipation through the exact relation of a linear spring (`hc_dissipation`),
 at the bumper's approach speed when the robot is first stepped after the wall
 is placed. Written with what was measured in docs/engines.md ("Drake").
+
+Drake's own settings (the discrete contact approximation, the contact model,
+point stiffness and dissipation, penetration allowance, stiction tolerance,
+SAP's near-rigid threshold) are at Drake's defaults (MultibodyPlantConfig,
+and the plant's estimate from its penetration allowance for a geometry
+without a stiffness) unless the build request's `options` (protocol version
+4) set them: `OPTIONS` lists each with its default.
 """
 
 import math
@@ -36,36 +41,48 @@ from importlib.metadata import version as _version
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "protocol"))
 from caster_protocol import (  # noqa: E402
-    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Refused,
-    add_impulse, body_reading, check_walls, cross, empty_pair, hold_urdf, serve,
+    HOLD_LINK_INERTIA_KG_M2, HOLD_LINK_MASS_KG, MAX_WALLS, REST_SETTLE_S, Base, Engine, Opt, Refused,
+    add_impulse, body_reading, check_walls, cross, empty_pair, hold_urdf, read_options, serve,
 )
 
-ADAPTER = "caster_drake.py 1"
+ADAPTER = "caster_drake.py 2"
 ENGINE_VERSION = _version("drake")
 
-# Drake's discrete approximations (MultibodyPlantConfig.discrete_contact_approximation)
-# that model Hunt–Crossley dissipation, for which the e-to-dissipation mapping
-# below holds: `lagged` (Drake's default, solved by SAP), `similar` (SAP) and
-# `tamsi`. Drake's `sap` approximation is refused: its dissipation is a linear
-# relaxation time, and it ignores d (measured: a ball with d = 0 leaves a wall
-# at e = 0.001-0.003, adapters/drake/upstream/drake_discrete_restitution.py).
-APPROXIMATIONS = ("lagged", "similar", "tamsi")
-APPROXIMATION = os.environ.get("CASTER_DRAKE_APPROXIMATION", "lagged")
+# Drake's own settings the adapter takes (protocol version 4), each at the
+# value of a default MultibodyPlantConfig (Drake 1.51.1) or, for a
+# geometry property, absent (the plant's own default):
+_CONFIG = MultibodyPlantConfig()
+OPTIONS = {
+    # MultibodyPlantConfig.discrete_contact_approximation. The restitution
+    # mapping below is for Hunt-Crossley dissipation, which `lagged`,
+    # `similar` and `tamsi` model; `sap` models dissipation by a relaxation
+    # time and ignores it (a ball with d = 0 leaves a wall at e = 0.001-0.003,
+    # adapters/drake/upstream/drake_discrete_restitution.py).
+    "discrete_contact_approximation": Opt(_CONFIG.discrete_contact_approximation, "str",
+                                          ["lagged", "similar", "tamsi", "sap"]),
+    # MultibodyPlantConfig.contact_model: without hydroelastic properties on
+    # any geometry, `hydroelastic_with_fallback` is point contact.
+    "contact_model": Opt(_CONFIG.contact_model, "str", ["hydroelastic_with_fallback", "point"]),
+    # Every geometry's point_stiffness (N/m); Drake combines two in series,
+    # so a contact's is half of it. Absent: the plant's estimate from the
+    # penetration allowance.
+    "geometry_point_stiffness_n_per_m": Opt(None, "float"),
+    # The wheel-ground contact's Hunt-Crossley dissipation (s/m), carried by
+    # the ground's box at twice it and the wheels at none (Drake weights each
+    # geometry's by the other's stiffness). Absent: Drake's default.
+    "ground_dissipation_s_per_m": Opt(None, "float"),
+    # MultibodyPlantConfig.penetration_allowance (m).
+    "penetration_allowance_m": Opt(_CONFIG.penetration_allowance, "float"),
+    # MultibodyPlantConfig.stiction_tolerance (m/s).
+    "stiction_tolerance_m_per_s": Opt(_CONFIG.stiction_tolerance, "float"),
+    # MultibodyPlantConfig.sap_near_rigid_threshold.
+    "sap_near_rigid_threshold": Opt(_CONFIG.sap_near_rigid_threshold, "float"),
+}
 # The ground's and a wall's box, far wider than any scene (a box, not Drake's
 # HalfSpace, which its deformable contact warns about on every build).
 GROUND_SIZE_M = (100.0, 100.0, 1.0)
 WALL_THICKNESS_M = 1.0
 WALL_WIDTH_M = 100.0
-# Point-contact stiffness of every geometry (N/m). Drake combines two as in
-# series, k1 k2 / (k1 + k2), so every contact here is 1e7 N/m: the wall
-# contact of the 6.65 kg robot lasts pi sqrt(m/k) = 2.6 ms, ten steps of the
-# scenes' 0.25 ms, and a wheel carrying 22 N sinks 2.2 micrometres.
-GEOMETRY_STIFFNESS_N_PER_M = 2e7
-# Hunt–Crossley dissipation of the wheel–ground contact (s/m): with the
-# dissipation force k x d v, the settled wheel's damping is m g d, about 0.7
-# of critical at 1e7 N/m. The ground's box carries twice it and the wheels
-# none: Drake's combination weights each by the other's stiffness.
-GROUND_DISSIPATION_S_PER_M = 100.0
 # A plastic wall (e = 0) cannot be reached by a finite dissipation: it is
 # mapped to this e (the dissipation a = d v is then about 1/e).
 PLASTIC_E = 1e-3
@@ -105,9 +122,11 @@ def hc_dissipation(e, approach_m_per_s):
     return lo / approach_m_per_s
 
 
-def material(friction, dissipation):
+def material(friction, dissipation, stiffness):
+    """Proximity properties: the friction, and the dissipation and point
+    stiffness where given (`None`: the plant's default)."""
     props = ProximityProperties()
-    AddContactMaterial(dissipation=dissipation, point_stiffness=GEOMETRY_STIFFNESS_N_PER_M,
+    AddContactMaterial(dissipation=dissipation, point_stiffness=stiffness,
                        friction=CoulombFriction(friction, friction), properties=props)
     return props
 
@@ -126,9 +145,8 @@ class World(Base):
 
     def __init__(self, msg):
         super().__init__(msg)
-        if APPROXIMATION not in APPROXIMATIONS:
-            raise Refused("CASTER_DRAKE_APPROXIMATION `%s`: expected one of %s"
-                          % (APPROXIMATION, ", ".join(APPROXIMATIONS)))
+        self.opts = read_options(msg, OPTIONS)
+        self.stiffness = self.opts["geometry_point_stiffness_n_per_m"]
         self.walls_req = []
         self.wall_dissipation = []
         self.stale = False
@@ -140,8 +158,12 @@ class World(Base):
     def build_diagram(self, state):
         msg = self.msg
         builder = DiagramBuilder()
-        config = MultibodyPlantConfig(time_step=self.dt, contact_model="point",
-                                      discrete_contact_approximation=APPROXIMATION)
+        o = self.opts
+        config = MultibodyPlantConfig(time_step=self.dt, contact_model=o["contact_model"],
+                                      discrete_contact_approximation=o["discrete_contact_approximation"],
+                                      penetration_allowance=o["penetration_allowance_m"],
+                                      stiction_tolerance=o["stiction_tolerance_m_per_s"],
+                                      sap_near_rigid_threshold=o["sap_near_rigid_threshold"])
         plant, scene_graph = AddMultibodyPlant(config, builder)
         plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -float(msg["gravity_m_per_s2"])])
         text = msg["urdf"]
@@ -154,7 +176,7 @@ class World(Base):
         mu = float(msg["ground_friction"])
         self.ground_id = plant.RegisterCollisionGeometry(
             plant.world_body(), RigidTransform([0.0, 0.0, -0.5 * GROUND_SIZE_M[2]]),
-            Box(*GROUND_SIZE_M), "ground", material(mu, 2.0 * GROUND_DISSIPATION_S_PER_M))
+            Box(*GROUND_SIZE_M), "ground", material(mu, self.ground_dissipation(2.0), self.stiffness))
         self.wall_ids = [self.register_wall(plant, k, w) for k, w in enumerate(self.walls_req)]
         self.name_bodies(plant)
         damping = float(msg.get("joint_damping", 0.0))
@@ -189,7 +211,12 @@ class World(Base):
         d = 2.0 * self.wall_dissipation[k]
         return plant.RegisterCollisionGeometry(
             plant.world_body(), pose, Box(WALL_THICKNESS_M, WALL_WIDTH_M, WALL_WIDTH_M),
-            "wall_%d" % (k + 1), material(mu, d))
+            "wall_%d" % (k + 1), material(mu, d, self.stiffness))
+
+    def ground_dissipation(self, share):
+        """`share` times the option's wheel-ground dissipation, or None (Drake's default)."""
+        d = self.opts["ground_dissipation_s_per_m"]
+        return None if d is None else share * d
 
     def name_bodies(self, plant):
         msg, roles = self.msg, self.msg["roles"]
@@ -219,11 +246,14 @@ class World(Base):
     def assign_materials(self, mu):
         """The wheels carry the scene's friction (so does the ground, and Drake's
         combination of two equal coefficients is that coefficient), the bumper
-        BUMPER_FRICTION; no robot geometry carries dissipation."""
+        BUMPER_FRICTION and no dissipation (so that a wall's is the e
+        mapped), the wheels none when the ground carries the option's."""
         source = self.plant.get_source_id()
         wheel_ids = [g for w in self.wheels for g in self.plant.GetCollisionGeometriesForBody(w)]
         for g in self.robot_geometries():
-            props = material(mu if g in wheel_ids else BUMPER_FRICTION, 0.0)
+            wheel = g in wheel_ids
+            props = material(mu if wheel else BUMPER_FRICTION,
+                             self.ground_dissipation(0.0) if wheel else 0.0, self.stiffness)
             self.scene_graph.AssignRole(source, g, props, RoleAssign.kReplace)
 
     def filter_contacts(self):
@@ -404,10 +434,10 @@ class World(Base):
         s = {
             "dt_s": self.dt,
             "time_stepping": "discrete MultibodyPlant, one periodic update per step (Simulator)",
-            "discrete_contact_approximation": APPROXIMATION,
-            "contact_model": "point",
-            "point_contact_stiffness_n_per_m": GEOMETRY_STIFFNESS_N_PER_M / 2.0,
-            "ground_dissipation_s_per_m": GROUND_DISSIPATION_S_PER_M,
+            "options": self.opts,
+            "point_stiffness": "every geometry's %s" % (
+                "%g N/m (a contact's half of it)" % self.stiffness if self.stiffness is not None
+                else "unset: the plant's estimate from its penetration allowance"),
             "restitution": "none in Drake: each wall's e becomes the Hunt-Crossley dissipation d of a linear "
                            "spring, a - ln(1+a) = -b - ln(1-b), e = b/a, a = d v, at the bumper's approach speed "
                            "v when first stepped after the wall is placed (the speed away for a wall it leaves; "
@@ -415,8 +445,6 @@ class World(Base):
             "friction": "Coulomb's cone, regularized below the stiction tolerance; coefficients combined "
                         "as 2 mu1 mu2 / (mu1 + mu2): ground and wheels carry the scene's, each wall the one "
                         "that gives the request's with the bumper's %g" % BUMPER_FRICTION,
-            "stiction_tolerance_m_per_s": MultibodyPlantConfig().stiction_tolerance,
-            "sap_near_rigid_threshold": MultibodyPlantConfig().sap_near_rigid_threshold,
             "ground_friction_in_force": float(self.msg["ground_friction"]),
             "rest_settle_s": REST_SETTLE_S,
             "joint_damping": float(self.msg.get("joint_damping", 0.0)),
@@ -444,4 +472,4 @@ class World(Base):
 
 
 if __name__ == "__main__":
-    serve(Engine("drake", ENGINE_VERSION, ADAPTER, World), sys.stdout)
+    serve(Engine("drake", ENGINE_VERSION, ADAPTER, World, options=OPTIONS), sys.stdout)

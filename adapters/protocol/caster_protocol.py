@@ -1,6 +1,6 @@
 """The subject protocol's adapter side, shared by the Python adapters.
 
-docs/subject-protocol.md (version 3): one JSON object a line each way, one
+docs/subject-protocol.md (version 4): one JSON object a line each way, one
 reply for every request, in order, nothing else on the protocol's stream.
 An adapter defines its engine's world (a class with the methods `handle`
 calls) and calls `serve`. The harness's side is the crate `caster-process`.
@@ -13,7 +13,7 @@ import struct
 import sys
 import time
 
-PROTOCOL = 3
+PROTOCOL = 4
 # The most walls a `wall` request places (caster_subject::MAX_WALLS).
 MAX_WALLS = 2
 # Links of the hold that keeps a held-level platform level (`hold_urdf`):
@@ -29,6 +29,56 @@ REST_SETTLE_S = 0.1
 
 class Refused(Exception):
     """A request the adapter cannot honour: becomes an `ok: false` reply."""
+
+
+# --- engine options (protocol version 4) ------------------------------------
+
+class Opt:
+    """One engine option an adapter takes in `build`: its engine default
+    (`None`: the engine's own behaviour without the setting, such as a rigid
+    contact) and its kind: `bool`, `int`, `float`, `str` (one of `choices`)
+    or `pair` (two numbers)."""
+
+    def __init__(self, default, kind, choices=None):
+        self.default = default
+        self.kind = kind
+        self.choices = choices
+
+    def check(self, name, value):
+        """`value` as this option's kind, or `Refused` naming the option."""
+        ok = {
+            "bool": isinstance(value, bool),
+            "int": isinstance(value, int) and not isinstance(value, bool),
+            "float": isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value),
+            "str": isinstance(value, str) and (self.choices is None or value in self.choices),
+            "pair": isinstance(value, list) and len(value) == 2
+            and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                    for x in value),
+        }[self.kind]
+        if not ok:
+            what = {"bool": "true or false", "int": "an integer", "float": "a finite number",
+                    "str": "one of %s" % ", ".join(self.choices or []),
+                    "pair": "a list of two finite numbers"}[self.kind]
+            raise Refused("option `%s` = %s: expected %s" % (name, json.dumps(value), what))
+        if self.kind == "float":
+            return float(value)
+        if self.kind == "pair":
+            return [float(x) for x in value]
+        return value
+
+
+def read_options(msg, known):
+    """Every option of `known` (name: Opt) with the build request's value or
+    its default; an option the adapter does not take is refused by name."""
+    given = msg.get("options") or {}
+    if not isinstance(given, dict):
+        raise Refused("`options`: expected an object of option names and values")
+    for name in given:
+        if name not in known:
+            raise Refused("no option `%s` (this adapter takes: %s)" % (name, ", ".join(sorted(known))))
+    return {name: (opt.check(name, given[name]) if name in given else opt.default)
+            for name, opt in known.items()}
 
 
 # --- vectors (lists of three floats; quaternions x, y, z, w) ----------------
@@ -158,14 +208,18 @@ def pack(numbers):
 class Engine:
     """What an adapter tells `serve`: its `hello` and its world's class.
 
+    `options` (name: Opt) are the engine options the world takes in `build`
+    (`read_options`); the handshake lists them with their defaults.
+
     The world is built from the `build` request and answers `readings()`,
     `rest()`, `step(n)`, `set_velocity(nu)`, `stop()`, `set_dt(dt)`,
     `set_wall(msg)`, `set_push(impulse, point)`, `record()`, `save()`,
     `restore(state)` and `close()`."""
 
-    def __init__(self, name, version, adapter, world, rest="settled"):
+    def __init__(self, name, version, adapter, world, rest="settled", options=None):
         self.hello = {"protocol": PROTOCOL, "engine": name, "version": version,
-                      "adapter": adapter, "roots": ["free", "held_level"], "rest": rest}
+                      "adapter": adapter, "roots": ["free", "held_level"], "rest": rest,
+                      "options": {k: o.default for k, o in (options or {}).items()}}
         self.world = world
         self.packed = False
 

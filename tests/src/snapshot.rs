@@ -66,6 +66,14 @@ pub fn snapshot_text(r: &SceneReport) -> String {
     let mut t = String::new();
     let _ = writeln!(t, "scene: {}", r.scene);
     let _ = writeln!(t, "subject: {}", r.subject);
+    if !r.profile.is_as_stated() {
+        let _ = writeln!(
+            t,
+            "settings: {} ({})",
+            r.profile.profile,
+            r.profile.options.summary()
+        );
+    }
     let _ = writeln!(t, "description: {}", r.description);
     let _ = writeln!(
         t,

@@ -437,15 +437,30 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
         .iter()
         .map(|r| r["subject"].as_str().unwrap())
         .collect();
-    // (`mujoco` too when built with `--features mujoco`.)
-    assert_eq!(subjects, caster_registry::subjects());
+    // (`mujoco` too when built with `--features mujoco`.) A measured
+    // subject runs twice, as its engine comes and at its best.
+    let expected: Vec<&str> = caster_registry::subjects()
+        .into_iter()
+        .flat_map(|s| {
+            let n = if caster_registry::is_judged(s) { 1 } else { 2 };
+            std::iter::repeat_n(s, n)
+        })
+        .collect();
+    assert_eq!(subjects, expected);
     assert_eq!(v["summary"]["scenes"], 1);
     assert_eq!(v["measured"][0]["subject"], "rapier-impulse-joints");
+    assert_eq!(v["measured"][0]["profile"], "defaults");
     assert_eq!(v["measured"][0]["summary"]["scenes"], 1);
-    assert_eq!(v["measured"][1]["subject"], "rapier-urdf-f32");
-    assert_eq!(v["measured"][1]["summary"]["passed"], 1);
+    assert_eq!(v["measured"][1]["profile"], "best");
+    assert_eq!(v["measured"][3]["subject"], "rapier-urdf-f32");
+    assert_eq!(v["measured"][3]["profile"], "best");
+    assert_eq!(v["measured"][3]["summary"]["passed"], 1);
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("| plastic@rapier-impulse-joints |"), "{md}");
+    assert!(
+        md.contains("| plastic@rapier-impulse-joints+defaults |"),
+        "{md}"
+    );
     // One subject, or a name that is not one.
     let o = caster(&[
         "validate",
@@ -458,8 +473,10 @@ fn validate_runs_a_scene_folder_and_refuses_bad_scenes() {
     assert_eq!(o.code, 0, "{}{}", o.stdout, o.stderr);
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
-    assert_eq!(v["scenes"].as_array().unwrap().len(), 1);
+    assert_eq!(v["scenes"].as_array().unwrap().len(), 2);
     assert_eq!(v["scenes"][0]["subject"], "rapier-impulse-joints");
+    assert_eq!(v["scenes"][0]["profile"]["profile"], "defaults");
+    assert_eq!(v["scenes"][1]["profile"]["profile"], "best");
     let o = caster(&[
         "validate",
         scenes.to_str().unwrap(),
@@ -1095,4 +1112,182 @@ fn export_writes_urdf_and_mjcf_and_refuses_bad_input() {
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A measured subject runs under a settings profile, said in the run's
+/// header; `--set` gives one option over it (a `custom` profile), and
+/// what cannot be set is refused as bad input.
+#[test]
+fn run_takes_a_measured_subjects_profile_and_refuses_what_it_cannot_set() {
+    let o = caster(&[
+        "run",
+        SHIPPED_PLASTIC_SCENE,
+        "--subject",
+        "rapier-urdf-f32",
+        "--settings",
+        "defaults",
+    ]);
+    assert!(
+        o.stdout
+            .contains("settings profile defaults: none (the engine's defaults)"),
+        "{}",
+        o.stdout
+    );
+    let o = caster(&[
+        "run",
+        SHIPPED_PLASTIC_SCENE,
+        "--subject",
+        "rapier-urdf-f32",
+        "--set",
+        "substeps=8",
+    ]);
+    assert!(
+        o.stdout.contains("settings profile custom:"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("substeps = 8"), "{}", o.stdout);
+    for (args, expected) in [
+        (
+            &["--subject", "rapier-urdf-f32", "--set", "wheel_friction=10"][..],
+            "not one of the engine settings a profile may set",
+        ),
+        (
+            &["--subject", "rapier-urdf-f32", "--set", "substeps"][..],
+            "expected NAME=VALUE",
+        ),
+        (
+            &["--set", "substeps=8"][..],
+            "the judged subject and runs as the scene states",
+        ),
+    ] {
+        let mut all = vec!["run", SHIPPED_PLASTIC_SCENE];
+        all.extend(args);
+        let o = caster(&all);
+        assert_eq!(o.code, 2, "{args:?}: {}", o.stderr);
+        assert!(o.stderr.contains(expected), "{args:?}: {}", o.stderr);
+    }
+}
+
+#[test]
+fn tune_refuses_the_judged_subject_and_an_unknown_space() {
+    let o = caster(&["tune", "--subject", "rapier-multibody"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("has no settings profiles"),
+        "{}",
+        o.stderr
+    );
+    let o = caster(&[
+        "tune",
+        "--subject",
+        "rapier-urdf-f32",
+        "--space",
+        "/nonexistent/space.toml",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("/nonexistent/space.toml"), "{}", o.stderr);
+    let o = caster(&["validate", "--settings", "worst"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(
+        o.stderr.contains("expected `best`, `defaults` or `both`"),
+        "{}",
+        o.stderr
+    );
+}
+
+/// A run of measured subjects only judges nothing: it never says "All
+/// checks passed", and names each measured subject's count instead.
+#[test]
+fn validate_of_a_measured_subject_alone_does_not_claim_all_checks_passed() {
+    let dir = std::env::temp_dir().join(format!("caster-measured-only-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(SHIPPED_PLASTIC_SCENE, dir.join("fig08-headon-plastic.toml")).unwrap();
+    let out = dir.join("out");
+    let o = caster(&[
+        "validate",
+        dir.to_str().unwrap(),
+        "--subject",
+        "rapier-urdf-f32",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(!o.stdout.contains("All checks passed"), "{}", o.stdout);
+    assert!(o.stdout.contains("no judged subject ran"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("rapier-urdf-f32 defaults:"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("rapier-urdf-f32 best:"), "{}", o.stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `caster validate` prints one screen, whatever the number of scenes: a
+/// line per subject, the judged subject's summary and at most a few worst
+/// scenes per subject (every scene's row is in `report.md`, and printed
+/// with `--verbose`).
+#[test]
+fn validate_prints_one_screen_and_the_full_table_only_when_asked() {
+    let base = std::env::temp_dir().join(format!("caster-screen-{}", std::process::id()));
+    let scenes = caster_tests::scenes_dir();
+    let ids = [
+        "fig08-headon-plastic",
+        "fig09-headon-plastic",
+        "fig10-headon-plastic",
+        "fig11-headon-plastic",
+        "fig08-oblique-45-plastic",
+        "fig09-oblique-45-plastic",
+    ];
+    let mut lines = Vec::new();
+    for n in [2, 6] {
+        let dir = base.join(format!("n{n}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        for id in &ids[..n] {
+            std::fs::copy(
+                scenes.join(format!("{id}.toml")),
+                dir.join(format!("{id}.toml")),
+            )
+            .unwrap();
+        }
+        let out = dir.join("out");
+        let o = caster(&[
+            "validate",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        assert!(
+            o.stdout.lines().count() <= 60,
+            "{} lines:\n{}",
+            o.stdout.lines().count(),
+            o.stdout
+        );
+        // A per-scene row: its id, then its bounce.
+        let row = "| fig08-headon-plastic | plastic |";
+        assert!(!o.stdout.contains(row), "{}", o.stdout);
+        let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(md.contains(row), "{md}");
+        lines.push(o.stdout.lines().count());
+        if n == 2 {
+            let v = caster(&[
+                "validate",
+                dir.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--verbose",
+            ]);
+            assert!(
+                v.stdout.contains("| fig08-headon-plastic |"),
+                "{}",
+                v.stdout
+            );
+        }
+    }
+    // Three times the scenes, the same screen (but for the worst lines,
+    // which name at most three scenes a subject).
+    assert!(lines[1] <= lines[0] + 8, "{lines:?}");
+    let _ = std::fs::remove_dir_all(&base);
 }

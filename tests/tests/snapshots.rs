@@ -9,7 +9,10 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use caster_registry::validation::scene_label;
-use caster_registry::{Subject, SubjectFilter, is_judged, load_scenes, run_subjects};
+use caster_registry::{
+    ProfileChoice, SceneReport, Selection, Subject, SubjectFilter, is_judged, load_scenes,
+    run_subjects,
+};
 use caster_tests::snapshot::snapshot_text;
 use caster_tests::{MODEL_SNAPSHOT, scenes_dir, snapshots_dir};
 
@@ -18,7 +21,11 @@ fn every_scene_matches_its_snapshot_and_passes() {
     let scenes = load_scenes(&scenes_dir()).unwrap();
     assert!(!scenes.is_empty());
     let threads = std::thread::available_parallelism().map_or(1, usize::from);
-    let reports = run_subjects(&scenes, threads, SubjectFilter::All);
+    let selection = Selection {
+        subjects: SubjectFilter::All,
+        profiles: ProfileChoice::Both,
+    };
+    let reports = run_subjects(&scenes, threads, selection);
     let mut mismatched = Vec::new();
     let mut failed = Vec::new();
     for r in &reports {
@@ -28,7 +35,7 @@ fn every_scene_matches_its_snapshot_and_passes() {
                 snapshot_path => snapshots_dir(),
                 prepend_module_to_snapshot => false,
                 omit_expression => true,
-                description => format!("scene {} on {}", r.scene, r.subject),
+                description => format!("scene {} on {}{}", r.scene, r.subject, profile_note(r)),
             }, {
                 insta::assert_snapshot!(scene_label(r), text);
             });
@@ -53,18 +60,29 @@ fn every_scene_matches_its_snapshot_and_passes() {
     );
 }
 
+/// `, <profile> profile` for a measured subject's report.
+fn profile_note(r: &SceneReport) -> String {
+    if r.profile.is_as_stated() {
+        String::new()
+    } else {
+        format!(", {} profile", r.profile.profile)
+    }
+}
+
 #[test]
 fn no_snapshot_file_is_unreferenced_or_pending() {
     let mut expected: Vec<String> = Vec::new();
     for (id, scene) in load_scenes(&scenes_dir()).unwrap() {
         for subject in caster_registry::KNOWN_SUBJECTS {
-            if scene.engine.subject.includes(subject) {
-                let label = if subject == caster_registry::RapierMultibody::NAME {
-                    id.clone()
-                } else {
-                    format!("{id}@{subject}")
-                };
-                expected.push(format!("{label}.snap"));
+            if !scene.engine.subject.includes(subject) {
+                continue;
+            }
+            if subject == caster_registry::RapierMultibody::NAME {
+                expected.push(format!("{id}.snap"));
+            } else {
+                // A measured subject's best profile, then its defaults.
+                expected.push(format!("{id}@{subject}.snap"));
+                expected.push(format!("{id}@{subject}+defaults.snap"));
             }
         }
     }

@@ -12,6 +12,7 @@ use caster_process::check::check_adapter;
 use caster_process::{AdapterCommand, ProcessRobot};
 use caster_registry::{Adapter, NoObserver, ProcessSubject, RapierMultibody, Scene, run_scene_on};
 use caster_sim::{EngineSettings, Placement, RootMode};
+use caster_subject::{EngineOptions, Profile};
 
 /// A deadline short enough for the tests, long enough for a loaded
 /// machine to start a small Rust binary and answer its handshake.
@@ -23,6 +24,10 @@ fn broken(mode: &str) -> AdapterCommand {
 }
 
 fn build(command: &AdapterCommand) -> Result<ProcessRobot, String> {
+    build_with(command, &EngineOptions::none())
+}
+
+fn build_with(command: &AdapterCommand, options: &EngineOptions) -> Result<ProcessRobot, String> {
     let settings = EngineSettings {
         root: RootMode::Free,
         ..EngineSettings::default()
@@ -37,6 +42,7 @@ fn build(command: &AdapterCommand) -> Result<ProcessRobot, String> {
         &settings,
         &placement,
         [0.0, 0.0],
+        options,
         command,
     )
     .map_err(|e| e.to_string())
@@ -119,6 +125,20 @@ fn a_refusal_carries_the_adapters_reason() {
 }
 
 #[test]
+fn an_option_the_adapter_does_not_take_is_refused_by_name_before_the_build() {
+    let options = EngineOptions::none().with("no_such_option", caster_subject::OptionValue::Int(1));
+    // The broken adapter's handshake lists no option: any is refused, by
+    // the harness, before a `build` is sent.
+    let err = build_with(&broken("refuse"), &options)
+        .err()
+        .unwrap_or_default();
+    assert!(
+        err.contains("has no option `no_such_option`") && !err.contains("refused on purpose"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_program_that_does_not_exist_cannot_be_started() {
     let command = AdapterCommand::new("/nonexistent/adapter", &[]);
     let err = build(&command).err().unwrap_or_default();
@@ -134,7 +154,7 @@ fn the_conformance_suite_fails_every_broken_adapter_by_name() {
         ("nan", "rest-stays-at-rest"),
         ("refuse", "rest-stays-at-rest"),
     ] {
-        let checks = check_adapter(&broken(mode));
+        let checks = check_adapter(&broken(mode), &EngineOptions::none());
         let failed: Vec<&str> = checks
             .iter()
             .filter(|c| !c.passed)
@@ -179,7 +199,7 @@ fn a_broken_subject_fails_its_scene_and_leaves_the_next_one_alone() {
 
 #[test]
 fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
-    passes_the_conformance_suite(
+    conforms(
         "bullet",
         "CASTER_REQUIRE_BULLET",
         caster_registry::BulletAdapter::command(),
@@ -188,7 +208,7 @@ fn the_bullet_adapter_passes_the_conformance_suite_where_installed() {
 
 #[test]
 fn the_dart_adapter_passes_the_conformance_suite_where_installed() {
-    passes_the_conformance_suite(
+    conforms(
         "dart",
         "CASTER_REQUIRE_DART",
         caster_registry::DartAdapter::command(),
@@ -196,72 +216,50 @@ fn the_dart_adapter_passes_the_conformance_suite_where_installed() {
 }
 
 #[test]
-fn the_drake_adapter_passes_the_conformance_suite_where_installed() {
-    passes_the_conformance_suite(
+fn the_drake_adapter_passes_the_conformance_suite_but_where_its_engine_does_not_converge() {
+    conforms(
         "drake",
         "CASTER_REQUIRE_DRAKE",
         caster_registry::DrakeAdapter::command(),
     );
 }
 
-/// The checks Avian fails, each for a reason of the engine's
-/// (`docs/engines.md`, "The Avian subject";
-/// `docs/upstream/avian-xpbd-light-link-jitter.md`): its XPBD joints do
-/// not hold Table 1's 0.05 kg steering links still between the 5 kg
-/// platform and the 0.5 kg wheels (they jitter at about 10 rad/s), and the
-/// held-level robot's kinetic energy at a set twist is 1.9e-4 off the
-/// model's because the settled links are out of place.
-const AVIAN_FAILS: [(&str, &str); 3] = [
-    ("rest-stays-at-rest", "Free root"),
-    ("rest-stays-at-rest", "HeldLevel root"),
-    ("twist-energy", "HeldLevel root"),
-];
-
 #[test]
 fn the_avian_adapter_passes_every_check_but_those_its_xpbd_joints_fail() {
-    let command = match caster_registry::AvianAdapter::command() {
-        Ok(c) => c,
-        Err(why) => {
-            assert!(
-                std::env::var_os("CASTER_REQUIRE_AVIAN").is_none(),
-                "CASTER_REQUIRE_AVIAN is set but the avian subject is not available: {why}"
-            );
-            eprintln!("skipped: the avian subject is not available here: {why}");
-            return;
-        }
-    };
-    let checks = check_adapter(&command);
-    for c in &checks {
-        let known = AVIAN_FAILS
-            .iter()
-            .any(|(name, root)| c.name == *name && c.detail.starts_with(root));
-        eprintln!(
-            "{} {}: {}",
-            if c.passed { "pass" } else { "FAIL" },
-            c.name,
-            c.detail
-        );
-        // A known failure that passes is news too: the docs say otherwise.
-        assert_eq!(
-            c.passed,
-            !known,
-            "{} ({}): {}",
-            c.name,
-            if known {
-                "expected to fail"
-            } else {
-                "expected to pass"
-            },
-            c.detail
-        );
-    }
-    assert!(checks.len() >= 7);
+    conforms(
+        "avian",
+        "CASTER_REQUIRE_AVIAN",
+        caster_registry::AvianAdapter::command(),
+    );
 }
 
-/// Every check of the suite passes on the adapter `command` starts; CI
-/// installs each engine and sets its `require` variable, and there its
-/// absence fails.
-fn passes_the_conformance_suite(
+/// The checks an adapter fails under a profile, each for a reason of its
+/// engine's (`docs/engines.md`; every other check passes, and a listed one
+/// that passes fails the test too, since the docs say otherwise):
+/// subject, profile, check, the root its detail starts with.
+const KNOWN_FAILS: [(&str, Profile, &str, &str); 7] = [
+    // Avian's XPBD joints do not hold Table 1's 0.05 kg steering links
+    // still between the 5 kg platform and the 0.5 kg wheels
+    // (`docs/upstream/avian-xpbd-light-link-jitter.md`), at its 6 substeps
+    // nor at its best's 20; at 6 the jittering links also put the kinetic
+    // energy of a set twist 1.7e-4 to 4.0e-4 off the model's.
+    ("avian", Profile::Defaults, "rest-stays-at-rest", "Free root"),
+    ("avian", Profile::Defaults, "rest-stays-at-rest", "HeldLevel root"),
+    ("avian", Profile::Defaults, "twist-energy", "Free root"),
+    ("avian", Profile::Defaults, "twist-energy", "HeldLevel root"),
+    ("avian", Profile::Best, "rest-stays-at-rest", "Free root"),
+    ("avian", Profile::Best, "rest-stays-at-rest", "HeldLevel root"),
+    // Drake's TAMSI at its best's 1e8 N/m a contact does not converge at
+    // the suite's 1 ms step once the bouncing wall is hit ("discrete update
+    // solver failed to converge", Drake's own error).
+    ("drake", Profile::Best, "deterministic", ""),
+];
+
+/// The conformance suite on the adapter `command` starts, built with each
+/// of the subject's profiles (defaults, best): every check passes but its
+/// [`KNOWN_FAILS`]. CI installs each engine and sets its `require`
+/// variable, and there its absence fails.
+fn conforms(
     name: &str,
     require: &str,
     command: Result<caster_process::AdapterCommand, String>,
@@ -277,17 +275,35 @@ fn passes_the_conformance_suite(
             return;
         }
     };
-    let checks = check_adapter(&command);
-    for c in &checks {
-        eprintln!(
-            "{} {}: {}",
-            if c.passed { "pass" } else { "FAIL" },
-            c.name,
-            c.detail
-        );
+    let profiles = caster_registry::Profiles::shipped().expect("the shipped settings files read");
+    let files = profiles.of(name).expect("a measured subject has profiles");
+    for profile in Profile::MEASURED {
+        let checks = check_adapter(&command, &files.options(profile));
+        for c in &checks {
+            let known = KNOWN_FAILS.iter().any(|(s, p, check, root)| {
+                *s == name && *p == profile && c.name == *check && c.detail.starts_with(root)
+            });
+            eprintln!(
+                "{profile} {} {}: {}",
+                if c.passed { "pass" } else { "FAIL" },
+                c.name,
+                c.detail
+            );
+            assert_eq!(
+                c.passed,
+                !known,
+                "{name} {profile}: {} ({}): {}",
+                c.name,
+                if known {
+                    "expected to fail"
+                } else {
+                    "expected to pass"
+                },
+                c.detail
+            );
+        }
+        assert!(checks.len() >= 7, "{name} {profile}: {checks:#?}");
     }
-    assert!(checks.iter().all(|c| c.passed), "{checks:#?}");
-    assert!(checks.len() >= 5);
 }
 
 #[test]
@@ -422,5 +438,53 @@ fn sensitivity_on_bullet_varies_only_what_reaches_bullet() {
             "{rapier_only} varied on bullet:\n{}",
             o.stdout
         );
+    }
+}
+
+/// Each child-process subject's space (`settings/<subject>.space.toml`)
+/// lists every option its adapter takes, each with the default the adapter
+/// says its engine has (the handshake's `options`; `null` for a setting the
+/// engine leaves unset, a space option without `default`), where the
+/// adapter is installed.
+#[test]
+fn each_adapters_options_and_defaults_are_its_spaces() {
+    let profiles = caster_registry::Profiles::shipped().unwrap();
+    for name in caster_registry::PROCESS_SUBJECTS {
+        let command = match name {
+            "bullet" => caster_registry::BulletAdapter::command(),
+            "dart" => caster_registry::DartAdapter::command(),
+            "drake" => caster_registry::DrakeAdapter::command(),
+            _ => caster_registry::AvianAdapter::command(),
+        };
+        let Ok(command) = command else {
+            eprintln!("skipped: {name} is not available here");
+            continue;
+        };
+        let conn = caster_process::Connection::start(&command).unwrap();
+        let hello = conn.hello().clone();
+        conn.close();
+        let space = &profiles.of(name).unwrap().space;
+        let taken: Vec<&str> = hello.options.keys().map(String::as_str).collect();
+        assert_eq!(
+            space.engine_options(),
+            taken,
+            "{name}: the space's options and the adapter's"
+        );
+        for o in &space.options {
+            for (part, _, default) in o.parts(None) {
+                let declared = default.map_or(serde_json::Value::Null, |d| {
+                    serde_json::to_value(d).unwrap()
+                });
+                let engine = &hello.options[&part];
+                let same = match (declared.as_f64(), engine.as_f64()) {
+                    (Some(a), Some(b)) => a == b,
+                    _ => &declared == engine,
+                };
+                assert!(
+                    same,
+                    "{name}: {part} declared {declared}, the adapter's {engine}"
+                );
+            }
+        }
     }
 }

@@ -10,9 +10,7 @@ use serde_json::{Value, json};
 
 use crate::impulses::StepImpulses;
 use crate::protocol::{BodyReading, PairImpulse, Readings, Refused};
-use crate::world::{
-    MAX_WALLS, OTHER_FRICTION, REST_SETTLE_S, RESTITUTION_THRESHOLD_M_PER_S, Root, SUBSTEPS, World,
-};
+use crate::world::{MAX_WALLS, OTHER_FRICTION, REST_SETTLE_S, Root, World};
 
 /// A body's state: link frame origin and rotation, centre-of-mass velocity, angular velocity.
 #[derive(Debug, Clone, Copy)]
@@ -237,19 +235,28 @@ impl World {
 
     pub fn record(&self) -> Value {
         let solver = self.app.world().resource::<SolverConfig>();
+        let substeps = self.options.substeps;
+        // Avian's own split (its schedule's `timestep.div_f64(substeps)`).
+        let substep_ns = std::time::Duration::from_nanos(self.dt_ns)
+            .div_f64(f64::from(substeps))
+            .as_nanos();
+        let lost_ns = i128::from(self.dt_ns) - i128::from(substeps) * substep_ns as i128;
         json!({
             "engine": "avian3d",
             "version": crate::protocol::AVIAN_VERSION,
             "multibody": "none: seven rigid bodies and Avian's XPBD revolute joints (Avian has no reduced coordinates)",
             "settings": {
                 "dt_s": self.dt,
-                "substeps": SUBSTEPS,
+                "options": self.options.to_json(),
+                "substeps": substeps,
+                "substep_ns": substep_ns as u64,
+                "substep_time_lost_per_step_ns": lost_ns as i64,
                 "solver": "soft-step TGS contacts (warm start, biased solve, relaxation per substep), XPBD joints after each substep's relaxation",
                 "contact_damping_ratio": solver.contact_damping_ratio,
                 "contact_frequency_factor": solver.contact_frequency_factor,
                 "max_overlap_solve_speed_m_per_s": solver.max_overlap_solve_speed,
                 "warm_start_coefficient": solver.warm_start_coefficient,
-                "restitution_threshold_m_per_s": RESTITUTION_THRESHOLD_M_PER_S,
+                "restitution_threshold_m_per_s": solver.restitution_threshold,
                 "restitution_iterations": solver.restitution_iterations,
                 "restitution": "product of the two bodies' coefficients (wall e times bumper 1), applied after the substeps above the threshold",
                 "friction": "Coulomb's cone per contact point, minimum of the two bodies' coefficients (ground and bumper carry 1e9)",

@@ -1,6 +1,6 @@
 //! `caster-avian`: the `avian` subject of caster-validate, avian3d 0.7.0
 //! (f64, headless: Bevy's minimal plugins, no renderer) behind the subject
-//! protocol of docs/subject-protocol.md (version 3), on stdin and stdout.
+//! protocol of docs/subject-protocol.md (version 4), on stdin and stdout.
 //!
 //! Built in a workspace of its own (`scripts/install-avian.sh`), so that
 //! the repository's workspace never compiles Bevy. What it sets and what
@@ -8,6 +8,7 @@
 
 mod drive;
 mod impulses;
+mod options;
 mod protocol;
 mod urdf;
 mod world;

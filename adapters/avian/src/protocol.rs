@@ -1,5 +1,5 @@
 //! The subject protocol's adapter side (docs/subject-protocol.md, version
-//! 3), as `adapters/protocol/caster_protocol.py` is for the Python
+//! 4), as `adapters/protocol/caster_protocol.py` is for the Python
 //! adapters: one JSON object a line each way, one reply per request, in
 //! order; readings packed as little-endian doubles in base64 when asked.
 
@@ -12,8 +12,8 @@ use serde_json::{Map, Value, json};
 
 use crate::world::World;
 
-pub const PROTOCOL: u64 = 3;
-pub const ADAPTER: &str = "caster-avian 1";
+pub const PROTOCOL: u64 = 4;
+pub const ADAPTER: &str = "caster-avian 2";
 pub const AVIAN_VERSION: &str = "0.7.0";
 
 /// A request the adapter cannot honour: an `ok: false` reply.
@@ -209,7 +209,8 @@ impl Server {
                 Ok(plain(
                     json!({"protocol": PROTOCOL, "engine": "avian3d", "version": AVIAN_VERSION,
                     "adapter": ADAPTER, "roots": ["free", "held_level"], "rest": "settled",
-                    "packed_readings": self.packed}),
+                    "packed_readings": self.packed,
+                    "options": crate::options::Options::default().to_json()}),
                 ))
             }
             "build" => {

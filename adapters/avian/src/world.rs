@@ -9,7 +9,6 @@
 use std::collections::{BTreeMap, HashMap};
 use std::time::Duration;
 
-use avian3d::dynamics::solver::SolverConfig;
 use avian3d::dynamics::solver::schedule::{SolverSystems, SubstepSchedule, SubstepSolverSystems};
 use avian3d::math::{Quaternion, Vector};
 use avian3d::physics_transform::PhysicsTransformConfig;
@@ -19,6 +18,7 @@ use bevy::prelude::*;
 use serde_json::Value;
 
 use crate::impulses::{StepImpulses, add_restitution, add_substep};
+use crate::options::Options;
 use crate::protocol::{Refused, field, float, string_list};
 use crate::urdf::{JointKind, Pose, Shape, Urdf, parse};
 
@@ -26,16 +26,6 @@ use crate::urdf::{JointKind, Pose, Shape, Urdf, parse};
 #[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Step;
 
-/// Substeps per step. Avian's default is 6, but a step's `Duration` is
-/// divided among them in whole nanoseconds (`Time<Substeps>`), and
-/// 250 000 ns / 6 is not whole: 5 divides every time step the scenes, the
-/// frontier and the sensitivity study use (250, 31.25, 1000, 500, 125 and
-/// 62.5 µs) exactly.
-pub const SUBSTEPS: u32 = 5;
-/// Restitution is applied above this approach speed (m/s); Avian's default
-/// is 1 m/s, above some scenes' approach. Zero: every approaching contact
-/// with a restitution bounces.
-pub const RESTITUTION_THRESHOLD_M_PER_S: f64 = 0.0;
 /// Friction combines by the minimum (Avian's `CoefficientCombine::Min`):
 /// the ground and the bumper carry this, so the wheels' (the scene's) and
 /// the wall's (the request's) coefficients are in force.
@@ -89,7 +79,9 @@ pub struct World {
     pub app: App,
     pub dt: f64,
     /// `dt` in nanoseconds, as Avian's clock takes it.
-    dt_ns: u64,
+    pub dt_ns: u64,
+    /// Avian's own settings in force.
+    pub options: Options,
     pub root: Root,
     pub time_s: f64,
     pub bodies: BTreeMap<String, Body>,
@@ -153,17 +145,14 @@ fn collider(shapes: &[(Pose, Shape)]) -> Collider {
     )
 }
 
-fn new_app(gravity: f64) -> App {
+fn new_app(gravity: f64, options: Options) -> App {
     let mut app = App::new();
     app.add_plugins(MinimalPlugins);
     app.init_schedule(Step);
     app.add_plugins(PhysicsPlugins::new(Step));
     app.insert_resource(Gravity(Vector::new(0.0, 0.0, -gravity)));
-    app.insert_resource(SubstepCount(SUBSTEPS));
-    app.insert_resource(SolverConfig {
-        restitution_threshold: RESTITUTION_THRESHOLD_M_PER_S,
-        ..default()
-    });
+    app.insert_resource(SubstepCount(options.substeps));
+    app.insert_resource(options.solver_config());
     app.insert_resource(PhysicsTransformConfig {
         propagate_before_physics: false,
         transform_to_position: false,
@@ -189,12 +178,13 @@ impl World {
     pub fn new(msg: &Value) -> Result<Self, Refused> {
         let dt = float(msg, "dt_s")?;
         let dt_ns = check_dt(dt)?;
+        let options = Options::read(msg)?;
         let root = match field(msg, "root")?.as_str() {
             Some("free") => Root::Free,
             Some("held_level") => Root::HeldLevel,
             _ => return Err(Refused::new("root: expected `free` or `held_level`")),
         };
-        let mut app = new_app(float(msg, "gravity_m_per_s2")?);
+        let mut app = new_app(float(msg, "gravity_m_per_s2")?, options);
         let ground = app
             .world_mut()
             .spawn((
@@ -225,6 +215,7 @@ impl World {
             app,
             dt,
             dt_ns,
+            options,
             root,
             time_s: 0.0,
             bodies: BTreeMap::new(),
@@ -470,18 +461,15 @@ impl World {
 }
 
 /// A time step Avian can take exactly, in nanoseconds: positive, under a
-/// second, whole nanoseconds (its clock is a `Duration`) that the substeps
-/// divide.
+/// second, whole nanoseconds (its clock is a `Duration`). Avian splits it
+/// among the substeps in whole nanoseconds; the record says what a step
+/// the substeps do not divide loses.
 fn check_dt(dt: f64) -> Result<u64, Refused> {
     let ns = (dt * 1e9).round();
-    if dt > 0.0
-        && dt < 1.0
-        && (dt * 1e9 - ns).abs() <= 1e-6
-        && (ns as u64).is_multiple_of(u64::from(SUBSTEPS))
-    {
+    if dt > 0.0 && dt < 1.0 && (dt * 1e9 - ns).abs() <= 1e-6 {
         return Ok(ns as u64);
     }
     Err(Refused::new(&format!(
-        "dt_s {dt}: expected a positive time step under 1 s of whole nanoseconds divisible by {SUBSTEPS} (Avian's clock is a Duration, split among {SUBSTEPS} substeps)"
+        "dt_s {dt}: expected a positive time step under 1 s of whole nanoseconds (Avian's clock is a Duration)"
     )))
 }

@@ -45,7 +45,8 @@ pub fn run(args: &FrontierArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let all = caster_registry::load_scenes(&args.dir).map_err(CliError::from_scene)?;
     let scenes = frontier_scenes(&all).map_err(|e| CliError::usage(e.to_string()))?;
-    let points = frontier(&scenes, &FRONTIER_DT_S, args.repeats);
+    let points = frontier(&scenes, &FRONTIER_DT_S, args.repeats)
+        .map_err(|e| CliError::usage(e.to_string()))?;
     let md = to_markdown(&points);
     write!(out, "{md}")?;
     create_dir(&args.out)?;

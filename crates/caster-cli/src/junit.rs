@@ -114,6 +114,10 @@ fn scene_case(r: &SceneReport) -> Case {
         .into_iter()
         .map(|(k, v)| (k.to_owned(), v))
         .collect();
+    if !r.profile.is_as_stated() {
+        properties.push(("settings_profile".to_owned(), r.profile.profile.to_string()));
+        properties.push(("settings_options".to_owned(), r.profile.options.summary()));
+    }
     if let Some(res) = &r.residuals {
         for row in res.rows() {
             let key = row.law.name().replace('-', "_");
@@ -287,11 +291,14 @@ pub fn junit(checks: &[Check], report: Option<&ValidationReport>) -> String {
                     let cases = r
                         .scenes
                         .iter()
-                        .filter(|s| s.subject == m.subject)
+                        .filter(|s| s.subject == m.subject && s.profile.profile == m.profile)
                         .map(scene_case)
                         .collect();
                     (
-                        format!("wall-collision scenes, {} ({})", m.subject, m.because),
+                        format!(
+                            "wall-collision scenes, {} {} ({})",
+                            m.subject, m.profile, m.because
+                        ),
                         cases,
                     )
                 })

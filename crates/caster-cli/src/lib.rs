@@ -22,9 +22,12 @@ mod reproduce_cmd;
 mod run_cmd;
 mod run_impacts;
 mod sensitivity_cmd;
+mod settings_args;
 mod subject_cmd;
 mod sweep_cmd;
+mod tune_cmd;
 mod validate_cmd;
+mod validate_summary;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -149,6 +152,8 @@ enum Command {
     Reproduce(reproduce_cmd::ReproduceArgs),
     /// Re-run every scene with one engine setting changed at a time; print the error statistics.
     Sensitivity(sensitivity_cmd::SensitivityArgs),
+    /// Search a measured subject's own engine settings for its best configuration, on half the scenes.
+    Tune(tune_cmd::TuneArgs),
     /// The speed–accuracy frontier: Figs. 8–11 on every subject at several time steps, error against cost.
     Frontier(frontier_cmd::FrontierArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
@@ -186,6 +191,7 @@ where
         Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
+        Command::Tune(t) => tune_cmd::run(&t, out),
         Command::Frontier(f) => frontier_cmd::run(&f, out),
         Command::Reproduce(r) => reproduce_cmd::run(&r, out),
         Command::Sweep(s) => sweep_cmd::run(&s, out),

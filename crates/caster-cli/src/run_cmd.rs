@@ -28,6 +28,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "NAME", default_value = "rapier-multibody")]
     subject: String,
     #[command(flatten)]
+    profile: crate::settings_args::OneProfileArgs,
+    #[command(flatten)]
     viewer: ViewerArgs,
 }
 
@@ -111,6 +113,13 @@ fn v3(x: Option<[f64; 3]>) -> String {
 #[must_use]
 pub fn table(r: &SceneReport) -> String {
     let mut t = format!("Scene {} on {} — {}\n", r.scene, r.subject, r.description);
+    if !r.profile.is_as_stated() {
+        t += &format!(
+            "  settings profile {}: {}\n",
+            r.profile.profile,
+            r.profile.options.summary()
+        );
+    }
     t += &format!(
         "  restitution e = {}, mode {}: the bounce is applied by {}\n",
         r.restitution, r.restitution_mode, r.bounce_applied_by
@@ -421,6 +430,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scene = with_start(scene, args.start);
     let id = scene_id(&args.scene);
     let subject = subject_of(args, &scene)?;
+    let scene = args.profile.configure(&scene, subject)?;
     // The scene runs and its report is written whatever happens to the
     // recording; a recording that fails is said last, with exit code 3.
     let (report, recorded) = match args.viewer.sink() {

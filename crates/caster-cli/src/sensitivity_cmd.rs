@@ -48,7 +48,8 @@ pub fn run(args: &SensitivityArgs, out: &mut dyn Write) -> Result<(), CliError> 
         &caster_sweep::sensitivity::variations_for(subject),
         threads,
         subject,
-    );
+    )
+    .map_err(|e| CliError::usage(e.to_string()))?;
     let md = caster_sweep::sensitivity::to_markdown(&rows);
     write!(out, "{md}")?;
     if let Some(path) = &args.markdown {

@@ -32,6 +32,14 @@ pub struct CheckArgs {
     /// Deadline of every reply (s); the handshake and a build get the longer of this and 60 s.
     #[arg(long, value_name = "S", default_value_t = caster_process::REPLY_TIMEOUT_S)]
     timeout_s: f64,
+    /// Build every robot of the suite with this subject's settings profile
+    /// (`--settings`, `best` by default): the engine options of
+    /// `settings/<subject>.best.toml`. Without it, the engine's defaults.
+    #[arg(long = "profile-of", value_name = "SUBJECT")]
+    profile_of: Option<String>,
+    /// The profile `--profile-of` takes: `best` or `defaults`.
+    #[arg(long, value_enum, default_value = "best", requires = "profile_of")]
+    settings: crate::settings_args::ProfileArg,
     /// The adapter's command line.
     #[arg(required = true, num_args = 1.., trailing_var_arg = true, allow_hyphen_values = true)]
     command: Vec<String>,
@@ -88,7 +96,23 @@ fn check(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
         caster_process::PROTOCOL_VERSION,
         command.display()
     )?;
-    let checks = caster_process::check::check_adapter(&command);
+    let options = match &args.profile_of {
+        None => caster_registry::EngineOptions::none(),
+        Some(subject) => {
+            let profiles =
+                caster_registry::Profiles::shipped().map_err(|e| CliError::usage(e.to_string()))?;
+            let files = profiles.of(subject).ok_or_else(|| {
+                CliError::usage(format!(
+                    "--profile-of {subject}: not a measured subject with settings profiles"
+                ))
+            })?;
+            files.options(args.settings.into())
+        }
+    };
+    if !options.is_empty() {
+        writeln!(out, "Engine options: {}\n", options.summary())?;
+    }
+    let checks = caster_process::check::check_adapter(&command, &options);
     caster_process::pool::drain();
     for c in &checks {
         let mark = if c.passed { "pass" } else { "FAIL" };

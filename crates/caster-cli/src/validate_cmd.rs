@@ -13,7 +13,8 @@ use std::path::PathBuf;
 use caster_model::RobotParams;
 use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks_on};
 use caster_registry::{
-    SceneReport, SubjectFilter, ValidationReport, load_scenes, run_subjects, run_subjects_with,
+    ProfileChoice, SceneReport, Selection, SubjectFilter, ValidationReport, load_scenes,
+    run_subjects, run_subjects_with,
 };
 use clap::Args;
 
@@ -70,6 +71,25 @@ pub struct ValidateArgs {
     /// every subject and whether it is available here.
     #[arg(long, value_name = "NAME", default_value = "all")]
     subject: String,
+    /// Also print the full per-scene table (every scene on every subject
+    /// and profile) and each measured subject's summary; without it the
+    /// terminal gets one screen and `report.md` the rest.
+    #[arg(long)]
+    verbose: bool,
+    /// The measured subjects' settings profiles: `both` (the engine as it
+    /// comes and at its best, the engines table's two columns), `best`
+    /// (what `caster tune` chose, `settings/<subject>.best.toml`) or
+    /// `defaults`. The judged subject runs as the scenes state.
+    #[arg(long, value_name = "PROFILE", default_value = "both", value_parser = profile_choice)]
+    settings: ProfileChoice,
+}
+
+/// `--settings`: `both`, `best` or `defaults`.
+fn profile_choice(name: &str) -> Result<ProfileChoice, String> {
+    match ProfileChoice::from_name(name)? {
+        ProfileChoice::Preconfigured => Err(format!("unknown settings profile `{name}`")),
+        c => Ok(c),
+    }
 }
 
 /// Worker threads: `--threads`, or all cores.
@@ -102,7 +122,11 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
             args.dir.display(),
             caster_sim::RAPIER_VERSION
         )?;
-        write!(out, "{}", r.to_markdown())?;
+        if args.verbose {
+            write!(out, "{}", r.to_markdown())?;
+        } else {
+            write!(out, "{}", crate::validate_summary::screen(r))?;
+        }
         write_reports(args, &checks, model_passed, r, out)?;
     }
     if let Some(path) = &args.junit {
@@ -149,8 +173,14 @@ fn print_checks(checks: &[Check], out: &mut dyn Write) -> Result<(), CliError> {
 fn refuse_unbuilt_subjects(
     args: &ValidateArgs,
     scenes: &[(String, caster_registry::Scene)],
+    subjects: SubjectFilter,
 ) -> Result<(), CliError> {
-    let here = caster_registry::subjects();
+    if subjects != SubjectFilter::All {
+        // One subject named: the scenes that select it run on it, and no
+        // other subject is started to find out whether it could run.
+        return Ok(());
+    }
+    let here = subjects.here();
     let built =
         |scene: &caster_registry::Scene| here.iter().any(|s| scene.engine.subject.includes(s));
     match scenes.iter().find(|(_, scene)| !built(scene)) {
@@ -177,10 +207,17 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
             args.dir.display()
         )));
     }
-    refuse_unbuilt_subjects(args, &scenes)?;
-    let threads = threads(args);
-    let filter = SubjectFilter::from_name(&args.subject)
+    let subjects = SubjectFilter::from_name(&args.subject)
         .map_err(|e| CliError::usage(format!("--subject: {e}")))?;
+    refuse_unbuilt_subjects(args, &scenes, subjects)?;
+    let threads = threads(args);
+    // The settings files are read before any scene runs: a bad one is
+    // bad input (exit 2), not a failed scene.
+    caster_registry::Profiles::shipped().map_err(|e| CliError::usage(e.to_string()))?;
+    let filter = Selection {
+        subjects,
+        profiles: args.settings,
+    };
     if !args.rrd {
         return Ok(run_subjects(&scenes, threads, filter));
     }
@@ -252,15 +289,20 @@ fn write_reports(
 
 /// The engines table with a header saying how it was made.
 fn engines_table_file(args: &ValidateArgs, r: &ValidationReport) -> String {
+    let known = caster_registry::known_facts();
     format!(
         "<!-- Written by `caster validate {} --engines-table FILE` (Rapier {}); do not edit by hand. -->\n\n\
-         Median and worst |error| per group of scenes, each subject on the scenes' own settings.\n\
+         Scenes within their targets, each measured subject as the engine comes (`defaults`) and at the\n\
+         best of its own settings that `caster tune` found on half the scenes (`best`; the held-out half\n\
+         it never saw in parentheses): `docs/engines.md`, \"Defaults and best\".\n\n{}\n\
+         Median and worst |error| per group of scenes, each measured subject under each profile.\n\
          A cell in parentheses is not that subject's reference for its own bounce\n\
          (Rapier's bounce is judged against the two-mass explanation, MuJoCo's against the exact\n\
          or spatial model: `docs/engines.md`); \"k of n\": the error exists for k of the group's n scenes.\n\n{}",
         args.dir.display(),
         caster_sim::RAPIER_VERSION,
-        caster_registry::engines_table(&r.scenes, &caster_registry::known_facts())
+        caster_registry::headline_table(&r.scenes, &known),
+        caster_registry::engines_table(&r.scenes, &known)
     )
 }
 
@@ -299,10 +341,31 @@ fn verdict(
             );
         }
     }
-    if why.is_empty() {
-        writeln!(out, "All checks passed.")?;
-        Ok(())
-    } else {
-        Err(CliError::failed(why.join("; ")))
+    if !why.is_empty() {
+        return Err(CliError::failed(why.join("; ")));
     }
+    match report {
+        // Only measured subjects ran: nothing was judged, so nothing
+        // "passed"; say what was measured (the exit status is 0: a
+        // measured subject's gaps are its own, docs/engines.md).
+        Some(r) if r.summary.scenes == 0 => {
+            let measured: Vec<String> = r
+                .measured
+                .iter()
+                .map(|m| {
+                    format!(
+                        "{} {}: {} of {} within the targets",
+                        m.subject, m.profile, m.summary.passed, m.summary.scenes
+                    )
+                })
+                .collect();
+            writeln!(
+                out,
+                "The model checks passed; no judged subject ran, so no scene was judged (measured: {}).",
+                measured.join("; ")
+            )?;
+        }
+        _ => writeln!(out, "All checks passed.")?,
+    }
+    Ok(())
 }

@@ -37,6 +37,7 @@ pub mod consistency;
 pub mod cylinder;
 pub mod episode;
 pub mod error;
+pub mod halves;
 pub mod judge;
 mod observer;
 pub mod predict;
@@ -61,7 +62,7 @@ pub use report::{
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
 pub use run::{NoObserver, SceneObserver, run_scene_cached, run_scene_on};
 pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
-pub use table::engines_table;
+pub use table::{engines_table, headline_table};
 pub use validation::{
     ValidationReport, in_parallel, load_scenes, run_scenes_on, run_scenes_with, scene_id,
 };

@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use caster_model::RobotParams;
 use caster_subject::MujocoSettings;
-use caster_subject::{EngineSettings, Placement, RestRecord};
+use caster_subject::{EngineOptions, EngineSettings, Placement, RestRecord};
 use serde::Serialize;
 
 use crate::error::RunError;
@@ -55,6 +55,10 @@ pub struct RestSpec {
     /// rest; left out of the key while they are the defaults).
     #[serde(skip_serializing_if = "MujocoSettings::is_default")]
     pub mujoco: MujocoSettings,
+    /// The engine options of the run's settings profile (a child-process
+    /// adapter's; left out of the key while there are none).
+    #[serde(skip_serializing_if = "EngineOptions::is_empty")]
+    pub options: EngineOptions,
 }
 
 impl RestSpec {
@@ -80,6 +84,7 @@ impl RestSpec {
             },
             method,
             mujoco: scene.mujoco,
+            options: scene.profile.options.clone(),
         }
     }
 
@@ -121,6 +126,7 @@ impl RestSpec {
             placement: &placement,
             bumper_offset_m: self.bumper_offset_m,
             mujoco: &self.mujoco,
+            options: &self.options,
         })
         .map_err(RunError::Build)?;
         if self.method == RestMethod::Place {

@@ -7,7 +7,7 @@ use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
 use crate::summary::{ErrorStats, Group, stats};
 use caster_subject::EngineBounce;
-use caster_subject::SubjectFacts;
+use caster_subject::{Profile, SubjectFacts};
 
 /// Which error of a report a row reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -171,29 +171,72 @@ fn cell(row: &Row, bounce: EngineBounce, runs: &[&SceneReport]) -> String {
     text
 }
 
-/// The engines table in Markdown: one column per subject that ran (in
-/// the order of `known`, the registry's), one row per comparison (median /
-/// worst |error|), then the scenes of each group and the scenes within
-/// their tolerances.
+/// One column of the table: a subject under one settings profile, and its
+/// runs.
+struct Column<'a> {
+    facts: &'a SubjectFacts,
+    profile: Profile,
+    runs: Vec<&'a SceneReport>,
+}
+
+impl Column<'_> {
+    /// Its header: the subject, its profile, judged or measured.
+    fn header(&self) -> String {
+        let f = self.facts;
+        if f.judged {
+            format!("`{}` (judged, as the scenes state)", f.name)
+        } else {
+            format!("`{}` {} (measured)", f.name, self.profile)
+        }
+    }
+}
+
+/// The columns: every subject that ran, in the order of `known`, each
+/// profile it ran under in [`Profile`] order.
+fn columns<'a>(scenes: &'a [SceneReport], known: &'a [SubjectFacts]) -> Vec<Column<'a>> {
+    let mut out = Vec::new();
+    for facts in known {
+        for profile in [
+            Profile::AsStated,
+            Profile::Defaults,
+            Profile::Best,
+            Profile::Custom,
+        ] {
+            let runs: Vec<&SceneReport> = scenes
+                .iter()
+                .filter(|r| r.subject == facts.name && r.profile.profile == profile)
+                .collect();
+            if !runs.is_empty() {
+                out.push(Column {
+                    facts,
+                    profile,
+                    runs,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The engines table in Markdown: one column per subject and settings
+/// profile that ran (in the order of `known`, the registry's), one row per
+/// comparison (median / worst |error|), then the scenes of each group, the
+/// scenes within their tolerances (and on the half `caster tune` held
+/// out), and each column's settings.
 #[must_use]
 pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
-    let subjects: Vec<(&SubjectFacts, Vec<&SceneReport>)> = known
-        .iter()
-        .map(|f| (f, scenes.iter().filter(|r| r.subject == f.name).collect()))
-        .filter(|(_, runs): &(&SubjectFacts, Vec<&SceneReport>)| !runs.is_empty())
-        .collect();
+    let subjects = columns(scenes, known);
     let mut md = String::from("| comparison |");
-    for (f, _) in &subjects {
-        let status = if f.judged { "judged" } else { "measured" };
-        md += &format!(" `{}` ({status}): median / worst |", f.name);
+    for c in &subjects {
+        md += &format!(" {}: median / worst |", c.header());
     }
     md += "\n|---|";
     md += &"---|".repeat(subjects.len());
     md += "\n";
     for row in &ROWS {
         md += &format!("| {} |", row.label);
-        for (f, runs) in &subjects {
-            md += &format!(" {} |", cell(row, f.engine_bounce, runs));
+        for c in &subjects {
+            md += &format!(" {} |", cell(row, c.facts.engine_bounce, &c.runs));
         }
         md += "\n";
     }
@@ -225,12 +268,115 @@ pub fn engines_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
             runs.len()
         )
     });
+    let held_out = held_out_ids(scenes);
+    md += &count_row(
+        "of them on the held-out half (scenes `caster tune` never sees)",
+        &subjects,
+        |runs| {
+            let held: Vec<&&SceneReport> = runs
+                .iter()
+                .filter(|r| held_out.contains(&r.scene.as_str()))
+                .collect();
+            format!(
+                "{} of {}",
+                held.iter().filter(|r| r.passed).count(),
+                held.len()
+            )
+        },
+    );
+    md + &settings_notes(&subjects)
+}
+
+/// The headline: one row per subject that ran, its scenes within the
+/// targets as the engine comes and at its best (and of them on the
+/// held-out half `caster tune` never saw); the judged subject's as the
+/// scenes state, in the best column.
+#[must_use]
+pub fn headline_table(scenes: &[SceneReport], known: &[SubjectFacts]) -> String {
+    let held_out = held_out_ids(scenes);
+    let count = |runs: &[&SceneReport]| {
+        let held: Vec<&&SceneReport> = runs
+            .iter()
+            .filter(|r| held_out.contains(&r.scene.as_str()))
+            .collect();
+        format!(
+            "{} of {} ({} of {} held out)",
+            runs.iter().filter(|r| r.passed).count(),
+            runs.len(),
+            held.iter().filter(|r| r.passed).count(),
+            held.len()
+        )
+    };
+    let mut md = String::from(
+        "| subject | status | as the engine comes (`defaults`) | at its best (`best`) |\n|---|---|---|---|\n",
+    );
+    let cols = columns(scenes, known);
+    for facts in known {
+        let of = |p: Profile| {
+            cols.iter()
+                .find(|c| c.facts.name == facts.name && c.profile == p)
+        };
+        let (defaults, best) = if facts.judged {
+            (None, of(Profile::AsStated))
+        } else {
+            (of(Profile::Defaults), of(Profile::Best))
+        };
+        if defaults.is_none() && best.is_none() {
+            continue;
+        }
+        let cell = |c: Option<&Column<'_>>| c.map_or_else(|| "—".to_owned(), |c| count(&c.runs));
+        let (status, first) = if facts.judged {
+            ("judged", "— (runs as the scenes state)".to_owned())
+        } else {
+            ("measured", cell(defaults))
+        };
+        md += &format!(
+            "| `{}` | {status} | {first} | {} |\n",
+            facts.name,
+            cell(best)
+        );
+    }
+    md
+}
+
+/// The ids of the scenes on the held-out half ([`crate::halves`]), of
+/// every scene id the reports carry.
+fn held_out_ids(scenes: &[SceneReport]) -> Vec<&str> {
+    let mut ids: Vec<&str> = scenes.iter().map(|r| r.scene.as_str()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let halves = crate::halves::halves_of(&ids);
+    ids.into_iter()
+        .zip(halves)
+        .filter(|(_, h)| *h == crate::halves::Half::HeldOut)
+        .map(|(id, _)| id)
+        .collect()
+}
+
+/// Every measured column's settings: the options its profile set (the
+/// record of each report has every setting in force).
+fn settings_notes(subjects: &[Column<'_>]) -> String {
+    let mut md = String::from(
+        "\nSettings of each measured column (every other setting at the engine's default; each report's `produced_by.record` lists every setting in force):\n\n",
+    );
+    for c in subjects.iter().filter(|c| !c.facts.judged) {
+        let options = c
+            .runs
+            .first()
+            .map(|r| r.profile.options.summary())
+            .unwrap_or_default();
+        let from = match c.profile {
+            Profile::Best => format!(" (`settings/{}.best.toml`)", c.facts.name),
+            _ => String::new(),
+        };
+        md += &format!("- `{}` {}{from}: {options}\n", c.facts.name, c.profile);
+    }
     md
 }
 
 /// A row per residual and kind of bounce: `median / worst` of `|residual|`
 /// over the subject's scenes, and how many break the law's tolerance.
-fn residual_rows(subjects: &[(&SubjectFacts, Vec<&SceneReport>)]) -> String {
+fn residual_rows(subjects: &[Column<'_>]) -> String {
     let mut md = String::new();
     for (bounce, engine) in [("plastic + harness", false), ("engine bounce", true)] {
         for law in IMPACT_LAWS {
@@ -239,8 +385,8 @@ fn residual_rows(subjects: &[(&SubjectFacts, Vec<&SceneReport>)]) -> String {
                 law.name(),
                 law.tolerance()
             );
-            for (_, runs) in subjects {
-                md += &format!(" {} |", residual_cell(law, engine, runs));
+            for c in subjects {
+                md += &format!(" {} |", residual_cell(law, engine, &c.runs));
             }
             md += "\n";
         }
@@ -280,12 +426,12 @@ fn residual_cell(law: ImpactLaw, engine: bool, runs: &[&SceneReport]) -> String 
 /// A row of counts, one per subject.
 fn count_row(
     label: &str,
-    subjects: &[(&SubjectFacts, Vec<&SceneReport>)],
+    subjects: &[Column<'_>],
     count: impl Fn(&[&SceneReport]) -> String,
 ) -> String {
     let mut md = format!("| {label} |");
-    for (_, runs) in subjects {
-        md += &format!(" {} |", count(runs));
+    for c in subjects {
+        md += &format!(" {} |", count(&c.runs));
     }
     md + "\n"
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use caster_subject::{EngineBounce, SubjectFacts};
+use caster_subject::{EngineBounce, Profile, SubjectFacts};
 
 use crate::report::SceneReport;
 use crate::scene::{Scene, SceneError, scene_files};
@@ -14,11 +14,14 @@ use crate::scene::{Scene, SceneError, scene_files};
 pub use crate::batch::{in_parallel, run_scenes_on, run_scenes_with};
 pub use crate::summary::{ErrorStats, MEDIAN_IMPULSE_REL_TARGET, Summary, stats};
 
-/// A measured (not judged) subject's summary ([`caster_subject::Subject::JUDGED`]).
+/// A measured (not judged) subject's summary under one settings profile
+/// ([`caster_subject::Subject::JUDGED`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct MeasuredSubject {
     /// The subject.
     pub subject: &'static str,
+    /// Its settings profile.
+    pub profile: Profile,
     /// Why it is measured, not judged.
     pub because: &'static str,
     /// Its summary over the scenes it ran.
@@ -30,7 +33,8 @@ pub struct MeasuredSubject {
 pub struct ValidationReport {
     /// The summary over the judged subjects' scenes (the multibody's).
     pub summary: Summary,
-    /// Each measured subject's summary, in the registry's order.
+    /// Each measured subject's summary per profile, in the registry's
+    /// order (profiles in [`Profile`] order).
     pub measured: Vec<MeasuredSubject>,
     /// One report per scene and subject, in file-name order (subjects in
     /// the registry's order within a scene).
@@ -49,14 +53,24 @@ impl ValidationReport {
     pub fn new(scenes: Vec<SceneReport>, known: &[SubjectFacts]) -> Self {
         let judged: Vec<&SceneReport> = scenes.iter().filter(|r| r.judged).collect();
         let summary = Summary::of(&judged);
+        let profiles = [
+            Profile::AsStated,
+            Profile::Defaults,
+            Profile::Best,
+            Profile::Custom,
+        ];
         let measured = known
             .iter()
             .filter(|f| !f.judged)
-            .filter_map(|f| {
-                let runs: Vec<&SceneReport> =
-                    scenes.iter().filter(|r| r.subject == f.name).collect();
+            .flat_map(|f| profiles.iter().map(move |p| (f, *p)))
+            .filter_map(|(f, profile)| {
+                let runs: Vec<&SceneReport> = scenes
+                    .iter()
+                    .filter(|r| r.subject == f.name && r.profile.profile == profile)
+                    .collect();
                 (!runs.is_empty()).then(|| MeasuredSubject {
                     subject: f.name,
+                    profile,
                     because: f.measured_because.unwrap_or("measured"),
                     summary: Summary::of(&runs),
                 })
@@ -132,8 +146,8 @@ impl ValidationReport {
         md += &s.to_markdown(self.bounce_of(|f| f.judged));
         for m in &self.measured {
             md += &format!(
-                "\n`{}` ({}): {} of {} scenes within the targets.\n\n",
-                m.subject, m.because, m.summary.passed, m.summary.scenes
+                "\n`{}`, {} ({}): {} of {} scenes within the targets.\n\n",
+                m.subject, m.profile, m.because, m.summary.passed, m.summary.scenes
             );
             md += &m
                 .summary
@@ -143,14 +157,20 @@ impl ValidationReport {
     }
 }
 
-/// A scene's name in tables: its id, with `@<subject>` for every subject
-/// but the judged one (the multibody).
+/// A scene's name in tables and snapshot files: its id, with
+/// `@<subject>` for every subject but the judged one (the multibody), and
+/// `+defaults` after it for a measured subject's defaults profile.
 #[must_use]
 pub fn scene_label(r: &SceneReport) -> String {
     if r.judged {
         r.scene.clone()
     } else {
-        format!("{}@{}", r.scene, r.subject)
+        format!(
+            "{}@{}{}",
+            r.scene,
+            r.subject,
+            r.profile.profile.label_suffix()
+        )
     }
 }
 

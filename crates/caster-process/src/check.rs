@@ -7,6 +7,7 @@
 use caster_model::operational::operational_inertia;
 use caster_model::{RobotParams, WheelDynamics};
 use caster_sim::{CombineRule, EngineSettings, Placement, RootMode, SimError, WallMaterial};
+use caster_subject::EngineOptions;
 use nalgebra::Vector3;
 
 use crate::child::{AdapterCommand, Connection};
@@ -66,10 +67,11 @@ impl Check {
     }
 }
 
-/// Run every check on the adapter `command`, in order; after a failed
-/// handshake the others are reported as not run.
+/// Run every check on the adapter `command`, in order, every build with
+/// the engine `options` (a subject's settings profile; none: the engine's
+/// defaults); after a failed handshake the others are reported as not run.
 #[must_use]
-pub fn check_adapter(command: &AdapterCommand) -> Vec<Check> {
+pub fn check_adapter(command: &AdapterCommand, options: &EngineOptions) -> Vec<Check> {
     let hello = Connection::start(command).map(|c| {
         let h = c.hello().clone();
         c.close();
@@ -105,17 +107,30 @@ pub fn check_adapter(command: &AdapterCommand) -> Vec<Check> {
         if !hello.roots.contains(&root) {
             continue;
         }
-        out.push(Check::of("rest-stays-at-rest", rest_stays(command, root)));
-        out.push(Check::of("twist-energy", twist_energy(command, root)));
+        out.push(Check::of(
+            "rest-stays-at-rest",
+            rest_stays(command, root, options),
+        ));
+        out.push(Check::of(
+            "twist-energy",
+            twist_energy(command, root, options),
+        ));
     }
-    out.push(Check::of("plastic-hit-one-body", plastic_hit(command)));
-    out.push(Check::of("deterministic", deterministic(command)));
+    out.push(Check::of(
+        "plastic-hit-one-body",
+        plastic_hit(command, options),
+    ));
+    out.push(Check::of("deterministic", deterministic(command, options)));
     out
 }
 
 /// The robot of the checks: Table 1, steered off the axes, rolling on
 /// a ball-wheel robot's default settings.
-fn robot(command: &AdapterCommand, root: RootMode) -> Result<ProcessRobot, SimError> {
+fn robot(
+    command: &AdapterCommand,
+    root: RootMode,
+    options: &EngineOptions,
+) -> Result<ProcessRobot, SimError> {
     let params = RobotParams::default();
     let settings = EngineSettings {
         root,
@@ -126,7 +141,7 @@ fn robot(command: &AdapterCommand, root: RootMode) -> Result<ProcessRobot, SimEr
         heading_rad: 0.3,
         phi_rad: [0.4, -0.7, 1.9],
     };
-    let mut r = ProcessRobot::build(&params, &settings, &placement, [0.0, 0.0], command)?;
+    let mut r = ProcessRobot::build(&params, &settings, &placement, [0.0, 0.0], options, command)?;
     r.place_at_rest()?;
     Ok(r)
 }
@@ -142,8 +157,12 @@ fn max_abs(v: &[f64]) -> f64 {
 
 /// At rest, gravity on, no wall: every velocity stays below
 /// [`REST_SPEED_TOL`] for [`REST_HOLD_S`].
-fn rest_stays(command: &AdapterCommand, root: RootMode) -> Result<String, String> {
-    let mut r = robot(command, root).map_err(|e| e.to_string())?;
+fn rest_stays(
+    command: &AdapterCommand,
+    root: RootMode,
+    options: &EngineOptions,
+) -> Result<String, String> {
+    let mut r = robot(command, root, options).map_err(|e| e.to_string())?;
     let steps = caster_sim::steps::steps_in(REST_HOLD_S, r.settings().dt_s);
     let p = *r.params();
     let lever = |k: usize| match k {
@@ -175,8 +194,12 @@ fn rest_stays(command: &AdapterCommand, root: RootMode) -> Result<String, String
 
 /// The engine's kinetic energy at a set twist equals `½ uᵀ [I_uu] u`
 /// (Eq. 45), and the twist reads back as set.
-fn twist_energy(command: &AdapterCommand, root: RootMode) -> Result<String, String> {
-    let mut r = robot(command, root).map_err(|e| e.to_string())?;
+fn twist_energy(
+    command: &AdapterCommand,
+    root: RootMode,
+    options: &EngineOptions,
+) -> Result<String, String> {
+    let mut r = robot(command, root, options).map_err(|e| e.to_string())?;
     let u = [0.4, -0.25, 0.8];
     r.set_twist(&u);
     let params = *r.params();
@@ -201,7 +224,7 @@ fn twist_energy(command: &AdapterCommand, root: RootMode) -> Result<String, Stri
 /// frictionless wall, a second wall behind it: the hit wall's impulse
 /// summed over the hit is `m·v`, reported second as the list of walls says,
 /// and the wall behind reports none.
-fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
+fn plastic_hit(command: &AdapterCommand, options: &EngineOptions) -> Result<String, String> {
     const MASS_KG: f64 = 2.0;
     const RADIUS_M: f64 = 0.1;
     const SPEED_M_PER_S: f64 = 1.5;
@@ -230,6 +253,7 @@ fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
         bodies: vec!["platform".to_owned()],
         steering_joints: Vec::new(),
         wheel_joints: Vec::new(),
+        options: options.clone(),
     }));
     let mut send = |r: &Request| c.request(r, c.timeout_for(r)).map_err(text);
     send(&build)?;
@@ -276,9 +300,9 @@ fn plastic_hit(command: &AdapterCommand) -> Result<String, String> {
 
 /// Two identical runs (build, rest, twist, a bouncing wall hit, 300 steps)
 /// give identical readings, bit for bit.
-fn deterministic(command: &AdapterCommand) -> Result<String, String> {
+fn deterministic(command: &AdapterCommand, options: &EngineOptions) -> Result<String, String> {
     let run = || -> Result<(Readings, f64), String> {
-        let mut r = robot(command, RootMode::Free).map_err(|e| e.to_string())?;
+        let mut r = robot(command, RootMode::Free, options).map_err(|e| e.to_string())?;
         r.set_bumper_restitution(0.8, CombineRule::Max);
         r.add_wall(
             [0.2, 0.0],

@@ -70,6 +70,17 @@ pub enum ProcessError {
         /// Its message.
         message: String,
     },
+    /// A settings profile sets an option the adapter does not know (its
+    /// `hello` lists every option it takes).
+    #[error("{engine} has no option `{option}` (its adapter takes: {known})")]
+    UnknownOption {
+        /// The engine and version.
+        engine: String,
+        /// The option.
+        option: String,
+        /// The options it takes, comma-separated.
+        known: String,
+    },
     /// A reply without a field it must have, or with the wrong type.
     #[error("the adapter's reply to `{op}` is malformed: {detail}")]
     BadReply {

@@ -16,6 +16,7 @@ use caster_model::kinematics::{CHAINS, chain_rates};
 use caster_sim::{
     CombineRule, EngineSettings, Placement, RestRecord, SimError, SimRobot, WallMaterial,
 };
+use caster_subject::EngineOptions;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -91,6 +92,7 @@ impl ProcessRobot {
         settings: &EngineSettings,
         placement: &Placement,
         bumper_centre_in_body_m: [f64; 2],
+        options: &EngineOptions,
         command: &AdapterCommand,
     ) -> Result<Self, SimError> {
         let spec = ExportSpec {
@@ -100,7 +102,7 @@ impl ProcessRobot {
             bumper_centre_in_body_m,
         };
         let description = RobotDescription::new(&spec, "a child-process subject")?;
-        let build = build_request(&description, settings);
+        let build = build_request(&description, settings, options);
         let mut robot = Self {
             command: Arc::new(command.clone()),
             build: Arc::new(build),
@@ -377,7 +379,11 @@ impl Drop for ProcessRobot {
 }
 
 /// The build request for an exported robot.
-fn build_request(d: &RobotDescription, settings: &EngineSettings) -> BuildRequest {
+fn build_request(
+    d: &RobotDescription,
+    settings: &EngineSettings,
+    options: &EngineOptions,
+) -> BuildRequest {
     let names = |prefix: &str| (1..=CHAINS).map(|i| format!("{prefix}_{i}")).collect();
     BuildRequest {
         urdf: caster_export::to_urdf(d),
@@ -397,6 +403,7 @@ fn build_request(d: &RobotDescription, settings: &EngineSettings) -> BuildReques
         bodies: BODIES.iter().map(|s| (*s).to_owned()).collect(),
         steering_joints: names("steer"),
         wheel_joints: names("spin"),
+        options: options.clone(),
     }
 }
 

@@ -100,6 +100,7 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
             spec.settings,
             spec.placement,
             spec.bumper_offset_m,
+            spec.options,
             &command,
         )?;
         Ok(Self {

@@ -6,11 +6,14 @@
 //! Every reply that follows a change of state carries the [`Readings`], so
 //! a read never needs a round trip of its own.
 
+use std::collections::BTreeMap;
+
 use caster_sim::{PairImpulse, RootMode};
+use caster_subject::EngineOptions;
 use serde::{Deserialize, Serialize};
 
 /// The protocol version this harness speaks; `hello` must answer it.
-pub const PROTOCOL_VERSION: u32 = 3;
+pub const PROTOCOL_VERSION: u32 = 4;
 
 /// A request, without its id (the [`crate::Connection`] numbers them).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -122,6 +125,11 @@ pub struct BuildRequest {
     pub steering_joints: Vec<String>,
     /// The wheel joints, chain by chain.
     pub wheel_joints: Vec<String>,
+    /// The engine's own settings the run's profile sets, by the names the
+    /// adapter's `hello` lists (since version 4): every option left out is
+    /// at the engine's default, and the adapter refuses a name it does not
+    /// take.
+    pub options: EngineOptions,
 }
 
 /// The root link's starting pose.
@@ -178,6 +186,11 @@ pub struct Hello {
     /// that does not know them leaves this out and sends `readings`.
     #[serde(default)]
     pub packed_readings: bool,
+    /// Every engine option the adapter takes in `build`, each with the
+    /// engine's default (`null`: the engine without the setting, such as a
+    /// rigid contact; since version 4).
+    #[serde(default)]
+    pub options: BTreeMap<String, serde_json::Value>,
 }
 
 /// A body's frame and its origin's velocity, world frame.

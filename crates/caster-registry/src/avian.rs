@@ -24,7 +24,7 @@ pub type Avian = ProcessSubject<AvianAdapter>;
 impl Adapter for AvianAdapter {
     const NAME: &'static str = AVIAN_NAME;
     const ENGINE_BOUNCE_BY: &'static str = "the engine (Avian's restitution: the wall's coefficient times the bumper's, applied after the substeps, its threshold set to 0 m/s)";
-    const MEASURED_BECAUSE: &'static str = "measured, not judged: Avian runs as a child process (avian3d 0.7.0); it has no reduced coordinates, so the robot is seven bodies and XPBD joints, which do not hold Table 1's 0.05 kg steering links still at rest, and its gaps and their causes are in docs/engines.md";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: Avian runs as a child process (avian3d 0.7.0); it has no reduced coordinates, so the robot is seven bodies and XPBD joints, which do not hold Table 1's 0.05 kg steering links still at rest at any of its settings tried, and its gaps and their causes are in docs/engines.md";
 
     /// `$CASTER_AVIAN_ADAPTER` (else `target/avian/release/caster-avian`,
     /// where `scripts/install-avian.sh` builds it).

@@ -22,8 +22,8 @@ pub type Bullet = ProcessSubject<BulletAdapter>;
 
 impl Adapter for BulletAdapter {
     const NAME: &'static str = BULLET_NAME;
-    const ENGINE_BOUNCE_BY: &'static str = "the engine (Bullet's restitution: the wall's coefficient times the bumper's, a velocity target in the contact solve)";
-    const MEASURED_BECAUSE: &'static str = "measured, not judged: Bullet runs as a child process (PyBullet 3.2.7); its rigid contacts are solved with position correction and a velocity-threshold restitution, and its gaps and their causes are in docs/engines.md";
+    const ENGINE_BOUNCE_BY: &'static str = "the engine (Bullet's restitution: the wall's coefficient times the bumper's, a velocity target in the contact solve, above its restitution velocity threshold)";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: Bullet runs as a child process (PyBullet 3.2.7), as it comes and at the best of its own settings (docs/engines.md, \"Defaults and best\"); its gaps and their causes are in docs/engines.md";
 
     /// `$CASTER_BULLET_PYTHON` (else `target/pybullet-3.2.7/bin/python`,
     /// where `scripts/install-pybullet.sh` puts it) running

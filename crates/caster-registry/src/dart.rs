@@ -23,7 +23,7 @@ pub type Dart = ProcessSubject<DartAdapter>;
 impl Adapter for DartAdapter {
     const NAME: &'static str = DART_NAME;
     const ENGINE_BOUNCE_BY: &'static str = "the engine (DART's restitution: the wall's coefficient times the bumper's, a velocity target in its LCP above 0.1 m/s of approach)";
-    const MEASURED_BECAUSE: &'static str = "measured, not judged: DART runs as a child process (dartpy 6.20.0); its friction is a pyramid (two directions each boxed by μ), not Coulomb's cone, and its gaps and their causes are in docs/engines.md";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: DART runs as a child process (dartpy 6.20.0), as it comes and at the best of its own settings; its friction is a pyramid (two directions each boxed by μ), not Coulomb's cone, and its gaps and their causes are in docs/engines.md";
 
     /// `$CASTER_DART_PYTHON` (else `target/dartpy-6.20.0/bin/python`,
     /// where `scripts/install-dart.sh` puts it) running

@@ -23,7 +23,7 @@ pub type Drake = ProcessSubject<DrakeAdapter>;
 impl Adapter for DrakeAdapter {
     const NAME: &'static str = DRAKE_NAME;
     const ENGINE_BOUNCE_BY: &'static str = "the engine (Drake has no restitution: the adapter maps the wall's e to a Hunt–Crossley dissipation at the bumper's approach speed, exact for a linear spring in continuous time)";
-    const MEASURED_BECAUSE: &'static str = "measured, not judged: Drake runs as a child process (pydrake 1.51.1); its contact is compliant (point contact at 1e7 N/m with Hunt–Crossley dissipation, friction regularized below 1e-4 m/s), so an impact lasts about ten steps, and its gaps and their causes are in docs/engines.md";
+    const MEASURED_BECAUSE: &'static str = "measured, not judged: Drake runs as a child process (pydrake 1.51.1), as it comes and at the best of its own settings; its contact is compliant and has no coefficient of restitution, and its gaps and their causes are in docs/engines.md";
 
     /// `$CASTER_DRAKE_PYTHON` (else `target/drake-1.51.1/bin/python`,
     /// where `scripts/install-drake.sh` puts it) running

@@ -24,6 +24,7 @@ pub mod bullet;
 pub mod dart;
 pub mod drake;
 pub mod process;
+pub mod profiles;
 mod python;
 pub mod registry;
 pub mod run;
@@ -35,18 +36,20 @@ pub use caster_mujoco::Mujoco;
 pub use caster_process::{Adapter, ProcessRecord, ProcessSubject};
 pub use caster_sim::{RapierImpulseJoints, RapierMultibody};
 pub use caster_sim_f32::RapierUrdfF32;
+pub use caster_subject::{EngineOptions, OptionValue, Profile, ProfileRecord};
 
 pub use avian::{AVIAN_NAME, Avian, AvianAdapter};
 pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
+pub use profiles::{ProfileError, Profiles, configure, configure_with};
 pub use registry::{
     ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
     facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,
 };
 pub use run::{
-    SubjectFilter, run_scene, run_scene_as, run_scene_observed, run_scenes, run_subjects,
-    run_subjects_with,
+    ProfileChoice, Selection, SubjectFilter, run_scene, run_scene_as, run_scene_observed,
+    run_scenes, run_subjects, run_subjects_with,
 };
 
 /// The validation report of scene reports, summarized by the known

@@ -7,7 +7,7 @@ use caster_harness::{
 };
 use caster_sim::{RapierImpulseJoints, RapierMultibody};
 use caster_sim_f32::RapierUrdfF32;
-use caster_subject::Subject;
+use caster_subject::{Profile, Subject};
 
 /// Run one scene on the Rapier multibody. Never panics on a bad
 /// simulation: a divergence, energy growth or a missing impact ends the
@@ -17,7 +17,9 @@ pub fn run_scene(id: &str, scene: &Scene) -> SceneReport {
     run_scene_on::<RapierMultibody>(id, scene, &mut NoObserver)
 }
 
-/// Run one scene on the subject named `subject` ([`crate::registry::with_subject`]).
+/// Run one scene on the subject named `subject` ([`crate::registry::with_subject`]),
+/// as it is given: a measured subject's profile is applied by the caller
+/// ([`crate::profiles::for_subject`]), as `caster run` does.
 #[must_use]
 pub fn run_scene_as(id: &str, scene: &Scene, subject: &str) -> SceneReport {
     struct Plain<'a>(&'a str, &'a Scene);
@@ -59,21 +61,33 @@ impl SubjectFilter {
         if name == "all" {
             return Ok(Self::All);
         }
-        let here = crate::registry::subjects();
-        if let Some(s) = here.iter().find(|s| **s == name) {
+        // An in-process subject that is built needs no probe: no adapter is
+        // started to run it (nor any other).
+        if let Some(s) = crate::registry::SUBJECTS.iter().find(|s| **s == name) {
             return Ok(Self::Only(s));
         }
-        if let Some(Err(why)) = crate::process::availability(name) {
-            return Err(format!(
-                "subject `{name}` is not available here: {why} (docs/engines.md); available: {}",
-                here.join(", ")
-            ));
+        match crate::process::availability(name) {
+            Some(Ok(_)) => {
+                let s = crate::registry::PROCESS_SUBJECTS
+                    .iter()
+                    .find(|s| **s == name);
+                return s
+                    .map(|s| Self::Only(s))
+                    .ok_or_else(|| format!("unknown subject `{name}`"));
+            }
+            Some(Err(why)) => {
+                return Err(format!(
+                    "subject `{name}` is not available here: {why} (docs/engines.md); available: {}",
+                    crate::registry::subjects().join(", ")
+                ));
+            }
+            None => {}
         }
         if crate::registry::KNOWN_SUBJECTS.contains(&name) {
             return Err(format!(
                 "subject `{name}` is not built: build with `--features mujoco` after \
                  `scripts/install-mujoco.sh` (docs/engines.md); built: {}",
-                here.join(", ")
+                crate::registry::SUBJECTS.join(", ")
             ));
         }
         Err(format!(
@@ -82,19 +96,120 @@ impl SubjectFilter {
         ))
     }
 
-    /// The (scene index, subject) pairs to run, scene-major, subjects in
-    /// [`crate::registry::subjects`] order.
-    fn jobs(self, scenes: &[(String, Scene)]) -> Vec<(usize, &'static str)> {
+    /// The subjects the filter runs, in [`crate::registry::subjects`]
+    /// order: every one that can run here (each child-process adapter
+    /// probed once), or the one named (nothing else probed).
+    #[must_use]
+    pub fn here(self) -> Vec<&'static str> {
+        match self {
+            Self::All => crate::registry::subjects(),
+            Self::Only(name) => vec![name],
+        }
+    }
+
+    /// Whether subject `name` passes the filter.
+    fn lets(self, name: &str) -> bool {
+        match self {
+            Self::All => true,
+            Self::Only(only) => only == name,
+        }
+    }
+}
+
+/// Which settings profiles the measured subjects run (the judged subject
+/// always runs as the scenes state).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProfileChoice {
+    /// The best configuration `caster tune` found (the default).
+    #[default]
+    Best,
+    /// The engine as it comes.
+    Defaults,
+    /// Both, defaults first: the engines table's two columns.
+    Both,
+    /// Each scene as it is given: configured already (`configure_with`,
+    /// as `caster tune` does for each candidate).
+    Preconfigured,
+}
+
+impl ProfileChoice {
+    /// The profiles a measured subject runs, in report order.
+    #[must_use]
+    pub fn profiles(self) -> &'static [Profile] {
+        match self {
+            Self::Best => &[Profile::Best],
+            Self::Defaults => &[Profile::Defaults],
+            Self::Both => &Profile::MEASURED,
+            Self::Preconfigured => &[Profile::AsStated],
+        }
+    }
+
+    /// The choice called `name` (`best`, `defaults` or `both`).
+    ///
+    /// # Errors
+    /// Any other name: the message lists the three.
+    pub fn from_name(name: &str) -> Result<Self, String> {
+        match name {
+            "best" => Ok(Self::Best),
+            "defaults" => Ok(Self::Defaults),
+            "both" => Ok(Self::Both),
+            _ => Err(format!(
+                "unknown settings profile `{name}`: expected `best`, `defaults` or `both`"
+            )),
+        }
+    }
+}
+
+/// What a run selects: subjects, and the measured subjects' profiles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Selection {
+    /// The subjects.
+    pub subjects: SubjectFilter,
+    /// The measured subjects' profiles.
+    pub profiles: ProfileChoice,
+}
+
+impl From<SubjectFilter> for Selection {
+    /// The subjects `filter` lets through, measured ones at their best.
+    fn from(subjects: SubjectFilter) -> Self {
+        Self {
+            subjects,
+            profiles: ProfileChoice::Best,
+        }
+    }
+}
+
+/// One scene on one subject under one profile: the scene configured for it,
+/// or why it cannot be.
+struct Job {
+    scene: usize,
+    subject: &'static str,
+    configured: Result<Scene, String>,
+}
+
+impl Selection {
+    /// The jobs to run, scene-major, subjects in
+    /// [`crate::registry::subjects`] order, profiles in
+    /// [`ProfileChoice::profiles`] order.
+    fn jobs(self, scenes: &[(String, Scene)]) -> Vec<Job> {
+        let here = self.subjects.here();
         let mut jobs = Vec::new();
-        let here = crate::registry::subjects();
         for (i, (_, scene)) in scenes.iter().enumerate() {
             for &name in &here {
-                let wanted = match self {
-                    Self::All => true,
-                    Self::Only(only) => only == name,
+                if !(self.subjects.lets(name) && scene.engine.subject.includes(name)) {
+                    continue;
+                }
+                let profiles: &[Profile] = if crate::profiles::target_of(name).is_some() {
+                    self.profiles.profiles()
+                } else {
+                    &[Profile::AsStated]
                 };
-                if wanted && scene.engine.subject.includes(name) {
-                    jobs.push((i, name));
+                for &profile in profiles {
+                    jobs.push(Job {
+                        scene: i,
+                        subject: name,
+                        configured: configured(scene, name, profile),
+                    });
                 }
             }
         }
@@ -102,15 +217,38 @@ impl SubjectFilter {
     }
 }
 
-/// Run every scene on every subject it selects that `filter` lets through,
-/// on `threads` threads: one report per (scene, subject), scene-major, in
-/// [`crate::registry::subjects`] order within a scene. Each subject has its own
-/// [`RestCache`].
+/// `scene` as `subject` runs it under `profile`, with the shipped settings
+/// files, or why not.
+fn configured(scene: &Scene, subject: &str, profile: Profile) -> Result<Scene, String> {
+    crate::profiles::for_subject(scene, subject, profile).map_err(|e| e.to_string())
+}
+
+/// The report of a scene whose profile could not be applied: failed, with
+/// the reason, on the subject's own facts.
+fn unconfigured(id: &str, scene: &Scene, subject: &str, why: &str) -> SceneReport {
+    struct Unconfigured<'a>(&'a str, &'a Scene, &'a str);
+    impl crate::registry::ForSubject for Unconfigured<'_> {
+        type Out = SceneReport;
+        fn run<S: caster_subject::DrawnSubject + 'static>(self) -> SceneReport {
+            let facts = caster_subject::SubjectFacts::of::<S>();
+            SceneReport::initial(self.0, self.1, &facts, S::ENGINE_BOUNCE_BY)
+                .failed(format!("the settings profile cannot be used: {}", self.2))
+        }
+    }
+    crate::registry::with_subject(subject, Unconfigured(id, scene, why))
+}
+
+/// Run every scene on every subject it selects that `selection` lets
+/// through, each measured subject under each profile it selects, on
+/// `threads` threads: one report per (scene, subject, profile),
+/// scene-major, in [`crate::registry::subjects`] order within a scene and
+/// profile order within a subject. Each subject has its own [`RestCache`]
+/// (shared by its profiles: their settings are part of its key).
 #[must_use]
 pub fn run_subjects(
     scenes: &[(String, Scene)],
     threads: usize,
-    filter: SubjectFilter,
+    selection: impl Into<Selection>,
 ) -> Vec<SceneReport> {
     let multibody = RestCache::<RapierMultibody>::for_subject(scenes.len());
     let impulse = RestCache::<RapierImpulseJoints>::for_subject(scenes.len());
@@ -124,7 +262,7 @@ pub fn run_subjects(
     run_subjects_with(
         scenes,
         threads,
-        filter,
+        selection,
         |id, scene, subject| match subject {
             RapierImpulseJoints::NAME => run_scene_cached(id, scene, &impulse),
             RapierUrdfF32::NAME => run_scene_cached(id, scene, &urdf),
@@ -140,23 +278,27 @@ pub fn run_subjects(
 }
 
 /// [`run_subjects`] with another way of running one scene on one subject
-/// (e.g. recording it).
+/// (e.g. recording it): `run` gets the scene configured for the subject's
+/// profile.
 #[must_use]
 pub fn run_subjects_with<F>(
     scenes: &[(String, Scene)],
     threads: usize,
-    filter: SubjectFilter,
+    selection: impl Into<Selection>,
     run: F,
 ) -> Vec<SceneReport>
 where
     F: Fn(&str, &Scene, &'static str) -> SceneReport + Sync,
 {
-    let jobs = filter.jobs(scenes);
-    let order = first_rests_first(scenes, &jobs);
+    let jobs = selection.into().jobs(scenes);
+    let order = first_rests_first(&jobs);
     let mut reports = caster_harness::in_parallel(jobs.len(), threads, |k| {
-        let (i, subject) = jobs[order[k]];
-        let (id, scene) = &scenes[i];
-        run(id, scene, subject)
+        let job = &jobs[order[k]];
+        let id = &scenes[job.scene].0;
+        match &job.configured {
+            Ok(scene) => run(id, scene, job.subject),
+            Err(why) => unconfigured(id, &scenes[job.scene].1, job.subject, why),
+        }
     });
     // Back to the jobs' order (scene-major): the report does not depend on
     // the schedule.
@@ -172,15 +314,18 @@ where
 /// order. Scenes that share a robot at rest wait for the one bringing it to
 /// rest ([`RestCache`]); run next to each other on two threads, one of
 /// them would idle while the other settles.
-fn first_rests_first(scenes: &[(String, Scene)], jobs: &[(usize, &'static str)]) -> Vec<usize> {
+fn first_rests_first(jobs: &[Job]) -> Vec<usize> {
     let mut seen: std::collections::HashMap<(String, &str), usize> =
         std::collections::HashMap::new();
     let mut ranked: Vec<(usize, usize)> = jobs
         .iter()
         .enumerate()
-        .map(|(k, &(i, subject))| {
-            let key = caster_harness::RestSpec::of(&scenes[i].1).key();
-            let rank = seen.entry((key, subject)).or_insert(0);
+        .map(|(k, job)| {
+            let key = job
+                .configured
+                .as_ref()
+                .map_or_else(|e| e.clone(), |s| caster_harness::RestSpec::of(s).key());
+            let rank = seen.entry((key, job.subject)).or_insert(0);
             *rank += 1;
             (*rank, k)
         })

@@ -124,7 +124,44 @@ pub(crate) fn new_world(settings: &EngineSettings) -> PhysicsWorld {
     ip.num_internal_stabilization_iterations = settings.stabilization_iterations;
     ip.num_internal_pgs_iterations = settings.pgs_iterations;
     ip.contact_recycling = settings.contact_recycling;
+    apply_solver_options(ip, settings);
     world
+}
+
+/// Rapier's optional solver settings the scene or a settings profile set
+/// (each left at Rapier's default when `None`), in f32 as `caster-sim`
+/// sets them in f64. The impulse joints' softness does not apply: this
+/// robot is a multibody.
+fn apply_solver_options(ip: &mut IntegrationParameters, settings: &EngineSettings) {
+    let soft = &mut ip.static_contact_softness;
+    if let Some(hz) = settings.static_contact_frequency_hz {
+        soft.natural_frequency = hz as Real;
+    }
+    if let Some(zeta) = settings.static_contact_damping_ratio {
+        soft.damping_ratio = zeta as Real;
+    }
+    if let Some(w) = settings.warmstart_coefficient {
+        ip.warmstart_coefficient = w as Real;
+    }
+    if let Some(model) = settings.friction_model {
+        ip.friction_model = match model {
+            caster_sim::settings::FrictionModel::Simplified => {
+                rapier3d::dynamics::FrictionModel::Simplified
+            }
+            caster_sim::settings::FrictionModel::Coulomb => {
+                rapier3d::dynamics::FrictionModel::Coulomb
+            }
+        };
+    }
+    if let Some(x) = settings.allowed_linear_error {
+        ip.normalized_allowed_linear_error = x as Real;
+    }
+    if let Some(x) = settings.max_corrective_velocity {
+        ip.normalized_max_corrective_velocity = x as Real;
+    }
+    if let Some(x) = settings.prediction_distance {
+        ip.normalized_prediction_distance = x as Real;
+    }
 }
 
 /// The ground: top face at z = 0, touching only wheels (as `caster-sim`'s).

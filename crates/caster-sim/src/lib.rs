@@ -25,7 +25,7 @@ pub use robot::{
     EngineRecord, IMPULSE_REST_SETTLE_S, IMPULSE_SAG_S, IMPULSE_SETTLE_COARSE_DT_S,
     IMPULSE_SETTLE_FINE_STEPS, IMPULSE_SETTLE_STABILIZATION_ITERATIONS, RAPIER_VERSION,
     REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, SimRobot,
-    rest_compliance_m_per_n, solve_rest_equations,
+    rest_compliance_m_per_n, solve_rest_equations, with_rapier_defaults,
 };
 pub use subject::{RapierImpulseJoints, RapierMultibody};
 

@@ -15,6 +15,7 @@
 
 pub mod bumper;
 pub mod mujoco;
+pub mod profile;
 pub mod settings;
 pub mod state;
 pub mod steps;
@@ -22,9 +23,10 @@ pub mod subject;
 
 pub use bumper::{Bumper, Outline};
 pub use mujoco::MujocoSettings;
+pub use profile::{EngineOptions, OptionValue, Profile, ProfileRecord};
 pub use settings::{
-    BumperShape, CombineRule, EngineSettings, Joints, RootMode, SettingsError, SubjectChoice,
-    WheelShape,
+    BumperShape, CombineRule, EngineSettings, FrictionModel, Joints, RootMode, SettingsError,
+    SubjectChoice, WheelShape,
 };
 pub use state::{
     ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,

@@ -26,6 +26,12 @@ pub struct MujocoSettings {
     /// follows an oblique impact exceeded the end-of-compression threshold,
     /// and the impact never ended: measured on `nearsingular-plastic`.)
     pub wall_timeconst_steps: f64,
+    /// The wall contact's time constant in seconds, whatever the step
+    /// (`None`: `wall_timeconst_steps` steps). MuJoCo's own default is
+    /// 0.02 s (`solref` `0.02 1`); it clamps a time constant below two steps
+    /// to two (`refsafe`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_timeconst_s: Option<f64>,
     /// The wall contact's `solimp` (MuJoCo's default is
     /// `0.9 0.95 0.001 0.5 2`): impedance 0.9999 at any depth, the most
     /// MuJoCo allows (`mjMAXIMP`), so the contact follows its
@@ -55,6 +61,7 @@ impl Default for MujocoSettings {
     fn default() -> Self {
         Self {
             wall_timeconst_steps: 2.0,
+            wall_timeconst_s: None,
             wall_solimp: [MAX_IMPEDANCE, MAX_IMPEDANCE, 0.001, 0.5, 2.0],
             ground_solref: [0.02, 1.0],
             ground_solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
@@ -78,6 +85,27 @@ pub const MAX_IMPEDANCE: f64 = 0.9999;
 pub const MAX_NOSLIP_ITERATIONS: u32 = 1000;
 
 impl MujocoSettings {
+    /// MuJoCo's own defaults (`mj_defaultOption`, `mj_defaultSolRefImp`):
+    /// the wall and ground contacts at `solref` `0.02 1` (the wall's damping
+    /// ratio is still the scene's e, mapped) and `solimp`
+    /// `0.9 0.95 0.001 0.5 2`, the pyramidal cone, `impratio` 1, no noslip
+    /// iterations. What the `mujoco` subject's `defaults` profile runs; the
+    /// `caster-mujoco` tests hold it to the library's own functions.
+    #[must_use]
+    pub fn mujoco_defaults() -> Self {
+        let solimp = [0.9, 0.95, 0.001, 0.5, 2.0];
+        Self {
+            wall_timeconst_steps: 2.0,
+            wall_timeconst_s: Some(0.02),
+            wall_solimp: solimp,
+            ground_solref: [0.02, 1.0],
+            ground_solimp: solimp,
+            elliptic_cone: false,
+            impratio: 1.0,
+            noslip_iterations: 0,
+        }
+    }
+
     /// The defaults (for `skip_serializing_if`: records of scenes without a
     /// `[mujoco]` table stay as they were before it existed).
     #[must_use]
@@ -103,6 +131,11 @@ impl MujocoSettings {
                 self.wall_timeconst_steps.to_string(),
                 "a number >= 2 (MuJoCo's refsafe rule clamps a time constant below two steps)",
             );
+        }
+        if let Some(t) = self.wall_timeconst_s
+            && !(t.is_finite() && t > 0.0)
+        {
+            return err("wall_timeconst_s", t.to_string(), "a time constant > 0 (s)");
         }
         if let Some(why) = solimp_error(&self.wall_solimp) {
             return err("wall_solimp", format!("{:?}", self.wall_solimp), why);
@@ -131,10 +164,13 @@ impl MujocoSettings {
         Ok(())
     }
 
-    /// The wall time constant at time step `dt_s` (s).
+    /// The wall time constant at time step `dt_s` (s): `wall_timeconst_s`
+    /// if set, else `wall_timeconst_steps` steps, and never below MuJoCo's
+    /// two steps (its `refsafe` rule would clamp it there).
     #[must_use]
     pub fn wall_timeconst_at(&self, dt_s: f64) -> f64 {
-        self.wall_timeconst_steps * dt_s
+        self.wall_timeconst_s
+            .map_or(self.wall_timeconst_steps * dt_s, |t| t.max(2.0 * dt_s))
     }
 }
 

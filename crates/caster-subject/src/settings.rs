@@ -227,6 +227,95 @@ pub struct EngineSettings {
     /// records when it is the default, every subject).
     #[serde(skip_serializing_if = "SubjectChoice::is_all")]
     pub subject: SubjectChoice,
+    /// `static_contact_softness.natural_frequency` (Hz) of every contact
+    /// with a fixed body (the ground, the walls: all of this robot's);
+    /// `None` is Rapier's 60. This and the fields below are Rapier's solver
+    /// settings a scene leaves at Rapier's defaults (each `None`, left out
+    /// of records): what the Rapier subjects' settings profiles set, never
+    /// the scene's physics.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_contact_frequency_hz: Option<f64>,
+    /// `static_contact_softness.damping_ratio`; `None` is Rapier's 10.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_contact_damping_ratio: Option<f64>,
+    /// `warmstart_coefficient` in `[0, 1]`; `None` is Rapier's 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub warmstart_coefficient: Option<f64>,
+    /// `friction_model`; `None` is Rapier's `simplified`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_model: Option<FrictionModel>,
+    /// The impulse joints' `softness.natural_frequency` (Hz); `None` is
+    /// Rapier's 1e6. Read only by the impulse-joint robot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_frequency_hz: Option<f64>,
+    /// The impulse joints' `softness.damping_ratio`; `None` is Rapier's 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_damping_ratio: Option<f64>,
+    /// `normalized_allowed_linear_error` (m per length unit, 1 m here);
+    /// `None` is Rapier's 0.005.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allowed_linear_error: Option<f64>,
+    /// `normalized_max_corrective_velocity` (m/s per length unit); `None`
+    /// is Rapier's 3.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_corrective_velocity: Option<f64>,
+    /// `normalized_prediction_distance` (m per length unit); `None` is
+    /// Rapier's 0.02.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prediction_distance: Option<f64>,
+}
+
+/// Rapier's friction model (`IntegrationParameters::friction_model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// One Coulomb constraint per group of four contacts and a twist
+    /// constraint (Rapier's default).
+    Simplified,
+    /// One Coulomb constraint per contact point.
+    Coulomb,
+}
+
+impl EngineSettings {
+    /// The first of Rapier's optional solver settings out of range.
+    fn check_rapier_solver(&self) -> Result<(), SettingsError> {
+        let positive = [
+            (
+                "static_contact_frequency_hz",
+                self.static_contact_frequency_hz,
+            ),
+            (
+                "static_contact_damping_ratio",
+                self.static_contact_damping_ratio,
+            ),
+            ("joint_frequency_hz", self.joint_frequency_hz),
+            ("joint_damping_ratio", self.joint_damping_ratio),
+            ("allowed_linear_error", self.allowed_linear_error),
+            ("max_corrective_velocity", self.max_corrective_velocity),
+            ("prediction_distance", self.prediction_distance),
+        ];
+        for (field, value) in positive {
+            if let Some(x) = value
+                && !(x.is_finite() && x > 0.0)
+            {
+                return Err(SettingsError {
+                    field,
+                    value: x.to_string(),
+                    expected: "a number > 0",
+                });
+            }
+        }
+        if let Some(w) = self.warmstart_coefficient
+            && !(0.0..=1.0).contains(&w)
+        {
+            return Err(SettingsError {
+                field: "warmstart_coefficient",
+                value: w.to_string(),
+                expected: "a number in [0, 1]",
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for EngineSettings {
@@ -248,6 +337,15 @@ impl Default for EngineSettings {
             bumper: BumperShape::Ball,
             platform_roll_pitch_inertia_kg_m2: None,
             subject: SubjectChoice::All,
+            static_contact_frequency_hz: None,
+            static_contact_damping_ratio: None,
+            warmstart_coefficient: None,
+            friction_model: None,
+            joint_frequency_hz: None,
+            joint_damping_ratio: None,
+            allowed_linear_error: None,
+            max_corrective_velocity: None,
+            prediction_distance: None,
         }
     }
 }
@@ -373,6 +471,6 @@ impl EngineSettings {
                 "a number > 0",
             );
         }
-        Ok(())
+        self.check_rapier_solver()
     }
 }

@@ -14,6 +14,7 @@ use parry3d_f64::math::Pose;
 use serde::Serialize;
 
 use crate::mujoco::MujocoSettings;
+use crate::profile::EngineOptions;
 use crate::settings::{CombineRule, EngineSettings, RootMode, WheelShape};
 use crate::state::{PairImpulse, Placement, RestRecord, SimError, SimState, WallMaterial};
 
@@ -35,6 +36,12 @@ pub struct BuildSpec<'a> {
     pub bumper_offset_m: [f64; 2],
     /// MuJoCo's own settings (read by the `mujoco` subject only).
     pub mujoco: &'a MujocoSettings,
+    /// The engine options of the run's settings profile, by the names the
+    /// engine's adapter knows: sent to a child-process adapter, which
+    /// refuses a name it does not know. An in-process subject's options are
+    /// fields of `settings` and `mujoco` by the time it is built (the
+    /// registry writes them there), so it reads none here.
+    pub options: &'a EngineOptions,
 }
 
 /// What a subject's own bounce (`restitution_mode = "engine"`) is judged

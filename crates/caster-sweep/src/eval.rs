@@ -158,7 +158,19 @@ pub fn evaluate<S: Subject>(plan: &SweepPlan, p: &Point, cache: &RestCache<S>) -
         return row;
     }
     if plan.sweep.compare == Compare::Engine {
-        let scene = plan.scene_at(p);
+        // A measured subject runs at its best configuration.
+        let scene = match caster_registry::profiles::for_subject(
+            &plan.scene_at(p),
+            S::NAME,
+            caster_registry::Profile::Best,
+        ) {
+            Ok(scene) => scene,
+            Err(why) => {
+                row.status = Status::Error;
+                row.note = one_line(&why.to_string());
+                return row;
+            }
+        };
         let report = run_scene_cached(&format!("point-{}", p.index), &scene, cache);
         match &report.sim {
             Some(sim) => {

@@ -69,11 +69,14 @@ pub struct FrontierPoint {
 }
 
 /// Why the frontier cannot run.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FrontierError {
     /// A scene of [`FRONTIER_SCENES`] is not in the folder.
     #[error("the frontier needs scene `{0}` (Figs. 8–11), which is not in the scene folder")]
     MissingScene(&'static str),
+    /// A measured subject's best profile cannot be applied.
+    #[error(transparent)]
+    Profile(#[from] caster_registry::ProfileError),
 }
 
 /// The twelve scenes out of a loaded folder.
@@ -93,20 +96,32 @@ pub fn frontier_scenes(all: &[(String, Scene)]) -> Result<Vec<(String, Scene)>, 
 }
 
 /// Every subject at every time step, `repeats` timed runs of each scene
-/// from rest (at least one).
-#[must_use]
-pub fn frontier(scenes: &[(String, Scene)], dts: &[f64], repeats: usize) -> Vec<FrontierPoint> {
+/// from rest (at least one); a measured subject at its best profile.
+///
+/// # Errors
+/// [`FrontierError::Profile`]: a measured subject's best profile cannot be
+/// applied to a scene.
+pub fn frontier(
+    scenes: &[(String, Scene)],
+    dts: &[f64],
+    repeats: usize,
+) -> Result<Vec<FrontierPoint>, FrontierError> {
     let mut out = Vec::new();
     for subject in caster_registry::subjects() {
         for &dt in dts {
-            let at_dt: Vec<(String, Scene)> = scenes
+            // A measured subject runs at its best configuration.
+            let at_dt = scenes
                 .iter()
                 .map(|(id, s)| {
                     let mut s = s.clone();
                     s.engine.dt_s = dt;
-                    (id.clone(), s)
+                    let best = caster_registry::Profile::Best;
+                    Ok((
+                        id.clone(),
+                        caster_registry::profiles::for_subject(&s, subject, best)?,
+                    ))
                 })
-                .collect();
+                .collect::<Result<Vec<(String, Scene)>, FrontierError>>()?;
             let point = with_subject(
                 subject,
                 Measure {
@@ -117,7 +132,7 @@ pub fn frontier(scenes: &[(String, Scene)], dts: &[f64], repeats: usize) -> Vec<
             out.push(point.at(subject, dt));
         }
     }
-    out
+    Ok(out)
 }
 
 /// What one subject gives at one time step, before it is named.

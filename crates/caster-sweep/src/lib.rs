@@ -11,7 +11,9 @@
 //! number, never on threads, shards or what ran before, so a sweep split in
 //! shards (whole groups of points that share a robot at rest, dealt out in
 //! turn) and merged is the same sweep. The sensitivity study
-//! ([`sensitivity`]) re-runs the shipped scenes under varied engine settings.
+//! ([`sensitivity`]) re-runs the shipped scenes under varied engine settings;
+//! the search for a measured subject's best settings ([`tune`]) runs them
+//! under its engine's own.
 #![warn(missing_docs)]
 
 mod axis;
@@ -28,6 +30,7 @@ mod point;
 mod run;
 pub mod sensitivity;
 mod shard;
+pub mod tune;
 
 use caster_registry::scene::SceneError;
 

@@ -306,6 +306,9 @@ impl SweepPlan {
             run: s.run,
             repeat: None,
             corner: None,
+            // Set by the run: a measured subject's best profile
+            // (`caster_registry::profiles::for_subject`).
+            profile: Default::default(),
         }
     }
 

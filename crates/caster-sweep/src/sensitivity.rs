@@ -4,9 +4,10 @@
 use caster_registry::Subject;
 use caster_sim::RootMode;
 
+use caster_registry::profiles::for_subject;
 use caster_registry::validation::{ErrorStats, stats};
+use caster_registry::{Profile, ProfileChoice, Selection, SubjectFilter, run_subjects};
 use caster_registry::{RestitutionMode, Scene, SceneReport};
-use caster_registry::{SubjectFilter, run_subjects};
 
 /// One engine setting changed (or none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,18 +187,29 @@ pub struct SensitivityRow {
 }
 
 /// Run every scene under every variation on `subject` (a name of
-/// `caster_registry::SUBJECTS`), on the scenes that select it.
-#[must_use]
+/// `caster_registry::SUBJECTS`), on the scenes that select it; a measured
+/// subject's scenes start from its best profile, the variation over it.
+///
+/// # Errors
+/// The subject's best profile cannot be applied to a scene.
 pub fn study(
     scenes: &[(String, Scene)],
     variations: &[Variation],
     threads: usize,
     subject: &'static str,
-) -> Vec<SensitivityRow> {
-    variations
+) -> Result<Vec<SensitivityRow>, caster_registry::ProfileError> {
+    let configured = scenes
+        .iter()
+        .map(|(id, s)| Ok((id.clone(), for_subject(s, subject, Profile::Best)?)))
+        .collect::<Result<Vec<_>, caster_registry::ProfileError>>()?;
+    let selection = Selection {
+        subjects: SubjectFilter::Only(subject),
+        profiles: ProfileChoice::Preconfigured,
+    };
+    Ok(variations
         .iter()
         .map(|v| {
-            let varied: Vec<(String, Scene)> = scenes
+            let varied: Vec<(String, Scene)> = configured
                 .iter()
                 .map(|(id, s)| {
                     let mut s = s.clone();
@@ -205,7 +217,7 @@ pub fn study(
                     (id.clone(), s)
                 })
                 .collect();
-            let reports = run_subjects(&varied, threads, SubjectFilter::Only(subject));
+            let reports = run_subjects(&varied, threads, selection);
             // Every scene counts here, whatever its root: the root is one of the variations.
             let exact = |r: &&SceneReport| r.restitution_mode != RestitutionMode::Engine;
             let engine = |r: &&SceneReport| r.restitution_mode == RestitutionMode::Engine;
@@ -227,7 +239,7 @@ pub fn study(
                 engine_gap: of(|r| r.impulse_rel_error, &engine),
             }
         })
-        .collect()
+        .collect())
 }
 
 /// The study as a Markdown table (percentages).

@@ -30,7 +30,7 @@ fn the_twelve_scenes_are_shipped_and_a_missing_one_is_named() {
 #[test]
 fn a_point_is_its_scenes_reports() {
     let two: Vec<_> = scenes().into_iter().take(2).collect();
-    let points = frontier(&two, &[2.5e-4], 1);
+    let points = frontier(&two, &[2.5e-4], 1).unwrap();
     assert_eq!(points.len(), caster_registry::subjects().len());
     let reports = run_subjects(&two, 1, SubjectFilter::All);
     for p in &points {

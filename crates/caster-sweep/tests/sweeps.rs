@@ -499,9 +499,10 @@ fn an_engine_point_is_the_scene_caster_run_runs() {
     assert_eq!((cache.misses(), cache.hits()), (2, 2));
 }
 
-/// A sweep runs on the subject its `engine.subject` names: each engine row
-/// is that subject's scene report, bit for bit; a subject that cannot run
-/// here is refused at the key before any point runs.
+/// A sweep runs on the subject its `engine.subject` names, a measured one
+/// at its best profile: each engine row is that subject's scene report,
+/// bit for bit; a subject that cannot run here is refused at the key
+/// before any point runs.
 #[test]
 fn a_sweep_runs_on_the_subject_its_engine_table_names() {
     let p = plan(&format!("{ENGINE}subject = \"rapier-impulse-joints\"\n"));
@@ -511,8 +512,15 @@ fn a_sweep_runs_on_the_subject_its_engine_table_names() {
     assert_eq!(rows.len(), 4);
     for r in &rows {
         let scene = p.scene_at(&p.point(r.point));
-        let report = caster_registry::run_scene_as("point", &scene, "rapier-impulse-joints");
+        let best = caster_registry::profiles::for_subject(
+            &scene,
+            "rapier-impulse-joints",
+            caster_registry::Profile::Best,
+        )
+        .unwrap();
+        let report = caster_registry::run_scene_as("point", &best, "rapier-impulse-joints");
         assert_eq!(report.subject, "rapier-impulse-joints");
+        assert_eq!(report.profile.profile, caster_registry::Profile::Best);
         assert_eq!(
             r.get(Column::SimRel).map(f64::to_bits),
             report.impulse_rel_error.map(f64::to_bits)

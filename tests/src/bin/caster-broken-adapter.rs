@@ -26,11 +26,11 @@ fn main() {
             .and_then(|v| v.get("id").and_then(serde_json::Value::as_u64))
             .unwrap_or(0);
         let hello = format!(
-            "{{\"id\":{id},\"ok\":true,\"protocol\":3,\"engine\":\"broken\",\"version\":\"0\",\"adapter\":\"caster-broken-adapter {mode}\",\"roots\":[\"free\",\"held_level\"],\"rest\":\"settled\"}}"
+            "{{\"id\":{id},\"ok\":true,\"protocol\":4,\"engine\":\"broken\",\"version\":\"0\",\"adapter\":\"caster-broken-adapter {mode}\",\"roots\":[\"free\",\"held_level\"],\"rest\":\"settled\"}}"
         );
         let reply = match (mode.as_str(), k) {
             ("garbage", _) => "this is not a protocol reply".to_owned(),
-            ("version", _) => hello.replace("\"protocol\":3", "\"protocol\":99"),
+            ("version", _) => hello.replace("\"protocol\":4", "\"protocol\":99"),
             (_, 0) => hello,
             ("crash", _) => {
                 eprintln!("broken adapter: crashing on purpose");

@@ -3,7 +3,7 @@
 
 use caster_model::ImpulseResult;
 pub use caster_subject::EngineReport;
-use caster_subject::{RestRecord, SimState, SubjectFacts};
+use caster_subject::{ProfileRecord, RestRecord, SimState, SubjectFacts};
 
 use serde::Serialize;
 
@@ -112,6 +112,10 @@ pub struct SceneReport {
     pub scene: String,
     /// The engine under test ([`caster_subject::Subject::NAME`]).
     pub subject: &'static str,
+    /// The subject's settings profile and the engine options it set (left
+    /// out for a scene run as stated, the judged subject's).
+    #[serde(skip_serializing_if = "ProfileRecord::is_as_stated")]
+    pub profile: ProfileRecord,
     /// Whether the subject's verdicts decide the exit status
     /// ([`caster_subject::Subject::JUDGED`]; not serialized).
     #[serde(skip)]
@@ -222,6 +226,7 @@ impl SceneReport {
         Self {
             scene: id.to_owned(),
             subject: facts.name,
+            profile: scene.profile.clone(),
             judged: facts.judged,
             tolerances: scene.tolerances,
             description: scene.description.clone(),

@@ -16,6 +16,7 @@ use caster_model::RobotParams;
 use caster_model::planar::rotate;
 use caster_subject::EngineSettings;
 use caster_subject::MujocoSettings;
+use caster_subject::ProfileRecord;
 use caster_subject::bumper::{Bumper, TouchError, WallTouch};
 use serde::{Deserialize, Serialize};
 
@@ -245,6 +246,12 @@ pub struct Scene {
     /// or nearly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corner: Option<Corner>,
+    /// The settings profile the run uses and the engine options it sets
+    /// (never read from a scene file: the registry sets it for a measured
+    /// subject's profile; a scene file runs as stated). Carried into the
+    /// report; its options go to a child-process adapter's `build`.
+    #[serde(skip)]
+    pub profile: ProfileRecord,
 }
 
 /// The `[robot]` and `[engine]` tables checked by their own types, an error

@@ -15,6 +15,7 @@ impl ProcessRobot {
     /// requests are sent ahead, and their replies read with the next one's.
     pub(super) fn connect(&mut self) -> Result<(), ProcessError> {
         let mut conn = pool::take(&self.command)?;
+        check_options(conn.hello(), &self.build.options)?;
         conn.defer(&Request::Build(Box::new((*self.build).clone())))?;
         if let Some(state) = self.restore.take() {
             conn.defer(&Request::Restore { state })?;
@@ -129,5 +130,23 @@ impl ProcessRobot {
             slot.take();
         }
         field(&reply?, Some("state"), "save", "the saved state")
+    }
+}
+
+/// Every option the profile sets is one the adapter said it takes.
+fn check_options(
+    hello: &crate::wire::Hello,
+    options: &caster_subject::EngineOptions,
+) -> Result<(), ProcessError> {
+    match options
+        .iter()
+        .find(|(k, _)| !hello.options.contains_key(*k))
+    {
+        None => Ok(()),
+        Some((option, _)) => Err(ProcessError::UnknownOption {
+            engine: format!("{} {}", hello.engine, hello.version),
+            option: option.to_owned(),
+            known: hello.options.keys().cloned().collect::<Vec<_>>().join(", "),
+        }),
     }
 }

@@ -85,7 +85,7 @@ impl SimRobot {
         if settings.root == RootMode::HeldLevel {
             hold_level(
                 &mut world,
-                joints,
+                (joints, joint_softness(settings)),
                 platform,
                 placement,
                 Self::platform_height_m(params),
@@ -187,7 +187,58 @@ fn new_world(settings: &EngineSettings) -> PhysicsWorld {
     ip.num_internal_stabilization_iterations = settings.stabilization_iterations;
     ip.num_internal_pgs_iterations = settings.pgs_iterations;
     ip.contact_recycling = settings.contact_recycling;
+    apply_solver_options(ip, settings);
     world
+}
+
+/// Rapier's optional solver settings the scene or a settings profile set
+/// (each left at Rapier's default when `None`).
+fn apply_solver_options(ip: &mut IntegrationParameters, settings: &EngineSettings) {
+    let soft = &mut ip.static_contact_softness;
+    if let Some(hz) = settings.static_contact_frequency_hz {
+        soft.natural_frequency = hz;
+    }
+    if let Some(zeta) = settings.static_contact_damping_ratio {
+        soft.damping_ratio = zeta;
+    }
+    if let Some(w) = settings.warmstart_coefficient {
+        ip.warmstart_coefficient = w;
+    }
+    if let Some(model) = settings.friction_model {
+        ip.friction_model = match model {
+            crate::settings::FrictionModel::Simplified => {
+                rapier3d_f64::dynamics::FrictionModel::Simplified
+            }
+            crate::settings::FrictionModel::Coulomb => {
+                rapier3d_f64::dynamics::FrictionModel::Coulomb
+            }
+        };
+    }
+    if let Some(x) = settings.allowed_linear_error {
+        ip.normalized_allowed_linear_error = x;
+    }
+    if let Some(x) = settings.max_corrective_velocity {
+        ip.normalized_max_corrective_velocity = x;
+    }
+    if let Some(x) = settings.prediction_distance {
+        ip.normalized_prediction_distance = x;
+    }
+}
+
+/// The impulse joints' softness when the settings change Rapier's default
+/// (`None`: the joint keeps its own).
+pub(super) fn joint_softness(settings: &EngineSettings) -> Option<SpringCoefficients<f64>> {
+    if settings.joint_frequency_hz.is_none() && settings.joint_damping_ratio.is_none() {
+        return None;
+    }
+    let mut soft = SpringCoefficients::joint_defaults();
+    if let Some(hz) = settings.joint_frequency_hz {
+        soft.natural_frequency = hz;
+    }
+    if let Some(zeta) = settings.joint_damping_ratio {
+        soft.damping_ratio = zeta;
+    }
+    Some(soft)
 }
 
 /// The ground: top face at z = 0, no parent body, touching only wheels.
@@ -265,10 +316,11 @@ fn insert_bumper(
 /// Insert a joint of the formulation `joints` from `parent` to `child`;
 /// `what` names it in errors. On impulse joints a DoF damping becomes a
 /// velocity motor with target zero on the free axis (the multibody's damping
-/// is set in `finish_build`).
+/// is set in `finish_build`), and the settings' softness, if any, replaces
+/// Rapier's.
 fn join(
     world: &mut PhysicsWorld,
-    joints: Joints,
+    (joints, softness): (Joints, Option<SpringCoefficients<f64>>),
     (parent, child): (RigidBodyHandle, RigidBodyHandle),
     joint: GenericJointBuilder,
     (damping, what): (f64, &'static str),
@@ -284,6 +336,10 @@ fn join(
             } else {
                 joint
             };
+            let joint = match softness {
+                Some(soft) => joint.softness(soft),
+                None => joint,
+            };
             world.insert_impulse_joint(parent, child, joint);
             Ok(())
         }
@@ -294,7 +350,7 @@ fn join(
 /// yaw free, in world axes (the initial heading sits in frame 2).
 fn hold_level(
     world: &mut PhysicsWorld,
-    joints: Joints,
+    joints: (Joints, Option<SpringCoefficients<f64>>),
     platform: RigidBodyHandle,
     placement: &Placement,
     z_p: f64,
@@ -363,7 +419,7 @@ impl Chain<'_> {
         let damping = self.settings.joint_damping;
         join(
             world,
-            self.joints,
+            (self.joints, joint_softness(self.settings)),
             (platform, link),
             steer,
             (damping, "platform → link"),
@@ -386,7 +442,7 @@ impl Chain<'_> {
             .contacts_enabled(false);
         join(
             world,
-            self.joints,
+            (self.joints, joint_softness(self.settings)),
             (link, wheel),
             spin,
             (damping, "link → wheel"),

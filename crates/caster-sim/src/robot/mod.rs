@@ -41,7 +41,7 @@ pub use impulse::{
     IMPULSE_REST_SETTLE_S, IMPULSE_SAG_S, IMPULSE_SETTLE_COARSE_DT_S, IMPULSE_SETTLE_FINE_STEPS,
     IMPULSE_SETTLE_STABILIZATION_ITERATIONS,
 };
-pub use record::{EngineRecord, RAPIER_VERSION};
+pub use record::{EngineRecord, RAPIER_VERSION, with_rapier_defaults};
 pub use rest::{
     REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, rest_compliance_m_per_n,
     solve_rest_equations,

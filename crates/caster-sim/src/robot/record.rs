@@ -96,10 +96,37 @@ impl SimRobot {
             gravity_m_per_s2: self.world.gravity.into(),
             max_joint_damping,
             joint_softness: (self.joints == Joints::Impulse).then(|| {
-                let soft = SpringCoefficients::<f64>::joint_defaults();
+                let soft = build::joint_softness(&self.settings)
+                    .unwrap_or_else(SpringCoefficients::<f64>::joint_defaults);
                 [soft.natural_frequency, soft.damping_ratio]
             }),
             settings: self.settings,
         }
+    }
+}
+
+/// `settings` with every Rapier solver setting at Rapier's own default
+/// (`IntegrationParameters::default()`: substeps, stabilization and PGS
+/// iterations, contact recycling; the optional ones unset): the engine as
+/// it comes, what a measured Rapier subject's `defaults` profile runs. The
+/// scene's physics (time step, friction, root, shapes) is kept.
+#[must_use]
+pub fn with_rapier_defaults(settings: &EngineSettings) -> EngineSettings {
+    let ip = IntegrationParameters::default();
+    EngineSettings {
+        substeps: ip.num_solver_iterations,
+        stabilization_iterations: ip.num_internal_stabilization_iterations,
+        pgs_iterations: ip.num_internal_pgs_iterations,
+        contact_recycling: ip.contact_recycling,
+        static_contact_frequency_hz: None,
+        static_contact_damping_ratio: None,
+        warmstart_coefficient: None,
+        friction_model: None,
+        joint_frequency_hz: None,
+        joint_damping_ratio: None,
+        allowed_linear_error: None,
+        max_corrective_velocity: None,
+        prediction_distance: None,
+        ..*settings
     }
 }
