@@ -243,12 +243,27 @@ const KNOWN_FAILS: [(&str, Profile, &str, &str); 7] = [
     // (`docs/upstream/avian-xpbd-light-link-jitter.md`), at its 6 substeps
     // nor at its best's 20; at 6 the jittering links also put the kinetic
     // energy of a set twist 1.7e-4 to 4.0e-4 off the model's.
-    ("avian", Profile::Defaults, "rest-stays-at-rest", "Free root"),
-    ("avian", Profile::Defaults, "rest-stays-at-rest", "HeldLevel root"),
+    (
+        "avian",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "Free root",
+    ),
+    (
+        "avian",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "HeldLevel root",
+    ),
     ("avian", Profile::Defaults, "twist-energy", "Free root"),
     ("avian", Profile::Defaults, "twist-energy", "HeldLevel root"),
     ("avian", Profile::Best, "rest-stays-at-rest", "Free root"),
-    ("avian", Profile::Best, "rest-stays-at-rest", "HeldLevel root"),
+    (
+        "avian",
+        Profile::Best,
+        "rest-stays-at-rest",
+        "HeldLevel root",
+    ),
     // Drake's TAMSI at its best's 1e8 N/m a contact does not converge at
     // the suite's 1 ms step once the bouncing wall is hit ("discrete update
     // solver failed to converge", Drake's own error).
@@ -259,11 +274,7 @@ const KNOWN_FAILS: [(&str, Profile, &str, &str); 7] = [
 /// of the subject's profiles (defaults, best): every check passes but its
 /// [`KNOWN_FAILS`]. CI installs each engine and sets its `require`
 /// variable, and there its absence fails.
-fn conforms(
-    name: &str,
-    require: &str,
-    command: Result<caster_process::AdapterCommand, String>,
-) {
+fn conforms(name: &str, require: &str, command: Result<caster_process::AdapterCommand, String>) {
     let command = match command {
         Ok(c) => c,
         Err(why) => {

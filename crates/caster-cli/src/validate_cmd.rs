@@ -224,7 +224,13 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
     create_dir(&args.out)?;
     let failed = std::sync::Mutex::new(Vec::new());
     let reports = run_subjects_with(&scenes, threads, filter, |id, scene, subject| {
-        let file = caster_viewer::subject_recording_name(id, subject);
+        // A measured subject's defaults get a recording of their own, named
+        // as `record_scene_on` names it.
+        let file = format!(
+            "{}{}",
+            caster_viewer::subject_recording_name(id, subject),
+            scene.profile.profile.label_suffix()
+        );
         let sink = caster_viewer::Sink::File(caster_viewer::rrd_path(&args.out, &file));
         let (report, recorded) = caster_viewer::record_scene_on(
             id,

@@ -98,3 +98,31 @@ fn connect_to_a_silent_peer_gives_up_the_recording_and_ends() {
     assert!(stderr.contains("did not take the recording"), "{stderr}");
     assert_eq!(report["passed"], true);
 }
+
+/// `caster validate --rrd` writes one recording per scene, subject and
+/// profile: a measured subject's best and defaults never share a file.
+#[test]
+fn validate_records_each_profile_of_a_measured_subject_to_its_own_file() {
+    let dir = tmp("validate-rrd");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::copy(SCENE, scenes.join("fig08-headon-plastic.toml")).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_caster"))
+        .args(["validate"])
+        .arg(&scenes)
+        .args(["--subject", "rapier-urdf-f32", "--rrd", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in [
+        "fig08-headon-plastic@rapier-urdf-f32.rrd",
+        "fig08-headon-plastic@rapier-urdf-f32+defaults.rrd",
+    ] {
+        let len = std::fs::metadata(out.join(name))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(len > 0, "{name} is missing or empty");
+    }
+}

@@ -277,6 +277,24 @@ pub enum FrictionModel {
 }
 
 impl EngineSettings {
+    /// These settings with every optional Rapier solver setting unset
+    /// (each then at Rapier's default).
+    #[must_use]
+    pub fn with_rapier_options_unset(self) -> Self {
+        Self {
+            static_contact_frequency_hz: None,
+            static_contact_damping_ratio: None,
+            warmstart_coefficient: None,
+            friction_model: None,
+            joint_frequency_hz: None,
+            joint_damping_ratio: None,
+            allowed_linear_error: None,
+            max_corrective_velocity: None,
+            prediction_distance: None,
+            ..self
+        }
+    }
+
     /// The first of Rapier's optional solver settings out of range.
     fn check_rapier_solver(&self) -> Result<(), SettingsError> {
         let positive = [

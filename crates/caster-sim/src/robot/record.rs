@@ -118,15 +118,7 @@ pub fn with_rapier_defaults(settings: &EngineSettings) -> EngineSettings {
         stabilization_iterations: ip.num_internal_stabilization_iterations,
         pgs_iterations: ip.num_internal_pgs_iterations,
         contact_recycling: ip.contact_recycling,
-        static_contact_frequency_hz: None,
-        static_contact_damping_ratio: None,
-        warmstart_coefficient: None,
-        friction_model: None,
-        joint_frequency_hz: None,
-        joint_damping_ratio: None,
-        allowed_linear_error: None,
-        max_corrective_velocity: None,
-        prediction_distance: None,
         ..*settings
     }
+    .with_rapier_options_unset()
 }

@@ -28,7 +28,8 @@ pub fn record_scene(
 
 /// [`record_scene`] on the subject named `subject` (one of
 /// [`caster_registry::SUBJECTS`]; an unknown name records the multibody).
-/// The recording is named by [`subject_recording_name`].
+/// The recording is named by [`subject_recording_name`], with `+defaults`
+/// after it for a measured subject's defaults profile (as its snapshot).
 pub fn record_scene_on(
     id: &str,
     scene: &Scene,
@@ -39,7 +40,11 @@ pub fn record_scene_on(
     if subject == RapierMultibody::NAME {
         return record_scene(id, scene, sink, extra_time_s);
     }
-    let name = subject_recording_name(id, subject);
+    let name = format!(
+        "{}{}",
+        subject_recording_name(id, subject),
+        scene.profile.profile.label_suffix()
+    );
     let job = Record {
         id,
         scene,
