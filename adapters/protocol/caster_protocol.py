@@ -301,6 +301,12 @@ def serve(engine, out, requests=None):
             reply = {"id": rid, "ok": False, "error": str(e)}
         except (KeyError, TypeError, ValueError) as e:
             reply = {"id": rid, "ok": False, "error": "bad request: %s: %s" % (type(e).__name__, e)}
+        except RuntimeError as e:
+            # The engine's own failure (a C++ exception through its Python
+            # binding: Drake's solver not converging, say): the request is
+            # refused with the engine's words, and the next `build`
+            # replaces the world.
+            reply = {"id": rid, "ok": False, "error": "the engine failed: %s" % e}
         reply["engine_s"] = engine_s if reply["ok"] else time.perf_counter() - started
         out.write(json.dumps(reply, allow_nan=False) + "\n")
         out.flush()

@@ -60,9 +60,21 @@ fn rates3(v: [f64; 3]) -> String {
     format!("[{}, {}, {}]", rate(v[0]), rate(v[1]), rate(v[2]))
 }
 
-/// The snapshot text of a scene report.
+/// The snapshot text of a scene report, the repository's own path written
+/// `<repo>` wherever it appears (a child process's message may name a
+/// file of its adapter), so that every checkout writes the same text.
 #[must_use]
 pub fn snapshot_text(r: &SceneReport) -> String {
+    let text = snapshot_text_as_is(r);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    match root.canonicalize() {
+        Ok(repo) => text.replace(&repo.display().to_string(), "<repo>"),
+        Err(_) => text,
+    }
+}
+
+/// [`snapshot_text`] before the repository's path is written `<repo>`.
+fn snapshot_text_as_is(r: &SceneReport) -> String {
     let mut t = String::new();
     let _ = writeln!(t, "scene: {}", r.scene);
     let _ = writeln!(t, "subject: {}", r.subject);
