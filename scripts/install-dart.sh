@@ -15,7 +15,9 @@
 # `eval "$(scripts/install-dart.sh --env)"`. Idempotent: an environment that
 # already imports dartpy 6.20.0 is kept. Only the wheel is accepted.
 set -euo pipefail
-version=6.20.0
+# Another release: DARTPY_VERSION=X.Y.Z (its own environment, target/…-X.Y.Z, beside
+# this one; docs/regression-gate.md).
+version=${DARTPY_VERSION:-6.20.0}
 # dartpy needs NumPy >= 1.21.5: pinned, the bullet subject's version.
 numpy_version=2.2.6
 repo="$(cd "$(dirname "$0")/.." && pwd)"

@@ -15,7 +15,9 @@
 # `eval "$(scripts/install-drake.sh --env)"`. Idempotent: an environment that
 # already imports pydrake from drake 1.51.1 is kept. Only wheels are accepted.
 set -euo pipefail
-version=1.51.1
+# Another release: DRAKE_VERSION=X.Y.Z (its own environment, target/…-X.Y.Z, beside
+# this one; docs/regression-gate.md).
+version=${DRAKE_VERSION:-1.51.1}
 # NumPy pinned to the other Python subjects' version (drake needs >= 1.21).
 numpy_version=2.2.6
 repo="$(cd "$(dirname "$0")/.." && pwd)"

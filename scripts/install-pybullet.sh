@@ -15,9 +15,16 @@
 # that already imports PyBullet 3.2.7 is kept. Only the wheel is accepted
 # (no source build: it takes 20 minutes and a C++ toolchain).
 set -euo pipefail
-version=3.2.7
+# Another release: PYBULLET_VERSION=X.Y.Z (its own environment, target/…-X.Y.Z, beside
+# this one; docs/regression-gate.md).
+version=${PYBULLET_VERSION:-3.2.7}
 # PyBullet's wheel is built against NumPy 2 and imports it: pinned too.
-numpy_version=2.2.6
+# Earlier wheels were built against NumPy 1 (measured: 3.2.6 fails to
+# import under NumPy 2), and take its last release.
+case "$version" in
+  3.2.7) numpy_version=2.2.6 ;;
+  *) numpy_version=1.26.4 ;;
+esac
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 source "$repo/scripts/lib-python-engine.sh"
 install_python_engine pybullet pybullet "$version" "$numpy_version" \

@@ -47,7 +47,18 @@ WALL_WIDTH_M = 100.0
 # scene's combined μ) and the wall's (the request's) are the ones in force.
 OTHER_FRICTION = 1e9
 # DART's own settings the adapter takes (protocol version 4), each at the
-# value a new dartpy World has:
+# value a new dartpy World has. What a dartpy release binds decides which
+# it takes: dartpy 6.19 binds neither the secondary LCP solver nor split
+# impulse nor ODE's detector (measured on 6.19.5; DART itself has them),
+# so there the adapter offers the detector among FCL, DART's and Bullet's
+# and nothing else, and every default is the engine's own, untouched.
+_SOLVER = dart.constraint.BoxedLcpConstraintSolver
+BINDS_SECONDARY_SOLVER = hasattr(_SOLVER, "getSecondaryBoxedLcpSolver")
+BINDS_SPLIT_IMPULSE = hasattr(_SOLVER, "setSplitImpulseEnabled")
+DETECTORS = {name: cls for name, cls in
+             {"fcl": "FCLCollisionDetector", "dart": "DARTCollisionDetector",
+              "bullet": "BulletCollisionDetector", "ode": "OdeCollisionDetector"}.items()
+             if hasattr(dart.collision, cls)}
 OPTIONS = {
     # The constraint solver's boxed LCP solvers: the primary, then the
     # secondary DART falls back to when the primary fails (`+`), or the
@@ -65,10 +76,14 @@ OPTIONS = {
     # rocks at 9.6e-3 m/s, over the conformance suite's 1e-3). Off in DART.
     "split_impulse": Opt(False, "bool"),
     # The collision detector: FCL (DART's default), DART's own, Bullet's or ODE's.
-    "collision_detector": Opt("fcl", "str", ["fcl", "dart", "bullet", "ode"]),
+    "collision_detector": Opt("fcl", "str", list(DETECTORS)),
 }
-DETECTORS = {"fcl": "FCLCollisionDetector", "dart": "DARTCollisionDetector",
-             "bullet": "BulletCollisionDetector", "ode": "OdeCollisionDetector"}
+if not BINDS_SECONDARY_SOLVER:
+    for _name in ("lcp_solvers", "pgs_max_iterations", "pgs_delta_x_threshold",
+                  "pgs_relative_delta_x_tolerance"):
+        del OPTIONS[_name]
+if not BINDS_SPLIT_IMPULSE:
+    del OPTIONS["split_impulse"]
 # The constants DART builds its contacts with (dart/constraint/ContactConstraint.cpp),
 # written into the record because dartpy cannot change them.
 DART_CONTACT = {"error_reduction_parameter": 0.01, "max_error_reduction_velocity_m_per_s": 1e-3,
@@ -140,10 +155,19 @@ class World(Base):
         self.load_robot(msg)
 
     def set_solver(self, o):
-        """The options' detector, LCP solvers, PGS options and split impulse."""
+        """The options' detector, LCP solvers, PGS options and split impulse
+        (those this dartpy binds: `OPTIONS`)."""
         cs = self.world.getConstraintSolver()
         if o["collision_detector"] != "fcl":
             cs.setCollisionDetector(getattr(dart.collision, DETECTORS[o["collision_detector"]])())
+        if "lcp_solvers" in o:
+            self.set_lcp_solvers(cs, o)
+        if "split_impulse" in o:
+            cs.setSplitImpulseEnabled(o["split_impulse"])
+
+    @staticmethod
+    def set_lcp_solvers(cs, o):
+        """The primary and secondary LCP solvers and PGS's options."""
         # dartpy 6.20 constructs neither solver: a new world's constraint
         # solver holds one of each (Dantzig primary, PGS secondary), and
         # the options arrange those two.
@@ -166,7 +190,6 @@ class World(Base):
                 type(solvers[secondary]).__name__ if secondary != "none" else "none")
         if got != want:
             raise Refused("DART did not take the LCP solvers %s: it has %s" % (want, got))
-        cs.setSplitImpulseEnabled(o["split_impulse"])
 
     def parked_wall(self, k):
         """A wall box far below the ground, touching nothing, until a `wall` request."""
@@ -215,7 +238,10 @@ class World(Base):
                 j.setDampingCoefficient(k, 0.0 if j in self.hold else damping)
                 j.setSpringStiffness(k, 0.0)
                 j.setCoulombFriction(k, 0.0)
-        self.world.getDeactivationOptions().mEnabled = False
+        # Sleeping came with dartpy 6.19 (6.18 binds no deactivation
+        # options: nothing sleeps there).
+        if hasattr(self.world, "getDeactivationOptions"):
+            self.world.getDeactivationOptions().mEnabled = False
 
     def filter_contacts(self):
         """The bumper touches only walls, the wheels only the ground."""
@@ -388,21 +414,23 @@ class World(Base):
 
     def record(self):
         cs = self.world.getConstraintSolver()
-        secondary = cs.getSecondaryBoxedLcpSolver()
+        unbound = "not bound by dartpy %s" % ENGINE_VERSION
+        secondary = cs.getSecondaryBoxedLcpSolver() if BINDS_SECONDARY_SOLVER else None
         s = {
             "dt_s": self.dt,
             "options": self.opts,
             "collision_detector": type(cs.getCollisionDetector()).__name__,
             "constraint_solver": type(cs).__name__,
             "lcp_solver": type(cs.getBoxedLcpSolver()).__name__,
-            "secondary_lcp_solver": type(secondary).__name__ if secondary is not None else None,
+            "secondary_lcp_solver": (type(secondary).__name__ if secondary is not None
+                                     else None if BINDS_SECONDARY_SOLVER else unbound),
             "friction": "two directions, each boxed by mu times the normal impulse (a pyramid); minimum of the two bodies' coefficients",
             "restitution": "product of the two bodies' coefficients (wall e times bumper 1), a velocity target above the bouncing threshold",
             "ground_friction_in_force": self.ground_friction,
             "rest_settle_s": REST_SETTLE_S,
             "joint_damping": float(self.msg.get("joint_damping", 0.0)),
             "limits_enforced": False,
-            "split_impulse": bool(cs.isSplitImpulseEnabled()),
+            "split_impulse": bool(cs.isSplitImpulseEnabled()) if BINDS_SPLIT_IMPULSE else unbound,
             "sleeping": False,
             "root": self.root,
         }
@@ -423,7 +451,10 @@ class World(Base):
         self.robot.setVelocities(np.array(state["velocities"], dtype=float))
 
     def close(self):
-        self.world.removeAllSkeletons()
+        # One skeleton at a time: dartpy 6.19 binds removeAllSkeletons but
+        # cannot convert what it returns (a std::set) and raises TypeError.
+        for i in reversed(range(self.world.getNumSkeletons())):
+            self.world.removeSkeleton(self.world.getSkeleton(i))
 
 
 if __name__ == "__main__":

@@ -307,6 +307,11 @@ def serve(engine, out, requests=None):
             # refused with the engine's words, and the next `build`
             # replaces the world.
             reply = {"id": rid, "ok": False, "error": "the engine failed: %s" % e}
+        except AttributeError as e:
+            # A call this engine release does not bind: the adapter does
+            # not fit it (docs/regression-gate.md), said as such.
+            reply = {"id": rid, "ok": False,
+                     "error": "the adapter does not fit %s %s: %s" % (engine.hello["engine"], engine.hello["version"], e)}
         reply["engine_s"] = engine_s if reply["ok"] else time.perf_counter() - started
         out.write(json.dumps(reply, allow_nan=False) + "\n")
         out.flush()

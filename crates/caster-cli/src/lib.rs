@@ -14,6 +14,8 @@
 mod args;
 mod export_cmd;
 mod frontier_cmd;
+mod history_cmd;
+mod history_doc;
 mod junit;
 mod model_cmd;
 mod model_output;
@@ -28,6 +30,7 @@ mod sweep_cmd;
 mod tune_cmd;
 mod validate_cmd;
 mod validate_summary;
+mod validate_verdict;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -158,6 +161,8 @@ enum Command {
     Frontier(frontier_cmd::FrontierArgs),
     /// Run every validation check and scene (default `scenes/`), in parallel; exit 0 only if all pass.
     Validate(validate_cmd::ValidateArgs),
+    /// One measured subject's engine across its releases: each validated, each against the one before.
+    History(history_cmd::HistoryArgs),
     /// Write the robot as URDF or MJCF (from Table 1, `--params FILE` or `--scene FILE`).
     Export(export_cmd::ExportArgs),
     /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
@@ -190,6 +195,7 @@ where
         Command::Model(m) => model_cmd::run(&m, out),
         Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
+        Command::History(h) => history_cmd::run(&h, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
         Command::Tune(t) => tune_cmd::run(&t, out),
         Command::Frontier(f) => frontier_cmd::run(&f, out),

@@ -82,10 +82,38 @@ pub struct ValidateArgs {
     /// `defaults`. The judged subject runs as the scenes state.
     #[arg(long, value_name = "PROFILE", default_value = "both", value_parser = profile_choice)]
     settings: ProfileChoice,
+    /// The regression gate: compare every scene run (scene, subject,
+    /// profile) with a saved `report.json` and exit 1 if a verdict went
+    /// from pass to fail or an error from the reference grew beyond
+    /// `--baseline-threshold` (every change is listed, and written to
+    /// `<out>/baseline.md`; docs/regression-gate.md). Not with
+    /// `--model-only`.
+    #[arg(long, value_name = "REPORT.json", conflicts_with = "model_only")]
+    baseline: Option<PathBuf>,
+    /// How far the magnitude of a scene's impulse error from its reference
+    /// may grow against the baseline before it is a regression, in
+    /// percentage points.
+    #[arg(long, value_name = "PERCENT", requires = "baseline", value_parser = threshold_percent)]
+    baseline_threshold: Option<f64>,
+    /// Judge the measured subjects too: a measured subject's scene outside
+    /// its own targets fails the run (exit 1), as the judged subject's
+    /// does. For an engine's CI that runs only its engine.
+    #[arg(long)]
+    judge_measured: bool,
+}
+
+/// `--baseline-threshold`: a finite, non-negative percentage.
+pub(crate) fn threshold_percent(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(p) if p.is_finite() && p >= 0.0 => Ok(p),
+        _ => Err(format!(
+            "expected a non-negative number of percentage points, got `{text}`"
+        )),
+    }
 }
 
 /// `--settings`: `both`, `best` or `defaults`.
-fn profile_choice(name: &str) -> Result<ProfileChoice, String> {
+pub(crate) fn profile_choice(name: &str) -> Result<ProfileChoice, String> {
     match ProfileChoice::from_name(name)? {
         ProfileChoice::Preconfigured => Err(format!("unknown settings profile `{name}`")),
         c => Ok(c),
@@ -110,6 +138,14 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .map_err(|e| CliError::failed(format!("model check could not run: {e}")))?;
     print_checks(&checks, out)?;
     let model_passed = checks.iter().all(|c| c.passed);
+    // The baseline is read before anything runs (a bad one is bad input,
+    // and `--out` may be the folder it came from).
+    let baseline = args
+        .baseline
+        .as_deref()
+        .map(caster_registry::Baseline::read)
+        .transpose()
+        .map_err(|e| CliError::usage(e.to_string()))?;
     let report = if args.model_only {
         None
     } else {
@@ -129,11 +165,27 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
         write_reports(args, &checks, model_passed, r, out)?;
     }
+    let comparison = match (&baseline, &report) {
+        (Some(b), Some(r)) => Some(crate::validate_verdict::gate(
+            &args.out,
+            args.baseline_threshold,
+            b,
+            r,
+            out,
+        )?),
+        _ => None,
+    };
     if let Some(path) = &args.junit {
         write_file(path, &crate::junit::junit(&checks, report.as_ref()))?;
         writeln!(out, "JUnit: {}", path.display())?;
     }
-    verdict(&checks, report.as_ref(), out)
+    let judged = crate::validate_verdict::Judged {
+        checks: &checks,
+        report: report.as_ref(),
+        comparison: comparison.as_ref(),
+        measured_too: args.judge_measured,
+    };
+    crate::validate_verdict::verdict(&judged, out)
 }
 
 /// The model cross-checks as a table.
@@ -310,68 +362,4 @@ fn engines_table_file(args: &ValidateArgs, r: &ValidationReport) -> String {
         caster_registry::headline_table(&r.scenes, &known),
         caster_registry::engines_table(&r.scenes, &known)
     )
-}
-
-/// Exit 0 only if every model check and scene passed and the median target is met.
-fn verdict(
-    checks: &[Check],
-    report: Option<&ValidationReport>,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    let mut why = Vec::new();
-    let failed_checks = checks.iter().filter(|c| !c.passed).count();
-    if failed_checks > 0 {
-        why.push(format!(
-            "{failed_checks} of {} model checks failed",
-            checks.len()
-        ));
-    }
-    if let Some(r) = report {
-        if r.summary.passed < r.summary.scenes {
-            why.push(format!(
-                "{} of {} scenes failed",
-                r.summary.scenes - r.summary.passed,
-                r.summary.scenes
-            ));
-        }
-        if !r.summary.exact_impulse_median_ok {
-            why.push(
-                "the median impulse error of the plastic and harness scenes exceeds 0.1 %"
-                    .to_owned(),
-            );
-        }
-        if !r.summary.free_root_spatial_median_ok {
-            why.push(
-                "the median impulse error of the free-root plastic and harness scenes against the spatial model exceeds 0.1 %"
-                    .to_owned(),
-            );
-        }
-    }
-    if !why.is_empty() {
-        return Err(CliError::failed(why.join("; ")));
-    }
-    match report {
-        // Only measured subjects ran: nothing was judged, so nothing
-        // "passed"; say what was measured (the exit status is 0: a
-        // measured subject's gaps are its own, docs/engines.md).
-        Some(r) if r.summary.scenes == 0 => {
-            let measured: Vec<String> = r
-                .measured
-                .iter()
-                .map(|m| {
-                    format!(
-                        "{} {}: {} of {} within the targets",
-                        m.subject, m.profile, m.summary.passed, m.summary.scenes
-                    )
-                })
-                .collect();
-            writeln!(
-                out,
-                "The model checks passed; no judged subject ran, so no scene was judged (measured: {}).",
-                measured.join("; ")
-            )?;
-        }
-        _ => writeln!(out, "All checks passed.")?,
-    }
-    Ok(())
 }

@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod avian;
+pub mod baseline;
 pub mod bullet;
 pub mod dart;
 pub mod drake;
@@ -27,6 +28,7 @@ pub mod process;
 pub mod profiles;
 mod python;
 pub mod registry;
+pub mod releases;
 pub mod run;
 
 pub use caster_harness::*;
@@ -39,6 +41,7 @@ pub use caster_sim_f32::RapierUrdfF32;
 pub use caster_subject::{EngineOptions, OptionValue, Profile, ProfileRecord};
 
 pub use avian::{AVIAN_NAME, Avian, AvianAdapter};
+pub use baseline::{Baseline, BaselineError, Comparison, Thresholds};
 pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
@@ -47,6 +50,7 @@ pub use registry::{
     ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
     facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,
 };
+pub use releases::{RELEASE_ENVIRONMENTS, ReleaseEnvironment};
 pub use run::{
     ProfileChoice, Selection, SubjectFilter, run_scene, run_scene_as, run_scene_observed,
     run_scenes, run_subjects, run_subjects_with,

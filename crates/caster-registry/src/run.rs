@@ -144,6 +144,18 @@ impl ProfileChoice {
         }
     }
 
+    /// Its name, as [`ProfileChoice::from_name`] reads it
+    /// (`preconfigured` for the one no flag names).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Best => "best",
+            Self::Defaults => "defaults",
+            Self::Both => "both",
+            Self::Preconfigured => "preconfigured",
+        }
+    }
+
     /// The choice called `name` (`best`, `defaults` or `both`).
     ///
     /// # Errors

@@ -1,0 +1,282 @@
+//! This run against a baseline: which scene runs moved, and how.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use caster_harness::report::SceneReport;
+
+use super::{Baseline, Run, RunKey, Thresholds};
+
+/// How a scene run moved between the baseline and this run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Move {
+    /// Passed in the baseline, fails now.
+    NowFails,
+    /// Had an error from its reference, has none now (no impact).
+    ErrorLost,
+    /// Its `|error|` grew beyond the threshold.
+    ErrorGrew,
+    /// Failed in the baseline, passes now.
+    NowPasses,
+    /// Its `|error|` shrank beyond the threshold.
+    ErrorShrank,
+}
+
+impl Move {
+    /// Whether the gate fails on it.
+    #[must_use]
+    pub fn is_regression(self) -> bool {
+        matches!(self, Self::NowFails | Self::ErrorLost | Self::ErrorGrew)
+    }
+}
+
+/// One scene run that moved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Change {
+    /// How.
+    pub moved: Move,
+    /// The run in the baseline.
+    pub before: Run,
+    /// The run now.
+    pub after: Run,
+}
+
+impl Change {
+    /// One line: the run, both verdicts and both errors.
+    #[must_use]
+    pub fn line(&self) -> String {
+        let verdict = |r: &Run| if r.passed { "passed" } else { "FAILED" };
+        let error = |r: &Run| {
+            r.error
+                .map_or_else(|| "no error".to_owned(), |e| format!("{:+.4} %", e * 100.0))
+        };
+        let mut line = format!(
+            "{}: {} → {}, error {} → {}",
+            self.after.key,
+            verdict(&self.before),
+            verdict(&self.after),
+            error(&self.before),
+            error(&self.after)
+        );
+        if let (Move::NowFails, Some(f)) = (self.moved, &self.after.first_failure) {
+            line += &format!(" ({f})");
+        }
+        line
+    }
+}
+
+/// This run against the baseline.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// The baseline file.
+    pub baseline: PathBuf,
+    /// Scene runs found in both.
+    pub compared: usize,
+    /// Every run that moved, regressions first, then by key.
+    pub changes: Vec<Change>,
+    /// Runs of the subjects and profiles this run ran that only the
+    /// baseline has (a scene removed, or renamed).
+    pub only_in_baseline: Vec<RunKey>,
+    /// Runs only this run has (a new scene, subject or profile).
+    pub only_now: Vec<RunKey>,
+    /// `(subject, baseline version, this run's version)` where they differ.
+    pub versions: Vec<(String, String, String)>,
+}
+
+/// How many improvements the text lists (every regression is listed).
+pub const IMPROVEMENTS_SHOWN: usize = 10;
+
+impl Comparison {
+    /// The regressions.
+    pub fn regressions(&self) -> impl Iterator<Item = &Change> {
+        self.changes.iter().filter(|c| c.moved.is_regression())
+    }
+
+    /// What a person reads: the versions compared, every regression, the
+    /// first improvements and the runs only one side has.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let mut t = format!(
+            "Against the baseline {}: {} scene runs compared",
+            self.baseline.display(),
+            self.compared
+        );
+        for (subject, before, after) in &self.versions {
+            t += &format!("; {subject} {before} → {after}");
+        }
+        t += "\n";
+        let regressions: Vec<&Change> = self.regressions().collect();
+        let improvements: Vec<&Change> = self
+            .changes
+            .iter()
+            .filter(|c| !c.moved.is_regression())
+            .collect();
+        if regressions.is_empty() {
+            t += "  no regression\n";
+        } else {
+            t += &format!("  {} regressed:\n", regressions.len());
+            for c in &regressions {
+                t += &format!("    {}\n", c.line());
+            }
+        }
+        if !improvements.is_empty() {
+            t += &format!("  {} improved:\n", improvements.len());
+            for c in improvements.iter().take(IMPROVEMENTS_SHOWN) {
+                t += &format!("    {}\n", c.line());
+            }
+            if improvements.len() > IMPROVEMENTS_SHOWN {
+                t += &format!("    and {} more\n", improvements.len() - IMPROVEMENTS_SHOWN);
+            }
+        }
+        for (what, keys) in [
+            ("only in the baseline", &self.only_in_baseline),
+            ("new in this run", &self.only_now),
+        ] {
+            if !keys.is_empty() {
+                t += &format!("  {} {what} (not compared)", keys.len());
+                t += &format!(": {}\n", keys[0]);
+            }
+        }
+        t
+    }
+}
+
+/// How one run moved, if it did.
+fn moved(before: &Run, after: &Run, thresholds: Thresholds) -> Option<Move> {
+    match (before.passed, after.passed) {
+        (true, false) => return Some(Move::NowFails),
+        (false, true) => return Some(Move::NowPasses),
+        _ => {}
+    }
+    match (before.error, after.error) {
+        (Some(_), None) => Some(Move::ErrorLost),
+        (Some(b), Some(a)) if a.abs() - b.abs() > thresholds.error_growth => Some(Move::ErrorGrew),
+        (Some(b), Some(a)) if b.abs() - a.abs() > thresholds.error_growth => {
+            Some(Move::ErrorShrank)
+        }
+        _ => None,
+    }
+}
+
+/// This run's reports against the baseline: only the subjects and
+/// profiles this run ran are looked for in it.
+#[must_use]
+pub fn compare(baseline: &Baseline, now: &[SceneReport], thresholds: Thresholds) -> Comparison {
+    let now: BTreeMap<RunKey, Run> = now
+        .iter()
+        .map(|r| {
+            let run = Run::of(r);
+            (run.key.clone(), run)
+        })
+        .collect();
+    compare_runs(baseline, &now, thresholds)
+}
+
+/// [`compare`] of runs already read (another saved report's: a release
+/// against the one before it).
+#[must_use]
+pub fn compare_runs(
+    baseline: &Baseline,
+    now: &BTreeMap<RunKey, Run>,
+    thresholds: Thresholds,
+) -> Comparison {
+    let ran = |k: &RunKey| {
+        now.keys()
+            .any(|n| n.subject == k.subject && n.profile == k.profile)
+    };
+    let mut changes = Vec::new();
+    let mut versions = BTreeMap::new();
+    let mut compared = 0;
+    for (key, after) in now {
+        let Some(before) = baseline.runs.get(key) else {
+            continue;
+        };
+        compared += 1;
+        if let (Some(b), Some(a)) = (&before.version, &after.version)
+            && b != a
+        {
+            versions.insert(key.subject.clone(), (b.clone(), a.clone()));
+        }
+        if let Some(m) = moved(before, after, thresholds) {
+            changes.push(Change {
+                moved: m,
+                before: before.clone(),
+                after: after.clone(),
+            });
+        }
+    }
+    changes.sort_by(|a, b| (a.moved, &a.after.key).cmp(&(b.moved, &b.after.key)));
+    Comparison {
+        baseline: baseline.path.clone(),
+        compared,
+        changes,
+        only_in_baseline: baseline
+            .runs
+            .keys()
+            .filter(|k| ran(k) && !now.contains_key(*k))
+            .cloned()
+            .collect(),
+        only_now: now
+            .keys()
+            .filter(|k| !baseline.runs.contains_key(*k))
+            .cloned()
+            .collect(),
+        versions: versions.into_iter().map(|(s, (b, a))| (s, b, a)).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::baseline::{ERROR_GROWTH, RunKey};
+
+    fn run(scene: &str, passed: bool, error: Option<f64>) -> Run {
+        Run {
+            key: RunKey {
+                scene: scene.to_owned(),
+                subject: "bullet".to_owned(),
+                profile: "best".to_owned(),
+            },
+            passed,
+            error,
+            version: None,
+            first_failure: None,
+        }
+    }
+
+    /// A verdict that flips is the move, whatever the error did; an error
+    /// that grows by less than the threshold is no move.
+    #[test]
+    fn moves_are_verdicts_first_then_errors_beyond_the_threshold() {
+        let t = Thresholds::default();
+        let m = |b: Run, a: Run| moved(&b, &a, t);
+        assert_eq!(
+            m(run("a", true, Some(0.01)), run("a", false, Some(0.0))),
+            Some(Move::NowFails)
+        );
+        assert_eq!(
+            m(run("a", false, Some(0.0)), run("a", true, Some(0.01))),
+            Some(Move::NowPasses)
+        );
+        assert_eq!(
+            m(run("a", true, Some(-0.001)), run("a", true, Some(0.0012))),
+            Some(Move::ErrorGrew)
+        );
+        assert_eq!(
+            m(
+                run("a", true, Some(0.001)),
+                run("a", true, Some(-0.001 - 0.5 * ERROR_GROWTH))
+            ),
+            None
+        );
+        assert_eq!(
+            m(run("a", false, Some(0.2)), run("a", false, Some(0.1))),
+            Some(Move::ErrorShrank)
+        );
+        assert_eq!(
+            m(run("a", false, Some(0.2)), run("a", false, None)),
+            Some(Move::ErrorLost)
+        );
+        assert!(Move::ErrorLost.is_regression() && !Move::ErrorShrank.is_regression());
+    }
+}
