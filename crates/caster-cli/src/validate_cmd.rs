@@ -169,6 +169,7 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         (Some(b), Some(r)) => Some(crate::validate_verdict::gate(
             &args.out,
             args.baseline_threshold,
+            args.verbose,
             b,
             r,
             out,

@@ -16,16 +16,18 @@ use crate::{CliError, write_file};
 pub(crate) fn gate(
     out_dir: &Path,
     threshold_pp: Option<f64>,
+    verbose: bool,
     baseline: &caster_registry::Baseline,
     r: &ValidationReport,
     out: &mut dyn Write,
 ) -> Result<caster_registry::Comparison, CliError> {
     let thresholds = thresholds_of(threshold_pp);
     let comparison = caster_registry::baseline::compare(baseline, &r.scenes, thresholds);
-    let text = comparison.to_text();
-    write!(out, "\n{text}")?;
+    let shown = (!verbose).then_some(caster_registry::baseline::CHANGES_SHOWN);
+    write!(out, "\n{}", comparison.to_text(shown))?;
     let path = out_dir.join("baseline.md");
-    write_file(&path, &text)?;
+    write_file(&path, &comparison.to_text(None))?;
+    writeln!(out, "  every change: {}", path.display())?;
     Ok(comparison)
 }
 

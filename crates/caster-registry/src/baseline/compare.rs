@@ -83,8 +83,10 @@ pub struct Comparison {
     pub versions: Vec<(String, String, String)>,
 }
 
-/// How many improvements the text lists (every regression is listed).
-pub const IMPROVEMENTS_SHOWN: usize = 10;
+/// How many regressions and improvements each the terminal lists (all
+/// of them are in `<out>/baseline.md`, and on the terminal with
+/// `--verbose`).
+pub const CHANGES_SHOWN: usize = 10;
 
 impl Comparison {
     /// The regressions.
@@ -92,10 +94,12 @@ impl Comparison {
         self.changes.iter().filter(|c| c.moved.is_regression())
     }
 
-    /// What a person reads: the versions compared, every regression, the
-    /// first improvements and the runs only one side has.
+    /// What a person reads: the versions compared, the regressions and
+    /// improvements (at most `shown` of each; `None`, every one) and the
+    /// runs only one side has.
     #[must_use]
-    pub fn to_text(&self) -> String {
+    pub fn to_text(&self, shown: Option<usize>) -> String {
+        let shown = shown.unwrap_or(usize::MAX);
         let mut t = format!(
             "Against the baseline {}: {} scene runs compared",
             self.baseline.display(),
@@ -114,19 +118,10 @@ impl Comparison {
         if regressions.is_empty() {
             t += "  no regression\n";
         } else {
-            t += &format!("  {} regressed:\n", regressions.len());
-            for c in &regressions {
-                t += &format!("    {}\n", c.line());
-            }
+            t += &listed("regressed", &regressions, shown);
         }
         if !improvements.is_empty() {
-            t += &format!("  {} improved:\n", improvements.len());
-            for c in improvements.iter().take(IMPROVEMENTS_SHOWN) {
-                t += &format!("    {}\n", c.line());
-            }
-            if improvements.len() > IMPROVEMENTS_SHOWN {
-                t += &format!("    and {} more\n", improvements.len() - IMPROVEMENTS_SHOWN);
-            }
+            t += &listed("improved", &improvements, shown);
         }
         for (what, keys) in [
             ("only in the baseline", &self.only_in_baseline),
@@ -139,6 +134,18 @@ impl Comparison {
         }
         t
     }
+}
+
+/// `  N <what>:` and the first `shown` lines, then how many more.
+fn listed(what: &str, changes: &[&Change], shown: usize) -> String {
+    let mut t = format!("  {} {what}:\n", changes.len());
+    for c in changes.iter().take(shown) {
+        t += &format!("    {}\n", c.line());
+    }
+    if changes.len() > shown {
+        t += &format!("    and {} more\n", changes.len() - shown);
+    }
+    t
 }
 
 /// How one run moved, if it did.
@@ -278,5 +285,20 @@ mod tests {
             Some(Move::ErrorLost)
         );
         assert!(Move::ErrorLost.is_regression() && !Move::ErrorShrank.is_regression());
+    }
+
+    /// A long list is cut at `shown` and says how many more.
+    #[test]
+    fn a_long_list_is_cut_and_counted() {
+        let change = Change {
+            moved: Move::NowFails,
+            before: run("a", true, None),
+            after: run("a", false, None),
+        };
+        let many = vec![&change; CHANGES_SHOWN + 2];
+        let text = listed("regressed", &many, CHANGES_SHOWN);
+        assert_eq!(text.lines().count(), 1 + CHANGES_SHOWN + 1, "{text}");
+        assert!(text.ends_with("    and 2 more\n"), "{text}");
+        assert_eq!(listed("regressed", &many, usize::MAX).lines().count(), 1 + many.len());
     }
 }

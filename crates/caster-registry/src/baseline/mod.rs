@@ -19,7 +19,7 @@ use serde_json::Value;
 use caster_harness::report::SceneReport;
 
 mod compare;
-pub use compare::{Change, Comparison, IMPROVEMENTS_SHOWN, Move, compare, compare_runs};
+pub use compare::{CHANGES_SHOWN, Change, Comparison, Move, compare, compare_runs};
 
 /// How much the magnitude of a scene's relative impulse error may grow
 /// before it is a regression: 1e-4, a hundredth of a percentage point.
