@@ -299,6 +299,9 @@ mod tests {
         let text = listed("regressed", &many, CHANGES_SHOWN);
         assert_eq!(text.lines().count(), 1 + CHANGES_SHOWN + 1, "{text}");
         assert!(text.ends_with("    and 2 more\n"), "{text}");
-        assert_eq!(listed("regressed", &many, usize::MAX).lines().count(), 1 + many.len());
+        assert_eq!(
+            listed("regressed", &many, usize::MAX).lines().count(),
+            1 + many.len()
+        );
     }
 }
