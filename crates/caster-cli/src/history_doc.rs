@@ -58,23 +58,6 @@ pub(crate) struct History<'a> {
     pub thresholds: Thresholds,
 }
 
-/// Median and worst `|error|` of some runs, and the worst's scene.
-fn error_stats(all: &[&Run]) -> Option<(f64, f64, String)> {
-    let mut errors: Vec<(f64, &str)> = all
-        .iter()
-        .filter_map(|r| Some((r.error?.abs(), r.key.scene.as_str())))
-        .collect();
-    errors.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let n = errors.len();
-    let median = match n {
-        0 => return None,
-        _ if n % 2 == 1 => errors[n / 2].0,
-        _ => 0.5 * (errors[n / 2 - 1].0 + errors[n / 2].0),
-    };
-    let (worst, scene) = errors[n - 1];
-    Some((median, worst, scene.to_owned()))
-}
-
 impl History<'_> {
     /// The Markdown page; `svg` is the plot's file name beside it.
     pub(crate) fn markdown(&self, svg: &str) -> String {
@@ -101,12 +84,15 @@ impl History<'_> {
                     continue;
                 }
                 let passed = all.iter().filter(|run| run.passed).count();
-                let (median, worst) = error_stats(&all).map_or_else(
+                let errors = all
+                    .iter()
+                    .filter_map(|r| Some((r.key.scene.as_str(), r.error?)));
+                let (median, worst) = caster_registry::validation::stats(errors).map_or_else(
                     || ("—".to_owned(), "—".to_owned()),
-                    |(m, w, s)| {
+                    |e| {
                         (
-                            format!("{:.4} %", m * 100.0),
-                            format!("{:.4} % ({s})", w * 100.0),
+                            format!("{:.4} %", e.median_abs * 100.0),
+                            format!("{:.4} % ({})", e.worst_abs * 100.0, e.worst_scene),
                         )
                     },
                 );

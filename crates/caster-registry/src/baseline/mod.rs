@@ -23,9 +23,11 @@ pub use compare::{CHANGES_SHOWN, Change, Comparison, Move, compare, compare_runs
 
 /// How much the magnitude of a scene's relative impulse error may grow
 /// before it is a regression: 1e-4, a hundredth of a percentage point.
-/// Every subject's report is the same bit for bit from run to run
-/// (`tests/tests/determinism.rs`), so any growth is a change of the engine
-/// or of its settings; the threshold only keeps a floating-point
+/// A subject's report is the same bit for bit from run to run (the
+/// judged subject's held by `tests/tests/determinism.rs`; Drake's 258
+/// scene runs were unchanged across four releases, PyBullet's across two:
+/// `docs/history/`), so any growth is a change of the engine or of its
+/// settings; the threshold only keeps a floating-point
 /// reordering (another compiler, another CPU) from being called one. It
 /// is a fiftieth of the tightest per-scene impulse tolerance (0.5 %) and a
 /// tenth of the median target (0.1 %).
