@@ -20,6 +20,7 @@ mod junit;
 mod model_cmd;
 mod model_output;
 mod model_spatial;
+mod report_cmd;
 mod reproduce_cmd;
 mod run_cmd;
 mod run_impacts;
@@ -163,6 +164,8 @@ enum Command {
     Validate(validate_cmd::ValidateArgs),
     /// One measured subject's engine across its releases: each validated, each against the one before.
     History(history_cmd::HistoryArgs),
+    /// Write the report site of a validation run: overview, a page per subject and scene, replays (docs/report.md).
+    Report(report_cmd::ReportArgs),
     /// Write the robot as URDF or MJCF (from Table 1, `--params FILE` or `--scene FILE`).
     Export(export_cmd::ExportArgs),
     /// Run a sweep over the configuration space (`scenes/sweeps/*.toml`), a shard of one, or merge shards.
@@ -196,6 +199,7 @@ where
         Command::Run(r) => run_cmd::run(&r, out),
         Command::Validate(v) => validate_cmd::run(&v, out),
         Command::History(h) => history_cmd::run(&h, out),
+        Command::Report(r) => report_cmd::run(&r, out),
         Command::Sensitivity(s) => sensitivity_cmd::run(&s, out),
         Command::Tune(t) => tune_cmd::run(&t, out),
         Command::Frontier(f) => frontier_cmd::run(&f, out),

@@ -12,9 +12,10 @@ use std::path::PathBuf;
 
 use caster_model::RobotParams;
 use caster_model::crosscheck::{Check, GRID_STEP_DEG, configurations, model_checks_on};
+use caster_registry::trace::Trace;
 use caster_registry::{
     ProfileChoice, SceneReport, Selection, SubjectFilter, ValidationReport, load_scenes,
-    run_subjects, run_subjects_with,
+    run_subjects_with,
 };
 use clap::Args;
 
@@ -146,10 +147,11 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .map(caster_registry::Baseline::read)
         .transpose()
         .map_err(|e| CliError::usage(e.to_string()))?;
-    let report = if args.model_only {
-        None
+    let (report, traces) = if args.model_only {
+        (None, Vec::new())
     } else {
-        Some(caster_registry::validation_report(scene_reports(args)?))
+        let (reports, traces) = scene_reports(args)?;
+        (Some(caster_registry::validation_report(reports)), traces)
     };
     if let Some(r) = &report {
         writeln!(
@@ -164,6 +166,7 @@ pub fn run(args: &ValidateArgs, out: &mut dyn Write) -> Result<(), CliError> {
             write!(out, "{}", crate::validate_summary::screen(r))?;
         }
         write_reports(args, &checks, model_passed, r, out)?;
+        write_traces(args, r, &traces)?;
     }
     let comparison = match (&baseline, &report) {
         (Some(b), Some(r)) => Some(crate::validate_verdict::gate(
@@ -248,7 +251,9 @@ fn refuse_unbuilt_subjects(
     }
 }
 
-fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
+/// Every scene run's report, and its trace (none when recording: the
+/// recordings have every step).
+fn scene_reports(args: &ValidateArgs) -> Result<(Vec<SceneReport>, Vec<Trace>), CliError> {
     let scenes: Vec<_> = load_scenes(&args.dir)
         .map_err(CliError::from_scene)?
         .into_iter()
@@ -272,7 +277,11 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
         profiles: args.settings,
     };
     if !args.rrd {
-        return Ok(run_subjects(&scenes, threads, filter));
+        let bar = progress_bar(filter.run_count(&scenes));
+        let done = || bar.inc(1);
+        let runs = caster_registry::run_subjects_traced(&scenes, threads, filter, &done);
+        bar.finish_and_clear();
+        return Ok(runs);
     }
     create_dir(&args.out)?;
     let failed = std::sync::Mutex::new(Vec::new());
@@ -299,13 +308,29 @@ fn scene_reports(args: &ValidateArgs) -> Result<Vec<SceneReport>, CliError> {
     });
     let failed = failed.into_inner().unwrap_or_default();
     if failed.is_empty() {
-        Ok(reports)
+        Ok((reports, Vec::new()))
     } else {
         Err(CliError::io(format!(
             "recordings failed: {}",
             failed.join("; ")
         )))
     }
+}
+
+/// The progress line on standard error while the scenes run: drawn only
+/// on a terminal (indicatif hides it otherwise, so logs and CI output stay
+/// as they were), a few times a second.
+fn progress_bar(runs: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(runs as u64),
+        indicatif::ProgressDrawTarget::stderr_with_hz(4),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "scene runs {pos}/{len} ({percent} %), elapsed {elapsed}, ETA {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// `report.json`, `report.md` and the optional extra Markdown file.
@@ -343,7 +368,48 @@ fn write_reports(
         json_path.display(),
         md_path.display()
     )?;
+    writeln!(
+        out,
+        "Site: `caster report --from {}` writes it, every subject, scene and replay (docs/report.md)",
+        args.out.display()
+    )?;
     Ok(())
+}
+
+/// `traces.json`: each scene run's time series (`caster_harness::trace`),
+/// in `report.json`'s order, each named by its scene, subject and profile;
+/// the report site plots them. Written only when the run kept them.
+fn write_traces(
+    args: &ValidateArgs,
+    r: &ValidationReport,
+    traces: &[Trace],
+) -> Result<(), CliError> {
+    let path = args.out.join("traces.json");
+    if traces.len() != r.scenes.len() {
+        // A recorded run keeps none: an older file would not belong to it.
+        return match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(CliError::io(format!("{}: {e}", path.display())))
+            }
+            _ => Ok(()),
+        };
+    }
+    let runs: Vec<serde_json::Value> = r
+        .scenes
+        .iter()
+        .zip(traces)
+        .map(|(s, t)| {
+            serde_json::json!({
+                "scene": s.scene,
+                "subject": s.subject,
+                "profile": s.profile.profile,
+                "trace": t,
+            })
+        })
+        .collect();
+    let text = serde_json::to_string(&serde_json::json!({ "runs": runs }))
+        .map_err(|e| CliError::internal(format!("cannot serialize the traces: {e}")))?;
+    write_file(&path, &(text + "\n"))
 }
 
 /// The engines table with a header saying how it was made.

@@ -37,6 +37,7 @@ pub mod consistency;
 pub mod cylinder;
 pub mod episode;
 pub mod error;
+pub mod group;
 pub mod halves;
 pub mod judge;
 mod observer;
@@ -48,6 +49,7 @@ pub mod scene;
 pub mod spatial;
 pub mod summary;
 pub mod table;
+pub mod trace;
 pub mod validation;
 
 pub use caster_subject::{
@@ -60,7 +62,9 @@ pub use report::{
     RestReport, SceneReport, StepRecord, TwoMass, WallGeometry,
 };
 pub use rest::{RestCache, RestMethod, RestSpec, rest_key};
-pub use run::{NoObserver, SceneObserver, run_scene_cached, run_scene_on};
+pub use run::{
+    NoObserver, SceneObserver, run_scene_cached, run_scene_cached_observed, run_scene_on,
+};
 pub use scene::{RestitutionMode, Scene, SceneError, Start, scene_files};
 pub use table::{engines_table, headline_table};
 pub use validation::{

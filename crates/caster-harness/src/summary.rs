@@ -1,48 +1,11 @@
 //! The validation summary: error statistics over groups of scenes (root ×
 //! bounce), the targets on their medians, and the summary's table.
 
-use caster_subject::RootMode;
 use serde::Serialize;
 
+pub use crate::group::Group;
 use crate::report::SceneReport;
-use crate::scene::RestitutionMode;
 use caster_subject::EngineBounce;
-
-/// A group of scenes: root and how the bounce is made (also the groups of
-/// the validation summary, `Summary::of`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Group {
-    /// Held level, plastic or harness bounce: against the exact model.
-    HeldExact,
-    /// Held level, the engine's own bounce.
-    HeldEngine,
-    /// Free root, plastic or harness bounce: against the spatial model.
-    FreeExact,
-    /// Free root, the engine's own bounce.
-    FreeEngine,
-    /// Judged by its residuals (no exact reference): in no group above.
-    Residuals,
-}
-
-impl Group {
-    /// The group of a scene's report.
-    pub(crate) fn of(r: &SceneReport) -> Self {
-        if r.judged_by == crate::report::JudgedBy::Residuals {
-            return Self::Residuals;
-        }
-        let held = r
-            .engine
-            .as_ref()
-            .is_none_or(|e| e.root() == RootMode::HeldLevel);
-        let engine = r.restitution_mode == RestitutionMode::Engine;
-        match (held, engine) {
-            (true, false) => Self::HeldExact,
-            (true, true) => Self::HeldEngine,
-            (false, false) => Self::FreeExact,
-            (false, true) => Self::FreeEngine,
-        }
-    }
-}
 
 /// The target for the median impulse error of the plastic and
 /// harness-mode scenes against the exact model (0.1 %). The worst case is

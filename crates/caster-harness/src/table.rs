@@ -3,9 +3,10 @@
 //! `caster validate --engines-table FILE` (never by hand).
 
 use crate::consistency::{IMPACT_LAWS, ImpactLaw};
+use crate::group::Group;
 use crate::report::SceneReport;
 use crate::scene::RestitutionMode;
-use crate::summary::{ErrorStats, Group, stats};
+use crate::summary::{ErrorStats, stats};
 use caster_subject::EngineBounce;
 use caster_subject::{Profile, SubjectFacts};
 

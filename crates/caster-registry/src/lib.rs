@@ -53,7 +53,7 @@ pub use registry::{
 pub use releases::{RELEASE_ENVIRONMENTS, ReleaseEnvironment};
 pub use run::{
     ProfileChoice, Selection, SubjectFilter, run_scene, run_scene_as, run_scene_observed,
-    run_scenes, run_subjects, run_subjects_with,
+    run_scenes, run_subjects, run_subjects_traced, run_subjects_with,
 };
 
 /// The validation report of scene reports, summarized by the known

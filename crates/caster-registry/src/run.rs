@@ -2,8 +2,10 @@
 //! many scenes on every subject a filter lets through, each subject with
 //! its own rest cache, results in input order whatever the scheduling.
 
+use caster_harness::trace::{Trace, TraceObserver};
 use caster_harness::{
-    NoObserver, RestCache, Scene, SceneObserver, SceneReport, run_scene_cached, run_scene_on,
+    NoObserver, RestCache, Scene, SceneObserver, SceneReport, run_scene_cached,
+    run_scene_cached_observed, run_scene_on,
 };
 use caster_sim::{RapierImpulseJoints, RapierMultibody};
 use caster_sim_f32::RapierUrdfF32;
@@ -200,6 +202,13 @@ struct Job {
 }
 
 impl Selection {
+    /// How many scene runs `scenes` make under this selection (one per
+    /// scene, subject and profile), for a progress line.
+    #[must_use]
+    pub fn run_count(self, scenes: &[(String, Scene)]) -> usize {
+        self.jobs(scenes).len()
+    }
+
     /// The jobs to run, scene-major, subjects in
     /// [`crate::registry::subjects`] order, profiles in
     /// [`ProfileChoice::profiles`] order.
@@ -250,6 +259,69 @@ fn unconfigured(id: &str, scene: &Scene, subject: &str, why: &str) -> SceneRepor
     crate::registry::with_subject(subject, Unconfigured(id, scene, why))
 }
 
+/// Every subject's [`RestCache`], one per subject (shared by its profiles:
+/// their settings are part of its key), and one scene run on a subject
+/// from its cache, observed or not.
+struct Caches {
+    multibody: RestCache<RapierMultibody>,
+    impulse: RestCache<RapierImpulseJoints>,
+    urdf: RestCache<RapierUrdfF32>,
+    #[cfg(feature = "mujoco")]
+    mujoco: RestCache<caster_mujoco::Mujoco>,
+    bullet: RestCache<crate::bullet::Bullet>,
+    dart: RestCache<crate::dart::Dart>,
+    drake: RestCache<crate::drake::Drake>,
+    avian: RestCache<crate::avian::Avian>,
+}
+
+impl Caches {
+    fn new(scenes: usize) -> Self {
+        Self {
+            multibody: RestCache::for_subject(scenes),
+            impulse: RestCache::for_subject(scenes),
+            urdf: RestCache::for_subject(scenes),
+            #[cfg(feature = "mujoco")]
+            mujoco: RestCache::for_subject(scenes),
+            bullet: RestCache::for_subject(scenes),
+            dart: RestCache::for_subject(scenes),
+            drake: RestCache::for_subject(scenes),
+            avian: RestCache::for_subject(scenes),
+        }
+    }
+
+    /// One scene on `subject`, from its cache; `trace` observes it.
+    fn run(
+        &self,
+        id: &str,
+        scene: &Scene,
+        subject: &str,
+        trace: Option<&mut TraceObserver>,
+    ) -> SceneReport {
+        fn on<S: Subject>(
+            id: &str,
+            scene: &Scene,
+            cache: &RestCache<S>,
+            trace: Option<&mut TraceObserver>,
+        ) -> SceneReport {
+            match trace {
+                Some(t) => run_scene_cached_observed(id, scene, cache, t),
+                None => run_scene_cached(id, scene, cache),
+            }
+        }
+        match subject {
+            RapierImpulseJoints::NAME => on(id, scene, &self.impulse, trace),
+            RapierUrdfF32::NAME => on(id, scene, &self.urdf, trace),
+            #[cfg(feature = "mujoco")]
+            caster_mujoco::MUJOCO_NAME => on(id, scene, &self.mujoco, trace),
+            crate::bullet::BULLET_NAME => on(id, scene, &self.bullet, trace),
+            crate::dart::DART_NAME => on(id, scene, &self.dart, trace),
+            crate::drake::DRAKE_NAME => on(id, scene, &self.drake, trace),
+            crate::avian::AVIAN_NAME => on(id, scene, &self.avian, trace),
+            _ => on(id, scene, &self.multibody, trace),
+        }
+    }
+}
+
 /// Run every scene on every subject it selects that `selection` lets
 /// through, each measured subject under each profile it selects, on
 /// `threads` threads: one report per (scene, subject, profile),
@@ -262,31 +334,50 @@ pub fn run_subjects(
     threads: usize,
     selection: impl Into<Selection>,
 ) -> Vec<SceneReport> {
-    let multibody = RestCache::<RapierMultibody>::for_subject(scenes.len());
-    let impulse = RestCache::<RapierImpulseJoints>::for_subject(scenes.len());
-    let urdf = RestCache::<RapierUrdfF32>::for_subject(scenes.len());
-    #[cfg(feature = "mujoco")]
-    let mujoco = RestCache::<caster_mujoco::Mujoco>::for_subject(scenes.len());
-    let bullet = RestCache::<crate::bullet::Bullet>::for_subject(scenes.len());
-    let dart = RestCache::<crate::dart::Dart>::for_subject(scenes.len());
-    let drake = RestCache::<crate::drake::Drake>::for_subject(scenes.len());
-    let avian = RestCache::<crate::avian::Avian>::for_subject(scenes.len());
-    run_subjects_with(
-        scenes,
-        threads,
-        selection,
-        |id, scene, subject| match subject {
-            RapierImpulseJoints::NAME => run_scene_cached(id, scene, &impulse),
-            RapierUrdfF32::NAME => run_scene_cached(id, scene, &urdf),
-            #[cfg(feature = "mujoco")]
-            caster_mujoco::MUJOCO_NAME => run_scene_cached(id, scene, &mujoco),
-            crate::bullet::BULLET_NAME => run_scene_cached(id, scene, &bullet),
-            crate::dart::DART_NAME => run_scene_cached(id, scene, &dart),
-            crate::drake::DRAKE_NAME => run_scene_cached(id, scene, &drake),
-            crate::avian::AVIAN_NAME => run_scene_cached(id, scene, &avian),
-            _ => run_scene_cached(id, scene, &multibody),
-        },
-    )
+    let caches = Caches::new(scenes.len());
+    run_subjects_with(scenes, threads, selection, |id, scene, subject| {
+        caches.run(id, scene, subject, None)
+    })
+}
+
+/// [`run_subjects`], each run's [`Trace`] beside its report (the same
+/// reports, bit for bit: observing changes nothing the run computes),
+/// `done` called as each run ends (a progress line).
+#[must_use]
+pub fn run_subjects_traced(
+    scenes: &[(String, Scene)],
+    threads: usize,
+    selection: impl Into<Selection>,
+    done: &(dyn Fn() + Sync),
+) -> (Vec<SceneReport>, Vec<Trace>) {
+    let caches = Caches::new(scenes.len());
+    let traces = std::sync::Mutex::new(Vec::new());
+    let reports = run_subjects_with(scenes, threads, selection, |id, scene, subject| {
+        let mut observer = TraceObserver::default();
+        let report = caches.run(id, scene, subject, Some(&mut observer));
+        let key = (id.to_owned(), subject, scene.profile.profile);
+        if let Ok(mut t) = traces.lock() {
+            t.push((key, observer.trace()));
+        }
+        done();
+        report
+    });
+    // In the reports' order, whatever the schedule (a run whose profile
+    // could not be applied never stepped: its trace is empty).
+    let mut by_key: std::collections::BTreeMap<_, Trace> = traces
+        .into_inner()
+        .unwrap_or_default()
+        .into_iter()
+        .collect();
+    let out = reports
+        .iter()
+        .map(|r| {
+            by_key
+                .remove(&(r.scene.clone(), r.subject, r.profile.profile))
+                .unwrap_or_default()
+        })
+        .collect();
+    (reports, out)
 }
 
 /// [`run_subjects`] with another way of running one scene on one subject

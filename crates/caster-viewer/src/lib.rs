@@ -42,6 +42,15 @@ use rerun::blueprint::{
 
 /// The application id of every recording.
 pub const APP_ID: &str = "caster-validate";
+
+/// The Rerun SDK's version the recordings are written with (the `rerun`
+/// crate's own, as it reports it): the version a viewer must be to open
+/// them, native (`scripts/install-rerun.sh`) or web
+/// (`scripts/install-rerun-web-viewer.sh`, for the report site).
+#[must_use]
+pub fn sdk_version() -> String {
+    rerun::external::re_build_info::CrateVersion::LOCAL.to_string()
+}
 /// The simulated-time timeline.
 pub const SIM_TIME: &str = "sim_time";
 /// The step sequence.

@@ -92,10 +92,14 @@ impl SceneRecorder {
         let rec = self.rec.stream();
         let p = robot.params();
         let f = |x: f64| x as f32;
+        let (centre, half) = ground_patch(robot.state().position_m, wall);
         rec.log_static(
             "world/ground",
-            &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.005]], [[0.5, 0.5, 0.005]])
-                .with_colors([rerun::Color::from_rgb(90, 90, 90)]),
+            &rerun::Boxes3D::from_centers_and_half_sizes(
+                [[f(centre[0]), f(centre[1]), -0.005]],
+                [[f(half), f(half), 0.005]],
+            )
+            .with_colors([rerun::Color::from_rgb(90, 90, 90)]),
         )?;
         log_wall(rec, "world/wall", wall)?;
         rec.log_static(
@@ -360,6 +364,30 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
     }
 }
 
+/// The ground drawn around the robot and its wall, no larger: the 3D
+/// view frames everything drawn, so a wide ground or wall leaves the
+/// robot (0.2 m across) small in the middle of the view.
+const GROUND_MARGIN_M: f64 = 0.12;
+/// The smallest half-size of the ground patch (m).
+const GROUND_MIN_HALF_M: f64 = 0.25;
+/// The wall's half-width and half-height as drawn (m): a patch of the
+/// plane around the contact, a little higher than the bumper.
+const WALL_DRAWN_HALF_M: [f64; 2] = [0.2, 0.06];
+
+/// The ground patch: centred between the robot and the wall's point,
+/// reaching both with [`GROUND_MARGIN_M`] to spare.
+fn ground_patch(robot_m: [f64; 3], wall: &WallGeometry) -> ([f64; 2], f64) {
+    let centre = [
+        0.5 * (robot_m[0] + wall.point_m[0]),
+        0.5 * (robot_m[1] + wall.point_m[1]),
+    ];
+    let reach = (0.5 * (robot_m[0] - wall.point_m[0]).hypot(robot_m[1] - wall.point_m[1])).max(0.0);
+    (
+        centre,
+        (reach + GROUND_MARGIN_M + 0.15).max(GROUND_MIN_HALF_M),
+    )
+}
+
 /// A wall as a thin box behind its plane, turned to its normal.
 fn log_wall(
     rec: &rerun::RecordingStream,
@@ -375,9 +403,9 @@ fn log_wall(
             [[
                 f(wall.point_m[0] - nx * 0.01),
                 f(wall.point_m[1] - ny * 0.01),
-                0.15,
+                f(WALL_DRAWN_HALF_M[1]),
             ]],
-            [[0.01, 0.4, 0.15]],
+            [[0.01, f(WALL_DRAWN_HALF_M[0]), f(WALL_DRAWN_HALF_M[1])]],
         )
         .with_rotation_axis_angles([rerun::RotationAxisAngle::new(
             [0.0, 0.0, 1.0],

@@ -10,7 +10,7 @@ use caster_viewer::{Recorder, SIM_TIME, STEP, SceneRecorder, Sink, record_scene}
 use rerun::log::{Chunk, LogMsg};
 
 mod common;
-use common::{chunks, decode, recording_names, scalars, texts};
+use common::{chunks, decode, positions, recording_names, scalars, texts};
 
 const SCENE: &str = "description = \"recording test\"\n[approach]\nphi_deg = [45, 45, 45]\nspeed_m_per_s = 1.0\n[wall]\nincidence_deg = 30.0\nrestitution = 0.8\nrestitution_mode = \"harness\"\n[engine]\ndt_s = 0.00025\nstabilization_iterations = 16\nwheel_friction = 1000.0\n";
 /// A wheel the spatial model lifts rises (after the impact) by more than
@@ -101,8 +101,8 @@ fn a_scene_recording_holds_the_robot_the_impulses_and_the_verdict() {
     assert_eq!(
         texts(
             &chunks,
-            "world/contact/impulse_reference",
-            "Arrows3D:labels"
+            "world/contact/impulse_reference/label",
+            "Points3D:labels"
         ),
         vec![format!("reference: the exact model {exact:.4} N·s")]
     );
@@ -160,16 +160,41 @@ fn a_free_root_recording_shows_the_ground_impulses_and_the_lifted_wheel() {
     assert_eq!(
         texts(
             &chunks,
-            "world/contact/impulse_reference",
-            "Arrows3D:labels"
+            "world/contact/impulse_reference/label",
+            "Points3D:labels"
         ),
         vec![format!("reference: the spatial model {reference:.4} N·s")]
     );
     let planar = report.analytic.as_ref().unwrap().impulse_n_s;
     assert_eq!(
-        texts(&chunks, "world/contact/impulse_exact", "Arrows3D:labels"),
+        texts(
+            &chunks,
+            "world/contact/impulse_exact/label",
+            "Points3D:labels"
+        ),
         vec![format!("planar exact model {planar:.4} N·s")]
     );
+    // The two labels are drawn apart (their arrows lie almost on each
+    // other): one above the other by a label's height at the view's
+    // framing, and the three wheels' labels apart around the robot.
+    let at = |path: &str| positions(&chunks, path)[0];
+    let (reference_at, planar_at) = (
+        at("world/contact/impulse_reference/label"),
+        at("world/contact/impulse_exact/label"),
+    );
+    assert!(
+        planar_at[2] - reference_at[2] > 0.03,
+        "{reference_at:?} {planar_at:?}"
+    );
+    let wheels: Vec<[f32; 3]> = (1..=3)
+        .map(|k| at(&format!("world/ground_impulse_spatial/wheel_{k}/label")))
+        .collect();
+    for (i, a) in wheels.iter().enumerate() {
+        for b in &wheels[i + 1..] {
+            let apart = (a[0] - b[0]).hypot(a[1] - b[1]);
+            assert!(apart > 0.2, "wheel labels {apart} m apart: {wheels:?}");
+        }
+    }
     let twist = scalars(&chunks, "plots/twist/wz_reference");
     assert!(
         !twist.is_empty() && twist.iter().all(|w| *w == spatial.impact.twist_after[2]),

@@ -65,6 +65,24 @@ impl ImpactLaw {
         }
     }
 
+    /// The law's field in a report's `residuals` (`report.json`), the
+    /// serialized name of its [`ImpactResiduals`](super::ImpactResiduals)
+    /// field: what a reader of the file (the report site) looks it up by.
+    #[must_use]
+    pub fn report_key(self) -> &'static str {
+        match self {
+            Self::Momentum => "momentum",
+            Self::NoPull => "no_pull",
+            Self::ApproachAfter => "approach_after",
+            Self::Complementarity => "complementarity",
+            Self::Cone => "cone",
+            Self::MaximumDissipation => "maximum_dissipation",
+            Self::Energy => "energy_gain",
+            Self::NewtonRestitution => "newton_restitution",
+            Self::PoissonRestitution => "poisson_restitution",
+        }
+    }
+
     /// Whether `residual` keeps the law: `|residual| ≤` its tolerance (a
     /// NaN does not).
     #[must_use]

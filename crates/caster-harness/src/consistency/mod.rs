@@ -285,3 +285,41 @@ fn vectors(p: &PairImpulse) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>) 
         nalgebra::Vector3::from(p.tangential_on_first_in_world),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{IMPACT_LAWS, ImpactResiduals};
+
+    /// Every law's `report_key` is the field its residual is serialized
+    /// under, read back from the JSON of residuals whose every value is
+    /// distinct: a renamed field or a wrong key fails here, not silently
+    /// in the report site.
+    #[test]
+    fn each_law_is_found_in_the_serialized_residuals_by_its_report_key() {
+        let r = ImpactResiduals {
+            momentum: 1.0,
+            no_pull: 2.0,
+            approach_after: 3.0,
+            complementarity: 4.0,
+            cone: 5.0,
+            maximum_dissipation: Some(6.0),
+            energy_gain: 7.0,
+            newton_restitution: 8.0,
+            poisson_restitution: 9.0,
+            restitution: 10.0,
+            wall_impulse_n_s: 11.0,
+            approach_speed_m_per_s: 12.0,
+        };
+        let json = serde_json::to_value(r).expect("residuals serialize");
+        for (law, value) in r.by_law() {
+            assert_eq!(
+                json.get(law.report_key())
+                    .and_then(serde_json::Value::as_f64),
+                Some(value),
+                "{}",
+                law.name()
+            );
+        }
+        assert_eq!(r.by_law().len(), IMPACT_LAWS.len());
+    }
+}

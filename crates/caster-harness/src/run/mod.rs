@@ -67,6 +67,19 @@ pub fn run_scene_on<S: Subject>(
 /// coming to rest again for every scene that shares a configuration.
 #[must_use]
 pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S>) -> SceneReport {
+    run_scene_cached_observed(id, scene, cache, &mut NoObserver)
+}
+
+/// [`run_scene_cached`], telling `observer` about every step after the
+/// robot is at rest (the settle, shared through the cache, is not
+/// observed).
+#[must_use]
+pub fn run_scene_cached_observed<S: Subject>(
+    id: &str,
+    scene: &Scene,
+    cache: &RestCache<S>,
+    observer: &mut dyn SceneObserver<S>,
+) -> SceneReport {
     let mut report = SceneReport::initial(id, scene, &SubjectFacts::of::<S>(), S::ENGINE_BOUNCE_BY);
     if let Err(over) = Work::of(&scene.run, &scene.engine).check() {
         return report.failed(RunError::OverBudget(over));
@@ -75,7 +88,7 @@ pub fn run_scene_cached<S: Subject>(id: &str, scene: &Scene, cache: &RestCache<S
     match cache.at_rest(&spec) {
         Ok((robot, placed)) => {
             report.rest.placed = placed;
-            Run::new(scene, robot, spec.steps(), &mut NoObserver).finish(report)
+            Run::new(scene, robot, spec.steps(), observer).finish(report)
         }
         Err(why) => report.failed(why),
     }

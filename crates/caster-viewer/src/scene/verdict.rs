@@ -8,6 +8,15 @@ use caster_registry::{DrawnSubject, ReferenceModel, SceneReport};
 use super::{IMPULSE_ARROW_M_PER_N_S, SceneRecorder, contact_in_world};
 use crate::{ViewerError, f32s};
 
+/// The wall-impulse labels' spacing above the contact (m): at the 3D
+/// view's framing of the robot, a label's height on screen is about 1 cm.
+const LABEL_STACK_M: f64 = 0.035;
+/// The lowest label's height above the contact (m), over the wall drawn.
+const LABEL_BASE_M: f64 = 0.04;
+/// How far beyond its wheel, away from the platform's centre, a wheel's
+/// label sits (m).
+const WHEEL_LABEL_OUT_M: f64 = 0.09;
+
 impl SceneRecorder {
     /// Logged at the time of the impact's end (the last step logged).
     pub(super) fn log_verdict<S: DrawnSubject>(
@@ -22,19 +31,32 @@ impl SceneRecorder {
             // reference (a free root, or the engine's own bounce).
             let c = contact_in_world(robot, &robot.state(), wall);
             let [nx, ny] = wall.normal_in_world;
-            let arrow = |impulse_n_s: f64, lift: f64, rgb: (u8, u8, u8), label: String| {
+            // The arrows lie almost on each other (their impulses differ by
+            // a few per cent): each label is a point of its own, stacked
+            // above the contact ([`LABEL_STACK_M`]), so the labels never
+            // overlap however close the arrows are.
+            let arrow = |impulse_n_s: f64, slot: usize, rgb: (u8, u8, u8), label: String| {
                 let len = impulse_n_s * IMPULSE_ARROW_M_PER_N_S;
-                rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
-                    .with_origins([f32s([c[0], c[1], c[2] + lift])])
-                    .with_colors([rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2)])
-                    .with_labels([label])
+                let colour = rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2);
+                let lift = LABEL_STACK_M * (slot as f64 + 1.0);
+                let arrow = rerun::Arrows3D::from_vectors([f32s([nx * len, ny * len, 0.0])])
+                    .with_origins([f32s([c[0], c[1], c[2] + 0.01 * (slot as f64 + 1.0)])])
+                    .with_colors([colour]);
+                let tag = rerun::Points3D::new([f32s([
+                    c[0] + nx * len,
+                    c[1] + ny * len,
+                    c[2] + LABEL_BASE_M + lift,
+                ])])
+                .with_radii([0.004])
+                .with_colors([colour])
+                .with_labels([label]);
+                (arrow, tag)
             };
             if let Some(j) = &r.reference {
                 let label = format!("reference: {} {:.4} N·s", j.impulse_model, j.impulse_n_s);
-                rec.log_static(
-                    "world/contact/impulse_reference",
-                    &arrow(j.impulse_n_s, 0.01, (60, 200, 90), label),
-                )?;
+                let (a, tag) = arrow(j.impulse_n_s, 0, (60, 200, 90), label);
+                rec.log_static("world/contact/impulse_reference", &a)?;
+                rec.log_static("world/contact/impulse_reference/label", &tag)?;
                 rec.log_static(
                     "plots/wall_impulse/reference",
                     &rerun::Scalars::single(j.impulse_n_s),
@@ -46,10 +68,9 @@ impl SceneRecorder {
                 .is_some_and(|j| j.impulse_model == ReferenceModel::Exact);
             if let (Some(exact), false) = (&r.analytic, planar_is_reference) {
                 let label = format!("planar exact model {:.4} N·s", exact.impulse_n_s);
-                rec.log_static(
-                    "world/contact/impulse_exact",
-                    &arrow(exact.impulse_n_s, 0.02, (150, 150, 150), label),
-                )?;
+                let (a, tag) = arrow(exact.impulse_n_s, 1, (150, 150, 150), label);
+                rec.log_static("world/contact/impulse_exact", &a)?;
+                rec.log_static("world/contact/impulse_exact/label", &tag)?;
             }
             if let Some(exact) = &r.analytic {
                 rec.log_static(
@@ -186,20 +207,46 @@ impl SceneRecorder {
             "plots/wall_impulse/spatial",
             &rerun::Scalars::single(i.wall_impulse_n_s),
         )?;
-        let (_, _, wheels) = robot.body_poses();
+        let (platform, _, wheels) = robot.body_poses();
         // Body frame at impact to world: the platform is level then.
         let heading = robot.state().heading_rad;
+        let green = rerun::Color::from_rgb(60, 200, 90);
         for (k, (w, pose)) in i.wheels.iter().zip(wheels).enumerate() {
             let [tx, ty] = caster_model::planar::rotate(heading, w.tangential_n_s);
             let p = [tx, ty, w.normal_n_s];
             let len = IMPULSE_ARROW_M_PER_N_S;
             let fate = w.fate();
+            let at = [pose.translation.x, pose.translation.y];
+            let path = format!("world/ground_impulse_spatial/wheel_{}", k + 1);
             self.rec.stream().log_static(
-                format!("world/ground_impulse_spatial/wheel_{}", k + 1),
+                path.as_str(),
                 &rerun::Arrows3D::from_vectors([f32s([p[0] * len, p[1] * len, p[2] * len])])
-                    .with_origins([f32s([pose.translation.x, pose.translation.y, 0.0])])
-                    .with_colors([rerun::Color::from_rgb(60, 200, 90)])
-                    .with_labels([format!("wheel {}: {fate}, {:.4} N·s", k + 1, w.normal_n_s)]),
+                    .with_origins([f32s([at[0], at[1], 0.0])])
+                    .with_colors([green]),
+            )?;
+            // Each wheel's label outside the platform, along the line
+            // from its centre through the wheel: the three are 120° apart
+            // around the robot, never on each other.
+            let out = [
+                at[0] - platform.translation.x,
+                at[1] - platform.translation.y,
+            ];
+            let norm = out[0].hypot(out[1]).max(1e-9);
+            let reach = WHEEL_LABEL_OUT_M / norm;
+            self.rec.stream().log_static(
+                format!("{path}/label"),
+                &rerun::Points3D::new([f32s([
+                    at[0] + out[0] * reach,
+                    at[1] + out[1] * reach,
+                    0.01,
+                ])])
+                .with_radii([0.003])
+                .with_colors([green])
+                .with_labels([format!(
+                    "wheel {}: {fate}, {:.4} N·s",
+                    k + 1,
+                    w.normal_n_s
+                )]),
             )?;
         }
         let fates: Vec<String> = i

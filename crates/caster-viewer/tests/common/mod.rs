@@ -68,3 +68,16 @@ pub fn texts(chunks: &[Chunk], path: &str, component: &'static str) -> Vec<Strin
         })
         .collect()
 }
+
+/// The positions of the points at entity `path` (`Points3D:positions`).
+pub fn positions(chunks: &[Chunk], path: &str) -> Vec<[f32; 3]> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == format!("/{path}"))
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Position3D>("Points3D:positions".into())
+                .flat_map(|p| p.iter().map(|x| [x.x(), x.y(), x.z()]).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
