@@ -18,7 +18,7 @@ td.ok { background: #d6f0d2; } td.part { background: #fbeec2; } td.bad { backgro
 .pass { color: #1c7a2a; font-weight: 600; } .fail { color: #b3261e; font-weight: 600; }
 a.num { color: inherit; text-decoration: none; border-bottom: 1px dotted #7a8793; font-variant-numeric: tabular-nums; }
 .muted { color: #66707a; } .empty { color: #66707a; font-style: italic; }
-figure { display: inline-block; vertical-align: top; width: 48%; margin: 0.6em 1% 0.6em 0; } figure img { max-width: 100%; background: white; border: 1px solid #d9d9d4; }
+figure { display: inline-block; vertical-align: top; width: 48%; margin: 0.6em 1% 0.6em 0; } figure img, figure svg { max-width: 100%; height: auto; background: white; border: 1px solid #d9d9d4; }
 .legend span { padding: 0.1em 0.5em; margin-right: 0.6em; }
 .replay-view { width: 100%; height: 640px; border: 1px solid #d9d9d4; }
 pre { background: #f1f1ed; padding: 0.8em; overflow-x: auto; font-size: 0.88em; }

@@ -21,6 +21,51 @@ pub struct Docs {
     pub histories: Vec<String>,
     /// The Markdown pages shown as text (`docs/<stem>.md`), sorted.
     pub pages: Vec<String>,
+    /// The frontier's rows (`docs/frontier.md`, as `caster frontier`
+    /// writes its table).
+    pub frontier: Vec<FrontierRow>,
+}
+
+/// One row of the frontier: a subject at one time step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontierRow {
+    /// The subject.
+    pub subject: String,
+    /// The time step (s).
+    pub dt_s: f64,
+    /// Median |impulse error| (%).
+    pub median_pct: f64,
+    /// Worst |impulse error| (%).
+    pub worst_pct: f64,
+    /// Cost per scene from rest (µs).
+    pub per_scene_us: f64,
+}
+
+/// The rows of the frontier's table: `| subject | dt (s) | passed |
+/// median (%) | worst (%) | worst twist (%) | no error | per scene (µs) |
+/// coming to rest (ms) |`; a row that does not read is left out.
+fn frontier_rows(md: &str) -> Vec<FrontierRow> {
+    md.lines()
+        .filter_map(|line| {
+            let cells: Vec<&str> = line
+                .trim()
+                .trim_matches('|')
+                .split('|')
+                .map(str::trim)
+                .collect();
+            if cells.len() != 9 {
+                return None;
+            }
+            let n = |k: usize| cells[k].parse::<f64>().ok();
+            Some(FrontierRow {
+                subject: cells[0].to_owned(),
+                dt_s: n(1)?,
+                median_pct: n(3)?,
+                worst_pct: n(4)?,
+                per_scene_us: n(7)?,
+            })
+        })
+        .collect()
 }
 
 impl Docs {
@@ -131,6 +176,9 @@ pub fn gather(docs: &Path, out: &Path) -> Result<Docs, ReportError> {
         )?;
         found.upstream.push((name, title));
     }
+    if let Ok(md) = std::fs::read_to_string(docs.join("frontier.md")) {
+        found.frontier = frontier_rows(&md);
+    }
     for f in files(docs, "md")? {
         let text = std::fs::read_to_string(&f).map_err(io(&f))?;
         let name = stem(&f);
@@ -195,4 +243,23 @@ pub fn figures_page(docs: &Docs) -> String {
         }
     }
     page.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_frontier_table_reads_row_by_row() {
+        let md = "| subject | dt (s) | passed | median impulse error (%) | worst impulse error (%) | worst twist error (%) | no error (scenes) | per scene from rest (µs) | coming to rest (ms) |\n\
+                  |---|---|---|---|---|---|---|---|---|\n\
+                  | dart | 0.0005 | 10/12 | 0.046 | 0.442 | 1.159 | 0 | 7529 | 236.4 |\n- a note\n";
+        let rows = frontier_rows(md);
+        assert_eq!(rows.len(), 1, "the heading and the rule are not rows");
+        assert_eq!(rows[0].subject, "dart");
+        assert_eq!(
+            (rows[0].dt_s, rows[0].worst_pct, rows[0].per_scene_us),
+            (0.0005, 0.442, 7529.0)
+        );
+    }
 }

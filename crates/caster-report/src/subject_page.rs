@@ -2,7 +2,9 @@
 //! profile's options and its runs group by group, its findings for the
 //! engine's developers, its history across releases and the frontier.
 
-use crate::docs::Docs;
+use caster_plot::{Plot, Series};
+
+use crate::docs::{Docs, FrontierRow};
 use crate::html::{Page, RUN_HEADINGS, Table, esc, file_name, run_cells};
 use crate::overview::Column;
 use crate::read::Run;
@@ -34,13 +36,62 @@ pub fn subject_page(columns: &[&Column<'_>], docs: &Docs) -> String {
     }
     findings(&mut page, name, docs);
     history(&mut page, name, docs);
+    frontier(&mut page, name, docs);
+    page.finish()
+}
+
+/// The subject's own frontier curve (its rows of `docs/frontier.md`:
+/// median and worst error against the time step), beside every
+/// subject's figure.
+fn frontier(page: &mut Page, subject: &str, docs: &Docs) {
+    let rows: Vec<&FrontierRow> = docs
+        .frontier
+        .iter()
+        .filter(|r| r.subject == subject)
+        .collect();
+    if rows.is_empty() && !docs.has_figure("frontier.svg") {
+        return;
+    }
+    page.push("<h2>Speed against accuracy</h2>\n");
+    if !rows.is_empty() {
+        let series = |name: &str, color: &'static str, f: fn(&FrontierRow) -> f64| Series {
+            name: name.to_owned(),
+            points: rows.iter().map(|r| (r.dt_s * 1e6, f(r))).collect(),
+            color,
+            markers: false,
+        };
+        let plot = Plot {
+            title: format!("{subject}: impulse error against the time step"),
+            x_label: "dt (µs)".to_owned(),
+            y_label: "|impulse error| (%)".to_owned(),
+            series: vec![
+                series("median", "#1f77b4", |r| r.median_pct),
+                series("worst", "#d62728", |r| r.worst_pct),
+            ],
+            equal_aspect: false,
+        };
+        let costs: Vec<String> = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{:.0} µs a scene at dt = {} µs",
+                    r.per_scene_us,
+                    r.dt_s * 1e6
+                )
+            })
+            .collect();
+        page.push(&format!(
+            "<figure>{}<figcaption>Figs. 8–11 at five time steps (docs/frontier.md): {}.</figcaption></figure>\n",
+            plot.to_svg(),
+            esc(&costs.join("; "))
+        ));
+    }
     if docs.has_figure("frontier.svg") {
         page.push(
-            "<h2>Speed against accuracy</h2>\n<figure><img src=\"../figures/frontier.svg\" alt=\"the frontier: error against cost, every subject\">\
-             <figcaption>The frontier of every subject (docs/frontier.md): error against measured cost at several time steps.</figcaption></figure>\n",
+            "<figure><img src=\"../figures/frontier.svg\" alt=\"the frontier: error against cost, every subject\">\
+             <figcaption>Every subject's frontier: error against measured cost at several time steps.</figcaption></figure>\n",
         );
     }
-    page.finish()
 }
 
 fn profile_section(page: &mut Page, c: &Column<'_>) {
