@@ -1,16 +1,17 @@
 //! A scene run's time series, kept small: the wall impulse summed since
 //! the robot was set rolling and the platform's twist, from a little
-//! before the first contact to the end of the run, at most
+//! before the first contact to the end of the run, about
 //! [`TRACE_POINTS`] points (`caster validate` writes them to
 //! `traces.json`; the report site plots them scene by scene).
 
 use caster_subject::Subject;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::observer::SceneObserver;
 use crate::report::{Phase, StepRecord};
 
-/// The most points a trace keeps.
+/// The points a trace is thinned to (one more when the last step falls
+/// between two kept ones: it is always kept).
 pub const TRACE_POINTS: usize = 160;
 /// Steps kept before the first step with a wall impulse, so the approach
 /// shows (s).
@@ -18,7 +19,7 @@ pub const TRACE_LEAD_S: f64 = 0.01;
 
 /// One run's time series, every component as `f32` (the plots need four
 /// digits; the file stays a tenth of `report.json`).
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Trace {
     /// Simulated time (s).
     pub time_s: Vec<f32>,
@@ -54,10 +55,20 @@ impl<S: Subject> SceneObserver<S> for TraceObserver {
     }
 }
 
+impl Trace {
+    /// Whether its three series have one length (a trace read from a file
+    /// may not).
+    #[must_use]
+    pub fn is_consistent(&self) -> bool {
+        self.wall_impulse_n_s.len() == self.time_s.len()
+            && self.twist_in_body.len() == self.time_s.len()
+    }
+}
+
 impl TraceObserver {
     /// The trace: from [`TRACE_LEAD_S`] before the first contact (or the
-    /// start) to the last step, evenly thinned to [`TRACE_POINTS`] with
-    /// the last step always kept.
+    /// start) to the last step, evenly thinned to [`TRACE_POINTS`] (one
+    /// more to keep the last step).
     #[must_use]
     pub fn trace(&self) -> Trace {
         let n = self.time_s.len();

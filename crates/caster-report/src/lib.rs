@@ -168,6 +168,97 @@ fn write(out: &Path, rel: &str, text: &str, pages: &mut usize) -> Result<(), Rep
     Ok(())
 }
 
+/// The site's own style and scripts, the data the field page reads, and
+/// the field page.
+fn write_static(out: &Path, report: &Report, pages: &mut usize) -> Result<(), ReportError> {
+    write(out, "assets/site.css", assets::SITE_CSS, pages)?;
+    write(out, "assets/site.js", assets::SITE_JS, pages)?;
+    let field_js = assets::FIELD_JS.replace("__CHUNK__", &data::RUNS_PER_FILE.to_string());
+    write(out, "assets/field.js", &field_js, pages)?;
+    write(out, "assets/replay.js", assets::REPLAY_JS, pages)?;
+    data::write_data(&report.raw_runs, out)?;
+    write(out, "field.html", &data::field_page(), pages)
+}
+
+/// A page per subject (its columns are adjacent); how many.
+fn write_subject_pages(
+    out: &Path,
+    columns: &[overview::Column<'_>],
+    docs: &docs::Docs,
+    pages: &mut usize,
+) -> Result<usize, ReportError> {
+    let mut subjects: Vec<&str> = columns.iter().map(|c| c.facts.name.as_str()).collect();
+    subjects.dedup();
+    for name in &subjects {
+        let mine: Vec<&overview::Column<'_>> =
+            columns.iter().filter(|c| c.facts.name == *name).collect();
+        let page = subject_page::subject_page(&mine, docs);
+        let rel = format!("subjects/{}.html", html::file_name(name));
+        write(out, &rel, &page, pages)?;
+    }
+    Ok(subjects.len())
+}
+
+/// One scene's plots against time, written beside its page; their names.
+fn write_scene_plots(
+    out: &Path,
+    s: &scene_page::SceneRuns<'_>,
+    traces: &[caster_harness::trace::Trace],
+    pages: &mut usize,
+) -> Result<Vec<String>, ReportError> {
+    let named: Vec<(String, &Run)> = s
+        .runs
+        .iter()
+        .map(|(title, _, run)| (title.clone(), *run))
+        .collect();
+    let mut plots = Vec::new();
+    for (k, svg) in traces::scene_plots(&named, traces).iter().enumerate() {
+        let name = format!("{}.{}.svg", html::file_name(s.scene), traces::PLOT_NAMES[k]);
+        write(out, &format!("scenes/{name}"), svg, pages)?;
+        plots.push(name);
+    }
+    Ok(plots)
+}
+
+/// A page per scene, with its plots and replays, and the list of scenes;
+/// how many replays.
+fn write_scene_pages(
+    input: &SiteInput,
+    report: &Report,
+    columns: &[overview::Column<'_>],
+    viewer: bool,
+    pages: &mut usize,
+) -> Result<usize, ReportError> {
+    let out = &input.out;
+    let reportdir = input.report.parent().unwrap_or(Path::new("."));
+    let ids = report.scenes();
+    let scenes: Vec<scene_page::SceneRuns<'_>> = ids
+        .iter()
+        .map(|id| scene_page::SceneRuns::of(id, columns))
+        .collect();
+    let traces = traces::read_traces(&reportdir.join("traces.json"), report)?;
+    let mut replays = 0;
+    for s in &scenes {
+        let plots = match &traces {
+            Some(traces) => write_scene_plots(out, s, traces, pages)?,
+            None => Vec::new(),
+        };
+        let mut labels = Vec::new();
+        for (_, judged, run) in &s.runs {
+            let label = run.label(*judged);
+            if replay::write_replay(reportdir, &label, out)? {
+                labels.push(label);
+            }
+        }
+        replays += labels.len();
+        let page = scene_page::scene_page(s, &plots, &labels, viewer);
+        let rel = format!("scenes/{}.html", html::file_name(s.scene));
+        write(out, &rel, &page, pages)?;
+    }
+    write(out, "scenes.html", &scene_page::scenes_page(&scenes), pages)?;
+    Ok(replays)
+}
+
 /// Write the site.
 ///
 /// # Errors
@@ -179,13 +270,7 @@ pub fn write_site(input: &SiteInput) -> Result<SiteSummary, ReportError> {
     let out = &input.out;
     prepare(out)?;
     let mut pages = 0;
-    write(out, "assets/site.css", assets::SITE_CSS, &mut pages)?;
-    write(out, "assets/site.js", assets::SITE_JS, &mut pages)?;
-    let field_js = assets::FIELD_JS.replace("__CHUNK__", &data::RUNS_PER_FILE.to_string());
-    write(out, "assets/field.js", &field_js, &mut pages)?;
-    write(out, "assets/replay.js", assets::REPLAY_JS, &mut pages)?;
-    data::write_data(&report.raw_runs, out)?;
-    write(out, "field.html", &data::field_page(), &mut pages)?;
+    write_static(out, &report, &mut pages)?;
     let docs = docs::gather(&input.docs, out)?;
     pages += docs.histories.len() + docs.upstream.len() + docs.pages.len();
     write(out, "figures.html", &docs::figures_page(&docs), &mut pages)?;
@@ -197,80 +282,17 @@ pub fn write_site(input: &SiteInput) -> Result<SiteSummary, ReportError> {
         None => false,
     };
     let columns = overview::columns(&report, &input.known);
-    write(
-        out,
-        "index.html",
-        &overview::index_page(&report, &columns),
-        &mut pages,
-    )?;
-    write(
-        out,
-        "subjects.html",
-        &overview::subjects_page(&columns),
-        &mut pages,
-    )?;
-    let mut subjects: Vec<&str> = columns.iter().map(|c| c.facts.name.as_str()).collect();
-    subjects.dedup();
-    for name in &subjects {
-        let mine: Vec<&overview::Column<'_>> =
-            columns.iter().filter(|c| c.facts.name == *name).collect();
-        let page = subject_page::subject_page(&mine, &docs);
-        write(
-            out,
-            &format!("subjects/{}.html", html::file_name(name)),
-            &page,
-            &mut pages,
-        )?;
-    }
-    let reportdir = input.report.parent().unwrap_or(Path::new("."));
-    let ids = report.scenes();
-    let scenes: Vec<scene_page::SceneRuns<'_>> = ids
-        .iter()
-        .map(|id| scene_page::SceneRuns::of(id, &columns))
-        .collect();
-    let traces = traces::read_traces(&reportdir.join("traces.json"), &report)?;
-    let mut replays = 0;
-    for s in &scenes {
-        let mut plots = Vec::new();
-        if let Some(traces) = &traces {
-            let named: Vec<(String, &Run)> = s
-                .runs
-                .iter()
-                .map(|(title, _, run)| (title.clone(), *run))
-                .collect();
-            for (k, svg) in traces::scene_plots(&named, traces).iter().enumerate() {
-                let name = format!("{}.{}.svg", html::file_name(s.scene), traces::PLOT_NAMES[k]);
-                write(out, &format!("scenes/{name}"), svg, &mut pages)?;
-                plots.push(name);
-            }
-        }
-        let mut labels = Vec::new();
-        for (_, judged, run) in &s.runs {
-            let label = run.label(*judged);
-            if replay::write_replay(reportdir, &label, out)? {
-                labels.push(label);
-            }
-        }
-        replays += labels.len();
-        let page = scene_page::scene_page(s, &plots, &labels, viewer);
-        write(
-            out,
-            &format!("scenes/{}.html", html::file_name(s.scene)),
-            &page,
-            &mut pages,
-        )?;
-    }
-    write(
-        out,
-        "scenes.html",
-        &scene_page::scenes_page(&scenes),
-        &mut pages,
-    )?;
+    let index = overview::index_page(&report, &columns);
+    write(out, "index.html", &index, &mut pages)?;
+    let list = overview::subjects_page(&columns);
+    write(out, "subjects.html", &list, &mut pages)?;
+    let subjects = write_subject_pages(out, &columns, &docs, &mut pages)?;
+    let replays = write_scene_pages(input, &report, &columns, viewer, &mut pages)?;
     Ok(SiteSummary {
         index: out.join("index.html"),
         pages,
-        scenes: scenes.len(),
-        subjects: subjects.len(),
+        scenes: report.scenes().len(),
+        subjects,
         replays,
         viewer,
     })

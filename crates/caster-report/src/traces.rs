@@ -5,22 +5,12 @@
 
 use std::path::Path;
 
+use caster_harness::trace::Trace;
 use caster_plot::{Plot, Series};
 use serde_json::Value;
 
 use crate::ReportError;
 use crate::read::{Report, Run};
-
-/// One run's series, as read.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Trace {
-    /// Simulated time (s).
-    pub time_s: Vec<f64>,
-    /// The wall impulse summed (N·s).
-    pub wall_impulse_n_s: Vec<f64>,
-    /// The twist at C, body frame.
-    pub twist_in_body: Vec<[f64; 3]>,
-}
 
 /// The traces of `report`'s runs, index for index, from `traces.json`
 /// beside it; `None` when there is no such file (a recorded run keeps
@@ -62,41 +52,18 @@ pub fn read_traces(path: &Path, report: &Report) -> Result<Option<Vec<Trace>>, R
                     "the scene, subject and profile of report.json's scene run at the same index",
                 ));
             }
-            trace(v.get("trace")).ok_or_else(|| {
-                field(
-                    format!("runs[{i}].trace"),
-                    "time_s, wall_impulse_n_s and twist_in_body, of one length",
-                )
-            })
+            v.get("trace")
+                .and_then(|t| serde_json::from_value::<Trace>(t.clone()).ok())
+                .filter(Trace::is_consistent)
+                .ok_or_else(|| {
+                    field(
+                        format!("runs[{i}].trace"),
+                        "time_s, wall_impulse_n_s and twist_in_body, of one length",
+                    )
+                })
         })
         .collect::<Result<Vec<_>, _>>()
         .map(Some)
-}
-
-fn numbers(v: Option<&Value>) -> Option<Vec<f64>> {
-    v?.as_array()?.iter().map(Value::as_f64).collect()
-}
-
-fn trace(v: Option<&Value>) -> Option<Trace> {
-    let v = v?;
-    let time_s = numbers(v.get("time_s"))?;
-    let wall_impulse_n_s = numbers(v.get("wall_impulse_n_s"))?;
-    let twist_in_body: Vec<[f64; 3]> = v
-        .get("twist_in_body")?
-        .as_array()?
-        .iter()
-        .map(|t| {
-            let t = numbers(Some(t))?;
-            (t.len() == 3).then(|| [t[0], t[1], t[2]])
-        })
-        .collect::<Option<_>>()?;
-    (wall_impulse_n_s.len() == time_s.len() && twist_in_body.len() == time_s.len()).then_some(
-        Trace {
-            time_s,
-            wall_impulse_n_s,
-            twist_in_body,
-        },
-    )
 }
 
 /// Line colours, one per run of a scene, in the overview's column order.
@@ -116,12 +83,14 @@ pub const PLOT_NAMES: [&str; 3] = ["wall-impulse", "speed", "turn-rate"];
 pub fn scene_plots(runs: &[(String, &Run)], traces: &[Trace]) -> Vec<String> {
     let quantities: [Quantity; 3] = [
         ("Wall impulse, summed", "J (N·s)", |t, k| {
-            t.wall_impulse_n_s[k]
+            f64::from(t.wall_impulse_n_s[k])
         }),
         ("Speed of C", "|v_C| (m/s)", |t, k| {
-            t.twist_in_body[k][0].hypot(t.twist_in_body[k][1])
+            f64::from(t.twist_in_body[k][0].hypot(t.twist_in_body[k][1]))
         }),
-        ("Turn rate", "ω (rad/s)", |t, k| t.twist_in_body[k][2]),
+        ("Turn rate", "ω (rad/s)", |t, k| {
+            f64::from(t.twist_in_body[k][2])
+        }),
     ];
     quantities
         .iter()
@@ -134,7 +103,7 @@ pub fn scene_plots(runs: &[(String, &Run)], traces: &[Trace]) -> Vec<String> {
                     (!t.time_s.is_empty()).then(|| Series {
                         name: name.clone(),
                         points: (0..t.time_s.len())
-                            .map(|k| (t.time_s[k] * 1e3, value(t, k)))
+                            .map(|k| (f64::from(t.time_s[k]) * 1e3, value(t, k)))
                             .collect(),
                         color: COLOURS[n % COLOURS.len()],
                         markers: false,

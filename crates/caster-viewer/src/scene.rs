@@ -368,6 +368,9 @@ impl<S: DrawnSubject> SceneObserver<S> for SceneRecorder {
 /// view frames everything drawn, so a wide ground or wall leaves the
 /// robot (0.2 m across) small in the middle of the view.
 const GROUND_MARGIN_M: f64 = 0.12;
+/// How far the robot reaches from C on the ground (m): the wheels' and
+/// the bumper's reach beyond the 0.1 m platform, rounded up.
+const ROBOT_REACH_M: f64 = 0.15;
 /// The smallest half-size of the ground patch (m).
 const GROUND_MIN_HALF_M: f64 = 0.25;
 /// The wall's half-width and half-height as drawn (m): a patch of the
@@ -375,7 +378,8 @@ const GROUND_MIN_HALF_M: f64 = 0.25;
 const WALL_DRAWN_HALF_M: [f64; 2] = [0.2, 0.06];
 
 /// The ground patch: centred between the robot and the wall's point,
-/// reaching both with [`GROUND_MARGIN_M`] to spare.
+/// reaching both, the robot's [`ROBOT_REACH_M`] included, with
+/// [`GROUND_MARGIN_M`] to spare.
 fn ground_patch(robot_m: [f64; 3], wall: &WallGeometry) -> ([f64; 2], f64) {
     let centre = [
         0.5 * (robot_m[0] + wall.point_m[0]),
@@ -384,7 +388,7 @@ fn ground_patch(robot_m: [f64; 3], wall: &WallGeometry) -> ([f64; 2], f64) {
     let reach = (0.5 * (robot_m[0] - wall.point_m[0]).hypot(robot_m[1] - wall.point_m[1])).max(0.0);
     (
         centre,
-        (reach + GROUND_MARGIN_M + 0.15).max(GROUND_MIN_HALF_M),
+        (reach + ROBOT_REACH_M + GROUND_MARGIN_M).max(GROUND_MIN_HALF_M),
     )
 }
 
