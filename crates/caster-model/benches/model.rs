@@ -1,7 +1,9 @@
 //! Cost of the analytic model's hot quantities (release): the operational
 //! inertia and one wall impulse, for the paper's closed form and for the
 //! independent Lagrangian model, plus the orthogonal complement, and the
-//! spatial impact (model, rolling held, Coulomb).
+//! spatial impact (model, rolling held, Coulomb), and both laws over the
+//! Coulomb survey's random impacts from rolling, with the median and worst
+//! impact printed.
 //!
 //! `cargo bench -p caster-model --bench model`
 
@@ -13,6 +15,9 @@ use caster_model::operational::operational_inertia;
 use caster_model::{ChainPower, RobotParams, WallContact, WheelDynamics, impulse, operational};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3};
+
+#[path = "../support/random_hits.rs"]
+mod random_hits;
 
 fn bench(c: &mut Criterion) {
     let params = RobotParams::default();
@@ -193,5 +198,61 @@ fn onset(
     }
 }
 
-criterion_group!(benches, bench);
+/// How many of the survey's random impacts the benchmark solves.
+const RANDOM_IMPACTS: usize = 64;
+
+/// Runs of each impact whose fastest is its time in the printed summary.
+const SUMMARY_RUNS: usize = 5;
+
+/// The survey's first random impacts from rolling (those not refused),
+/// under rolling held and under Coulomb's law at each hit's μ: criterion
+/// times all of them per iteration, and a summary prints each law's median
+/// and worst impact (the fastest of a few runs each), in one run.
+fn random_impacts(c: &mut Criterion) {
+    use caster_model::spatial::FrictionLaw;
+    use random_hits::{Stream, draw, solve};
+    let mut rng = Stream(2026);
+    let hits: Vec<_> = std::iter::repeat_with(|| draw(&mut rng))
+        .filter(|hit| solve(hit, None).is_ok())
+        .take(RANDOM_IMPACTS)
+        .collect();
+    let laws = [
+        ("rolling_held", Some(FrictionLaw::RollingHeld)),
+        ("coulomb", None),
+    ];
+    for (name, law) in laws {
+        let mut each: Vec<f64> = hits
+            .iter()
+            .map(|hit| {
+                (0..SUMMARY_RUNS)
+                    .map(|_| {
+                        let start = std::time::Instant::now();
+                        let _ = black_box(solve(black_box(hit), law));
+                        start.elapsed().as_secs_f64()
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        each.sort_by(f64::total_cmp);
+        println!(
+            "random_impacts/{name}: {} impacts from rolling, median {:.1} µs, worst {:.1} µs",
+            each.len(),
+            each[each.len() / 2] * 1e6,
+            each[each.len() - 1] * 1e6
+        );
+    }
+    let mut g = c.benchmark_group("random_impacts");
+    for (name, law) in laws {
+        g.bench_function(format!("{name}_all_{RANDOM_IMPACTS}"), |b| {
+            b.iter(|| {
+                for hit in &hits {
+                    let _ = black_box(solve(black_box(hit), law));
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, random_impacts);
 criterion_main!(benches);

@@ -19,32 +19,12 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use caster_model::spatial::{
-    self, FrictionLaw, RESIDUAL_TOLERANCE, Root, SpatialError, SpatialGeometry, SpatialModel,
-    SpatialWallContact,
-};
-use caster_model::{ModelError, RobotParams, WallContact};
-use nalgebra::{Vector2, Vector3};
+use caster_model::ModelError;
+use caster_model::spatial::{RESIDUAL_TOLERANCE, SpatialError};
 
-/// The wall contact's distance from `C` along the normal (m).
-const BUMPER_REACH_M: f64 = 0.3;
-
-/// A deterministic stream in `[0, 1)`.
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn between(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+#[path = "../support/random_hits.rs"]
+mod random_hits;
+use random_hits::{Stream, draw, solve};
 
 /// FNV-1a over bytes: a digest of the solved impacts' debug text (which
 /// prints every float shortest round-trip, so equal text is equal bits),
@@ -65,72 +45,6 @@ impl Fnv1a {
     }
 }
 
-/// One random hit from rolling.
-#[derive(Debug, Clone, Copy)]
-struct Hit {
-    phi: [f64; 3],
-    travel: f64,
-    yaw_rate: f64,
-    incidence: f64,
-    offset: f64,
-    bumper: f64,
-    mu: f64,
-    e: f64,
-}
-
-fn draw(rng: &mut Stream) -> Hit {
-    let tau = std::f64::consts::TAU;
-    Hit {
-        phi: [0, 1, 2].map(|_| rng.between(0.0, tau)),
-        travel: rng.between(0.0, tau),
-        yaw_rate: rng.between(-1.0, 1.0),
-        incidence: rng.between(-1.2, 1.2),
-        offset: rng.between(-0.1, 0.1),
-        bumper: rng.between(0.02, 0.12),
-        mu: rng.between(0.05, 2.0),
-        e: rng.next(),
-    }
-}
-
-/// The impact of `hit` under Coulomb's law.
-fn solve(hit: &Hit) -> Result<spatial::SpatialImpact, SpatialError> {
-    let Hit {
-        phi,
-        travel,
-        yaw_rate,
-        incidence,
-        offset,
-        bumper,
-        mu,
-        e,
-    } = *hit;
-    let params = RobotParams {
-        bumper_height_m: Some(bumper),
-        ..RobotParams::default()
-    };
-    let model = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi)?;
-    let (s, c) = travel.sin_cos();
-    let nu = model.rolling_velocity(&Vector3::new(c, s, yaw_rate))?;
-    let (si, ci) = (travel + incidence).sin_cos();
-    let normal = Vector2::new(-ci, -si);
-    let tangent = Vector2::new(-normal.y, normal.x);
-    let contact = SpatialWallContact::at_bumper_height(
-        &params,
-        &WallContact {
-            contact_in_body: -normal * BUMPER_REACH_M + tangent * offset,
-            normal_in_body: normal,
-            restitution: e,
-        },
-    );
-    spatial::impact(
-        &model,
-        &nu,
-        &contact,
-        Root::Free,
-        FrictionLaw::Coulomb { mu },
-    )
-}
-
 fn main() {
     let count: usize = std::env::args()
         .nth(1)
@@ -146,7 +60,7 @@ fn main() {
     for _ in 0..count {
         let hit = draw(&mut rng);
         let start = Instant::now();
-        let result = solve(&hit);
+        let result = solve(&hit, None);
         let seconds = start.elapsed().as_secs_f64();
         times.push(seconds);
         let key = match &result {

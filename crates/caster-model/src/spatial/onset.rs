@@ -52,16 +52,21 @@
 //! scan 8× finer (one and two wheels; 2–3× for three) over pseudo-random
 //! configurations.
 
+mod branches;
 mod polynomial;
 mod roots;
+mod staged;
 mod torus;
+mod trig;
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use super::rates::{Mode, Problem, WALL, nz, tx, ty};
 use crate::kinematics::CHAINS;
+use branches::{Isolated, Line, branch_roots};
 use polynomial::ConditionPolynomials;
-use roots::{Line, branch_roots, scan_roots, unit};
+use roots::{NARROWED_RAD, scan_roots_guided, unit};
+use trig::Trig;
 
 /// Angles scanned for one free direction (0.5° apart). The ray conditions
 /// are smooth; two roots closer than this are a near-fold of the solution set.
@@ -84,6 +89,9 @@ pub(super) struct OnsetSystem {
     grid: usize,
     /// The ray conditions of `g` and `a`, fitted as polynomials.
     conditions: ConditionPolynomials,
+    /// Whether the scans are guided by the isolated roots (always, but in
+    /// the tests that compare the two).
+    guided: bool,
 }
 
 /// Index of wheel `k`'s row `r` (0 `x`, 1 `y`, 2 `z`) in the reduced problem.
@@ -118,6 +126,7 @@ impl OnsetSystem {
             samples: SCAN_SAMPLES,
             grid: GRID_SAMPLES,
             conditions,
+            guided: true,
         })
     }
 
@@ -161,7 +170,11 @@ impl OnsetSystem {
             s[0] = unit(theta);
             self.condition(0, &s)
         };
-        scan_roots(&h, self.samples)
+        let guide = self
+            .guided
+            .then(|| self.one_wheel_condition().guide(NARROWED_RAD))
+            .flatten();
+        scan_roots_guided(&h, self.samples, guide)
             .into_iter()
             .map(|theta| {
                 let mut s = [Vector2::zeros(); CHAINS];
@@ -169,6 +182,20 @@ impl OnsetSystem {
                 s
             })
             .collect()
+    }
+
+    /// One wheel's condition as the trigonometric polynomial of degree 2
+    /// it is on the circle: `x² = (1 + cos 2θ)/2`, `xy = sin 2θ/2`,
+    /// `y² = (1 − cos 2θ)/2`.
+    fn one_wheel_condition(&self) -> Trig {
+        let p = self.conditions.partials(0, &[Vector2::zeros(); CHAINS]);
+        Trig::new(vec![
+            p[0] + 0.5 * (p[3] + p[5]),
+            p[1],
+            p[2],
+            0.5 * (p[3] - p[5]),
+            0.5 * p[4],
+        ])
     }
 
     /// Condition `eq` as a condition on wheel 0's direction, given the
@@ -187,7 +214,12 @@ impl OnsetSystem {
         };
         let line = |theta: f64| self.eliminate(1, &with(theta, Vector2::zeros()));
         let residual = |theta: f64, s0: Vector2<f64>| self.condition(0, &with(theta, s0));
-        branch_roots(&line, &residual, self.samples)
+        let isolated = if self.guided {
+            self.isolated_two()
+        } else {
+            Isolated::default()
+        };
+        branch_roots(&line, &residual, self.samples, &isolated)
             .into_iter()
             .map(|(theta, s0)| with(theta, s0))
             .collect()
@@ -291,6 +323,28 @@ fn adjugate(m: &Matrix3<f64>) -> Matrix3<f64> {
 }
 
 #[cfg(test)]
+impl OnsetSystem {
+    /// The system of `f` wheels starting to slip with the reduced problem
+    /// `(g, a)` at friction `mu`, its scans guided or not.
+    pub(super) fn of_reduced(
+        f: usize,
+        mu: f64,
+        g: &SMatrix<f64, 9, 9>,
+        a: &SVector<f64, 9>,
+        guided: bool,
+    ) -> Self {
+        Self {
+            f,
+            wheels: [0, 1, 2],
+            samples: SCAN_SAMPLES,
+            grid: GRID_SAMPLES,
+            conditions: ConditionPolynomials::fit(f, &|s| exact_conditions(f, mu, g, a, s)),
+            guided,
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -322,6 +376,103 @@ mod tests {
             }
         }
     }
+
+    /// The scans guided by the isolated roots return every root the full
+    /// scans return, bit for bit, over random one- and two-wheel problems;
+    /// any other root they return is a root the full scans missed (two in
+    /// one scan cell), which the conditions confirm.
+    #[test]
+    fn guided_scans_are_the_full_scans_and_what_they_miss() {
+        let mut state = 11u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut rays, mut missed) = (0, 0);
+        for _ in 0..150 {
+            let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());
+            let a = SVector::<f64, 9>::from_fn(|_, _| next());
+            let mu = 0.3 + next().abs();
+            for f in 1..=2 {
+                let system = |guided: bool| OnsetSystem::of_reduced(f, mu, &g, &a, guided);
+                let (guided, full) = (system(true), system(false));
+                let (with, without) = (guided.rays(), full.rays());
+                let bits = |d: &[Vector2<f64>; CHAINS]| d.map(|v| [v.x.to_bits(), v.y.to_bits()]);
+                for r in &without {
+                    assert!(with.iter().any(|w| bits(w) == bits(r)), "f {f}: {r:?} lost");
+                }
+                let scale: Vec<f64> = (0..f)
+                    .map(|j| {
+                        (0..64)
+                            .map(|k| {
+                                let t = std::f64::consts::TAU * k as f64 / 64.0;
+                                guided
+                                    .condition(j, &[unit(t), unit(2.0 * t), Vector2::zeros()])
+                                    .abs()
+                            })
+                            .fold(0.0, f64::max)
+                    })
+                    .collect();
+                for w in with
+                    .iter()
+                    .filter(|w| !without.iter().any(|r| bits(r) == bits(w)))
+                {
+                    for (j, scale) in scale.iter().enumerate() {
+                        let h = guided.condition(j, w).abs();
+                        assert!(
+                            h <= MISSED_ROOT_RESIDUAL * scale,
+                            "f {f}: {w:?} h{j} = {h:e} of {scale:e}"
+                        );
+                    }
+                    missed += 1;
+                }
+                rays += without.len();
+            }
+        }
+        assert!(rays > 100, "too few roots to test: {rays}");
+        eprintln!("{rays} roots of the full scans kept bit for bit, {missed} more found");
+    }
+
+    /// Two onset directions 0.1° apart, inside one cell of the 0.5° scan:
+    /// the scan sees no sign change and misses both, the isolation finds
+    /// both.
+    #[test]
+    fn two_roots_in_one_scan_cell_are_found() {
+        let (centre, half) = (1.0f64, 0.05f64.to_radians());
+        // h(ŝ) = ŝ · (cos 1, sin 1) − cos(half): zero at 1 ± half.
+        let exact = |s: &[Vector2<f64>; CHAINS]| {
+            Vector3::new(
+                s[0].x * centre.cos() + s[0].y * centre.sin() - half.cos(),
+                0.0,
+                0.0,
+            )
+        };
+        let system = |guided: bool| OnsetSystem {
+            f: 1,
+            wheels: [0, 1, 2],
+            samples: SCAN_SAMPLES,
+            grid: GRID_SAMPLES,
+            conditions: ConditionPolynomials::fit(1, &exact),
+            guided,
+        };
+        assert!(system(false).rays().is_empty(), "the scan should miss them");
+        let mut found: Vec<f64> = system(true)
+            .rays()
+            .iter()
+            .map(|d| d[0].y.atan2(d[0].x))
+            .collect();
+        found.sort_by(f64::total_cmp);
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert!(
+            (found[0] - (centre - half)).abs() < 1e-9 && (found[1] - (centre + half)).abs() < 1e-9
+        );
+    }
+
+    /// A root the scans missed meets the conditions to this fraction of
+    /// their size around the circle (the isolation narrows to 1e-12 rad).
+    const MISSED_ROOT_RESIDUAL: f64 = 1e-8;
 
     #[test]
     fn the_adjugate_times_the_matrix_is_the_determinant() {

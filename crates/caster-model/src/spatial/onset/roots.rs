@@ -1,13 +1,13 @@
 //! Root finding for the onset's ray conditions: a periodic scan with
-//! bisection, the two branches of a direction eliminated in closed form,
-//! and Newton's method on the torus.
+//! bisection (guided by isolated roots where they are known), and Newton's
+//! method on the torus.
 
 use std::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 /// Bisection and Newton iterations: far more than f64's 52 bits need.
-const ROOT_ITERATIONS: usize = 200;
+pub(super) const ROOT_ITERATIONS: usize = 200;
 
 /// Newton's method on the torus has settled when its step is below this
 /// (rad): with a finite-difference Jacobian it converges linearly near
@@ -33,49 +33,6 @@ const NEWTON_ITERATIONS: usize = 20;
 /// good to about 1e-7, which only slows the last steps to linear.
 const JACOBIAN_STEP_RAD: f64 = 1e-7;
 
-/// Wheel 0's condition with the other directions fixed, `u + v x + w y = 0`
-/// in its direction `(x, y)`: a line that meets the unit circle in two
-/// points (the two branches) where `v² + w² ≥ u²`.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Line {
-    u: f64,
-    v: f64,
-    w: f64,
-}
-
-impl Line {
-    pub(super) fn new(u: f64, v: f64, w: f64) -> Self {
-        Self { u, v, w }
-    }
-
-    /// `v² + w² − u²`: the branches exist where it is `≥ 0` and meet where
-    /// it is zero.
-    fn discriminant(&self) -> f64 {
-        self.v * self.v + self.w * self.w - self.u * self.u
-    }
-
-    /// The point of the unit circle on the line at signed root `r` (`±√D`
-    /// on the two branches): the foot of the perpendicular from the origin,
-    /// plus `r/ρ²` along the line. `None` for a line with no direction.
-    fn point(&self, r: f64) -> Option<Vector2<f64>> {
-        let rho2 = self.v * self.v + self.w * self.w;
-        (rho2 > 0.0).then(|| {
-            (Vector2::new(self.v, self.w) * (-self.u) + Vector2::new(-self.w, self.v) * r)
-                .normalize()
-        })
-    }
-
-    /// The branch on side `sign` (±1), `None` where the line misses the circle.
-    pub(super) fn direction(&self, sign: f64) -> Option<Vector2<f64>> {
-        let d = self.discriminant();
-        if d >= 0.0 {
-            self.point(sign * d.sqrt())
-        } else {
-            None
-        }
-    }
-}
-
 /// The unit vector at angle `theta`.
 pub(super) fn unit(theta: f64) -> Vector2<f64> {
     let (s, c) = theta.sin_cos();
@@ -83,7 +40,7 @@ pub(super) fn unit(theta: f64) -> Vector2<f64> {
 }
 
 /// The angle of sample `k` of `n`.
-fn sample(k: usize, n: usize) -> f64 {
+pub(super) fn sample(k: usize, n: usize) -> f64 {
     TAU * k as f64 / n as f64
 }
 
@@ -103,9 +60,199 @@ pub(super) fn scan_roots(h: &dyn Fn(f64) -> f64, n: usize) -> Vec<f64> {
     roots
 }
 
+/// How closely isolated roots are narrowed before they name their cells
+/// (rad): far inside a cell of even a 16× refined scan.
+pub(super) const NARROWED_RAD: f64 = 1e-12;
+
+/// A certified simple root, known to within `within` (rad) of `at`: its
+/// polynomial's root narrowed, moved by as much as the polynomial's error
+/// over its slope there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Root {
+    pub(super) at: f64,
+    pub(super) within: f64,
+}
+
+/// Where a function's roots are, from a certified isolation: its simple
+/// roots, and the narrow intervals the isolation left undecided.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Guide {
+    pub(super) roots: Vec<Root>,
+    pub(super) undecided: Vec<(f64, f64)>,
+}
+
+impl Guide {
+    /// The cells of an `n`-cell scan of `[0, 2π)` that can hold a root:
+    /// those that meet each root's interval or an undecided one, and
+    /// `reach` more each side, sorted and each once.
+    pub(super) fn cells(&self, n: usize, reach: usize) -> Vec<usize> {
+        let step = TAU / n as f64;
+        let cell = |a: f64| (a.rem_euclid(TAU) / step).floor() as usize % n;
+        let mut cells = Vec::new();
+        let roots = self
+            .roots
+            .iter()
+            .map(|r| (r.at - r.within, r.at + r.within));
+        for (lo, hi) in roots.chain(self.undecided.iter().copied()) {
+            let (first, last) = (cell(lo), cell(hi));
+            let count = if hi - lo >= TAU {
+                n
+            } else {
+                (last + n - first) % n + 1
+            };
+            for k in 0..count + 2 * reach {
+                cells.push((first + n * reach + k - reach) % n);
+            }
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        cells
+    }
+
+    /// The one root whose certified interval lies in `[lo, hi]` where no
+    /// other root's and no undecided interval meets it.
+    fn only_root_in(&self, lo: f64, hi: f64) -> Option<Root> {
+        let meets = |a: f64, b: f64| b >= lo && a <= hi;
+        if self.undecided.iter().any(|(a, b)| meets(*a, *b)) {
+            return None;
+        }
+        let mut near = self
+            .roots
+            .iter()
+            .filter(|r| meets(r.at - r.within, r.at + r.within));
+        let root = *near.next()?;
+        let inside = root.at - root.within > lo && root.at + root.within < hi;
+        (inside && near.next().is_none()).then_some(root)
+    }
+
+    /// The roots' angles.
+    pub(super) fn angles(&self) -> Vec<f64> {
+        self.roots.iter().map(|r| r.at).collect()
+    }
+}
+
+/// The roots [`scan_roots`] finds, from the `guide` to where `h`'s roots
+/// are (`None`: the full scan): only the cells that can hold a root are
+/// scanned, with the same operations as the full scan, so the roots are
+/// the full scan's, bit for bit (every root the full scan finds is in a
+/// cell where `h` changes sign, so in a cell with a certified root or an
+/// undecided interval); then every certified root that no scanned root
+/// accounts for is added (two roots in one cell, which the scan cannot see).
+pub(super) fn scan_roots_guided(
+    h: &dyn Fn(f64) -> f64,
+    n: usize,
+    guide: Option<Guide>,
+) -> Vec<f64> {
+    let Some(guide) = guide else {
+        return scan_roots(h, n);
+    };
+    let mut roots = scan_cells(h, n, &guide.cells(n, 1), &guide);
+    add_missed(&mut roots, &guide.angles(), TAU / n as f64);
+    roots
+}
+
+/// Add to `found` the `certified` roots it misses: each found root accounts
+/// for the nearest certified root within `step` (rad) not yet accounted for.
+pub(super) fn add_missed(found: &mut Vec<f64>, certified: &[f64], step: f64) {
+    let mut used = vec![false; certified.len()];
+    for r in found.iter() {
+        let nearest = certified
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !used[*i])
+            .map(|(i, e)| (i, angle_between(*r, *e)))
+            .filter(|(_, d)| *d < step)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((i, _)) = nearest {
+            used[i] = true;
+        }
+    }
+    let missed: Vec<f64> = certified
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| !**u)
+        .map(|(e, _)| *e)
+        .collect();
+    found.extend(missed);
+}
+
+/// The distance between two angles around the circle (rad).
+pub(super) fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(TAU);
+    d.min(TAU - d)
+}
+
+/// [`scan_roots`] over the cells `cells` only (sorted), each end evaluated
+/// once; a cell's bisection is told the certified root it holds, if it
+/// holds exactly one and no undecided interval ([`bisect_known`]).
+fn scan_cells(h: &dyn Fn(f64) -> f64, n: usize, cells: &[usize], guide: &Guide) -> Vec<f64> {
+    let mut roots = Vec::new();
+    // A cell's upper end is the next cell's lower one.
+    let mut last: Option<(usize, f64)> = None;
+    for &k in cells {
+        let (lo, hi) = (sample(k, n), sample(k + 1, n));
+        let at_lo = match last {
+            Some((j, v)) if j == k => v,
+            _ => h(lo),
+        };
+        let at_hi = h(hi);
+        last = Some((k + 1, at_hi));
+        if at_lo == 0.0 {
+            roots.push(lo);
+        } else if at_lo * at_hi < 0.0 {
+            let known = guide.only_root_in(lo, hi);
+            roots.push(match known {
+                Some(root) => bisect_known(h, (lo, hi), at_lo, root),
+                None => bisect(h, lo, hi, at_lo),
+            });
+        }
+    }
+    roots
+}
+
+/// [`bisect`]'s result, found with fewer evaluations where the root is
+/// known to within `root.within`: a midpoint farther than
+/// [`KNOWN_ROOT_MARGIN`] times that from the root is on the side the root
+/// says (the cell holds no other root), so only the midpoints near it are
+/// evaluated, and the halvings are [`bisect`]'s own. The final bracket is
+/// checked (its ends of opposite signs); if it is not a bracket, a side
+/// was told wrong and the full bisection runs.
+fn bisect_known(h: &dyn Fn(f64) -> f64, (lo, hi): (f64, f64), h_lo: f64, root: Root) -> f64 {
+    let margin = KNOWN_ROOT_MARGIN * root.within;
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..ROOT_ITERATIONS {
+        let mid = 0.5 * (a + b);
+        if mid <= a || mid >= b {
+            break;
+        }
+        let below = if mid < root.at - margin {
+            true
+        } else if mid > root.at + margin {
+            false
+        } else {
+            h(mid) * h_lo > 0.0
+        };
+        if below {
+            a = mid;
+        } else {
+            b = mid;
+        }
+    }
+    let bracket = (a == lo || h(a) * h_lo > 0.0) && (b == hi || h(b) * h_lo <= 0.0);
+    if bracket {
+        0.5 * (a + b)
+    } else {
+        bisect(h, lo, hi, h_lo)
+    }
+}
+
+/// How many times its uncertainty from a known root a midpoint must be to
+/// take its side from the root.
+const KNOWN_ROOT_MARGIN: f64 = 4.0;
+
 /// A root of `h` in `[lo, hi]`, where `h(lo)` has the sign of `h_lo` and
 /// `h(hi)` the other.
-fn bisect(h: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, h_lo: f64) -> f64 {
+pub(super) fn bisect(h: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, h_lo: f64) -> f64 {
     for _ in 0..ROOT_ITERATIONS {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
@@ -115,143 +262,6 @@ fn bisect(h: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, h_lo: f64) -> f64 {
             lo = mid;
         } else {
             hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// Roots of `residual(θ, ŝ₀)` along the curve where wheel 0's direction
-/// `ŝ₀` solves `line(θ)`, as `(θ, ŝ₀)`. The curve is closed: on each
-/// interval of `θ` where the branches exist it is one loop, out along one
-/// branch and back along the other, and [`loop_roots`] scans it with a
-/// parameter in which it is smooth through the points where the branches
-/// meet. An interval too narrow for the `n` samples of `θ` (a wheel whose
-/// direction barely moves the other's condition, as a nearly unloaded one)
-/// is found from the discriminant's extremes between samples.
-pub(super) fn branch_roots(
-    line: &dyn Fn(f64) -> Line,
-    residual: &dyn Fn(f64, Vector2<f64>) -> f64,
-    n: usize,
-) -> Vec<(f64, Vector2<f64>)> {
-    let d = |theta: f64| line(theta).discriminant();
-    let crossings = discriminant_crossings(&d, n);
-    let mut roots = Vec::new();
-    if crossings.is_empty() {
-        if d(0.0) < 0.0 {
-            return roots;
-        }
-        // Two separate loops, one per branch, each once around θ.
-        for sign in [1.0, -1.0] {
-            let at = |theta: f64| {
-                let s0 = line(theta).direction(sign)?;
-                Some((s0, residual(theta, s0)))
-            };
-            let h = |theta: f64| at(theta).map_or(f64::NAN, |(_, h)| h);
-            for theta in scan_roots(&h, n) {
-                roots.extend(at(theta).map(|(s0, _)| (theta, s0)));
-            }
-        }
-        return roots;
-    }
-    for k in 0..crossings.len() {
-        let a = crossings[k];
-        let b = crossings.get(k + 1).copied().unwrap_or(crossings[0] + TAU);
-        if d(0.5 * (a + b)) > 0.0 {
-            roots.extend(loop_roots(line, residual, a, b, loop_samples(b - a, n)));
-        }
-    }
-    roots
-}
-
-/// Samples of the loop over an interval `width` long (rad): as many as put
-/// the middle of the loop, where it moves fastest in `θ`, at the scan's
-/// spacing `2π/n` (`n·width/2`), and at least `n/8` on a narrow one.
-fn loop_samples(width: f64, n: usize) -> usize {
-    ((0.5 * width * n as f64).ceil() as usize).max(n / 8)
-}
-
-/// Roots along the loop over `[a, b]` where the branches exist: `θ(τ) =
-/// a + (b − a)(1 − cos τ)/2` and the signed root `sign(sin τ) √D(θ(τ))`,
-/// both smooth in `τ` where the branches meet (`τ = 0, π`), scanned over
-/// `n` values of `τ` and bisected.
-fn loop_roots(
-    line: &dyn Fn(f64) -> Line,
-    residual: &dyn Fn(f64, Vector2<f64>) -> f64,
-    a: f64,
-    b: f64,
-    n: usize,
-) -> Vec<(f64, Vector2<f64>)> {
-    let at = |tau: f64| {
-        let theta = a + (b - a) * 0.5 * (1.0 - tau.cos());
-        let l = line(theta);
-        let r = tau.sin().signum() * l.discriminant().max(0.0).sqrt();
-        let s0 = l.point(r)?;
-        Some((theta, s0, residual(theta, s0)))
-    };
-    let h = |tau: f64| at(tau).map_or(f64::NAN, |(_, _, h)| h);
-    scan_roots(&h, n)
-        .into_iter()
-        .filter_map(|tau| at(tau).map(|(theta, s0, _)| (theta, s0)))
-        .collect()
-}
-
-/// Every angle in `[0, 2π)` where the periodic `d` changes sign: between
-/// samples that differ in sign, and on either side of an extreme between
-/// samples of one sign that reaches the other (a narrow interval), sorted.
-fn discriminant_crossings(d: &dyn Fn(f64) -> f64, n: usize) -> Vec<f64> {
-    let values: Vec<f64> = (0..n).map(|k| d(sample(k, n))).collect();
-    let positive = |v: f64| v >= 0.0;
-    let root = |lo: f64, hi: f64| {
-        let h = |t: f64| if positive(d(t)) { 1.0 } else { -1.0 };
-        bisect(&h, lo, hi, h(lo))
-    };
-    let step = TAU / n as f64;
-    let mut crossings = Vec::new();
-    for k in 0..n {
-        let (prev, here, next) = (values[(k + n - 1) % n], values[k], values[(k + 1) % n]);
-        let theta = sample(k, n);
-        if positive(here) != positive(next) {
-            crossings.push(root(theta, theta + step));
-        }
-        let same = positive(prev) == positive(here) && positive(here) == positive(next);
-        // Towards the other sign: a maximum of a negative run, a minimum of a positive one.
-        let sign = if positive(here) { -1.0 } else { 1.0 };
-        let extreme = sign * here >= sign * prev && sign * here >= sign * next;
-        if same && extreme {
-            let (left, right) = (theta - step, theta + step);
-            let top = golden_maximum(&|t| sign * d(t), left, right);
-            if positive(d(top)) != positive(here) {
-                crossings.push(root(left, top));
-                crossings.push(root(top, right));
-            }
-        }
-    }
-    let mut wrapped: Vec<f64> = crossings.into_iter().map(|t| t.rem_euclid(TAU)).collect();
-    wrapped.sort_by(f64::total_cmp);
-    wrapped
-}
-
-/// The maximum of `f` on `[lo, hi]` by golden-section search (exact for a
-/// function with one maximum there, a local one otherwise).
-fn golden_maximum(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - ratio * (hi - lo);
-    let mut x2 = lo + ratio * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..ROOT_ITERATIONS {
-        if f1 < f2 {
-            lo = x1;
-            (x1, f1) = (x2, f2);
-            x2 = lo + ratio * (hi - lo);
-            f2 = f(x2);
-        } else {
-            hi = x2;
-            (x2, f2) = (x1, f1);
-            x1 = hi - ratio * (hi - lo);
-            f1 = f(x1);
-        }
-        if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
-            break;
         }
     }
     0.5 * (lo + hi)
@@ -300,34 +310,9 @@ pub(super) fn newton_3d<H: TorusConditions>(
     }
     None
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_branches_lie_on_the_line_and_the_circle() {
-        let (u, v, w) = (0.3, -0.8, 0.5);
-        let line = Line::new(u, v, w);
-        for sign in [1.0, -1.0] {
-            let d = line.direction(sign).unwrap_or_else(|| unreachable!());
-            assert!((u + v * d.x + w * d.y).abs() < 1e-14);
-            assert!((d.norm() - 1.0).abs() < 1e-14);
-        }
-        assert!(Line::new(2.0, 1.0, 1.0).direction(1.0).is_none());
-    }
-
-    /// A discriminant positive only within 0.005° of 1 rad, far narrower
-    /// than a scan step: both of its crossings are found.
-    #[test]
-    fn a_narrow_interval_between_samples_is_found() {
-        let half_width = 0.005f64.to_radians();
-        let d = |t: f64| (half_width * half_width - (t - 1.0).powi(2)).max(-1.0);
-        let crossings = discriminant_crossings(&d, 720);
-        assert_eq!(crossings.len(), 2, "{crossings:?}");
-        assert!((crossings[0] - (1.0 - half_width)).abs() < 1e-12);
-        assert!((crossings[1] - (1.0 + half_width)).abs() < 1e-12);
-    }
 
     #[test]
     fn a_scan_finds_every_root_of_a_trigonometric_quadratic() {

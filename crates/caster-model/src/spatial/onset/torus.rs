@@ -20,28 +20,42 @@ impl OnsetSystem {
     /// and solved by Newton's method in every cell where all three change
     /// sign ([`Self::sign_grid`]).
     pub(super) fn rays_of_three(&self) -> Vec<[Vector2<f64>; CHAINS]> {
-        let n = self.grid;
-        let step = std::f64::consts::TAU / n as f64;
-        let cells = cell_signs(&self.sign_grid(n), n);
+        self.walk_from(&self.staged_sign_change_cells(self.grid))
+    }
+
+    /// Newton's walks from the centres of `cells` (in order), each root once.
+    fn walk_from(&self, cells: &[[usize; CHAINS]]) -> Vec<[Vector2<f64>; CHAINS]> {
+        let step = std::f64::consts::TAU / self.grid as f64;
         let mut found: Vec<[Vector2<f64>; CHAINS]> = Vec::new();
-        for i0 in 0..n {
-            for i1 in 0..n {
-                for i2 in 0..n {
-                    if !all_change_sign(cells[grid_index(n, i0, i1, i2)]) {
-                        continue;
-                    }
-                    let start =
-                        Vector3::new(i0 as f64, i1 as f64, i2 as f64).add_scalar(0.5) * step;
-                    if let Some(t) = newton_3d(self, start, step) {
-                        let s = [unit(t.x), unit(t.y), unit(t.z)];
-                        if !found.iter().any(|g| same_directions(g, &s)) {
-                            found.push(s);
-                        }
-                    }
+        for &[i0, i1, i2] in cells {
+            let start = Vector3::new(i0 as f64, i1 as f64, i2 as f64).add_scalar(0.5) * step;
+            if let Some(t) = newton_3d(self, start, step) {
+                let s = [unit(t.x), unit(t.y), unit(t.z)];
+                if !found.iter().any(|g| same_directions(g, &s)) {
+                    found.push(s);
                 }
             }
         }
         found
+    }
+
+    /// The cells of the full sign grid where all three conditions change
+    /// sign, in the grid's order (wheel 0's index slowest): the oracle of
+    /// [`Self::staged_sign_change_cells`].
+    #[cfg(test)]
+    fn grid_sign_change_cells(&self, n: usize) -> Vec<[usize; CHAINS]> {
+        let cells = cell_signs(&self.sign_grid(n), n);
+        let mut out = Vec::new();
+        for i0 in 0..n {
+            for i1 in 0..n {
+                for i2 in 0..n {
+                    if all_change_sign(cells[grid_index(n, i0, i1, i2)]) {
+                        out.push([i0, i1, i2]);
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// The three conditions' signs at the `n³` grid points of the 3-torus,
@@ -50,6 +64,7 @@ impl OnsetSystem {
     /// and 2 the conditions are reduced once to their coefficients in wheel
     /// 0's direction, so a point costs a short sum, taken for all of wheel
     /// 0's angles at once.
+    #[cfg(test)]
     fn sign_grid(&self, n: usize) -> Vec<u8> {
         let step = std::f64::consts::TAU / n as f64;
         let units: Vec<Vector2<f64>> = (0..n).map(|k| unit(k as f64 * step)).collect();
@@ -85,6 +100,7 @@ impl OnsetSystem {
 
 /// Where grid point `(i0, i1, i2)` of an `n³` grid is kept: wheel 0's
 /// angle fastest.
+#[cfg(test)]
 fn grid_index(n: usize, i0: usize, i1: usize, i2: usize) -> usize {
     (i1 * n + i2) * n + i0
 }
@@ -92,6 +108,7 @@ fn grid_index(n: usize, i0: usize, i1: usize, i2: usize) -> usize {
 /// Every condition changes sign over a cell whose corners' signs
 /// ([`OnsetSystem::sign_grid`]) are `signs`: some corner has it ≤ 0 and
 /// some ≥ 0.
+#[cfg(test)]
 fn all_change_sign(signs: u8) -> bool {
     signs & (signs >> 3) & 0b111 == 0b111
 }
@@ -155,23 +172,28 @@ impl TorusConditions for OnsetSystem {
 /// [`grid_index`], wrapping around), the union of
 /// [`OnsetSystem::sign_grid`]'s signs over its eight corners: taken along
 /// one axis at a time, which is the same union.
-fn cell_signs(grid: &[u8], n: usize) -> Vec<u8> {
-    let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-    let along = |from: &[u8], neighbour: &dyn Fn(usize, usize, usize) -> usize| {
-        let mut to = vec![0u8; n * n * n];
-        for i1 in 0..n {
-            for i2 in 0..n {
-                for i0 in 0..n {
-                    let at = grid_index(n, i0, i1, i2);
-                    to[at] = from[at] | from[neighbour(i0, i1, i2)];
-                }
-            }
+pub(super) fn cell_signs(grid: &[u8], n: usize) -> Vec<u8> {
+    // Wheel 0's index is the fastest (stride 1), wheel 2's next (n), wheel
+    // 1's slowest (n²): each axis is a union with the block one stride on,
+    // wrapping within the block that axis spans.
+    let along = |from: &[u8], stride: usize| {
+        let span = stride * n;
+        let mut to = vec![0u8; from.len()];
+        for (to, from) in to.chunks_exact_mut(span).zip(from.chunks_exact(span)) {
+            let (body, last) = to.split_at_mut(span - stride);
+            or_into(body, &from[..span - stride], &from[stride..]);
+            or_into(last, &from[span - stride..], &from[..stride]);
         }
         to
     };
-    let a = along(grid, &|i0, i1, i2| grid_index(n, next(i0), i1, i2));
-    let b = along(&a, &|i0, i1, i2| grid_index(n, i0, next(i1), i2));
-    along(&b, &|i0, i1, i2| grid_index(n, i0, i1, next(i2)))
+    along(&along(&along(grid, 1), n), n * n)
+}
+
+/// `to[i] = a[i] | b[i]`.
+fn or_into(to: &mut [u8], a: &[u8], b: &[u8]) {
+    for ((t, x), y) in to.iter_mut().zip(a).zip(b) {
+        *t = x | y;
+    }
 }
 
 /// Two three-wheel roots whose directions differ by less than this (unit
@@ -189,8 +211,6 @@ fn same_directions(a: &[Vector2<f64>; CHAINS], b: &[Vector2<f64>; CHAINS]) -> bo
 mod tests {
     use nalgebra::{SMatrix, SVector};
 
-    use super::super::polynomial::ConditionPolynomials;
-    use super::super::{GRID_SAMPLES, SCAN_SAMPLES, exact_conditions};
     use super::*;
 
     /// A pseudo-random stream in `[-1, 1)`.
@@ -212,13 +232,7 @@ mod tests {
         let mut next = stream(11);
         let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());
         let a = SVector::<f64, 9>::from_fn(|_, _| next());
-        let system = OnsetSystem {
-            f: 3,
-            wheels: [0, 1, 2],
-            samples: SCAN_SAMPLES,
-            grid: GRID_SAMPLES,
-            conditions: ConditionPolynomials::fit(3, &|s| exact_conditions(3, 0.7, &g, &a, s)),
-        };
+        let system = OnsetSystem::of_reduced(3, 0.7, &g, &a, true);
         for _ in 0..50 {
             let t = Vector3::from_fn(|_, _| 3.0 * next());
             let here = system.point(t);
@@ -237,6 +251,35 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The staged sign grid (one condition at a time, each only where the
+    /// ones before change sign) finds the full grid's cells, in its order,
+    /// over random three-wheel problems and two grid sizes.
+    #[test]
+    fn the_staged_grid_finds_the_full_grids_cells() {
+        let mut next = stream(19);
+        let mut cells = 0;
+        for trial in 0..12 {
+            let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());
+            let a = SVector::<f64, 9>::from_fn(|_, _| next());
+            let system = OnsetSystem::of_reduced(3, 0.7, &g, &a, true);
+            let n = if trial % 2 == 0 {
+                super::super::GRID_SAMPLES
+            } else {
+                20
+            };
+            let (staged, full) = (
+                system.staged_sign_change_cells(n),
+                system.grid_sign_change_cells(n),
+            );
+            assert_eq!(staged, full, "trial {trial}, n {n}");
+            cells += full.len();
+        }
+        assert!(
+            cells > 0,
+            "no cell where all three change sign: the test tests nothing"
+        );
     }
 
     /// The cells' signs taken along one axis at a time are the union over
