@@ -35,6 +35,13 @@
 //!   thinner than any grid): a grid of [`GRID_SAMPLES`]³ cells, Newton's
 //!   method in every cell where all three change sign.
 //!
+//! The one- and two-wheel scans are guided by the conditions' roots
+//! isolated with certificates (`trig.rs`): only the cells that can hold a
+//! root are scanned, giving the full scans' roots bit for bit, and roots
+//! two to a scan cell, which no scan sees, are added (`roots.rs`,
+//! `branches.rs`). The three-wheel grid is evaluated one condition at a
+//! time (`staged.rs`), the same cells as the full grid.
+//!
 //! The conditions are fitted once per mode as the polynomials they are
 //! (`polynomial.rs`), so every sample is a short sum. On the 3-torus
 //! (`torus.rs`) the sign grid sums all of wheel 0's angles at once, and
@@ -322,6 +329,18 @@ fn adjugate(m: &Matrix3<f64>) -> Matrix3<f64> {
     )
 }
 
+/// A pseudo-random stream in `[-1, 1)` (a 64-bit LCG) for the tests.
+#[cfg(test)]
+pub(super) fn stream(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1);
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
 #[cfg(test)]
 impl OnsetSystem {
     /// The system of `f` wheels starting to slip with the reduced problem
@@ -354,13 +373,7 @@ mod tests {
     /// others', as the theory says.
     #[test]
     fn the_fitted_polynomials_are_the_conditions() {
-        let mut state = 7u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = stream(7);
         let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());
         let a = SVector::<f64, 9>::from_fn(|_, _| next());
         for f in 1..=3 {
@@ -383,13 +396,7 @@ mod tests {
     /// one scan cell), which the conditions confirm.
     #[test]
     fn guided_scans_are_the_full_scans_and_what_they_miss() {
-        let mut state = 11u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = stream(11);
         let (mut rays, mut missed) = (0, 0);
         for _ in 0..150 {
             let g = SMatrix::<f64, 9, 9>::from_fn(|_, _| next());

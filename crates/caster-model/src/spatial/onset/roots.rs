@@ -110,9 +110,10 @@ impl Guide {
     }
 
     /// The one root whose certified interval lies in `[lo, hi]` where no
-    /// other root's and no undecided interval meets it.
+    /// other root's and no undecided interval meets it (either turned by a
+    /// whole turn: an interval about 0 meets the last cell too).
     fn only_root_in(&self, lo: f64, hi: f64) -> Option<Root> {
-        let meets = |a: f64, b: f64| b >= lo && a <= hi;
+        let meets = |a: f64, b: f64| [-TAU, 0.0, TAU].iter().any(|t| b + t >= lo && a + t <= hi);
         if self.undecided.iter().any(|(a, b)| meets(*a, *b)) {
             return None;
         }

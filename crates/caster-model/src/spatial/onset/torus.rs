@@ -211,18 +211,8 @@ fn same_directions(a: &[Vector2<f64>; CHAINS], b: &[Vector2<f64>; CHAINS]) -> bo
 mod tests {
     use nalgebra::{SMatrix, SVector};
 
+    use super::super::stream;
     use super::*;
-
-    /// A pseudo-random stream in `[-1, 1)`.
-    fn stream(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
 
     /// Newton's Jacobian columns reuse what an unmoved angle determines:
     /// the conditions there are the ones computed afresh, bit for bit, for

@@ -337,7 +337,7 @@ mod tests {
     /// certified and each is left undecided, in an interval no wider than
     /// where the polynomial is within rounding of zero.
     #[test]
-    fn roots_are_bracketed_once_and_double_roots_give_up() {
+    fn roots_are_bracketed_once_and_double_roots_left_undecided() {
         let mut c = vec![0.0; 19];
         c[18] = 1.0; // b₉
         let t = Trig::new(c.clone());
