@@ -36,8 +36,8 @@ class Refused(Exception):
 class Opt:
     """One engine option an adapter takes in `build`: its engine default
     (`None`: the engine's own behaviour without the setting, such as a rigid
-    contact) and its kind: `bool`, `int`, `float`, `str` (one of `choices`)
-    or `pair` (two numbers)."""
+    contact) and its kind: `bool`, `int`, `float`, `str` (one of `choices`),
+    `pair` (two numbers) or `vec5` (five numbers: MuJoCo's `solimp`)."""
 
     def __init__(self, default, kind, choices=None):
         self.default = default
@@ -52,20 +52,26 @@ class Opt:
             "float": isinstance(value, (int, float)) and not isinstance(value, bool)
             and math.isfinite(value),
             "str": isinstance(value, str) and (self.choices is None or value in self.choices),
-            "pair": isinstance(value, list) and len(value) == 2
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-                    for x in value),
+            "pair": numbers(value, 2),
+            "vec5": numbers(value, 5),
         }[self.kind]
         if not ok:
             what = {"bool": "true or false", "int": "an integer", "float": "a finite number",
                     "str": "one of %s" % ", ".join(self.choices or []),
-                    "pair": "a list of two finite numbers"}[self.kind]
+                    "pair": "a list of two finite numbers",
+                    "vec5": "a list of five finite numbers"}[self.kind]
             raise Refused("option `%s` = %s: expected %s" % (name, json.dumps(value), what))
         if self.kind == "float":
             return float(value)
-        if self.kind == "pair":
+        if self.kind in ("pair", "vec5"):
             return [float(x) for x in value]
         return value
+
+
+def numbers(value, n):
+    """Whether `value` is a list of `n` finite numbers."""
+    return isinstance(value, list) and len(value) == n \
+        and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in value)
 
 
 def read_options(msg, known):
@@ -214,12 +220,17 @@ class Engine:
     The world is built from the `build` request and answers `readings()`,
     `rest()`, `step(n)`, `set_velocity(nu)`, `stop()`, `set_dt(dt)`,
     `set_wall(msg)`, `set_push(impulse, point)`, `record()`, `save()`,
-    `restore(state)` and `close()`."""
+    `restore(state)` and `close()`.
 
-    def __init__(self, name, version, adapter, world, rest="settled", options=None):
+    `descriptions` are the robot descriptions the world reads besides the
+    URDF (`mjcf`): the harness then sends each in `build` too."""
+
+    def __init__(self, name, version, adapter, world, rest="settled", options=None, descriptions=None):
         self.hello = {"protocol": PROTOCOL, "engine": name, "version": version,
                       "adapter": adapter, "roots": ["free", "held_level"], "rest": rest,
                       "options": {k: o.default for k, o in (options or {}).items()}}
+        if descriptions:
+            self.hello["descriptions"] = list(descriptions)
         self.world = world
         self.packed = False
 

@@ -1187,6 +1187,16 @@ fn tune_refuses_the_judged_subject_and_an_unknown_space() {
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("/nonexistent/space.toml"), "{}", o.stderr);
+    // MuJoCo through Python runs the in-process subject's profiles: tuning
+    // it would write a file no subject reads.
+    if matches!(
+        caster_registry::process::availability("mujoco-python"),
+        Some(Ok(_))
+    ) {
+        let o = caster(&["tune", "--subject", "mujoco-python"]);
+        assert_eq!(o.code, 2, "{}", o.stderr);
+        assert!(o.stderr.contains("tune `mujoco`"), "{}", o.stderr);
+    }
     let o = caster(&["validate", "--settings", "worst"]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(

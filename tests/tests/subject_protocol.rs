@@ -100,6 +100,15 @@ fn another_protocol_version_is_refused_at_the_handshake() {
 }
 
 #[test]
+fn a_description_the_harness_does_not_write_is_refused_by_name() {
+    let (err, _) = fails_with("sdf");
+    assert!(
+        err.contains("`descriptions` lists `sdf`; the harness writes mjcf besides the URDF"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_nan_in_a_reply_is_named() {
     let (err, _) = fails_with("nan");
     assert!(err.contains("non-finite number"), "{err}");
@@ -117,11 +126,17 @@ fn a_slow_adapter_times_out() {
 
 #[test]
 fn a_refusal_carries_the_adapters_reason() {
-    let (err, _) = fails_with("refuse");
-    assert!(
-        err.contains("the adapter refused `build`: refused on purpose"),
-        "{err}"
-    );
+    // Twice: a refused `build` leaves the reply of the request sent after
+    // it still to be read, and the child that goes back to the pool must
+    // not hand that stale reply to the next robot (it did: "its id is not
+    // 4", found when a MuJoCo release refused every build of a run).
+    for _ in 0..2 {
+        let (err, _) = fails_with("refuse");
+        assert!(
+            err.contains("the adapter refused `build`: refused on purpose"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
@@ -233,11 +248,21 @@ fn the_avian_adapter_passes_every_check_but_those_its_xpbd_joints_fail() {
     );
 }
 
+#[test]
+fn the_mujoco_python_adapter_passes_the_conformance_suite_but_where_a_pyramid_cannot_hold_the_robot()
+ {
+    conforms(
+        "mujoco-python",
+        "CASTER_REQUIRE_MUJOCO_PYTHON",
+        caster_registry::MujocoPythonAdapter::command(),
+    );
+}
+
 /// The checks an adapter fails under a profile, each for a reason of its
 /// engine's (`docs/engines.md`; every other check passes, and a listed one
 /// that passes fails the test too, since the docs say otherwise):
 /// subject, profile, check, the root its detail starts with.
-const KNOWN_FAILS: [(&str, Profile, &str, &str); 7] = [
+const KNOWN_FAILS: [(&str, Profile, &str, &str); 10] = [
     // Avian's XPBD joints do not hold Table 1's 0.05 kg steering links
     // still between the 5 kg platform and the 0.5 kg wheels
     // (`docs/upstream/avian-xpbd-light-link-jitter.md`), at its 6 substeps
@@ -268,6 +293,24 @@ const KNOWN_FAILS: [(&str, Profile, &str, &str); 7] = [
     // the suite's 1 ms step once the bouncing wall is hit ("discrete update
     // solver failed to converge", Drake's own error).
     ("drake", Profile::Best, "deterministic", ""),
+    // MuJoCo's default pyramidal cone cannot carry the robot on wheels of
+    // friction 1000: its edges' regularization grows with μ², the ground
+    // contact is too soft to hold any weight, and the robot sinks through
+    // the ground as in free fall (4.9 m in the 1 s settle; docs/engines.md,
+    // "Defaults and best"), so it never reaches the suite's wall either.
+    (
+        "mujoco-python",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "Free root",
+    ),
+    (
+        "mujoco-python",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "HeldLevel root",
+    ),
+    ("mujoco-python", Profile::Defaults, "deterministic", ""),
 ];
 
 /// The conformance suite on the adapter `command` starts, built with each
@@ -339,8 +382,12 @@ fn subject_list_names_every_subject_with_its_availability() {
                 .lines()
                 .find(|l| l.split_whitespace().next() == Some(process))
                 .unwrap_or_default();
-            let available = caster_registry::subjects().contains(&process);
+            let available = matches!(caster_registry::process::availability(process), Some(Ok(_)));
             assert_eq!(line.contains("yes:"), available, "{line}");
+            // One that runs only when named says so.
+            if caster_registry::NAMED_ONLY.contains(&process) && available {
+                assert!(line.contains("only when named"), "{line}");
+            }
         }
     }
 }
@@ -465,7 +512,9 @@ fn each_adapters_options_and_defaults_are_its_spaces() {
             "bullet" => caster_registry::BulletAdapter::command(),
             "dart" => caster_registry::DartAdapter::command(),
             "drake" => caster_registry::DrakeAdapter::command(),
-            _ => caster_registry::AvianAdapter::command(),
+            "avian" => caster_registry::AvianAdapter::command(),
+            "mujoco-python" => caster_registry::MujocoPythonAdapter::command(),
+            other => panic!("{other}: a child-process subject this test does not start"),
         };
         let Ok(command) = command else {
             eprintln!("skipped: {name} is not available here");

@@ -22,8 +22,8 @@ pub struct HistoryArgs {
     /// The folder of scene files.
     #[arg(default_value = "scenes")]
     dir: PathBuf,
-    /// The measured subject (`bullet`, `dart` or `drake`: the subjects
-    /// whose engine is a PyPI release).
+    /// The measured subject (`bullet`, `dart`, `drake` or `mujoco-python`:
+    /// the subjects whose engine is a PyPI release).
     #[arg(long, value_name = "NAME")]
     subject: String,
     /// The releases, oldest first, separated by commas (`1.50.0,1.51.1`).

@@ -133,11 +133,20 @@ impl History<'_> {
                 continue;
             }
             let regressed = c.regressions().count();
-            let _ = writeln!(
-                t,
-                "{regressed} regressed, {} improved.\n",
-                c.changes.len() - regressed
-            );
+            let improved = c
+                .changes
+                .iter()
+                .filter(|c| c.moved.is_improvement())
+                .count();
+            let unjudged = c.changes.len() - regressed - improved;
+            let _ = write!(t, "{regressed} regressed, {improved} improved");
+            if unjudged > 0 {
+                let _ = write!(
+                    t,
+                    ", {unjudged} moved with no reference to judge them by (their impulse)"
+                );
+            }
+            t += ".\n\n";
             for change in &c.changes {
                 let _ = writeln!(t, "- {}", change.line());
             }

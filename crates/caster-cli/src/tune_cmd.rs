@@ -76,6 +76,12 @@ pub fn run(args: &TuneArgs, out: &mut dyn Write) -> Result<(), CliError> {
             "--subject {subject}: the judged subject has no settings profiles (it runs as the scenes state); tune a measured one"
         )));
     }
+    let files = caster_registry::profiles::files_of(subject);
+    if files != subject && args.space.is_none() {
+        return Err(CliError::usage(format!(
+            "--subject {subject}: it runs the `{files}` subject's settings profiles (settings/{files}.space.toml and .best.toml); tune `{files}`"
+        )));
+    }
     let space_path = args
         .space
         .clone()

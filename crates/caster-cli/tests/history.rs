@@ -100,3 +100,88 @@ fn the_same_release_twice_moves_nothing() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `caster validate` on one MuJoCo release through `mujoco-python`, with
+/// the interpreter of `version`'s environment.
+fn validate_on(version: &str, scenes: &Path, out: &Path, baseline: Option<&Path>) -> (i32, String) {
+    let python = root().join(format!("target/mujoco-python-{version}/bin/python"));
+    let mut args = vec![
+        "validate".to_owned(),
+        scenes.display().to_string(),
+        "--subject".to_owned(),
+        "mujoco-python".to_owned(),
+        "--settings".to_owned(),
+        "defaults".to_owned(),
+        "--out".to_owned(),
+        out.display().to_string(),
+    ];
+    if let Some(b) = baseline {
+        args.extend(["--baseline".to_owned(), b.display().to_string()]);
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_caster"))
+        .args(&args)
+        .env("CASTER_MUJOCO_PYTHON", python)
+        .current_dir(root())
+        .output()
+        .expect("run caster");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    (o.status.code().unwrap_or(-1), text)
+}
+
+/// A real regression between two releases fails the gate, naming the
+/// scene: MuJoCo 3.3.0's native convex collision detection moved the
+/// contact of the bumper's edge on the wall, and the corner scene's impulse
+/// error with it, from −0.94 % to −1.48 % at MuJoCo's defaults
+/// (`docs/upstream/mujoco-native-ccd-contact-point.md`); 3.2.7 against
+/// itself passes. Where both releases are installed (CI installs them and
+/// sets `CASTER_REQUIRE_MUJOCO_RELEASES`).
+#[test]
+fn the_gate_fails_on_the_release_that_moved_a_scene_and_passes_on_the_same_release() {
+    let (old, new) = ("3.2.7", "3.3.0");
+    let missing: Vec<&str> = [old, new]
+        .into_iter()
+        .filter(|v| {
+            !root()
+                .join(format!("target/mujoco-python-{v}/bin/python"))
+                .exists()
+        })
+        .collect();
+    if !missing.is_empty() {
+        assert!(
+            std::env::var_os("CASTER_REQUIRE_MUJOCO_RELEASES").is_none(),
+            "CASTER_REQUIRE_MUJOCO_RELEASES is set but mujoco {missing:?} is not installed"
+        );
+        eprintln!("skipped: mujoco {missing:?} not installed here");
+        return;
+    }
+    let scene = "freeroot-mu060-corner-fig09-offaxis-harness";
+    let dir = temp("mujoco-gate");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).expect("the scene folder");
+    std::fs::copy(
+        root().join(format!("scenes/{scene}.toml")),
+        scenes.join(format!("{scene}.toml")),
+    )
+    .expect("a shipped scene");
+    let baseline = dir.join("old");
+    let (code, text) = validate_on(old, &scenes, &baseline, None);
+    assert_eq!(
+        code, 0,
+        "a measured subject's failures decide nothing: {text}"
+    );
+    let report = baseline.join("report.json");
+    let (code, text) = validate_on(new, &scenes, &dir.join("new"), Some(&report));
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("1 regressed") && text.contains(scene) && text.contains("-0.9369 %"),
+        "{text}"
+    );
+    let (code, text) = validate_on(old, &scenes, &dir.join("again"), Some(&report));
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("no regression"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

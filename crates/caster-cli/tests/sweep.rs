@@ -373,7 +373,8 @@ fn every_shipped_sweep_parses() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/sweeps");
     let files = caster_sweep::sweep_files(&dir).unwrap();
     assert!(files.len() >= 3);
-    let everyone_here = caster_registry::subjects().len() == caster_registry::KNOWN_SUBJECTS.len();
+    let everyone_here = caster_registry::subjects().len()
+        == caster_registry::KNOWN_SUBJECTS.len() - caster_registry::NAMED_ONLY.len();
     for f in files {
         let Err(e) = caster_sweep::SweepPlan::from_file(&f) else {
             continue;

@@ -25,6 +25,19 @@ pub enum RunError {
     /// The engine failed while the robot settled.
     #[error("while settling: {0}")]
     Settle(SimError),
+    /// A subject that settles the robot in place let it sink by more than
+    /// a wheel's radius: its ground contact does not carry the robot, and
+    /// no scene on it means anything (MuJoCo's pyramidal cone at μ = 1000,
+    /// `docs/upstream/mujoco-pyramidal-high-friction.md`).
+    #[error(
+        "the robot sank {drop_m:.6} m into the ground while the subject settled it (more than a wheel's radius, {limit_m} m): the engine's ground contact does not carry it"
+    )]
+    Sank {
+        /// How far the platform dropped while settling (m).
+        drop_m: f64,
+        /// The most it may drop: the wheel radius (m).
+        limit_m: f64,
+    },
     /// The engine refused the impact time step.
     #[error("cannot set the impact time step: {0}")]
     ImpactStep(SimError),

@@ -142,6 +142,20 @@ impl RestSpec {
     }
 }
 
+/// A robot that a subject settled in place and that sank deeper than a
+/// wheel's radius is not on its wheels ([`RunError::Sank`]): its ground
+/// contact does not carry it (MuJoCo's pyramidal cone at μ = 1000).
+pub(crate) fn sank(placed: Option<&RestRecord>, robot: &RobotParams) -> Option<RunError> {
+    let placed = placed?;
+    let limit_m = robot.r_m;
+    (placed.settled_in_place_s.is_some() && placed.platform_drop_m > limit_m).then_some(
+        RunError::Sank {
+            drop_m: placed.platform_drop_m,
+            limit_m,
+        },
+    )
+}
+
 /// The rest key of `scene` ([`RestSpec::key`]).
 #[must_use]
 pub fn rest_key(scene: &Scene) -> String {
@@ -229,5 +243,34 @@ impl<S: Subject> RestCache<S> {
         let counter = if made_here { &self.misses } else { &self.hits };
         counter.fetch_add(1, Ordering::Relaxed);
         robot.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(drop_m: f64, settled: bool) -> RestRecord {
+        RestRecord {
+            contacts: Vec::new(),
+            platform_drop_m: drop_m,
+            platform_tilt_rad: [0.0; 2],
+            warm_start_steps: 0,
+            settled_in_place_s: settled.then_some(1.0),
+        }
+    }
+
+    /// A settled robot that fell through the ground (MuJoCo's 4.906 m) is
+    /// not at rest; one that sank half a millimetre into soft contacts is,
+    /// and a robot placed from its contact law is never judged this way.
+    #[test]
+    fn a_robot_sunk_deeper_than_its_wheels_is_not_at_rest() {
+        let robot = RobotParams::default();
+        let e = sank(Some(&record(4.906, true)), &robot).expect("sank");
+        assert!(matches!(e, RunError::Sank { limit_m, .. } if limit_m == robot.r_m));
+        assert!(e.to_string().contains("sank 4.906000 m"), "{e}");
+        assert_eq!(sank(Some(&record(5e-4, true)), &robot), None);
+        assert_eq!(sank(Some(&record(4.906, false)), &robot), None);
+        assert_eq!(sank(None, &robot), None);
     }
 }

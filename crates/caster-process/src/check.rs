@@ -235,8 +235,15 @@ fn plastic_hit(command: &AdapterCommand, options: &EngineOptions) -> Result<Stri
     let urdf = format!(
         "<?xml version=\"1.0\"?>\n<robot name=\"caster\">\n  <link name=\"platform\">\n    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"{MASS_KG}\"/>\n      <inertia ixx=\"{i}\" ixy=\"0\" ixz=\"0\" iyy=\"{i}\" iyz=\"0\" izz=\"{i}\"/>\n    </inertial>\n    <collision name=\"bumper\">\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <geometry><sphere radius=\"{RADIUS_M}\"/></geometry>\n    </collision>\n  </link>\n</robot>\n"
     );
+    // The same ball in MJCF, for an adapter that reads it: its ground far
+    // below and never touched (no gravity), the bumper's collision bits the
+    // exported robot's.
+    let mjcf = c.hello().descriptions.iter().any(|d| d == "mjcf").then(|| format!(
+        "<mujoco model=\"caster\">\n  <option timestep=\"{DT_S}\" gravity=\"0 0 0\"/>\n  <worldbody>\n    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"2\"/>\n    <body name=\"platform\" pos=\"0 0 1\">\n      <freejoint name=\"root\"/>\n      <inertial pos=\"0 0 0\" mass=\"{MASS_KG}\" diaginertia=\"{i} {i} {i}\"/>\n      <geom name=\"bumper\" type=\"sphere\" size=\"{RADIUS_M}\" contype=\"4\" conaffinity=\"8\" friction=\"0 0 0\"/>\n    </body>\n  </worldbody>\n</mujoco>\n"
+    ));
     let build = Request::Build(Box::new(BuildRequest {
         urdf,
+        mjcf,
         root: RootMode::Free,
         pose: RootPose {
             position_m: [0.0, 0.0, 1.0],

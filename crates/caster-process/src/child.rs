@@ -337,7 +337,12 @@ impl Connection {
             }
         };
         let reply = crate::error::parse_reply(&text, id, op, &|| self.stderr_tail());
-        if reply.is_err() {
+        // A refusal is a reply like any other: the replies of the requests
+        // sent after it are still due and stay pending, to be read in
+        // order (a child back in the pool must not hand one of them to the
+        // next robot). Anything else leaves the stream out of step, and
+        // the child is not used again.
+        if matches!(&reply, Err(e) if !matches!(e, ProcessError::Refused { .. })) {
             self.pending.clear();
         }
         reply

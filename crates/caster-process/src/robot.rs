@@ -314,11 +314,13 @@ impl ProcessRobot {
     pub fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         let u = Vector3::from(*twist_in_body);
         let rates = chain_rates(&self.params, &self.phi_rad(), &u);
-        let (s, c) = self.heading_rad().sin_cos();
-        let inv = self.rotation(0).inverse();
-        let v = inv * Vector3::new(c * u.x - s * u.y, s * u.x + c * u.y, 0.0);
-        let w = inv * Vector3::new(0.0, 0.0, u.z);
-        let mut nu = vec![v.x, v.y, v.z, w.x, w.y, w.z];
+        let orientation = self
+            .readings
+            .bodies
+            .first()
+            .map_or([0.0, 0.0, 0.0, 1.0], |b| b.orientation_xyzw);
+        let (v, w) = caster_subject::platform_twist_in_body(orientation, twist_in_body);
+        let mut nu = [v, w].concat();
         nu.extend((0..CHAINS).map(|i| rates[i][2]));
         nu.extend((0..CHAINS).map(|i| rates[i][1]));
         let r = self.call(&Request::SetVelocity { nu });
@@ -387,6 +389,7 @@ fn build_request(
     let names = |prefix: &str| (1..=CHAINS).map(|i| format!("{prefix}_{i}")).collect();
     BuildRequest {
         urdf: caster_export::to_urdf(d),
+        mjcf: Some(caster_export::to_mjcf(d)),
         root: settings.root,
         pose: RootPose {
             position_m: d.root_position_m,

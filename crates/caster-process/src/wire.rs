@@ -105,6 +105,10 @@ impl Request {
 pub struct BuildRequest {
     /// The URDF text `caster export urdf` writes for this robot.
     pub urdf: String,
+    /// The MJCF text `caster export mjcf` writes for the same robot, sent
+    /// only to an adapter whose handshake lists `mjcf` in `descriptions`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mjcf: Option<String>,
     /// Free 6-DoF platform, or held level (roll and pitch locked).
     pub root: RootMode,
     /// Where the platform frame starts.
@@ -191,7 +195,17 @@ pub struct Hello {
     /// rigid contact; since version 4).
     #[serde(default)]
     pub options: BTreeMap<String, serde_json::Value>,
+    /// The robot descriptions the adapter reads besides the URDF, each
+    /// then sent in `build` too ([`DESCRIPTIONS`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub descriptions: Vec<String>,
 }
+
+/// The robot descriptions besides the URDF an adapter can ask for in its
+/// handshake: `mjcf`, the file `caster export mjcf` writes (MuJoCo's own
+/// format, so that a MuJoCo adapter compiles exactly the model the
+/// in-process `mujoco` subject compiles).
+pub const DESCRIPTIONS: [&str; 1] = ["mjcf"];
 
 /// A body's frame and its origin's velocity, world frame.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]

@@ -24,6 +24,7 @@ pub mod baseline;
 pub mod bullet;
 pub mod dart;
 pub mod drake;
+pub mod mujoco_python;
 pub mod process;
 pub mod profiles;
 mod python;
@@ -45,10 +46,12 @@ pub use baseline::{Baseline, BaselineError, Comparison, Thresholds};
 pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
+pub use mujoco_python::{MUJOCO_PYTHON_NAME, MujocoPython, MujocoPythonAdapter};
 pub use profiles::{ProfileError, Profiles, configure, configure_with};
 pub use registry::{
-    ForSubject, KNOWN_SUBJECTS, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo, engine_bounce_of,
-    facts_of, is_judged, known_facts, measured_because, subject_list, subjects, with_subject,
+    ForSubject, KNOWN_SUBJECTS, NAMED_ONLY, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo,
+    engine_bounce_of, facts_of, is_judged, known_facts, measured_because, subject_list, subjects,
+    with_subject,
 };
 pub use releases::{RELEASE_ENVIRONMENTS, ReleaseEnvironment};
 pub use run::{

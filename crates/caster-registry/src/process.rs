@@ -9,6 +9,7 @@ static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
 static DART: OnceLock<Result<String, String>> = OnceLock::new();
 static DRAKE: OnceLock<Result<String, String>> = OnceLock::new();
 static AVIAN: OnceLock<Result<String, String>> = OnceLock::new();
+static MUJOCO_PYTHON: OnceLock<Result<String, String>> = OnceLock::new();
 
 /// The child-process subjects whose adapter this process has started to
 /// ask whether it can run (a probe costs an interpreter's start and its
@@ -21,6 +22,7 @@ pub fn probed() -> Vec<&'static str> {
         (crate::dart::DART_NAME, &DART),
         (crate::drake::DRAKE_NAME, &DRAKE),
         (crate::avian::AVIAN_NAME, &AVIAN),
+        (crate::mujoco_python::MUJOCO_PYTHON_NAME, &MUJOCO_PYTHON),
     ]
     .into_iter()
     .filter(|(_, cell)| cell.get().is_some())
@@ -40,6 +42,9 @@ pub fn availability(name: &str) -> Option<Result<String, String>> {
         crate::dart::DART_NAME => Some(availability_of::<crate::dart::DartAdapter>(&DART)),
         crate::drake::DRAKE_NAME => Some(availability_of::<crate::drake::DrakeAdapter>(&DRAKE)),
         crate::avian::AVIAN_NAME => Some(availability_of::<crate::avian::AvianAdapter>(&AVIAN)),
+        crate::mujoco_python::MUJOCO_PYTHON_NAME => {
+            Some(availability_of::<crate::mujoco_python::MujocoPythonAdapter>(&MUJOCO_PYTHON))
+        }
         _ => None,
     }
 }

@@ -12,9 +12,10 @@ use crate::avian::{AVIAN_NAME, AVIAN_VERSION, Avian};
 use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
 use crate::drake::{DRAKE_NAME, Drake, PYDRAKE_VERSION};
+use crate::mujoco_python::{MUJOCO_PYTHON_NAME, MUJOCO_PYTHON_VERSION, MujocoPython};
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 8] = [
+pub const KNOWN_SUBJECTS: [&str; 9] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
@@ -23,6 +24,7 @@ pub const KNOWN_SUBJECTS: [&str; 8] = [
     DART_NAME,
     DRAKE_NAME,
     AVIAN_NAME,
+    MUJOCO_PYTHON_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -43,20 +45,32 @@ pub const SUBJECTS: [&str; 4] = [
 ];
 
 /// The child-process subjects the harness knows (available or not).
-pub const PROCESS_SUBJECTS: [&str; 4] = [BULLET_NAME, DART_NAME, DRAKE_NAME, AVIAN_NAME];
+pub const PROCESS_SUBJECTS: [&str; 5] = [
+    BULLET_NAME,
+    DART_NAME,
+    DRAKE_NAME,
+    AVIAN_NAME,
+    MUJOCO_PYTHON_NAME,
+];
+
+/// The subjects that run only when named (`--subject NAME`, a scene's
+/// `engine.subject`, a sweep's `subject` axis), never in a run of every
+/// subject: `mujoco-python` is the in-process `mujoco` subject's engine
+/// through another door, there to run other releases (`caster history`),
+/// and would only repeat its column.
+pub const NAMED_ONLY: [&str; 1] = [MUJOCO_PYTHON_NAME];
 
 /// Every subject that can run here, in the order runs use: the built
 /// in-process ones ([`SUBJECTS`]), then each child-process subject whose
 /// adapter answered its handshake ([`crate::process::availability`],
-/// found once per process).
+/// found once per process), but for those that run only when named
+/// ([`NAMED_ONLY`]).
 #[must_use]
 pub fn subjects() -> Vec<&'static str> {
     let mut out = SUBJECTS.to_vec();
-    out.extend(
-        PROCESS_SUBJECTS
-            .iter()
-            .filter(|s| matches!(crate::process::availability(s), Some(Ok(_)))),
-    );
+    out.extend(PROCESS_SUBJECTS.iter().filter(|s| {
+        !NAMED_ONLY.contains(s) && matches!(crate::process::availability(s), Some(Ok(_)))
+    }));
     out
 }
 
@@ -90,6 +104,11 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                         Err("not built: build with `--features mujoco` after `scripts/install-mujoco.sh`".to_owned())
                     },
                 ),
+                _ if NAMED_ONLY.contains(&name) => match crate::process::availability(name) {
+                    Some(Ok(engine)) => (engine, Ok("child process, run only when named (`--subject mujoco-python`)".to_owned())),
+                    Some(Err(why)) => (format!("mujoco {MUJOCO_PYTHON_VERSION} (Python)"), Err(why)),
+                    None => (String::new(), Err("unknown".to_owned())),
+                },
                 _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {
                     Some(Ok(engine)) => (engine, Ok("child process (docs/subject-protocol.md)".to_owned())),
                     Some(Err(why)) if name == DART_NAME => (format!("dartpy {DARTPY_VERSION}"), Err(why)),
@@ -139,6 +158,9 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == AVIAN_NAME {
         return f.run::<Avian>();
+    }
+    if name == MUJOCO_PYTHON_NAME {
+        return f.run::<MujocoPython>();
     }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()

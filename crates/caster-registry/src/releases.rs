@@ -27,7 +27,7 @@ pub struct ReleaseEnvironment {
 }
 
 /// The subjects whose engine any PyPI release of can run.
-pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 3] = [
+pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 4] = [
     ReleaseEnvironment {
         subject: crate::BULLET_NAME,
         pinned: "3.2.7",
@@ -51,6 +51,14 @@ pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 3] = [
         version_var: "DRAKE_VERSION",
         prefix: "drake",
         install: "scripts/install-drake.sh",
+    },
+    ReleaseEnvironment {
+        subject: crate::mujoco_python::MUJOCO_PYTHON_NAME,
+        pinned: crate::mujoco_python::MUJOCO_PYTHON_VERSION,
+        python_var: "CASTER_MUJOCO_PYTHON",
+        version_var: "MUJOCO_PYTHON_VERSION",
+        prefix: "mujoco-python",
+        install: "scripts/install-mujoco-python.sh",
     },
 ];
 
@@ -109,7 +117,7 @@ mod tests {
         }
         let e = ReleaseEnvironment::of("mujoco").unwrap_err();
         assert!(
-            e.contains("`mujoco`") && e.contains("bullet, dart, drake"),
+            e.contains("`mujoco`") && e.contains("bullet, dart, drake, mujoco-python"),
             "{e}"
         );
     }

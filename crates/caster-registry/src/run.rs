@@ -272,6 +272,7 @@ struct Caches {
     dart: RestCache<crate::dart::Dart>,
     drake: RestCache<crate::drake::Drake>,
     avian: RestCache<crate::avian::Avian>,
+    mujoco_python: RestCache<crate::mujoco_python::MujocoPython>,
 }
 
 impl Caches {
@@ -286,6 +287,7 @@ impl Caches {
             dart: RestCache::for_subject(scenes),
             drake: RestCache::for_subject(scenes),
             avian: RestCache::for_subject(scenes),
+            mujoco_python: RestCache::for_subject(scenes),
         }
     }
 
@@ -317,6 +319,7 @@ impl Caches {
             crate::dart::DART_NAME => on(id, scene, &self.dart, trace),
             crate::drake::DRAKE_NAME => on(id, scene, &self.drake, trace),
             crate::avian::AVIAN_NAME => on(id, scene, &self.avian, trace),
+            crate::mujoco_python::MUJOCO_PYTHON_NAME => on(id, scene, &self.mujoco_python, trace),
             _ => on(id, scene, &self.multibody, trace),
         }
     }

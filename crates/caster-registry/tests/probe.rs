@@ -17,7 +17,12 @@ fn an_in_process_subject_runs_without_probing_any_child_process_subject() {
     assert_eq!(reports.len(), 1);
     assert!(reports[0].passed, "{:?}", reports[0].failures);
     assert_eq!(probed(), Vec::<&str>::new());
-    // Asking for every subject probes every child-process one.
+    // Asking for every subject probes every child-process one but those
+    // that run only when named.
     let _ = SubjectFilter::All.here();
-    assert_eq!(probed(), caster_registry::PROCESS_SUBJECTS.to_vec());
+    let every: Vec<&str> = caster_registry::PROCESS_SUBJECTS
+        .into_iter()
+        .filter(|s| !caster_registry::NAMED_ONLY.contains(s))
+        .collect();
+    assert_eq!(probed(), every);
 }

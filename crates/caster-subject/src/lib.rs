@@ -30,7 +30,7 @@ pub use settings::{
 };
 pub use state::{
     ChainState, PLACE_CYLINDER, PairImpulse, Placement, RestContact, RestFailure, RestRecord,
-    SimError, SimState, StateReads, WallMaterial,
+    SimError, SimState, StateReads, WallMaterial, platform_twist_in_body,
 };
 pub use subject::{
     BuildSpec, DrawnSubject, EngineBounce, EngineReport, MAX_WALLS, SettingsRecord, Subject,

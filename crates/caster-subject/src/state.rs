@@ -253,3 +253,29 @@ pub struct RestRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub settled_in_place_s: Option<f64>,
 }
+
+/// The platform frame's velocity for a rolling twist, in the platform
+/// frame, as the subject protocol's `set_velocity` carries it: the frame
+/// origin's velocity `Rᵀ (c·u_x − s·u_y, s·u_x + c·u_y, 0)` and the angular
+/// velocity `Rᵀ (0, 0, ω)`, with `R` the platform's orientation
+/// (`orientation_xyzw`, normalized) and `s, c` its heading's sine and
+/// cosine. Every subject that sets a twist through the platform frame
+/// computes it here (the child-process robot for its adapter, and MuJoCo
+/// in process, so that MuJoCo through either door starts from the same
+/// bits).
+#[must_use]
+pub fn platform_twist_in_body(
+    orientation_xyzw: [f64; 4],
+    twist_in_body: &[f64; 3],
+) -> ([f64; 3], [f64; 3]) {
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    let [x, y, z, w] = orientation_xyzw;
+    let rotation = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+    let axis = rotation * Vector3::x();
+    let (s, c) = axis.y.atan2(axis.x).sin_cos();
+    let u = twist_in_body;
+    let inv = rotation.inverse();
+    let v = inv * Vector3::new(c * u[0] - s * u[1], s * u[0] + c * u[1], 0.0);
+    let w = inv * Vector3::new(0.0, 0.0, u[2]);
+    ([v.x, v.y, v.z], [w.x, w.y, w.z])
+}

@@ -533,9 +533,10 @@ fn a_sweep_runs_on_the_subject_its_engine_table_names() {
         );
     }
     let here = caster_registry::subjects();
+    // A subject that runs only when named is not in `here`, yet runs.
     for name in caster_registry::KNOWN_SUBJECTS
         .iter()
-        .filter(|n| !here.contains(n))
+        .filter(|n| !here.contains(n) && !caster_registry::NAMED_ONLY.contains(n))
     {
         let e = err(&format!("{ENGINE}subject = \"{name}\"\n"));
         assert!(e.contains("engine.subject") && e.contains(name), "{e}");

@@ -10,6 +10,8 @@
 //! - `nan`: answers the handshake; every later reply carries a NaN.
 //! - `slow`: answers every request after a delay of 2 s.
 //! - `refuse`: answers the handshake; refuses every later request.
+//! - `sdf`: asks in its handshake for a robot description the harness does
+//!   not write (`descriptions: ["sdf"]`).
 
 use std::io::{BufRead, Write};
 use std::time::Duration;
@@ -31,6 +33,7 @@ fn main() {
         let reply = match (mode.as_str(), k) {
             ("garbage", _) => "this is not a protocol reply".to_owned(),
             ("version", _) => hello.replace("\"protocol\":4", "\"protocol\":99"),
+            ("sdf", 0) => hello.replace("\"rest\":", "\"descriptions\":[\"sdf\"],\"rest\":"),
             (_, 0) => hello,
             ("crash", _) => {
                 eprintln!("broken adapter: crashing on purpose");

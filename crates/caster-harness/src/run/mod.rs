@@ -175,6 +175,11 @@ impl<'a, S: Subject> Run<'a, S> {
             Ok(walls) => walls,
             Err(why) => return report.failed(why),
         };
+        // Checked once the report has the engine record and the wall, so
+        // that a user sees the settings the robot sank under.
+        if let Some(sank) = crate::rest::sank(report.rest.placed.as_ref(), &self.scene.robot) {
+            return report.failed(sank);
+        }
         let report = self.impacts(report, &walls);
         self.observer.finish(&self.robot, &report);
         self.extra_steps();

@@ -118,26 +118,32 @@ impl MujocoRobot {
     }
 
     /// Set the robot rolling with a body-frame twist: every joint rate from
-    /// Eqs. (13)–(15), as `caster_sim::SimRobot::set_twist` does.
+    /// Eqs. (13)–(15), as `caster_sim::SimRobot::set_twist` does. The
+    /// platform's velocity goes through its own frame, as the subject
+    /// protocol carries it ([`caster_subject::platform_twist_in_body`]),
+    /// so that the `mujoco-python` subject's adapter, given the same
+    /// numbers, sets the same bits.
     pub fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
         let u = Vector3::from(*twist_in_body);
         let rates = chain_rates(&self.params, &self.phi_rad(), &u);
-        let (s, c) = self.heading_rad().sin_cos();
+        let [qw, qx, qy, qz] = self.data.xquat()[self.ids.platform];
+        let (v, w) = caster_subject::platform_twist_in_body([qx, qy, qz, qw], twist_in_body);
         let m = self.data.xmat()[self.ids.platform];
+        let world = |b: [f64; 3]| {
+            [0, 1, 2].map(|r| m[3 * r] * b[0] + m[3 * r + 1] * b[1] + m[3 * r + 2] * b[2])
+        };
+        let (v_world, w_world) = (world(v), world(w));
         let held = self.settings.root == RootMode::HeldLevel;
         let ids = self.ids;
         let q = self.data.qvel_mut();
         q.fill(0.0);
         let p = ids.platform_dof;
-        q[p] = c * u.x - s * u.y;
-        q[p + 1] = s * u.x + c * u.y;
+        q[p..p + 3].copy_from_slice(&v_world);
         if held {
-            q[p + 3] = u.z;
+            q[p + 3] = w_world[2];
         } else {
-            // A free joint's angular velocity is in the body frame: Rᵀ (0, 0, ω).
-            q[p + 3] = m[6] * u.z;
-            q[p + 4] = m[7] * u.z;
-            q[p + 5] = m[8] * u.z;
+            // A free joint's angular velocity is in the body frame.
+            q[p + 3..p + 6].copy_from_slice(&w);
         }
         for i in 0..CHAINS {
             q[ids.steer_dof[i]] = rates[i][2];

@@ -16,7 +16,11 @@ impl ProcessRobot {
     pub(super) fn connect(&mut self) -> Result<(), ProcessError> {
         let mut conn = pool::take(&self.command)?;
         check_options(conn.hello(), &self.build.options)?;
-        conn.defer(&Request::Build(Box::new((*self.build).clone())))?;
+        let mut build = (*self.build).clone();
+        if !wants_mjcf(conn.hello())? {
+            build.mjcf = None;
+        }
+        conn.defer(&Request::Build(Box::new(build)))?;
         if let Some(state) = self.restore.take() {
             conn.defer(&Request::Restore { state })?;
         }
@@ -131,6 +135,25 @@ impl ProcessRobot {
         }
         field(&reply?, Some("state"), "save", "the saved state")
     }
+}
+
+/// Whether the adapter reads the MJCF too; a description the harness does
+/// not write is refused by name.
+fn wants_mjcf(hello: &crate::wire::Hello) -> Result<bool, ProcessError> {
+    if let Some(other) = hello
+        .descriptions
+        .iter()
+        .find(|d| !crate::wire::DESCRIPTIONS.contains(&d.as_str()))
+    {
+        return Err(ProcessError::BadReply {
+            op: "hello",
+            detail: format!(
+                "`descriptions` lists `{other}`; the harness writes {} besides the URDF",
+                crate::wire::DESCRIPTIONS.join(", ")
+            ),
+        });
+    }
+    Ok(hello.descriptions.iter().any(|d| d == "mjcf"))
 }
 
 /// Every option the profile sets is one the adapter said it takes.

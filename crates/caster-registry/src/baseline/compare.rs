@@ -20,6 +20,10 @@ pub enum Move {
     NowPasses,
     /// Its `|error|` shrank beyond the threshold.
     ErrorShrank,
+    /// No error on either side (no reference to judge it by), but its
+    /// measured impulse moved by more than the threshold, relative to
+    /// itself: listed, never a regression.
+    ImpulseMoved,
 }
 
 impl Move {
@@ -27,6 +31,12 @@ impl Move {
     #[must_use]
     pub fn is_regression(self) -> bool {
         matches!(self, Self::NowFails | Self::ErrorLost | Self::ErrorGrew)
+    }
+
+    /// Whether it is better (the verdict or the error).
+    #[must_use]
+    pub fn is_improvement(self) -> bool {
+        matches!(self, Self::NowPasses | Self::ErrorShrank)
     }
 }
 
@@ -58,6 +68,14 @@ impl Change {
             error(&self.before),
             error(&self.after)
         );
+        if let (Move::ImpulseMoved, Some(b), Some(a)) =
+            (self.moved, self.before.impulse_n_s, self.after.impulse_n_s)
+        {
+            line += &format!(
+                ", impulse {b:.6} → {a:.6} N·s ({:+.4} %)",
+                100.0 * (a - b) / b
+            );
+        }
         if let (Move::NowFails, Some(f)) = (self.moved, &self.after.first_failure) {
             line += &format!(" ({f})");
         }
@@ -113,7 +131,12 @@ impl Comparison {
         let improvements: Vec<&Change> = self
             .changes
             .iter()
-            .filter(|c| !c.moved.is_regression())
+            .filter(|c| c.moved.is_improvement())
+            .collect();
+        let unjudged: Vec<&Change> = self
+            .changes
+            .iter()
+            .filter(|c| c.moved == Move::ImpulseMoved)
             .collect();
         if regressions.is_empty() {
             t += "  no regression\n";
@@ -122,6 +145,9 @@ impl Comparison {
         }
         if !improvements.is_empty() {
             t += &listed("improved", &improvements, shown);
+        }
+        if !unjudged.is_empty() {
+            t += &listed("moved with no reference to judge them by", &unjudged, shown);
         }
         for (what, keys) in [
             ("only in the baseline", &self.only_in_baseline),
@@ -161,6 +187,12 @@ fn moved(before: &Run, after: &Run, thresholds: Thresholds) -> Option<Move> {
         (Some(b), Some(a)) if b.abs() - a.abs() > thresholds.error_growth => {
             Some(Move::ErrorShrank)
         }
+        (None, None) => match (before.impulse_n_s, after.impulse_n_s) {
+            (Some(b), Some(a)) if (a - b).abs() > thresholds.error_growth * b.abs() => {
+                Some(Move::ImpulseMoved)
+            }
+            _ => None,
+        },
         _ => None,
     }
 }
@@ -246,6 +278,7 @@ mod tests {
             },
             passed,
             error,
+            impulse_n_s: error.map(|e| 10.0 * (1.0 + e)),
             version: None,
             first_failure: None,
         }
@@ -285,6 +318,39 @@ mod tests {
             Some(Move::ErrorLost)
         );
         assert!(Move::ErrorLost.is_regression() && !Move::ErrorShrank.is_regression());
+    }
+
+    /// Without a reference on either side, an impulse that moves beyond
+    /// the threshold (relative to itself) is listed as moved, never as a
+    /// regression; one that moves less is no move.
+    #[test]
+    fn an_impulse_without_a_reference_that_moves_is_listed_not_judged() {
+        let t = Thresholds::default();
+        let with = |j: f64| Run {
+            impulse_n_s: Some(j),
+            ..run("c", false, None)
+        };
+        assert_eq!(
+            moved(&with(10.0), &with(11.09), t),
+            Some(Move::ImpulseMoved)
+        );
+        assert_eq!(
+            moved(&with(10.0), &with(10.0 * (1.0 + 0.5 * ERROR_GROWTH)), t),
+            None
+        );
+        assert!(!Move::ImpulseMoved.is_regression() && !Move::ImpulseMoved.is_improvement());
+        let change = Change {
+            moved: Move::ImpulseMoved,
+            before: with(10.0),
+            after: with(11.09),
+        };
+        assert!(
+            change
+                .line()
+                .ends_with("impulse 10.000000 → 11.090000 N·s (+10.9000 %)"),
+            "{}",
+            change.line()
+        );
     }
 
     /// A long list is cut at `shown` and says how many more.

@@ -7,7 +7,13 @@
 //! A verdict that went from pass to fail, an error whose magnitude grew by
 //! more than [`Thresholds::error_growth`], and an error that is no longer
 //! measured (the engine produced no impact) are regressions; the opposite
-//! moves are improvements. Both files are read the same way, from their
+//! moves are improvements. A run with no error on either side (a scene
+//! judged by its residuals, where no exact model gives a reference) whose
+//! measured impulse moved by more than the same fraction of itself is
+//! listed as moved: nothing says whether for better or worse, and the gate
+//! does not fail on it, but a person reads it (MuJoCo's cylinder-wheel
+//! impact moved by 10.9 % between two releases that way:
+//! `docs/history/mujoco-python.md`). Both files are read the same way, from their
 //! JSON, so a baseline written by an older build compares as long as it
 //! has the few fields read here.
 
@@ -93,6 +99,8 @@ pub struct Run {
     pub passed: bool,
     /// `(J_sim − J_reference)/J_reference`, when both exist.
     pub error: Option<f64>,
+    /// The measured impulse `J_sim` (N·s), when there is one.
+    pub impulse_n_s: Option<f64>,
     /// The engine's version, when the report names one.
     pub version: Option<String>,
     /// Its first failure, when it failed.
@@ -147,8 +155,9 @@ impl Run {
             .and_then(Value::as_bool)
             .ok_or(("passed", "true or false"))?;
         let number = |a: &str, b: &str| v.get(a)?.get(b)?.as_f64();
+        let impulse_n_s = number("sim", "impulse_n_s");
         let error = number("reference", "impulse_n_s")
-            .zip(number("sim", "impulse_n_s"))
+            .zip(impulse_n_s)
             .map(|(reference, sim)| (sim - reference) / reference);
         let engine = v.get("engine");
         let version = ["version", "rapier", "mujoco"]
@@ -165,6 +174,7 @@ impl Run {
             key,
             passed,
             error,
+            impulse_n_s,
             version,
             first_failure,
         })
@@ -187,6 +197,7 @@ impl Run {
             },
             passed: false,
             error: None,
+            impulse_n_s: None,
             version: None,
             first_failure: Some("the report did not serialize".to_owned()),
         })

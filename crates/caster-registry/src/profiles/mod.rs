@@ -97,6 +97,18 @@ pub fn profiled_subjects() -> Vec<&'static str> {
         .collect()
 }
 
+/// Whose settings files subject `subject` runs: its own, but for
+/// `mujoco-python`, which runs the `mujoco` subject's (the same options by
+/// the same names: [`crate::mujoco_python::PROFILES_OF`]).
+#[must_use]
+pub fn files_of(subject: &str) -> &str {
+    if subject == crate::mujoco_python::MUJOCO_PYTHON_NAME {
+        crate::mujoco_python::PROFILES_OF
+    } else {
+        subject
+    }
+}
+
 /// One subject's space and best configuration.
 #[derive(Debug, Clone)]
 pub struct SubjectProfiles {
@@ -140,8 +152,9 @@ impl Profiles {
         let subjects = profiled_subjects()
             .into_iter()
             .map(|subject| {
-                let space = Space::load(&files::space_path(dir, subject), subject)?;
-                let best = BestFile::load(&files::best_path(dir, subject), subject, &space)?;
+                let files = files_of(subject);
+                let space = Space::load(&files::space_path(dir, files), files)?;
+                let best = BestFile::load(&files::best_path(dir, files), files, &space)?;
                 Ok(SubjectProfiles {
                     subject,
                     space,
