@@ -278,7 +278,7 @@ fn plastic_hit(command: &AdapterCommand, options: &EngineOptions) -> Result<Stri
     send(&Request::SetVelocity {
         nu: vec![SPEED_M_PER_S, 0.0, 0.0, 0.0, 0.0, 0.0],
     })?;
-    let (mut total, mut behind) = (0.0, 0.0);
+    let (mut total, mut behind, mut vector) = (0.0, 0.0, [0.0; 3]);
     for _ in 0..100 {
         let reply = send(&Request::Step { n: 1 })?;
         let readings: Readings = crate::packed::readings_of(&reply, "step", 1, 0)
@@ -287,16 +287,32 @@ fn plastic_hit(command: &AdapterCommand, options: &EngineOptions) -> Result<Stri
         let normal = |k: usize| readings.walls.get(k).map_or(f64::NAN, |w| w.normal_n_s);
         total += normal(1);
         behind += normal(0);
+        let on_ball = readings
+            .walls
+            .get(1)
+            .map_or([f64::NAN; 3], |w| w.normal_on_first_in_world);
+        for (v, x) in vector.iter_mut().zip(on_ball) {
+            *v += x;
+        }
     }
     c.close();
     let expected = MASS_KG * SPEED_M_PER_S;
     let rel = (total - expected).abs() / expected;
+    // The same impulse as a vector on the ball: along the wall's inward
+    // normal, −x (an adapter whose engine reads contact directions wrong,
+    // as MuJoCo 2.3.7's bindings under NumPy 2 did, gives the size right
+    // and the vector wrong).
+    let off = (vector[0] + total).hypot(vector[1].hypot(vector[2])) / expected;
     let what = format!(
-        "wall impulse {total:.6} N·s against m·v = {expected} N·s, relative gap {rel:.2e} (at most {PLASTIC_REL_TOL})"
+        "wall impulse {total:.6} N·s against m·v = {expected} N·s, relative gap {rel:.2e} (at most {PLASTIC_REL_TOL}); as a vector on the ball {off:.1e} of it off the wall's normal"
     );
     if behind != 0.0 {
         Err(format!(
             "the wall behind the ball, never touched, reported {behind:.6} N·s (the impulse must come back in the order of the `wall` request's list)"
+        ))
+    } else if off.is_nan() || off > PLASTIC_REL_TOL {
+        Err(format!(
+            "{what}: the normal impulse's vector `normal_on_first_in_world` must be the impulse along the wall's normal onto the ball (at most {PLASTIC_REL_TOL} off)"
         ))
     } else if rel <= PLASTIC_REL_TOL {
         Ok(what)
