@@ -25,6 +25,13 @@ case "$version" in
   3.2.7) numpy_version=2.2.6 ;;
   *) numpy_version=1.26.4 ;;
 esac
+# 3.2.6 and 3.2.7 are the only releases with a wheel for Python 3.11: the
+# earlier ones are compiled from PyPI's source distribution with the
+# system's C++ compiler (g++; 10 minutes for 3.2.5 on two cores, measured).
+case "$version" in
+  3.2.6|3.2.7) ;;
+  *) export BUILD_FROM_SOURCE=1 ;;
+esac
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 source "$repo/scripts/lib-python-engine.sh"
 install_python_engine pybullet pybullet "$version" "$numpy_version" \

@@ -9,7 +9,9 @@
 # environment's folder, ENV_VAR the variable the harness reads, SUBJECT the
 # subject's name for the closing line. With `--env` only the export line
 # goes to stdout (for `eval "$(…)"`). Idempotent: an environment that
-# already imports DIST at VERSION is kept. Only wheels are accepted.
+# already imports DIST at VERSION is kept. Only wheels are accepted, but
+# for DIST itself where the caller sets BUILD_FROM_SOURCE=1 (a release
+# that has no wheel for this Python: pip compiles its source distribution).
 install_python_engine() {
   local dist=$1 module=$2 version=$3 numpy_version=$4 home=$5 env_var=$6 subject=$7
   local env_only=0
@@ -30,7 +32,12 @@ PY
   else
     say "installing the PyPI wheel $dist==$version into $home"
     python3 -m venv "$home" >&2
-    "$python" -m pip install --quiet --disable-pip-version-check --only-binary=:all: \
+    local binary=":all:"
+    if [[ "${BUILD_FROM_SOURCE:-0}" == 1 ]]; then
+      binary="numpy"
+      say "$dist $version has no wheel for this Python: building it from its source distribution (about ten minutes)"
+    fi
+    "$python" -m pip install --quiet --disable-pip-version-check --only-binary="$binary" \
       "$dist==$version" "numpy==$numpy_version" >&2
     installed || { echo "$0: $python does not import $dist $version" >&2; exit 1; }
     say "$dist $version installed: $python"

@@ -14,7 +14,9 @@ use crate::world::World;
 
 pub const PROTOCOL: u64 = 4;
 pub const ADAPTER: &str = "caster-avian 2";
-pub const AVIAN_VERSION: &str = "0.7.0";
+/// The avian3d release this build resolved (`build.rs`): 0.7.0 from this
+/// workspace's lock, another from `scripts/install-avian.sh`'s.
+pub const AVIAN_VERSION: &str = env!("CASTER_AVIAN_VERSION");
 
 /// A request the adapter cannot honour: an `ok: false` reply.
 #[derive(Debug)]

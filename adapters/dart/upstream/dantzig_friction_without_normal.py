@@ -62,17 +62,25 @@ def touches(c, body):
     return key in (owner(c, 1), owner(c, 2))
 
 
-def run(primary):
+def run(primary, primitive_shapes=None):
+    """The impact step's wheel and wall impulses with `primary` as the only
+    LCP solver; `primitive_shapes` sets FCL's primitive shape type (None:
+    the release's default; `fcl_mesh_primitives.py`)."""
     world = dart.simulation.World()
     world.setTimeStep(DT)
     world.setGravity([0.0, 0.0, -9.81])
     cs = world.getConstraintSolver()
-    solvers = {"dantzig": cs.getBoxedLcpSolver(), "pgs": cs.getSecondaryBoxedLcpSolver()}
-    option = dart.constraint.PgsBoxedLcpSolverOption()
-    option.mMaxIteration = PGS_ITERATIONS
-    solvers["pgs"].setOption(option)
-    cs.setSecondaryBoxedLcpSolver(None)  # DART ignores a primary that is the secondary
-    cs.setBoxedLcpSolver(solvers[primary])
+    if primitive_shapes is not None:
+        cs.getCollisionDetector().setPrimitiveShapeType(primitive_shapes)
+    if hasattr(cs, "getSecondaryBoxedLcpSolver"):
+        solvers = {"dantzig": cs.getBoxedLcpSolver(), "pgs": cs.getSecondaryBoxedLcpSolver()}
+        option = dart.constraint.PgsBoxedLcpSolverOption()
+        option.mMaxIteration = PGS_ITERATIONS
+        solvers["pgs"].setOption(option)
+        cs.setSecondaryBoxedLcpSolver(None)  # DART ignores a primary that is the secondary
+        cs.setBoxedLcpSolver(solvers[primary])
+    elif primary != "dantzig":
+        raise SystemExit("dartpy %s binds no choice of LCP solver" % dart.__version__)
     ground, gnode = welded_box(world, "ground", (100, 100, 1), np.eye(3), (0, 0, -0.5))
     gnode.getDynamicsAspect().setFrictionCoeff(1e9)
     robot = dart.utils.DartLoader().parseSkeletonString(open(URDF).read(), "")
@@ -88,7 +96,8 @@ def run(primary):
             body.getShapeNode(k).getDynamicsAspect().setFrictionCoeff(MU if body in wheels else 1e9)
     for i in range(robot.getNumJoints()):
         robot.getJoint(i).setLimitEnforcement(False)
-    world.getDeactivationOptions().mEnabled = False
+    if hasattr(world, "getDeactivationOptions"):  # sleeping exists from 6.19
+        world.getDeactivationOptions().mEnabled = False
     # The platform frame at its height on the wheels (FreeJoint: rotation vector, then translation).
     q = np.zeros(robot.getNumDofs())
     q[5] = 0.07

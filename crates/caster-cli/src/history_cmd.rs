@@ -22,8 +22,9 @@ pub struct HistoryArgs {
     /// The folder of scene files.
     #[arg(default_value = "scenes")]
     dir: PathBuf,
-    /// The measured subject (`bullet`, `dart`, `drake` or `mujoco-python`:
-    /// the subjects whose engine is a PyPI release).
+    /// The measured subject (`bullet`, `dart`, `drake`, `mujoco-python`,
+    /// `rapier-release-multibody` or `rapier-release-impulse-joints`: the
+    /// subjects that run any release of their engine).
     #[arg(long, value_name = "NAME")]
     subject: String,
     /// The releases, oldest first, separated by commas (`1.50.0,1.51.1`).
@@ -57,8 +58,8 @@ pub fn run(args: &HistoryArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let repo = repo_root()?;
     let mut releases = Vec::new();
     for version in &args.versions {
-        let python = environment(args, env, &repo, version)?;
-        let dir = run_release(args, env, &python, version)?;
+        let program = environment(args, env, &repo, version)?;
+        let dir = run_release(args, env, &program, version)?;
         let r =
             Baseline::read(&dir.join("report.json")).map_err(|e| CliError::io(e.to_string()))?;
         let table = dir.join("engines-table.md");
@@ -110,23 +111,23 @@ fn repo_root() -> Result<PathBuf, CliError> {
     }
 }
 
-/// The release's interpreter, installed first if asked.
+/// The release's program (an interpreter, an adapter), installed first if asked.
 fn environment(
     args: &HistoryArgs,
     env: &ReleaseEnvironment,
     repo: &Path,
     version: &str,
 ) -> Result<PathBuf, CliError> {
-    let python = env.python(repo, version);
-    if python.exists() {
-        return Ok(python);
+    let program = env.program(repo, version);
+    if program.exists() {
+        return Ok(program);
     }
     let install = format!("{}={version} {}", env.version_var, env.install);
     if !args.install {
         return Err(CliError::usage(format!(
             "{} {version} is not installed ({} missing): run `{install}`, or pass --install",
             args.subject,
-            python.display()
+            program.display()
         )));
     }
     let status = Command::new("bash")
@@ -134,8 +135,8 @@ fn environment(
         .env(env.version_var, version)
         .status()
         .map_err(|e| CliError::io(format!("cannot run `{install}`: {e}")))?;
-    if status.success() && python.exists() {
-        Ok(python)
+    if status.success() && program.exists() {
+        Ok(program)
     } else {
         Err(CliError::failed(format!(
             "`{install}` did not install {} {version} ({status})",
@@ -149,7 +150,7 @@ fn environment(
 fn run_release(
     args: &HistoryArgs,
     env: &ReleaseEnvironment,
-    python: &Path,
+    program: &Path,
     version: &str,
 ) -> Result<PathBuf, CliError> {
     let exe = std::env::current_exe()
@@ -168,7 +169,7 @@ fn run_release(
         .arg(&dir)
         .arg("--engines-table")
         .arg(dir.join("engines-table.md"))
-        .env(env.python_var, python);
+        .env(env.program_var, program);
     if let Some(n) = args.threads {
         cmd.args(["--threads", &n.to_string()]);
     }

@@ -104,32 +104,67 @@ fn the_same_release_twice_moves_nothing() {
 /// `caster validate` on one MuJoCo release through `mujoco-python`, with
 /// the interpreter of `version`'s environment.
 fn validate_on(version: &str, scenes: &Path, out: &Path, baseline: Option<&Path>) -> (i32, String) {
-    let python = root().join(format!("target/mujoco-python-{version}/bin/python"));
-    let mut args = vec![
-        "validate".to_owned(),
-        scenes.display().to_string(),
-        "--subject".to_owned(),
-        "mujoco-python".to_owned(),
-        "--settings".to_owned(),
-        "defaults".to_owned(),
-        "--out".to_owned(),
-        out.display().to_string(),
-    ];
-    if let Some(b) = baseline {
-        args.extend(["--baseline".to_owned(), b.display().to_string()]);
+    let release = Release {
+        subject: "mujoco-python",
+        settings: "defaults",
+        program_var: "CASTER_MUJOCO_PYTHON",
+        program: root().join(format!("target/mujoco-python-{version}/bin/python")),
+    };
+    release.validate(scenes, out, baseline)
+}
+
+/// A fresh folder `name` holding a folder `scenes` with the one shipped
+/// scene `scene`: (the folder, its scenes).
+fn one_scene(name: &str, scene: &str) -> (PathBuf, PathBuf) {
+    let dir = temp(name);
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).expect("the scene folder");
+    std::fs::copy(
+        root().join(format!("scenes/{scene}.toml")),
+        scenes.join(format!("{scene}.toml")),
+    )
+    .expect("a shipped scene");
+    (dir, scenes)
+}
+
+/// One release of a subject that runs any: its program in its folder.
+struct Release {
+    subject: &'static str,
+    settings: &'static str,
+    program_var: &'static str,
+    program: PathBuf,
+}
+
+impl Release {
+    /// `caster validate` of `scenes` on this release.
+    fn validate(&self, scenes: &Path, out: &Path, baseline: Option<&Path>) -> (i32, String) {
+        let release = self;
+        let mut args = vec![
+            "validate".to_owned(),
+            scenes.display().to_string(),
+            "--subject".to_owned(),
+            release.subject.to_owned(),
+            "--settings".to_owned(),
+            release.settings.to_owned(),
+            "--out".to_owned(),
+            out.display().to_string(),
+        ];
+        if let Some(b) = baseline {
+            args.extend(["--baseline".to_owned(), b.display().to_string()]);
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_caster"))
+            .args(&args)
+            .env(release.program_var, &release.program)
+            .current_dir(root())
+            .output()
+            .expect("run caster");
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (o.status.code().unwrap_or(-1), text)
     }
-    let o = Command::new(env!("CARGO_BIN_EXE_caster"))
-        .args(&args)
-        .env("CASTER_MUJOCO_PYTHON", python)
-        .current_dir(root())
-        .output()
-        .expect("run caster");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    (o.status.code().unwrap_or(-1), text)
 }
 
 /// A real regression between two releases fails the gate, naming the
@@ -159,14 +194,7 @@ fn the_gate_fails_on_the_release_that_moved_a_scene_and_passes_on_the_same_relea
         return;
     }
     let scene = "freeroot-mu060-corner-fig09-offaxis-harness";
-    let dir = temp("mujoco-gate");
-    let scenes = dir.join("scenes");
-    std::fs::create_dir_all(&scenes).expect("the scene folder");
-    std::fs::copy(
-        root().join(format!("scenes/{scene}.toml")),
-        scenes.join(format!("{scene}.toml")),
-    )
-    .expect("a shipped scene");
+    let (dir, scenes) = one_scene("mujoco-gate", scene);
     let baseline = dir.join("old");
     let (code, text) = validate_on(old, &scenes, &baseline, None);
     assert_eq!(
@@ -181,6 +209,57 @@ fn the_gate_fails_on_the_release_that_moved_a_scene_and_passes_on_the_same_relea
         "{text}"
     );
     let (code, text) = validate_on(old, &scenes, &dir.join("again"), Some(&report));
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("no regression"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The Rapier release adapter of `version` (`scripts/install-rapier.sh`).
+fn rapier(version: &str) -> Release {
+    Release {
+        subject: "rapier-release-multibody",
+        settings: "both",
+        program_var: "CASTER_RAPIER_ADAPTER",
+        program: root().join(format!(
+            "target/rapier-{version}/target/release/caster-rapier"
+        )),
+    }
+}
+
+/// The gate on Rapier's releases: 0.35.0 and 0.35.1 count the previous
+/// step's warm-start impulse again in every contact's reported impulse
+/// (fixed in 0.35.2; `docs/upstream/rapier-0.35.1-warm-start-impulse-counted-twice.md`),
+/// so a corner scene whose bounce is Rapier's passes on the linked 0.36.1
+/// and fails on 0.35.1, impulse +42 % from the two-mass explanation, and
+/// the gate names it; 0.35.1 against itself passes. Where both adapters
+/// are built (CI builds them and sets `CASTER_REQUIRE_RAPIER_RELEASES`).
+#[test]
+fn the_gate_fails_on_rapier_0_35_1_against_the_linked_release_and_passes_on_itself() {
+    let (linked, old) = (rapier("0.36.1"), rapier("0.35.1"));
+    if !(linked.program.exists() && old.program.exists()) {
+        assert!(
+            std::env::var_os("CASTER_REQUIRE_RAPIER_RELEASES").is_none(),
+            "CASTER_REQUIRE_RAPIER_RELEASES is set but an adapter is missing: {} or {}",
+            linked.program.display(),
+            old.program.display()
+        );
+        eprintln!("skipped: the Rapier 0.36.1 and 0.35.1 adapters are not both built here");
+        return;
+    }
+    let scene = "corner-fig09-offaxis-engine";
+    let (dir, scenes) = one_scene("rapier-gate", scene);
+    let baseline = dir.join("linked");
+    let (code, text) = linked.validate(&scenes, &baseline, None);
+    assert_eq!(code, 0, "{text}");
+    let report = baseline.join("report.json");
+    let (code, text) = old.validate(&scenes, &dir.join("old"), Some(&report));
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("1 regressed") && text.contains(scene) && text.contains("0.36.1 → 0.35.1"),
+        "{text}"
+    );
+    let again = dir.join("old").join("report.json");
+    let (code, text) = old.validate(&scenes, &dir.join("again"), Some(&again));
     assert_eq!(code, 0, "{text}");
     assert!(text.contains("no regression"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);

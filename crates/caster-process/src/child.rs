@@ -422,7 +422,7 @@ fn wait_briefly(child: &mut Child) -> Option<std::process::ExitStatus> {
 }
 
 /// Keep the last [`STDERR_LINES`] lines of a stream.
-fn keep_tail(stream: impl std::io::Read, tail: &Mutex<VecDeque<String>>) {
+pub(crate) fn keep_tail(stream: impl std::io::Read, tail: &Mutex<VecDeque<String>>) {
     for line in BufReader::new(stream).lines() {
         let Ok(line) = line else { break };
         let mut t = tail.lock().unwrap_or_else(PoisonError::into_inner);

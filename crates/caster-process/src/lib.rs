@@ -9,6 +9,8 @@
 //! - [`pool`]: idle children reused across scenes.
 //! - [`ProcessRobot`]: the robot the adapter simulates, built from the
 //!   exported URDF, driven and read as `caster-sim` drives and reads its own.
+//! - [`remote`]: a subject whose every call a child process makes, the
+//!   same subject's source built against another release of its engine.
 //! - [`check`]: the conformance suite every adapter must pass.
 //! - [`stats`]: where a child-process subject's time goes.
 //!
@@ -20,6 +22,7 @@ mod child;
 mod error;
 pub mod packed;
 pub mod pool;
+pub mod remote;
 mod robot;
 pub mod stats;
 mod subject;

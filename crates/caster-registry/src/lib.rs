@@ -28,6 +28,7 @@ pub mod mujoco_python;
 pub mod process;
 pub mod profiles;
 mod python;
+pub mod rapier_release;
 pub mod registry;
 pub mod releases;
 pub mod run;
@@ -48,10 +49,14 @@ pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
 pub use mujoco_python::{MUJOCO_PYTHON_NAME, MujocoPython, MujocoPythonAdapter};
 pub use profiles::{ProfileError, Profiles, configure, configure_with};
+pub use rapier_release::{
+    RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, RapierReleaseImpulseJoints,
+    RapierReleaseMultibody,
+};
 pub use registry::{
     ForSubject, KNOWN_SUBJECTS, NAMED_ONLY, PROCESS_SUBJECTS, SUBJECTS, SubjectInfo,
-    engine_bounce_of, facts_of, is_judged, known_facts, measured_because, subject_list, subjects,
-    with_subject,
+    child_process_subjects, engine_bounce_of, facts_of, is_judged, known_facts, measured_because,
+    subject_list, subjects, with_subject,
 };
 pub use releases::{RELEASE_ENVIRONMENTS, ReleaseEnvironment};
 pub use run::{

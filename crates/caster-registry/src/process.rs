@@ -4,17 +4,25 @@
 use std::sync::OnceLock;
 
 use caster_process::availability_of;
+use caster_process::remote::{RemoteKind, remote_version};
+
+use crate::rapier_release::{
+    RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, ReleaseImpulseJoints,
+    ReleaseMultibody,
+};
 
 static BULLET: OnceLock<Result<String, String>> = OnceLock::new();
 static DART: OnceLock<Result<String, String>> = OnceLock::new();
 static DRAKE: OnceLock<Result<String, String>> = OnceLock::new();
 static AVIAN: OnceLock<Result<String, String>> = OnceLock::new();
 static MUJOCO_PYTHON: OnceLock<Result<String, String>> = OnceLock::new();
+static RAPIER_RELEASE_MULTIBODY: OnceLock<Result<String, String>> = OnceLock::new();
+static RAPIER_RELEASE_IMPULSE: OnceLock<Result<String, String>> = OnceLock::new();
 
 /// The child-process subjects whose adapter this process has started to
 /// ask whether it can run (a probe costs an interpreter's start and its
 /// engine's import: half a second for Drake), in
-/// [`crate::PROCESS_SUBJECTS`] order.
+/// [`crate::registry::child_process_subjects`] order.
 #[must_use]
 pub fn probed() -> Vec<&'static str> {
     [
@@ -23,6 +31,8 @@ pub fn probed() -> Vec<&'static str> {
         (crate::drake::DRAKE_NAME, &DRAKE),
         (crate::avian::AVIAN_NAME, &AVIAN),
         (crate::mujoco_python::MUJOCO_PYTHON_NAME, &MUJOCO_PYTHON),
+        (RAPIER_RELEASE_MULTIBODY_NAME, &RAPIER_RELEASE_MULTIBODY),
+        (RAPIER_RELEASE_IMPULSE_NAME, &RAPIER_RELEASE_IMPULSE),
     ]
     .into_iter()
     .filter(|(_, cell)| cell.get().is_some())
@@ -45,6 +55,21 @@ pub fn availability(name: &str) -> Option<Result<String, String>> {
         crate::mujoco_python::MUJOCO_PYTHON_NAME => {
             Some(availability_of::<crate::mujoco_python::MujocoPythonAdapter>(&MUJOCO_PYTHON))
         }
+        RAPIER_RELEASE_MULTIBODY_NAME => {
+            Some(release::<ReleaseMultibody>(&RAPIER_RELEASE_MULTIBODY))
+        }
+        RAPIER_RELEASE_IMPULSE_NAME => {
+            Some(release::<ReleaseImpulseJoints>(&RAPIER_RELEASE_IMPULSE))
+        }
         _ => None,
     }
+}
+
+/// Whether a Rapier release subject's adapter runs here: `rapier X.Y.Z`
+/// from its handshake, once per process.
+fn release<K: RemoteKind>(
+    cell: &'static OnceLock<Result<String, String>>,
+) -> Result<String, String> {
+    cell.get_or_init(|| remote_version::<K>().map(|v| format!("rapier {v}")))
+        .clone()
 }

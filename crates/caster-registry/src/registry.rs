@@ -13,9 +13,13 @@ use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
 use crate::drake::{DRAKE_NAME, Drake, PYDRAKE_VERSION};
 use crate::mujoco_python::{MUJOCO_PYTHON_NAME, MUJOCO_PYTHON_VERSION, MujocoPython};
+use crate::rapier_release::{
+    RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, RapierReleaseImpulseJoints,
+    RapierReleaseMultibody,
+};
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 9] = [
+pub const KNOWN_SUBJECTS: [&str; 11] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
@@ -25,6 +29,8 @@ pub const KNOWN_SUBJECTS: [&str; 9] = [
     DRAKE_NAME,
     AVIAN_NAME,
     MUJOCO_PYTHON_NAME,
+    RAPIER_RELEASE_MULTIBODY_NAME,
+    RAPIER_RELEASE_IMPULSE_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -44,7 +50,8 @@ pub const SUBJECTS: [&str; 4] = [
     MUJOCO_NAME,
 ];
 
-/// The child-process subjects the harness knows (available or not).
+/// The child-process subjects the harness knows (available or not) that
+/// speak the subject protocol.
 pub const PROCESS_SUBJECTS: [&str; 5] = [
     BULLET_NAME,
     DART_NAME,
@@ -56,9 +63,24 @@ pub const PROCESS_SUBJECTS: [&str; 5] = [
 /// The subjects that run only when named (`--subject NAME`, a scene's
 /// `engine.subject`, a sweep's `subject` axis), never in a run of every
 /// subject: `mujoco-python` is the in-process `mujoco` subject's engine
-/// through another door, there to run other releases (`caster history`),
-/// and would only repeat its column.
-pub const NAMED_ONLY: [&str; 1] = [MUJOCO_PYTHON_NAME];
+/// through another door, and the Rapier release subjects are the Rapier
+/// subjects' own source built against another release
+/// ([`crate::rapier_release`]), there to run other releases (`caster
+/// history`): in a run of every subject they would only repeat a column.
+pub const NAMED_ONLY: [&str; 3] = [
+    MUJOCO_PYTHON_NAME,
+    RAPIER_RELEASE_MULTIBODY_NAME,
+    RAPIER_RELEASE_IMPULSE_NAME,
+];
+
+/// The subjects whose adapter is a child process, of either wire: the
+/// subject protocol's ([`PROCESS_SUBJECTS`]) and the Rapier release
+/// subjects' ([`caster_process::remote`]).
+pub fn child_process_subjects() -> impl Iterator<Item = &'static str> {
+    PROCESS_SUBJECTS
+        .into_iter()
+        .chain([RAPIER_RELEASE_MULTIBODY_NAME, RAPIER_RELEASE_IMPULSE_NAME])
+}
 
 /// Every subject that can run here, in the order runs use: the built
 /// in-process ones ([`SUBJECTS`]), then each child-process subject whose
@@ -105,8 +127,9 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                     },
                 ),
                 _ if NAMED_ONLY.contains(&name) => match crate::process::availability(name) {
-                    Some(Ok(engine)) => (engine, Ok("child process, run only when named (`--subject mujoco-python`)".to_owned())),
-                    Some(Err(why)) => (format!("mujoco {MUJOCO_PYTHON_VERSION} (Python)"), Err(why)),
+                    Some(Ok(engine)) => (engine, Ok(format!("child process, run only when named (`--subject {name}`)"))),
+                    Some(Err(why)) if name == MUJOCO_PYTHON_NAME => (format!("mujoco {MUJOCO_PYTHON_VERSION} (Python)"), Err(why)),
+                    Some(Err(why)) => ("rapier (any release from 0.32.0)".to_owned(), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
                 _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {
@@ -161,6 +184,12 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == MUJOCO_PYTHON_NAME {
         return f.run::<MujocoPython>();
+    }
+    if name == RAPIER_RELEASE_MULTIBODY_NAME {
+        return f.run::<RapierReleaseMultibody>();
+    }
+    if name == RAPIER_RELEASE_IMPULSE_NAME {
+        return f.run::<RapierReleaseImpulseJoints>();
     }
     if name == RapierImpulseJoints::NAME {
         f.run::<RapierImpulseJoints>()

@@ -1,23 +1,29 @@
-//! Other releases of the Python subjects' engines: where each one's
-//! environment lives and how to install it, for `caster history` and for
-//! an engine's own CI (`docs/regression-gate.md`).
+//! Other releases of the subjects' engines: where each one's environment
+//! lives and how to install it, for `caster history` and for an engine's
+//! own CI (`docs/regression-gate.md`).
 //!
 //! Each install script takes a version (`DRAKE_VERSION=1.50.0
-//! scripts/install-drake.sh`) and puts it in a virtual environment of its
-//! own, `target/<prefix>-<version>`, beside the pinned one; the subject
-//! runs it when its interpreter variable names that environment's Python.
+//! scripts/install-drake.sh`) and puts it in a folder of its own,
+//! `target/<prefix>-<version>`, beside the pinned one: a Python subject's
+//! virtual environment, or a Rust adapter's build (the Rapier release
+//! subjects', Avian's). The
+//! subject runs that release when its program variable names the folder's
+//! program (the environment's Python, the adapter's binary).
 
 use std::path::{Path, PathBuf};
 
-/// One Python subject's release environments.
+/// One subject's release environments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ReleaseEnvironment {
     /// The subject.
     pub subject: &'static str,
     /// The release the project pins (its engines table's).
     pub pinned: &'static str,
-    /// The variable that names the interpreter the subject runs.
-    pub python_var: &'static str,
+    /// The variable that names the program the subject runs (an
+    /// interpreter, or an adapter's binary).
+    pub program_var: &'static str,
+    /// That program's path inside the release's folder.
+    pub program: &'static str,
     /// The variable the install script reads the version from.
     pub version_var: &'static str,
     /// The environment's folder under `target/` is `<prefix>-<version>`.
@@ -26,12 +32,17 @@ pub struct ReleaseEnvironment {
     pub install: &'static str,
 }
 
-/// The subjects whose engine any PyPI release of can run.
-pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 4] = [
+/// A Python subject's program in its environment.
+const PYTHON: &str = "bin/python";
+
+/// The subjects that can run any release of their engine (any PyPI
+/// release; any `rapier3d-f64` from 0.35.0-beta.0; avian3d 0.5 to 0.7).
+pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 7] = [
     ReleaseEnvironment {
         subject: crate::BULLET_NAME,
         pinned: "3.2.7",
-        python_var: "CASTER_BULLET_PYTHON",
+        program: PYTHON,
+        program_var: "CASTER_BULLET_PYTHON",
         version_var: "PYBULLET_VERSION",
         prefix: "pybullet",
         install: "scripts/install-pybullet.sh",
@@ -39,7 +50,8 @@ pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 4] = [
     ReleaseEnvironment {
         subject: crate::DART_NAME,
         pinned: "6.20.0",
-        python_var: "CASTER_DART_PYTHON",
+        program: PYTHON,
+        program_var: "CASTER_DART_PYTHON",
         version_var: "DARTPY_VERSION",
         prefix: "dartpy",
         install: "scripts/install-dart.sh",
@@ -47,7 +59,8 @@ pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 4] = [
     ReleaseEnvironment {
         subject: crate::DRAKE_NAME,
         pinned: crate::drake::PYDRAKE_VERSION,
-        python_var: "CASTER_DRAKE_PYTHON",
+        program: PYTHON,
+        program_var: "CASTER_DRAKE_PYTHON",
         version_var: "DRAKE_VERSION",
         prefix: "drake",
         install: "scripts/install-drake.sh",
@@ -55,19 +68,45 @@ pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 4] = [
     ReleaseEnvironment {
         subject: crate::mujoco_python::MUJOCO_PYTHON_NAME,
         pinned: crate::mujoco_python::MUJOCO_PYTHON_VERSION,
-        python_var: "CASTER_MUJOCO_PYTHON",
+        program: PYTHON,
+        program_var: "CASTER_MUJOCO_PYTHON",
         version_var: "MUJOCO_PYTHON_VERSION",
         prefix: "mujoco-python",
         install: "scripts/install-mujoco-python.sh",
     },
+    rapier_release(crate::rapier_release::RAPIER_RELEASE_MULTIBODY_NAME),
+    rapier_release(crate::rapier_release::RAPIER_RELEASE_IMPULSE_NAME),
+    ReleaseEnvironment {
+        subject: crate::AVIAN_NAME,
+        pinned: crate::avian::AVIAN_VERSION,
+        program: "target/release/caster-avian",
+        program_var: "CASTER_AVIAN_ADAPTER",
+        version_var: "AVIAN_VERSION",
+        prefix: "avian",
+        install: "scripts/install-avian.sh",
+    },
 ];
+
+/// A Rapier release subject's environment: the workspace
+/// `scripts/install-rapier.sh` writes and builds.
+const fn rapier_release(subject: &'static str) -> ReleaseEnvironment {
+    ReleaseEnvironment {
+        subject,
+        pinned: caster_sim::RAPIER_VERSION,
+        program: "target/release/caster-rapier",
+        program_var: crate::rapier_release::ADAPTER_VAR,
+        version_var: "RAPIER_VERSION",
+        prefix: "rapier",
+        install: "scripts/install-rapier.sh",
+    }
+}
 
 impl ReleaseEnvironment {
     /// The subject's release environments.
     ///
     /// # Errors
-    /// A subject that runs one release per build (the Rapier subjects and
-    /// MuJoCo link theirs; Avian's adapter is built against one), or no
+    /// A subject that runs one release per build (the in-process Rapier
+    /// subjects and MuJoCo link theirs), or no
     /// subject at all: the message says which subjects can.
     pub fn of(subject: &str) -> Result<&'static Self, String> {
         RELEASE_ENVIRONMENTS
@@ -82,13 +121,12 @@ impl ReleaseEnvironment {
             })
     }
 
-    /// The environment's interpreter for `version`, under `repo`.
+    /// The environment's program for `version`, under `repo`.
     #[must_use]
-    pub fn python(&self, repo: &Path, version: &str) -> PathBuf {
+    pub fn program(&self, repo: &Path, version: &str) -> PathBuf {
         repo.join("target")
             .join(format!("{}-{version}", self.prefix))
-            .join("bin")
-            .join("python")
+            .join(self.program)
     }
 }
 
@@ -102,7 +140,7 @@ mod tests {
     fn the_pinned_release_is_the_default_environment() {
         let drake = ReleaseEnvironment::of("drake").expect("drake runs any release");
         assert_eq!(
-            drake.python(Path::new("."), drake.pinned),
+            drake.program(Path::new("."), drake.pinned),
             Path::new("./target/drake-1.51.1/bin/python")
         );
         // Each install script reads its version variable, the pinned
@@ -117,7 +155,8 @@ mod tests {
         }
         let e = ReleaseEnvironment::of("mujoco").unwrap_err();
         assert!(
-            e.contains("`mujoco`") && e.contains("bullet, dart, drake, mujoco-python"),
+            e.contains("`mujoco`")
+                && e.contains("bullet, dart, drake, mujoco-python, rapier-release"),
             "{e}"
         );
     }

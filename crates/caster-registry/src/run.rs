@@ -70,11 +70,9 @@ impl SubjectFilter {
         }
         match crate::process::availability(name) {
             Some(Ok(_)) => {
-                let s = crate::registry::PROCESS_SUBJECTS
-                    .iter()
-                    .find(|s| **s == name);
-                return s
-                    .map(|s| Self::Only(s))
+                return crate::registry::child_process_subjects()
+                    .find(|s| *s == name)
+                    .map(Self::Only)
                     .ok_or_else(|| format!("unknown subject `{name}`"));
             }
             Some(Err(why)) => {
@@ -273,6 +271,8 @@ struct Caches {
     drake: RestCache<crate::drake::Drake>,
     avian: RestCache<crate::avian::Avian>,
     mujoco_python: RestCache<crate::mujoco_python::MujocoPython>,
+    release_multibody: RestCache<crate::rapier_release::RapierReleaseMultibody>,
+    release_impulse: RestCache<crate::rapier_release::RapierReleaseImpulseJoints>,
 }
 
 impl Caches {
@@ -288,6 +288,8 @@ impl Caches {
             drake: RestCache::for_subject(scenes),
             avian: RestCache::for_subject(scenes),
             mujoco_python: RestCache::for_subject(scenes),
+            release_multibody: RestCache::for_subject(scenes),
+            release_impulse: RestCache::for_subject(scenes),
         }
     }
 
@@ -320,6 +322,12 @@ impl Caches {
             crate::drake::DRAKE_NAME => on(id, scene, &self.drake, trace),
             crate::avian::AVIAN_NAME => on(id, scene, &self.avian, trace),
             crate::mujoco_python::MUJOCO_PYTHON_NAME => on(id, scene, &self.mujoco_python, trace),
+            crate::rapier_release::RAPIER_RELEASE_MULTIBODY_NAME => {
+                on(id, scene, &self.release_multibody, trace)
+            }
+            crate::rapier_release::RAPIER_RELEASE_IMPULSE_NAME => {
+                on(id, scene, &self.release_impulse, trace)
+            }
             _ => on(id, scene, &self.multibody, trace),
         }
     }

@@ -27,7 +27,7 @@ pub use robot::{
     REST_BALANCE_TOL, REST_WARM_START_STEPS, RestPoint, RestSolution, SimRobot,
     rest_compliance_m_per_n, solve_rest_equations, with_rapier_defaults,
 };
-pub use subject::{RapierImpulseJoints, RapierMultibody};
+pub use subject::{HEADLINE_KEYS, RapierImpulseJoints, RapierMultibody};
 
 /// The engine's pose type (glam `DPose3`), re-exported for drawing.
 pub use caster_subject::Pose;

@@ -13,12 +13,15 @@ use rapier3d_f64::prelude::ColliderHandle;
 
 use crate::robot::{EngineRecord, SimRobot};
 
+/// The keys of a Rapier subject's engine record its headline shows.
+pub const HEADLINE_KEYS: &[&str] = &["rapier", "float"];
+
 impl SettingsRecord for EngineRecord {
     fn headline(&self) -> String {
         format!("rapier: {} ({})", self.rapier, self.float)
     }
     fn headline_keys(&self) -> &'static [&'static str] {
-        &["rapier", "float"]
+        HEADLINE_KEYS
     }
     fn root(&self) -> caster_subject::RootMode {
         self.settings.root

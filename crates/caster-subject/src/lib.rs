@@ -16,6 +16,7 @@
 pub mod bumper;
 pub mod mujoco;
 pub mod profile;
+pub mod remote;
 pub mod settings;
 pub mod state;
 pub mod steps;

@@ -30,6 +30,10 @@ pub enum SimError {
     /// protocol's message, with the child's last stderr lines.
     #[error("the child-process subject failed: {0}")]
     Process(String),
+    /// A subject in another process (`crate::remote`) failed: its own
+    /// error's message, word for word.
+    #[error("{0}")]
+    Remote(String),
     /// The robot cannot be placed at rest where it stands.
     #[error("cannot place the robot at rest: {0}")]
     Rest(RestFailure),
@@ -44,7 +48,7 @@ pub enum SimError {
 }
 
 /// Where the robot starts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Placement {
     /// Platform centre `C` in the world, (m).
     pub position_m: [f64; 2],
@@ -55,7 +59,7 @@ pub struct Placement {
 }
 
 /// One chain's state.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ChainState {
     /// Steering angle `φ` (rad, accumulated, not wrapped).
     pub phi_rad: f64,
@@ -68,7 +72,7 @@ pub struct ChainState {
 }
 
 /// The state read back from the engine.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimState {
     /// Simulated time (s).
     pub time_s: f64,
@@ -139,7 +143,7 @@ impl SimState {
 }
 
 /// Normal and tangential impulse of one step between two colliders.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairImpulse {
     /// Sum of the normal impulses (N·s, ≥ 0).
     pub normal_n_s: f64,
@@ -201,7 +205,9 @@ pub struct WallMaterial {
 pub const PLACE_CYLINDER: &str = "placement models ball wheels; a cylinder's line contact is not modelled: let the robot settle instead (run.start = \"settle\")";
 
 /// Why a robot cannot be placed at rest.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, thiserror::Error, serde::Serialize, serde::Deserialize,
+)]
 pub enum RestFailure {
     /// Cylinder wheels: their line contact is not modelled ([`PLACE_CYLINDER`]).
     #[error("{PLACE_CYLINDER}")]
@@ -221,7 +227,7 @@ pub enum RestFailure {
 }
 
 /// One ground contact point at rest.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RestContact {
     /// The wheel it belongs to.
     pub wheel: usize,
@@ -234,7 +240,7 @@ pub struct RestContact {
 }
 
 /// What placing at rest computed: recorded with the scene.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RestRecord {
     /// The contact points, wheel by wheel.
     pub contacts: Vec<RestContact>,
@@ -250,7 +256,7 @@ pub struct RestRecord {
     /// (MuJoCo, a child process without a contact-law placement, cylinder
     /// wheels) or whose joints must sag (impulse joints) says so here, and
     /// the report says it was settled, not placed.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settled_in_place_s: Option<f64>,
 }
 

@@ -178,6 +178,23 @@ impl EngineReport {
         }
     }
 
+    /// A report from its parts, as a subject in another process sends
+    /// them (`crate::remote`): the keys are the receiving side's constant.
+    #[must_use]
+    pub fn from_parts(
+        headline: String,
+        headline_keys: &'static [&'static str],
+        root: RootMode,
+        record: serde_json::Value,
+    ) -> Self {
+        Self {
+            headline,
+            headline_keys,
+            root,
+            record,
+        }
+    }
+
     /// The engine and its build, one line: `rapier: 0.36.1 (f64, …)` or
     /// `mujoco: 3.17.0 (…)`.
     #[must_use]

@@ -77,9 +77,9 @@ pub const MUJOCO_OPTIONS: [&str; 7] = [
 pub fn target_of(subject: &str) -> Option<OptionTarget> {
     use caster_subject::Subject;
     match subject {
-        caster_sim::RapierImpulseJoints::NAME | caster_sim_f32::RapierUrdfF32::NAME => {
-            Some(OptionTarget::RapierSolver)
-        }
+        caster_sim::RapierImpulseJoints::NAME
+        | caster_sim_f32::RapierUrdfF32::NAME
+        | crate::rapier_release::RAPIER_RELEASE_IMPULSE_NAME => Some(OptionTarget::RapierSolver),
         caster_mujoco::MUJOCO_NAME => Some(OptionTarget::Mujoco),
         s if crate::registry::PROCESS_SUBJECTS.contains(&s) => Some(OptionTarget::Adapter),
         _ => None,
@@ -99,13 +99,15 @@ pub fn profiled_subjects() -> Vec<&'static str> {
 
 /// Whose settings files subject `subject` runs: its own, but for
 /// `mujoco-python`, which runs the `mujoco` subject's (the same options by
-/// the same names: [`crate::mujoco_python::PROFILES_OF`]).
+/// the same names: [`crate::mujoco_python::PROFILES_OF`]), and a Rapier
+/// release subject, which runs its in-process subject's
+/// ([`crate::rapier_release::profiles_of`]).
 #[must_use]
 pub fn files_of(subject: &str) -> &str {
     if subject == crate::mujoco_python::MUJOCO_PYTHON_NAME {
         crate::mujoco_python::PROFILES_OF
     } else {
-        subject
+        crate::rapier_release::profiles_of(subject).unwrap_or(subject)
     }
 }
 

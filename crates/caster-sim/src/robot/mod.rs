@@ -104,6 +104,9 @@ impl Clone for SimRobot {
             gravity: w.gravity,
             integration_parameters: w.integration_parameters,
             physics_pipeline: rapier3d_f64::prelude::PhysicsPipeline::new(),
+            // Releases before 0.36 have neither the collision pipeline nor
+            // soft bodies in their world (adapters/rapier/build-engine.rs).
+            #[cfg(not(rapier_before_0_36))]
             collision_pipeline: rapier3d_f64::prelude::CollisionPipeline::new(),
             islands: w.islands.clone(),
             broad_phase: w.broad_phase.clone(),
@@ -112,6 +115,7 @@ impl Clone for SimRobot {
             colliders: w.colliders.clone(),
             impulse_joints: w.impulse_joints.clone(),
             multibody_joints: w.multibody_joints.clone(),
+            #[cfg(not(rapier_before_0_36))]
             soft_bodies: w.soft_bodies.clone(),
             ccd_solver: rapier3d_f64::prelude::CCDSolver::new(),
         };

@@ -2,8 +2,13 @@
 
 use super::*;
 
-/// The rapier version this crate is pinned to (Cargo.toml: `=0.36.1`).
-pub const RAPIER_VERSION: &str = "0.36.1";
+/// The rapier version this crate is compiled against: the workspace pins
+/// `=0.36.1`; a build of `adapters/rapier` sets `CASTER_RAPIER_VERSION` to
+/// the release it resolved (`scripts/install-rapier.sh`).
+pub const RAPIER_VERSION: &str = match option_env!("CASTER_RAPIER_VERSION") {
+    Some(v) => v,
+    None => "0.36.1",
+};
 
 /// Every engine parameter that can change the simulated physics, as the
 /// engine holds them: recorded next to every result.
