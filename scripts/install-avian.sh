@@ -21,8 +21,8 @@ repo="$(cd "$(dirname "$0")/.." && pwd)"
 # against that avian3d (and the Bevy it requires) in a workspace of its
 # own the script writes, target/avian-X.Y.Z, its lock seeded from the
 # adapter's; the pinned release itself is built there from the adapter's
-# own manifest (docs/regression-gate.md). Measured: 0.6.1 (Bevy 0.18)
-# builds and runs unchanged; 0.8.0 needs Bevy 0.20, which needs rustc
+# own manifest (docs/regression-gate.md). Measured: 0.5.0 and 0.6.1
+# (Bevy 0.18) build and run unchanged; 0.8.0 needs Bevy 0.20, which needs rustc
 # 1.97.1, newer than this machine's 1.95.
 version=${AVIAN_VERSION:-0.7.0}
 manifest="$repo/adapters/avian/Cargo.toml"

@@ -55,14 +55,16 @@ nalgebra=${NALGEBRA_VERSION:-0.35}
 if [[ -n "${PARRY_VERSION:-}" ]]; then
   parry=$PARRY_VERSION
 else case "$version" in
+  0.33.0) parry=0.28 ;;
+  0.34.*) parry=0.29 ;;
   0.35.0-glamx*) parry=0.30.2-glamx0.2-b ; nalgebra=0.34 ;;
   0.35.*) parry=0.30 ;;
   0.36.*) parry=0.31.1 ;;
-  0.3[2-4].*|0.33.0-alpha*)
-    echo "install-rapier: RAPIER_VERSION=$version: releases before 0.35 lack settings the Rapier subjects set (contact recycling and clustering, friction in the bias pass, the static contact softness); expected a release from 0.35.0-beta.0 to 0.36.1 (docs/regression-gate.md)" >&2
+  0.32.*|0.33.0-alpha*)
+    echo "install-rapier: RAPIER_VERSION=$version: its Rapier speaks nalgebra 0.34, whose vectors caster-model's (0.35) are not (measured on 0.32.0, which also has no PhysicsWorld and keeps a multibody joint's coordinates private); expected a release from 0.33.0 to 0.36.1 (docs/regression-gate.md)" >&2
     exit 2 ;;
   *)
-    echo "install-rapier: RAPIER_VERSION=$version: expected a release from 0.35.0-beta.0 to 0.36.1 (or PARRY_VERSION for a branch; docs/regression-gate.md)" >&2
+    echo "install-rapier: RAPIER_VERSION=$version: expected a release from 0.33.0 to 0.36.1 (caster-sim's source speaks Rapier's glam API, 0.32 on; or PARRY_VERSION for a branch; docs/regression-gate.md)" >&2
     exit 2 ;;
 esac
 fi

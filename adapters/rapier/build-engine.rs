@@ -9,7 +9,7 @@ use std::path::Path;
 
 /// The releases at which `caster-sim`'s source meets an API change: a
 /// release before one gets `rapier_before_<major>_<minor>`.
-const API_CHANGES: [(u64, u64); 3] = [(0, 33), (0, 35), (0, 36)];
+const API_CHANGES: [(u64, u64); 3] = [(0, 34), (0, 35), (0, 36)];
 
 fn main() {
     let manifest = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");

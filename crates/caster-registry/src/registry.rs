@@ -129,7 +129,7 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                 _ if NAMED_ONLY.contains(&name) => match crate::process::availability(name) {
                     Some(Ok(engine)) => (engine, Ok(format!("child process, run only when named (`--subject {name}`)"))),
                     Some(Err(why)) if name == MUJOCO_PYTHON_NAME => (format!("mujoco {MUJOCO_PYTHON_VERSION} (Python)"), Err(why)),
-                    Some(Err(why)) => ("rapier (any release from 0.32.0)".to_owned(), Err(why)),
+                    Some(Err(why)) => ("rapier (any release from 0.33.0)".to_owned(), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
                 _ if PROCESS_SUBJECTS.contains(&name) => match crate::process::availability(name) {

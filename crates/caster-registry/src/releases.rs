@@ -36,7 +36,7 @@ pub struct ReleaseEnvironment {
 const PYTHON: &str = "bin/python";
 
 /// The subjects that can run any release of their engine (any PyPI
-/// release; any `rapier3d-f64` from 0.35.0-beta.0; avian3d 0.5 to 0.7).
+/// release; any `rapier3d-f64` from 0.33.0; avian3d 0.5 to 0.7).
 pub const RELEASE_ENVIRONMENTS: [ReleaseEnvironment; 7] = [
     ReleaseEnvironment {
         subject: crate::BULLET_NAME,

@@ -156,10 +156,7 @@ impl SimRobot {
         mb.forward_kinematics(bodies, true);
         mb.update_rigid_bodies(bodies, true);
         let assembly = |id: usize| -> Result<usize, SimError> {
-            Ok(mb
-                .link(id)
-                .ok_or(SimError::Joint("link lookup"))?
-                .assembly_id())
+            compat::assembly_id(mb, id).ok_or(SimError::Joint("link lookup"))
         };
         let platform = assembly(platform_id)?;
         let mut steer = [0; CHAINS];
@@ -186,7 +183,7 @@ fn new_world(settings: &EngineSettings) -> PhysicsWorld {
     ip.num_solver_iterations = settings.substeps;
     ip.num_internal_stabilization_iterations = settings.stabilization_iterations;
     ip.num_internal_pgs_iterations = settings.pgs_iterations;
-    ip.contact_recycling = settings.contact_recycling;
+    compat::set_contact_recycling(ip, settings.contact_recycling);
     apply_solver_options(ip, settings);
     world
 }
@@ -194,7 +191,7 @@ fn new_world(settings: &EngineSettings) -> PhysicsWorld {
 /// Rapier's optional solver settings the scene or a settings profile set
 /// (each left at Rapier's default when `None`).
 fn apply_solver_options(ip: &mut IntegrationParameters, settings: &EngineSettings) {
-    let soft = &mut ip.static_contact_softness;
+    let soft = compat::static_softness_mut(ip);
     if let Some(hz) = settings.static_contact_frequency_hz {
         soft.natural_frequency = hz;
     }

@@ -27,6 +27,7 @@ use crate::bumper::Bumper;
 use crate::settings::{EngineSettings, Joints, RootMode, WheelShape};
 
 mod build;
+mod compat;
 mod drive;
 mod impulse;
 mod read;

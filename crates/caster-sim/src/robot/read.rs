@@ -141,13 +141,9 @@ impl SimRobot {
         let mut vec = Vector::ZERO;
         let mut tangential = Vector::ZERO;
         let mut moment = Vector::ZERO;
-        for m in pair.solver_manifolds() {
+        for m in compat::solver_manifolds(pair) {
             let [t1, t2] = friction_basis(m.data.normal);
-            let sub = if first_is_1 {
-                m.subshape_pos1()
-            } else {
-                m.subshape_pos2()
-            };
+            let sub = compat::subshape_pos(m, first_is_1);
             for pt in &m.points {
                 // The contact point on the first collider, where its body is now.
                 let local = if first_is_1 { pt.local_p1 } else { pt.local_p2 };

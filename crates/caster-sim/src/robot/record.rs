@@ -29,8 +29,11 @@ pub struct EngineRecord {
     pub num_internal_pgs_iterations: usize,
     /// `contact_softness` (natural frequency Hz, damping ratio).
     pub contact_softness: [f64; 2],
-    /// `static_contact_softness` (natural frequency Hz, damping ratio).
-    pub static_contact_softness: [f64; 2],
+    /// `static_contact_softness` (natural frequency Hz, damping ratio);
+    /// left out for a release without it (before 0.35: `contact_softness`
+    /// is every contact's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub static_contact_softness: Option<[f64; 2]>,
     /// `warmstart_coefficient`.
     pub warmstart_coefficient: f64,
     /// `normalized_allowed_linear_error` (m).
@@ -39,12 +42,16 @@ pub struct EngineRecord {
     pub normalized_prediction_distance: f64,
     /// `normalized_max_corrective_velocity` (m/s).
     pub normalized_max_corrective_velocity: f64,
-    /// `contact_recycling`.
-    pub contact_recycling: bool,
+    /// `contact_recycling` (each of these three left out for a release
+    /// without it: before 0.35).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_recycling: Option<bool>,
     /// `contact_clustering`.
-    pub contact_clustering: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_clustering: Option<bool>,
     /// `friction_in_bias_pass`.
-    pub friction_in_bias_pass: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_in_bias_pass: Option<bool>,
     /// `max_ccd_substeps`.
     pub max_ccd_substeps: usize,
     /// `friction_model` (its Debug form).
@@ -67,6 +74,8 @@ impl SimRobot {
     #[must_use]
     pub fn engine_record(&self) -> EngineRecord {
         let ip = &self.world.integration_parameters;
+        let [contact_recycling, contact_clustering, friction_in_bias_pass] =
+            compat::contact_switches(ip);
         let max_joint_damping = match self.joints {
             Joints::Multibody => {
                 let (mb, _) = self.multibody();
@@ -85,17 +94,14 @@ impl SimRobot {
                 ip.contact_softness.natural_frequency,
                 ip.contact_softness.damping_ratio,
             ],
-            static_contact_softness: [
-                ip.static_contact_softness.natural_frequency,
-                ip.static_contact_softness.damping_ratio,
-            ],
+            static_contact_softness: compat::static_softness_record(ip),
             warmstart_coefficient: ip.warmstart_coefficient,
             normalized_allowed_linear_error: ip.normalized_allowed_linear_error,
             normalized_prediction_distance: ip.normalized_prediction_distance,
             normalized_max_corrective_velocity: ip.normalized_max_corrective_velocity,
-            contact_recycling: ip.contact_recycling,
-            contact_clustering: ip.contact_clustering,
-            friction_in_bias_pass: ip.friction_in_bias_pass,
+            contact_recycling,
+            contact_clustering,
+            friction_in_bias_pass,
             max_ccd_substeps: ip.max_ccd_substeps,
             friction_model: format!("{:?}", ip.friction_model),
             gravity_m_per_s2: self.world.gravity.into(),
@@ -122,7 +128,7 @@ pub fn with_rapier_defaults(settings: &EngineSettings) -> EngineSettings {
         substeps: ip.num_solver_iterations,
         stabilization_iterations: ip.num_internal_stabilization_iterations,
         pgs_iterations: ip.num_internal_pgs_iterations,
-        contact_recycling: ip.contact_recycling,
+        contact_recycling: compat::default_contact_recycling(settings.contact_recycling),
         ..*settings
     }
     .with_rapier_options_unset()

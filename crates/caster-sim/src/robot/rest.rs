@@ -214,7 +214,7 @@ impl SimRobot {
         }
         let h = self.substep_s();
         for i in 0..n {
-            m[(i, i)] += mb.damping()[i] * h + mb.armature()[i];
+            m[(i, i)] += mb.damping()[i] * h + compat::armature(mb, i);
         }
         m
     }
@@ -246,7 +246,7 @@ impl SimRobot {
     /// from the engine's own softness ([`rest_compliance_m_per_n`]).
     pub(super) fn compliance_m_per_n(&self, r: f64) -> f64 {
         let h = self.substep_s();
-        let soft = &self.world.integration_parameters.static_contact_softness;
+        let soft = compat::static_softness(&self.world.integration_parameters);
         rest_compliance_m_per_n(h, soft.cfm_coeff(h), soft.erp_inv_dt(h), r)
     }
 
