@@ -61,7 +61,7 @@ else case "$version" in
   0.35.*) parry=0.30 ;;
   0.36.*) parry=0.31.1 ;;
   0.32.*|0.33.0-alpha*)
-    echo "install-rapier: RAPIER_VERSION=$version: its Rapier speaks nalgebra 0.34, whose vectors caster-model's (0.35) are not (measured on 0.32.0, which also has no PhysicsWorld and keeps a multibody joint's coordinates private); expected a release from 0.33.0 to 0.36.1 (docs/regression-gate.md)" >&2
+    echo "install-rapier: RAPIER_VERSION=$version: it has no PhysicsWorld and keeps a multibody joint's coordinates private, both of which the Rapier subjects use (measured on 0.32.0); expected a release from 0.33.0 to 0.36.1 (docs/regression-gate.md)" >&2
     exit 2 ;;
   *)
     echo "install-rapier: RAPIER_VERSION=$version: expected a release from 0.33.0 to 0.36.1 (caster-sim's source speaks Rapier's glam API, 0.32 on; or PARRY_VERSION for a branch; docs/regression-gate.md)" >&2

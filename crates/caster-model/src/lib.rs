@@ -56,6 +56,9 @@ pub mod spatial;
 pub use error::ModelError;
 pub use formulation::Formulation;
 pub use impulse::{ImpulseResult, WallContact};
+/// The linear algebra this crate speaks (its vectors and matrices in every
+/// signature), for callers whose own `nalgebra` may be another release.
+pub use nalgebra;
 pub use operational::{ChainPower, WheelDynamics};
 pub use params::{ParamsError, RobotParams};
 

@@ -8,7 +8,9 @@ impl SimRobot {
     /// the first step is then not a transient. Vertical, roll and pitch rates
     /// are set to zero.
     pub fn set_twist(&mut self, twist_in_body: &[f64; 3]) {
-        let u = Vector3::from(*twist_in_body);
+        // caster-model's own vector type (its nalgebra: a Rapier release
+        // may bring another, `adapters/rapier`).
+        let u = caster_model::nalgebra::Vector3::from(*twist_in_body);
         let rates = caster_model::kinematics::chain_rates(&self.params, &self.phi_rad(), &u);
         let beta = self.heading_rad();
         let (s, c) = beta.sin_cos();

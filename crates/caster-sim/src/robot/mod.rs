@@ -20,7 +20,6 @@
 
 use caster_model::RobotParams;
 use caster_model::kinematics::CHAINS;
-use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 use crate::bumper::Bumper;
