@@ -28,12 +28,16 @@ pub mod bodies;
 pub mod coulomb;
 pub mod cylinder;
 mod ellipsoid;
+mod farkas;
 mod onset;
 mod outcome;
 mod rates;
 pub mod relaxed;
 pub mod residuals;
 pub mod rolling;
+#[cfg(test)]
+mod testing;
+mod unique;
 
 use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, Vector2, Vector3};
 use serde::Serialize;

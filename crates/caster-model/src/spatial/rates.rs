@@ -7,7 +7,9 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 
+use super::farkas::onset_excluded;
 use super::onset::OnsetSystem;
+use super::unique::{modes_cheapest_first, unique_at_rest};
 use super::{Root, Row, SpatialModel, Velocity, mode_name};
 use crate::kinematics::CHAINS;
 
@@ -242,12 +244,16 @@ impl Problem {
 
     /// Every consistent rate of `modes` at `c`: sliding wheels slip along
     /// their velocity; wheels at rest that slip start along each solved ray.
-    fn mode_rates(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Vec<Rates> {
+    /// Modes a Farkas certificate excludes ([`super::farkas`]) are not solved.
+    pub(super) fn mode_rates(&self, c: &DVector<f64>, modes: &[Mode; CHAINS]) -> Vec<Rates> {
+        if onset_excluded(self, c, modes) {
+            return Vec::new();
+        }
         self.mode_rates_scanned(c, modes, 1)
     }
 
     /// [`Self::mode_rates`] with the onset scan `refine` times finer.
-    fn mode_rates_scanned(
+    pub(super) fn mode_rates_scanned(
         &self,
         c: &DVector<f64>,
         modes: &[Mode; CHAINS],
@@ -303,8 +309,22 @@ impl Problem {
         Some(dirs)
     }
 
-    /// Every consistent mode at `c`, deduplicated by their rates.
+    /// Every consistent mode at `c`, deduplicated by their rates. Where
+    /// the solution is certified unique ([`super::unique`]) the modes are
+    /// tried cheapest first and the first consistent one is all there is.
     pub(super) fn consistent_modes(&self, c: &DVector<f64>) -> Vec<Rates> {
+        if unique_at_rest(self, c) {
+            return modes_cheapest_first()
+                .iter()
+                .find_map(|modes| self.mode_rates(c, modes).into_iter().next())
+                .into_iter()
+                .collect();
+        }
+        self.every_consistent_mode(c)
+    }
+
+    /// Every consistent mode at `c`, by trying them all.
+    pub(super) fn every_consistent_mode(&self, c: &DVector<f64>) -> Vec<Rates> {
         // A wheel in the air can only fly; one sliding can only go on
         // sliding or lift; one at rest can also stick.
         let choices: [Vec<Mode>; CHAINS] =
@@ -336,49 +356,8 @@ impl Problem {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{SpatialGeometry, SpatialWallContact};
+    use super::super::testing::{Stream, random_problem};
     use super::*;
-    use crate::params::RobotParams;
-
-    /// A deterministic stream in `[0, 1)` (a 64-bit LCG): the same
-    /// configurations on every run.
-    struct Stream(u64);
-
-    impl Stream {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
-    /// A pseudo-random hit at rest for the onset tests: steering, the
-    /// wall's direction, the contact `offset_m` along the bumper and up to
-    /// ±2 cm off its height, μ from `mu_min` to `mu_min + 1`. The robot is
-    /// at rest in contact space, so the zero-velocity tolerance (1e-12)
-    /// decides nothing.
-    fn random_problem(rng: &mut Stream, offset_m: f64, mu_min: f64) -> (Problem, [f64; 3], f64) {
-        let params = RobotParams::default();
-        let phi = [0, 1, 2].map(|_| rng.next() * std::f64::consts::TAU);
-        let Ok(model) = SpatialModel::new(&params, &SpatialGeometry::of(&params), &phi) else {
-            unreachable!("valid parameters")
-        };
-        let (s, c) = (rng.next() * std::f64::consts::TAU).sin_cos();
-        let contact = SpatialWallContact {
-            point_in_body: nalgebra::Vector3::new(
-                0.3 * c - offset_m * s,
-                0.3 * s + offset_m * c,
-                0.04 * rng.next() - 0.02,
-            ),
-            normal_in_body: Vector2::new(-c, -s),
-            restitution: 0.8,
-        };
-        let mu = mu_min + rng.next();
-        let problem = Problem::new(&model, &model.wall_row(&contact), Root::Free, mu, 1e-12);
-        (problem, phi, mu)
-    }
 
     /// Scanned 8× finer (3× where three wheels start at once), the onset
     /// finds the same consistent rates in every mode of every wheel at
