@@ -1,7 +1,8 @@
 //! A proof, before a mode's onset is solved, that it has none: Farkas'
 //! alternative for its wheels' friction cones. Most modes in which wheels
-//! start to slip are excluded this way at a few microseconds, against the
-//! scans' tens to hundreds (`docs/performance.md`).
+//! start to slip are excluded this way, by one small factorization and a
+//! few products per point of a small grid instead of their scans
+//! (`docs/performance.md` has what it saves).
 //!
 //! ## Theory
 //! In a mode at rest (no wheel sliding), with `a` the wall's column of `K`
