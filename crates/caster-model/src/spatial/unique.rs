@@ -33,8 +33,8 @@
 //! ## Reach
 //! The bound is the monotonicity of the cone pairs, so it certifies small
 //! `μ` only: over the 3000 impacts of the survey
-//! (`examples/coulomb_survey.rs`) the largest certified `μ` is 0.50 to
-//! 0.59, and it covers the 26 % of them drawn below it. Above it the full
+//! (`examples/coulomb_survey.rs`) the largest `μ` the bound can certify is
+//! 0.50 to 0.59, and with the margin it certifies 737 of them (24.6 %). Above it the full
 //! search runs, as before; no impact of the survey was found to have two
 //! solutions.
 
@@ -44,15 +44,24 @@ use super::rates::{Mode, Problem, WALL};
 use crate::kinematics::CHAINS;
 
 /// The certificate holds only if `sym(K) − B(ε)` stays positive definite
-/// after this fraction of `K`'s largest entry is taken off its diagonal:
-/// `K` is computed to rounding (1e-15 relative) and the modes' rates are
-/// accepted to [`super::rates::RATE_TOLERANCE`] (1e-10), so a margin far
-/// above both keeps a certificate from resting on either.
-pub const UNIQUENESS_MARGIN: f64 = 1e-6;
+/// after this fraction of `K`'s largest entry is taken off its diagonal.
+/// The search accepts rates that meet each condition to
+/// [`super::rates::RATE_TOLERANCE`] (1e-10); with the quadratic form that
+/// far inside, a second set of rates it would accept lies within about
+/// 1e-10 / 1e-2 of the solution, the size of
+/// [`super::rates::SAME_RATE_TOLERANCE`] within which the search counts two
+/// rates as one. Over the survey's 3000 impacts it certifies 737 (1e-6:
+/// 780, 1e-3: 779).
+pub const UNIQUENESS_MARGIN: f64 = 1e-2;
 
-/// The `ε` of the certificate, times `1/‖K‖`, tried in this order (half
-/// decades around the scale of `K`; the survey's best `ε` lies within).
-const EPSILON_SCALES: [f64; 7] = [1.0, 0.316, 3.16, 0.1, 10.0, 0.0316, 31.6];
+/// The `ε` of the certificate, times `1/‖K‖`, tried in this order: the
+/// best over a fine grid (10^(−6…6) in tenths of a decade) was 6.3 or 7.9
+/// for the survey's impacts that a coarser grid missed; a grid of half
+/// decades from 0.001 to 1000 certified 454 of its 3000 impacts, this one
+/// 780 (at a margin of 1e-6).
+const EPSILON_SCALES: [f64; 16] = [
+    6.31, 7.94, 5.01, 10.0, 3.98, 12.6, 3.16, 15.8, 2.51, 20.0, 1.58, 1.0, 31.6, 0.5, 0.1, 100.0,
+];
 
 /// The wheels' rows of the contact matrix.
 const WHEEL_ROWS: usize = 3 * CHAINS;
