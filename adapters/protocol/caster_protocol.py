@@ -223,14 +223,19 @@ class Engine:
     `restore(state)` and `close()`.
 
     `descriptions` are the robot descriptions the world reads besides the
-    URDF (`mjcf`): the harness then sends each in `build` too."""
+    URDF (`mjcf`): the harness then sends each in `build` too. `precision`
+    is the engine's (`float64`, or `float32` for an engine that keeps its
+    state in single precision)."""
 
-    def __init__(self, name, version, adapter, world, rest="settled", options=None, descriptions=None):
+    def __init__(self, name, version, adapter, world, rest="settled", options=None, descriptions=None,
+                 precision="float64"):
         self.hello = {"protocol": PROTOCOL, "engine": name, "version": version,
                       "adapter": adapter, "roots": ["free", "held_level"], "rest": rest,
                       "options": {k: o.default for k, o in (options or {}).items()}}
         if descriptions:
             self.hello["descriptions"] = list(descriptions)
+        if precision != "float64":
+            self.hello["precision"] = precision
         self.world = world
         self.packed = False
 

@@ -258,6 +258,15 @@ fn the_mujoco_python_adapter_passes_the_conformance_suite_but_where_a_pyramid_ca
     );
 }
 
+#[test]
+fn the_newton_steel_adapter_passes_the_conformance_suite_in_float32() {
+    conforms(
+        "newton-steel",
+        "CASTER_REQUIRE_NEWTON",
+        caster_registry::NewtonSteelAdapter::command(),
+    );
+}
+
 /// The checks an adapter fails under a profile, each for a reason of its
 /// engine's (`docs/engines.md`; every other check passes, and a listed one
 /// that passes fails the test too, since the docs say otherwise):
@@ -514,6 +523,7 @@ fn each_adapters_options_and_defaults_are_its_spaces() {
             "drake" => caster_registry::DrakeAdapter::command(),
             "avian" => caster_registry::AvianAdapter::command(),
             "mujoco-python" => caster_registry::MujocoPythonAdapter::command(),
+            "newton-steel" => caster_registry::NewtonSteelAdapter::command(),
             other => panic!("{other}: a child-process subject this test does not start"),
         };
         let Ok(command) = command else {

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 use crate::child::{AdapterCommand, Connection};
 use crate::error::ProcessError;
 use crate::robot::ProcessRobot;
-use crate::wire::{BuildRequest, Readings, Request, Roles, RootPose, WallRequest};
+use crate::wire::{BuildRequest, Precision, Readings, Request, Roles, RootPose, WallRequest};
 
 /// Largest speed a material point of the robot at rest may reach in
 /// [`REST_HOLD_S`] (m/s): the platform's velocity, its rotation at the
@@ -34,6 +34,11 @@ pub const ENERGY_REL_TOL: f64 = 1e-4;
 /// platform's rotation, so only rounding separates them; a held-level
 /// hold's 1e-6 kg links give 5e-10 (measured on Bullet).
 pub const TWIST_READBACK_TOL: f64 = 1e-9;
+/// The same for an engine that keeps its state in float32 (its handshake's
+/// `precision`): a rate of about 1 rounds to 6e-8 and the conversions
+/// through the platform's rotation add a few roundings more (Newton
+/// Steel: 1.2e-8 measured).
+pub const TWIST_READBACK_TOL_F32: f64 = 1e-6;
 /// Relative gap allowed between a plastic frictionless wall hit's impulse
 /// on one free body and `m·v`: rigid contact gives it exactly in one step;
 /// position correction after the hit and soft contact add a little.
@@ -210,10 +215,14 @@ fn twist_energy(
     let rel = (engine - model).abs() / model;
     let read = r.state().twist_in_body;
     let twist_gap = max_abs(&[read[0] - u[0], read[1] - u[1], read[2] - u[2]]);
+    let readback_tol = match r.hello().precision {
+        Precision::Float64 => TWIST_READBACK_TOL,
+        Precision::Float32 => TWIST_READBACK_TOL_F32,
+    };
     let what = format!(
-        "{root:?} root: engine {engine:.9} J, model {model:.9} J, relative gap {rel:.2e} (at most {ENERGY_REL_TOL:e}); twist read back within {twist_gap:.1e} (at most {TWIST_READBACK_TOL:e})"
+        "{root:?} root: engine {engine:.9} J, model {model:.9} J, relative gap {rel:.2e} (at most {ENERGY_REL_TOL:e}); twist read back within {twist_gap:.1e} (at most {readback_tol:e})"
     );
-    if rel <= ENERGY_REL_TOL && twist_gap <= TWIST_READBACK_TOL {
+    if rel <= ENERGY_REL_TOL && twist_gap <= readback_tol {
         Ok(what)
     } else {
         Err(what)

@@ -199,6 +199,22 @@ pub struct Hello {
     /// then sent in `build` too ([`DESCRIPTIONS`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub descriptions: Vec<String>,
+    /// The engine's floating-point precision: `float64` (left out) or
+    /// `float32` (Warp's, Newton's), which sets the conformance suite's
+    /// rounding tolerances.
+    #[serde(default)]
+    pub precision: Precision,
+}
+
+/// An engine's floating-point precision, as its handshake says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Precision {
+    /// Double precision, every engine's but those that say otherwise.
+    #[default]
+    Float64,
+    /// Single precision: every number the engine keeps rounds to 24 bits.
+    Float32,
 }
 
 /// The robot descriptions besides the URDF an adapter can ask for in its

@@ -25,6 +25,7 @@ pub mod bullet;
 pub mod dart;
 pub mod drake;
 pub mod mujoco_python;
+pub mod newton;
 pub mod process;
 pub mod profiles;
 mod python;
@@ -48,6 +49,7 @@ pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
 pub use mujoco_python::{MUJOCO_PYTHON_NAME, MujocoPython, MujocoPythonAdapter};
+pub use newton::{NEWTON_STEEL_NAME, NewtonSteel, NewtonSteelAdapter};
 pub use profiles::{ProfileError, Profiles, configure, configure_with};
 pub use rapier_release::{
     RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, RapierReleaseImpulseJoints,

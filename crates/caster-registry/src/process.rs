@@ -16,6 +16,7 @@ static DART: OnceLock<Result<String, String>> = OnceLock::new();
 static DRAKE: OnceLock<Result<String, String>> = OnceLock::new();
 static AVIAN: OnceLock<Result<String, String>> = OnceLock::new();
 static MUJOCO_PYTHON: OnceLock<Result<String, String>> = OnceLock::new();
+static NEWTON_STEEL: OnceLock<Result<String, String>> = OnceLock::new();
 static RAPIER_RELEASE_MULTIBODY: OnceLock<Result<String, String>> = OnceLock::new();
 static RAPIER_RELEASE_IMPULSE: OnceLock<Result<String, String>> = OnceLock::new();
 
@@ -31,6 +32,7 @@ pub fn probed() -> Vec<&'static str> {
         (crate::drake::DRAKE_NAME, &DRAKE),
         (crate::avian::AVIAN_NAME, &AVIAN),
         (crate::mujoco_python::MUJOCO_PYTHON_NAME, &MUJOCO_PYTHON),
+        (crate::newton::NEWTON_STEEL_NAME, &NEWTON_STEEL),
         (RAPIER_RELEASE_MULTIBODY_NAME, &RAPIER_RELEASE_MULTIBODY),
         (RAPIER_RELEASE_IMPULSE_NAME, &RAPIER_RELEASE_IMPULSE),
     ]
@@ -55,6 +57,9 @@ pub fn availability(name: &str) -> Option<Result<String, String>> {
         crate::mujoco_python::MUJOCO_PYTHON_NAME => {
             Some(availability_of::<crate::mujoco_python::MujocoPythonAdapter>(&MUJOCO_PYTHON))
         }
+        crate::newton::NEWTON_STEEL_NAME => Some(availability_of::<
+            crate::newton::NewtonSteelAdapter,
+        >(&NEWTON_STEEL)),
         RAPIER_RELEASE_MULTIBODY_NAME => {
             Some(release::<ReleaseMultibody>(&RAPIER_RELEASE_MULTIBODY))
         }

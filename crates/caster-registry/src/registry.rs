@@ -13,13 +13,14 @@ use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
 use crate::drake::{DRAKE_NAME, Drake, PYDRAKE_VERSION};
 use crate::mujoco_python::{MUJOCO_PYTHON_NAME, MUJOCO_PYTHON_VERSION, MujocoPython};
+use crate::newton::{NEWTON_STEEL_NAME, NEWTON_VERSION, NewtonSteel};
 use crate::rapier_release::{
     RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, RapierReleaseImpulseJoints,
     RapierReleaseMultibody,
 };
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 11] = [
+pub const KNOWN_SUBJECTS: [&str; 12] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
@@ -31,6 +32,9 @@ pub const KNOWN_SUBJECTS: [&str; 11] = [
     MUJOCO_PYTHON_NAME,
     RAPIER_RELEASE_MULTIBODY_NAME,
     RAPIER_RELEASE_IMPULSE_NAME,
+    // Last, so that every earlier subject keeps its index (a sweep's
+    // `subject` axis stores it).
+    NEWTON_STEEL_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -52,12 +56,13 @@ pub const SUBJECTS: [&str; 4] = [
 
 /// The child-process subjects the harness knows (available or not) that
 /// speak the subject protocol.
-pub const PROCESS_SUBJECTS: [&str; 5] = [
+pub const PROCESS_SUBJECTS: [&str; 6] = [
     BULLET_NAME,
     DART_NAME,
     DRAKE_NAME,
     AVIAN_NAME,
     MUJOCO_PYTHON_NAME,
+    NEWTON_STEEL_NAME,
 ];
 
 /// The subjects that run only when named (`--subject NAME`, a scene's
@@ -67,8 +72,13 @@ pub const PROCESS_SUBJECTS: [&str; 5] = [
 /// subjects' own source built against another release
 /// ([`crate::rapier_release`]), there to run other releases (`caster
 /// history`): in a run of every subject they would only repeat a column.
-pub const NAMED_ONLY: [&str; 3] = [
+/// `newton-steel` steps at about 4 ms a step from Python on this CPU
+/// (Warp's kernel launches; measured: a full `caster validate` of it takes
+/// 4.6 min on two cores), too slow for the engines table's run until it
+/// runs batched (`docs/engines.md`, "Newton").
+pub const NAMED_ONLY: [&str; 4] = [
     MUJOCO_PYTHON_NAME,
+    NEWTON_STEEL_NAME,
     RAPIER_RELEASE_MULTIBODY_NAME,
     RAPIER_RELEASE_IMPULSE_NAME,
 ];
@@ -137,6 +147,7 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                     Some(Err(why)) if name == DART_NAME => (format!("dartpy {DARTPY_VERSION}"), Err(why)),
                     Some(Err(why)) if name == DRAKE_NAME => (format!("drake {PYDRAKE_VERSION}"), Err(why)),
                     Some(Err(why)) if name == AVIAN_NAME => (format!("avian3d {AVIAN_VERSION}"), Err(why)),
+                    Some(Err(why)) if name == NEWTON_STEEL_NAME => (format!("newton {NEWTON_VERSION}"), Err(why)),
                     Some(Err(why)) => (format!("pybullet {PYBULLET_VERSION}"), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
@@ -184,6 +195,9 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == MUJOCO_PYTHON_NAME {
         return f.run::<MujocoPython>();
+    }
+    if name == NEWTON_STEEL_NAME {
+        return f.run::<NewtonSteel>();
     }
     if name == RAPIER_RELEASE_MULTIBODY_NAME {
         return f.run::<RapierReleaseMultibody>();

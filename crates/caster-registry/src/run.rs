@@ -271,6 +271,7 @@ struct Caches {
     drake: RestCache<crate::drake::Drake>,
     avian: RestCache<crate::avian::Avian>,
     mujoco_python: RestCache<crate::mujoco_python::MujocoPython>,
+    newton_steel: RestCache<crate::newton::NewtonSteel>,
     release_multibody: RestCache<crate::rapier_release::RapierReleaseMultibody>,
     release_impulse: RestCache<crate::rapier_release::RapierReleaseImpulseJoints>,
 }
@@ -288,6 +289,7 @@ impl Caches {
             drake: RestCache::for_subject(scenes),
             avian: RestCache::for_subject(scenes),
             mujoco_python: RestCache::for_subject(scenes),
+            newton_steel: RestCache::for_subject(scenes),
             release_multibody: RestCache::for_subject(scenes),
             release_impulse: RestCache::for_subject(scenes),
         }
@@ -322,6 +324,7 @@ impl Caches {
             crate::drake::DRAKE_NAME => on(id, scene, &self.drake, trace),
             crate::avian::AVIAN_NAME => on(id, scene, &self.avian, trace),
             crate::mujoco_python::MUJOCO_PYTHON_NAME => on(id, scene, &self.mujoco_python, trace),
+            crate::newton::NEWTON_STEEL_NAME => on(id, scene, &self.newton_steel, trace),
             crate::rapier_release::RAPIER_RELEASE_MULTIBODY_NAME => {
                 on(id, scene, &self.release_multibody, trace)
             }
