@@ -77,7 +77,8 @@ class Solver:
         self.note = note
 
     def make(self, model, opts):
-        return getattr(newton.solvers, self.cls)(model, **opts)
+        given = {k: v for k, v in opts.items() if v is not None}
+        return getattr(newton.solvers, self.cls)(model, **given)
 
 
 SOLVERS = {

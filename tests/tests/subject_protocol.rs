@@ -259,6 +259,16 @@ fn the_mujoco_python_adapter_passes_the_conformance_suite_but_where_a_pyramid_ca
 }
 
 #[test]
+fn the_mujoco_warp_adapter_passes_the_conformance_suite_but_where_a_pyramid_cannot_hold_the_robot()
+{
+    conforms(
+        "mujoco-warp",
+        "CASTER_REQUIRE_MUJOCO_WARP",
+        caster_registry::MujocoWarpAdapter::command(),
+    );
+}
+
+#[test]
 fn the_newton_steel_adapter_passes_the_conformance_suite_in_float32() {
     conforms(
         "newton-steel",
@@ -271,7 +281,7 @@ fn the_newton_steel_adapter_passes_the_conformance_suite_in_float32() {
 /// engine's (`docs/engines.md`; every other check passes, and a listed one
 /// that passes fails the test too, since the docs say otherwise):
 /// subject, profile, check, the root its detail starts with.
-const KNOWN_FAILS: [(&str, Profile, &str, &str); 10] = [
+const KNOWN_FAILS: [(&str, Profile, &str, &str); 14] = [
     // Avian's XPBD joints do not hold Table 1's 0.05 kg steering links
     // still between the 5 kg platform and the 0.5 kg wheels
     // (`docs/upstream/avian-xpbd-light-link-jitter.md`), at its 6 substeps
@@ -320,6 +330,26 @@ const KNOWN_FAILS: [(&str, Profile, &str, &str); 10] = [
         "HeldLevel root",
     ),
     ("mujoco-python", Profile::Defaults, "deterministic", ""),
+    // MuJoCo Warp runs the same model and settings, so the same.
+    (
+        "mujoco-warp",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "Free root",
+    ),
+    (
+        "mujoco-warp",
+        Profile::Defaults,
+        "rest-stays-at-rest",
+        "HeldLevel root",
+    ),
+    ("mujoco-warp", Profile::Defaults, "deterministic", ""),
+    // Where MuJoCo C and MuJoCo Warp part: the frictionless ball's hit on
+    // the wall under the default pyramidal cone is 11 622.9 N·s on MuJoCo
+    // Warp 4.2.0 (MuJoCo C 4.2.0: 2.9998 N·s, m·v = 3), after its warning
+    // that friction 0 < MJ_MINMU "may cause NaN"; the elliptic cone of the
+    // best profile gives 2.9997 N·s (docs/engines.md, "MuJoCo Warp").
+    ("mujoco-warp", Profile::Defaults, "plastic-hit-one-body", ""),
 ];
 
 /// The conformance suite on the adapter `command` starts, built with each
@@ -524,6 +554,7 @@ fn each_adapters_options_and_defaults_are_its_spaces() {
             "avian" => caster_registry::AvianAdapter::command(),
             "mujoco-python" => caster_registry::MujocoPythonAdapter::command(),
             "newton-steel" => caster_registry::NewtonSteelAdapter::command(),
+            "mujoco-warp" => caster_registry::MujocoWarpAdapter::command(),
             other => panic!("{other}: a child-process subject this test does not start"),
         };
         let Ok(command) = command else {

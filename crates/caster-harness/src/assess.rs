@@ -8,7 +8,7 @@ use caster_model::WallContact;
 use caster_model::corner::plastic_corner;
 use caster_model::operational::{WheelDynamics, operational_inertia};
 use caster_model::planar::rotate;
-use caster_subject::{EngineBounce, RootMode};
+use caster_subject::{EngineBounce, Precision, RootMode};
 use nalgebra::{Vector2, Vector3};
 
 use crate::consistency::{self, ContactStep, ImpactLog, ImpactResiduals, ImpactSetting};
@@ -38,6 +38,8 @@ pub(crate) struct ImpactInput<'a> {
     pub steps: &'a [ContactStep],
     /// The wall contact's normal velocity in the state before (m/s).
     pub pre_normal_velocity_m_per_s: f64,
+    /// The engine's precision (the rounding laws' tolerances).
+    pub precision: Precision,
 }
 
 /// One impact, assessed.
@@ -90,7 +92,10 @@ pub(crate) fn assess(input: &ImpactInput<'_>) -> Result<Assessment, RunError> {
         }
     }
     let measured = measure(&scene.robot, input.impact, &contact);
-    let residuals = consistency::residuals(&setting(input), &log(input))?;
+    let residuals = ImpactResiduals {
+        precision: input.precision,
+        ..consistency::residuals(&setting(input), &log(input))?
+    };
     let errors = compare(&measured, &predicted, input.wall.bumper.radius_m);
     let failures = match input.judged_by {
         JudgedBy::Reference => judge(

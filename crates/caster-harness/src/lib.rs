@@ -53,7 +53,7 @@ pub mod trace;
 pub mod validation;
 
 pub use caster_subject::{
-    BuildSpec, DrawnSubject, EngineBounce, EngineReport, Subject, SubjectFacts,
+    BuildSpec, DrawnSubject, EngineBounce, EngineReport, Precision, Subject, SubjectFacts,
 };
 pub use consistency::ImpactResiduals;
 pub use error::RunError;

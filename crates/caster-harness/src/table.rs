@@ -397,16 +397,17 @@ fn residual_rows(subjects: &[Column<'_>]) -> String {
 
 /// One residual's cell: `median / worst`, and the scenes it broke.
 fn residual_cell(law: ImpactLaw, engine: bool, runs: &[&SceneReport]) -> String {
+    let mut broken = 0;
     let values: Vec<(&str, f64)> = runs
         .iter()
         .filter(|r| (r.restitution_mode == RestitutionMode::Engine) == engine)
         .filter_map(|r| {
             let res = r.residuals.as_ref()?;
             let (_, v) = res.by_law().into_iter().find(|(l, _)| *l == law)?;
+            broken += usize::from(!law.keeps_at(v, res.precision));
             Some((r.scene.as_str(), v))
         })
         .collect();
-    let broken = values.iter().filter(|(_, v)| !law.keeps(*v)).count();
     let Some(st) = stats(values.into_iter()) else {
         return "—".to_owned();
     };

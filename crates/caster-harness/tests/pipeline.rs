@@ -93,6 +93,7 @@ const KEPT: ImpactResiduals = ImpactResiduals {
     restitution: 0.8,
     wall_impulse_n_s: 1.0,
     approach_speed_m_per_s: 1.0,
+    precision: caster_registry::Precision::Float64,
 };
 
 #[test]

@@ -135,6 +135,9 @@ impl<A: Adapter> Subject for ProcessSubject<A> {
     fn bumper_radius_m(&self) -> f64 {
         self.robot.bumper_radius_m()
     }
+    fn precision(&self) -> caster_subject::Precision {
+        self.robot.hello().precision
+    }
     fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule) {
         self.robot.set_bumper_restitution(restitution, combine);
     }

@@ -206,16 +206,7 @@ pub struct Hello {
     pub precision: Precision,
 }
 
-/// An engine's floating-point precision, as its handshake says.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Precision {
-    /// Double precision, every engine's but those that say otherwise.
-    #[default]
-    Float64,
-    /// Single precision: every number the engine keeps rounds to 24 bits.
-    Float32,
-}
+pub use caster_subject::Precision;
 
 /// The robot descriptions besides the URDF an adapter can ask for in its
 /// handshake: `mjcf`, the file `caster export mjcf` writes (MuJoCo's own

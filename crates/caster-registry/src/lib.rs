@@ -25,6 +25,7 @@ pub mod bullet;
 pub mod dart;
 pub mod drake;
 pub mod mujoco_python;
+pub mod mujoco_warp;
 pub mod newton;
 pub mod process;
 pub mod profiles;
@@ -49,6 +50,7 @@ pub use bullet::{BULLET_NAME, Bullet, BulletAdapter};
 pub use dart::{DART_NAME, Dart, DartAdapter};
 pub use drake::{DRAKE_NAME, Drake, DrakeAdapter};
 pub use mujoco_python::{MUJOCO_PYTHON_NAME, MujocoPython, MujocoPythonAdapter};
+pub use mujoco_warp::{MUJOCO_WARP_NAME, MujocoWarp, MujocoWarpAdapter};
 pub use newton::{NEWTON_STEEL_NAME, NewtonSteel, NewtonSteelAdapter};
 pub use profiles::{ProfileError, Profiles, configure, configure_with};
 pub use rapier_release::{

@@ -17,6 +17,7 @@ static DRAKE: OnceLock<Result<String, String>> = OnceLock::new();
 static AVIAN: OnceLock<Result<String, String>> = OnceLock::new();
 static MUJOCO_PYTHON: OnceLock<Result<String, String>> = OnceLock::new();
 static NEWTON_STEEL: OnceLock<Result<String, String>> = OnceLock::new();
+static MUJOCO_WARP: OnceLock<Result<String, String>> = OnceLock::new();
 static RAPIER_RELEASE_MULTIBODY: OnceLock<Result<String, String>> = OnceLock::new();
 static RAPIER_RELEASE_IMPULSE: OnceLock<Result<String, String>> = OnceLock::new();
 
@@ -33,6 +34,7 @@ pub fn probed() -> Vec<&'static str> {
         (crate::avian::AVIAN_NAME, &AVIAN),
         (crate::mujoco_python::MUJOCO_PYTHON_NAME, &MUJOCO_PYTHON),
         (crate::newton::NEWTON_STEEL_NAME, &NEWTON_STEEL),
+        (crate::mujoco_warp::MUJOCO_WARP_NAME, &MUJOCO_WARP),
         (RAPIER_RELEASE_MULTIBODY_NAME, &RAPIER_RELEASE_MULTIBODY),
         (RAPIER_RELEASE_IMPULSE_NAME, &RAPIER_RELEASE_IMPULSE),
     ]
@@ -60,6 +62,9 @@ pub fn availability(name: &str) -> Option<Result<String, String>> {
         crate::newton::NEWTON_STEEL_NAME => Some(availability_of::<
             crate::newton::NewtonSteelAdapter,
         >(&NEWTON_STEEL)),
+        crate::mujoco_warp::MUJOCO_WARP_NAME => Some(availability_of::<
+            crate::mujoco_warp::MujocoWarpAdapter,
+        >(&MUJOCO_WARP)),
         RAPIER_RELEASE_MULTIBODY_NAME => {
             Some(release::<ReleaseMultibody>(&RAPIER_RELEASE_MULTIBODY))
         }

@@ -13,6 +13,7 @@ use crate::bullet::{BULLET_NAME, Bullet, PYBULLET_VERSION};
 use crate::dart::{DART_NAME, DARTPY_VERSION, Dart};
 use crate::drake::{DRAKE_NAME, Drake, PYDRAKE_VERSION};
 use crate::mujoco_python::{MUJOCO_PYTHON_NAME, MUJOCO_PYTHON_VERSION, MujocoPython};
+use crate::mujoco_warp::{MUJOCO_WARP_NAME, MUJOCO_WARP_VERSION, MujocoWarp};
 use crate::newton::{NEWTON_STEEL_NAME, NEWTON_VERSION, NewtonSteel};
 use crate::rapier_release::{
     RAPIER_RELEASE_IMPULSE_NAME, RAPIER_RELEASE_MULTIBODY_NAME, RapierReleaseImpulseJoints,
@@ -20,7 +21,7 @@ use crate::rapier_release::{
 };
 
 /// Every subject the harness knows, built or not, available or not.
-pub const KNOWN_SUBJECTS: [&str; 12] = [
+pub const KNOWN_SUBJECTS: [&str; 13] = [
     RapierMultibody::NAME,
     RapierImpulseJoints::NAME,
     RapierUrdfF32::NAME,
@@ -35,6 +36,7 @@ pub const KNOWN_SUBJECTS: [&str; 12] = [
     // Last, so that every earlier subject keeps its index (a sweep's
     // `subject` axis stores it).
     NEWTON_STEEL_NAME,
+    MUJOCO_WARP_NAME,
 ];
 
 /// The names of every in-process subject that is built, in the order runs use.
@@ -56,13 +58,14 @@ pub const SUBJECTS: [&str; 4] = [
 
 /// The child-process subjects the harness knows (available or not) that
 /// speak the subject protocol.
-pub const PROCESS_SUBJECTS: [&str; 6] = [
+pub const PROCESS_SUBJECTS: [&str; 7] = [
     BULLET_NAME,
     DART_NAME,
     DRAKE_NAME,
     AVIAN_NAME,
     MUJOCO_PYTHON_NAME,
     NEWTON_STEEL_NAME,
+    MUJOCO_WARP_NAME,
 ];
 
 /// The subjects that run only when named (`--subject NAME`, a scene's
@@ -75,10 +78,12 @@ pub const PROCESS_SUBJECTS: [&str; 6] = [
 /// `newton-steel` steps at about 4 ms a step from Python on this CPU
 /// (Warp's kernel launches; measured: a full `caster validate` of it takes
 /// 4.6 min on two cores), too slow for the engines table's run until it
-/// runs batched (`docs/engines.md`, "Newton").
-pub const NAMED_ONLY: [&str; 4] = [
+/// runs batched (`docs/engines.md`, "Newton"); `mujoco-warp` likewise, at
+/// about 12 ms a step (its split step on Warp's CPU device).
+pub const NAMED_ONLY: [&str; 5] = [
     MUJOCO_PYTHON_NAME,
     NEWTON_STEEL_NAME,
+    MUJOCO_WARP_NAME,
     RAPIER_RELEASE_MULTIBODY_NAME,
     RAPIER_RELEASE_IMPULSE_NAME,
 ];
@@ -148,6 +153,7 @@ pub fn subject_list() -> Vec<SubjectInfo> {
                     Some(Err(why)) if name == DRAKE_NAME => (format!("drake {PYDRAKE_VERSION}"), Err(why)),
                     Some(Err(why)) if name == AVIAN_NAME => (format!("avian3d {AVIAN_VERSION}"), Err(why)),
                     Some(Err(why)) if name == NEWTON_STEEL_NAME => (format!("newton {NEWTON_VERSION}"), Err(why)),
+                    Some(Err(why)) if name == MUJOCO_WARP_NAME => (format!("mujoco-warp {MUJOCO_WARP_VERSION}"), Err(why)),
                     Some(Err(why)) => (format!("pybullet {PYBULLET_VERSION}"), Err(why)),
                     None => (String::new(), Err("unknown".to_owned())),
                 },
@@ -198,6 +204,9 @@ pub fn with_subject<F: ForSubject>(name: &str, f: F) -> F::Out {
     }
     if name == NEWTON_STEEL_NAME {
         return f.run::<NewtonSteel>();
+    }
+    if name == MUJOCO_WARP_NAME {
+        return f.run::<MujocoWarp>();
     }
     if name == RAPIER_RELEASE_MULTIBODY_NAME {
         return f.run::<RapierReleaseMultibody>();

@@ -272,6 +272,7 @@ struct Caches {
     avian: RestCache<crate::avian::Avian>,
     mujoco_python: RestCache<crate::mujoco_python::MujocoPython>,
     newton_steel: RestCache<crate::newton::NewtonSteel>,
+    mujoco_warp: RestCache<crate::mujoco_warp::MujocoWarp>,
     release_multibody: RestCache<crate::rapier_release::RapierReleaseMultibody>,
     release_impulse: RestCache<crate::rapier_release::RapierReleaseImpulseJoints>,
 }
@@ -290,6 +291,7 @@ impl Caches {
             avian: RestCache::for_subject(scenes),
             mujoco_python: RestCache::for_subject(scenes),
             newton_steel: RestCache::for_subject(scenes),
+            mujoco_warp: RestCache::for_subject(scenes),
             release_multibody: RestCache::for_subject(scenes),
             release_impulse: RestCache::for_subject(scenes),
         }
@@ -325,6 +327,7 @@ impl Caches {
             crate::avian::AVIAN_NAME => on(id, scene, &self.avian, trace),
             crate::mujoco_python::MUJOCO_PYTHON_NAME => on(id, scene, &self.mujoco_python, trace),
             crate::newton::NEWTON_STEEL_NAME => on(id, scene, &self.newton_steel, trace),
+            crate::mujoco_warp::MUJOCO_WARP_NAME => on(id, scene, &self.mujoco_warp, trace),
             crate::rapier_release::RAPIER_RELEASE_MULTIBODY_NAME => {
                 on(id, scene, &self.release_multibody, trace)
             }

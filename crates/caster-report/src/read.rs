@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use caster_harness::consistency::{IMPACT_LAWS, ImpactLaw};
-use caster_subject::Profile;
+use caster_subject::{Precision, Profile};
 use serde_json::Value;
 
 use crate::ReportError;
@@ -58,6 +58,9 @@ pub struct Run {
     pub twist_error: Option<f64>,
     /// Each law measured and its residual.
     pub residuals: Vec<(ImpactLaw, f64)>,
+    /// The engine's precision, as the residuals say (double when they do
+    /// not), which sets the rounding laws' tolerances.
+    pub precision: Precision,
     /// The failures, one line each as the report has them.
     pub failures: Vec<String>,
     /// The engine and its version, as its record names them.
@@ -288,6 +291,11 @@ fn run(index: usize, v: &Value, held: Option<bool>) -> Result<Run, Missing> {
             .map(str::to_owned),
         twist_error: v.get("twist_rel_error").and_then(Value::as_f64),
         residuals: residuals(v),
+        precision: v
+            .get("residuals")
+            .and_then(|r| r.get("precision"))
+            .and_then(|p| serde_json::from_value(p.clone()).ok())
+            .unwrap_or_default(),
         failures,
         engine: engine(v),
     })

@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use caster_harness::consistency::IMPACT_LAWS;
+use caster_subject::Precision;
 
 use crate::html::{
     Format, Page, RUN_HEADINGS, Table, error_cell, esc, file_name, number, run_cells,
@@ -146,14 +147,26 @@ fn residuals_table(s: &SceneRuns<'_>) -> Table {
     if measured.is_empty() {
         return t;
     }
+    let f32 = measured
+        .iter()
+        .any(|(_, _, r)| r.precision == Precision::Float32);
     for law in IMPACT_LAWS {
-        let mut row = vec![law.name().to_owned(), format!("{:e}", law.tolerance())];
+        let mut tolerance = format!("{:e}", law.tolerance());
+        let at_f32 = law.tolerance_at(Precision::Float32);
+        if f32 && at_f32 != law.tolerance() {
+            tolerance += &format!(" (float32 engines: {at_f32:e})");
+        }
+        let mut row = vec![law.name().to_owned(), tolerance];
         for (_, _, r) in &measured {
             row.push(match r.residuals.iter().find(|(l, _)| *l == law) {
                 None => "<td class=\"none\">—</td>".to_owned(),
                 Some((_, v)) => format!(
                     "<td class=\"{}\">{}</td>",
-                    if law.keeps(*v) { "ok" } else { "bad" },
+                    if law.keeps_at(*v, r.precision) {
+                        "ok"
+                    } else {
+                        "bad"
+                    },
                     number(
                         "../",
                         &r.pointer(&format!("residuals/{}", law.report_key())),

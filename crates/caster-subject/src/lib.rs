@@ -34,8 +34,8 @@ pub use state::{
     SimError, SimState, StateReads, WallMaterial, platform_twist_in_body,
 };
 pub use subject::{
-    BuildSpec, DrawnSubject, EngineBounce, EngineReport, MAX_WALLS, SettingsRecord, Subject,
-    SubjectFacts,
+    BuildSpec, DrawnSubject, EngineBounce, EngineReport, MAX_WALLS, Precision, SettingsRecord,
+    Subject, SubjectFacts,
 };
 
 /// The pose type every subject draws with (glam `DPose3`, parry's).

@@ -11,7 +11,7 @@
 
 use caster_model::RobotParams;
 use parry3d_f64::math::Pose;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::mujoco::MujocoSettings;
 use crate::profile::EngineOptions;
@@ -110,6 +110,12 @@ pub trait Subject: Clone + Send + Sync + Sized {
     fn wheel_slip_m_per_s(&self) -> [[f64; 2]; 3];
     /// The bumper's radius (m).
     fn bumper_radius_m(&self) -> f64;
+    /// The floating-point precision the engine keeps its state in, which
+    /// sets the rounding tolerances of the impact laws (double unless the
+    /// subject says otherwise).
+    fn precision(&self) -> Precision {
+        Precision::Float64
+    }
     /// The bumper's restitution and how it combines with the wall's.
     fn set_bumper_restitution(&mut self, restitution: f64, combine: CombineRule);
     /// Put one more wall (a half-space) through `point_m` with inward
@@ -251,5 +257,26 @@ impl SubjectFacts {
             judged: S::JUDGED,
             measured_because: (!S::JUDGED).then_some(S::MEASURED_BECAUSE),
         }
+    }
+}
+
+/// An engine's floating-point precision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Precision {
+    /// Double precision, every engine's but those that say otherwise.
+    #[default]
+    Float64,
+    /// Single precision: every number the engine keeps rounds to 24 bits
+    /// (Newton on Warp).
+    Float32,
+}
+
+impl Precision {
+    /// Whether it is double precision (for `skip_serializing_if`: reports
+    /// of double-precision subjects leave it out).
+    #[must_use]
+    pub fn is_float64(&self) -> bool {
+        *self == Self::Float64
     }
 }

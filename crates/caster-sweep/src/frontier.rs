@@ -348,7 +348,7 @@ pub fn figure(points: &[FrontierPoint]) -> String {
     // One colour per subject: a subject added without one does not compile.
     const COLOURS: [&str; KNOWN_SUBJECTS.len()] = [
         "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
-        "#bcbd22", "#7f7f7f", "#aec7e8", "#ffbb78",
+        "#bcbd22", "#7f7f7f", "#aec7e8", "#ffbb78", "#98df8a",
     ];
     let series = KNOWN_SUBJECTS
         .iter()

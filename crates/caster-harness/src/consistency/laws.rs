@@ -4,7 +4,7 @@
 use caster_model::kinematics::CHAINS;
 use caster_model::planar::rotate;
 use caster_model::spatial::SpatialModel;
-use caster_subject::SimState;
+use caster_subject::{Precision, SimState};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -87,7 +87,24 @@ impl ImpactLaw {
     /// NaN does not).
     #[must_use]
     pub fn keeps(self, residual: f64) -> bool {
-        residual.abs() <= self.tolerance()
+        self.keeps_at(residual, Precision::Float64)
+    }
+
+    /// Whether `residual` keeps the law for an engine of `precision`.
+    #[must_use]
+    pub fn keeps_at(self, residual: f64, precision: Precision) -> bool {
+        residual.abs() <= self.tolerance_at(precision)
+    }
+
+    /// The law's tolerance for an engine of `precision`: a float32
+    /// engine's rounding laws (no pull, the cone) get
+    /// `ROUNDING_TOLERANCE_F32` (1e-6); every other law's is the same.
+    #[must_use]
+    pub fn tolerance_at(self, precision: Precision) -> f64 {
+        match (self, precision) {
+            (Self::NoPull | Self::Cone, Precision::Float32) => ROUNDING_TOLERANCE_F32,
+            _ => self.tolerance(),
+        }
     }
 
     /// How far the residual may be from zero for the engine to keep the
@@ -116,6 +133,11 @@ pub const MOMENTUM_TOLERANCE: f64 = 1e-2;
 /// A pulling impulse and friction beyond the cone are what no engine
 /// computes on purpose (each projects onto its cone): only rounding.
 pub const ROUNDING_TOLERANCE: f64 = 1e-9;
+/// The same for an engine that computes in float32 (Newton on Warp): its
+/// unit roundoff is 6e-8, and a contact's friction projected onto its cone
+/// and summed over a step's contacts rounds to a few of it (Newton Steel:
+/// at most 1.5e-8 over the 129 scenes, measured); 1e-6 is sixteen units.
+pub const ROUNDING_TOLERANCE_F32: f64 = 1e-6;
 /// The episode ends once the wall's normal velocity is within
 /// [`crate::episode::COMPRESSION_END_FRACTION`] (1e-3) of zero; a soft
 /// contact still recovers a little penetration then.

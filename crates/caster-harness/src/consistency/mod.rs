@@ -29,7 +29,7 @@ mod momentum;
 use caster_model::planar::rotate;
 use caster_model::spatial::{SpatialModel, SpatialWallContact};
 use caster_model::{RobotParams, WallContact};
-use caster_subject::{EngineSettings, PairImpulse, SimState};
+use caster_subject::{EngineSettings, PairImpulse, Precision, SimState};
 use nalgebra::Vector2;
 use serde::Serialize;
 
@@ -161,6 +161,11 @@ pub struct ImpactResiduals {
     pub wall_impulse_n_s: f64,
     /// The velocities are relative to this: `|v_n⁻|` at the wall (m/s).
     pub approach_speed_m_per_s: f64,
+    /// The engine's precision, which sets the rounding laws' tolerances
+    /// ([`ImpactLaw::tolerance_at`]); left out of a double-precision
+    /// subject's report.
+    #[serde(skip_serializing_if = "Precision::is_float64")]
+    pub precision: Precision,
 }
 
 /// The residuals of the impact `log` in `setting`.
@@ -188,6 +193,7 @@ pub fn residuals(
         restitution: setting.claimed_restitution(),
         wall_impulse_n_s: scale.impulse_n_s,
         approach_speed_m_per_s: scale.speed_m_per_s,
+        precision: Precision::Float64,
     })
 }
 
@@ -231,8 +237,8 @@ impl ImpactResiduals {
             .map(|(law, value)| ResidualRow {
                 law,
                 value,
-                tolerance: law.tolerance(),
-                kept: law.keeps(value),
+                tolerance: law.tolerance_at(self.precision),
+                kept: law.keeps_at(value, self.precision),
             })
             .collect()
     }
@@ -288,7 +294,7 @@ fn vectors(p: &PairImpulse) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>) 
 
 #[cfg(test)]
 mod tests {
-    use super::{IMPACT_LAWS, ImpactResiduals};
+    use super::{IMPACT_LAWS, ImpactLaw, ImpactResiduals, Precision};
 
     /// Every law's `report_key` is the field its residual is serialized
     /// under, read back from the JSON of residuals whose every value is
@@ -309,6 +315,7 @@ mod tests {
             restitution: 10.0,
             wall_impulse_n_s: 11.0,
             approach_speed_m_per_s: 12.0,
+            precision: Precision::Float32,
         };
         let json = serde_json::to_value(r).expect("residuals serialize");
         for (law, value) in r.by_law() {
@@ -321,5 +328,39 @@ mod tests {
             );
         }
         assert_eq!(r.by_law().len(), IMPACT_LAWS.len());
+        assert_eq!(json.get("precision"), Some(&serde_json::json!("float32")));
+        let double = ImpactResiduals {
+            precision: Precision::Float64,
+            ..r
+        };
+        let json = serde_json::to_value(double).expect("residuals serialize");
+        assert_eq!(
+            json.get("precision"),
+            None,
+            "a double's report is as before"
+        );
+    }
+
+    /// Friction 1e-8 of the wall impulse outside the cone is a float32
+    /// engine's rounding (its unit roundoff is 6e-8) but a double engine's
+    /// error (its is 1.1e-16); the laws that are not about rounding keep
+    /// one tolerance whatever the precision.
+    #[test]
+    fn a_float32_engine_is_allowed_float32_rounding_on_the_rounding_laws_only() {
+        for law in [ImpactLaw::Cone, ImpactLaw::NoPull] {
+            assert!(law.keeps_at(1e-8, Precision::Float32), "{}", law.name());
+            assert!(!law.keeps_at(1e-8, Precision::Float64), "{}", law.name());
+            assert!(!law.keeps_at(1e-5, Precision::Float32), "{}", law.name());
+        }
+        for law in IMPACT_LAWS {
+            if !matches!(law, ImpactLaw::Cone | ImpactLaw::NoPull) {
+                assert_eq!(
+                    law.tolerance_at(Precision::Float32),
+                    law.tolerance_at(Precision::Float64),
+                    "{}",
+                    law.name()
+                );
+            }
+        }
     }
 }

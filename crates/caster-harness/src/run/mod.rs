@@ -435,6 +435,7 @@ impl<'a, S: Subject> Run<'a, S> {
             impact,
             steps,
             pre_normal_velocity_m_per_s: self.normal_velocity(wall, &impact.pre.state),
+            precision: self.robot.precision(),
         }
     }
 

@@ -98,14 +98,17 @@ pub fn profiled_subjects() -> Vec<&'static str> {
 }
 
 /// Whose settings files subject `subject` runs: its own, but for
-/// `mujoco-python`, which runs the `mujoco` subject's (the same options by
-/// the same names: [`crate::mujoco_python::PROFILES_OF`]), and a Rapier
+/// `mujoco-python` and `mujoco-warp`, which run the `mujoco` subject's (the
+/// same options by the same names: [`crate::mujoco_python::PROFILES_OF`]),
+/// and a Rapier
 /// release subject, which runs its in-process subject's
 /// ([`crate::rapier_release::profiles_of`]).
 #[must_use]
 pub fn files_of(subject: &str) -> &str {
     if subject == crate::mujoco_python::MUJOCO_PYTHON_NAME {
         crate::mujoco_python::PROFILES_OF
+    } else if subject == crate::mujoco_warp::MUJOCO_WARP_NAME {
+        crate::mujoco_warp::PROFILES_OF
     } else {
         crate::rapier_release::profiles_of(subject).unwrap_or(subject)
     }
