@@ -159,6 +159,7 @@ class World(Base):
                 "angular_axes": [Dof(axis=newton.Axis.Z)],
             })
         self.robot_shapes = list(range(b.shape_count))
+        self.robot_set = set(self.robot_shapes)
         self.ground = b.add_ground_plane(cfg=newton.ModelBuilder.ShapeConfig(
             mu=self.mu, restitution=0.0, mu_torsional=0.0, mu_rolling=0.0))
         self.wall_shapes = [b.add_shape_box(
@@ -316,10 +317,6 @@ class World(Base):
             return np.array(p)
         t = body_q[body]
         return t[:3] + quat_to_matrix(t[3:7]) @ p
-
-    @property
-    def robot_set(self):
-        return set(self.robot_shapes)
 
     def readings(self):
         frames = self.frames()
